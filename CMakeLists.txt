@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.18)
+
+# deal.II must be found before project(): it sets the compiler and its flags.
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+
+# sphfem relies on these deal.II interfaces: LAPACK (dense spectra), ARPACK (partial
+# spectra), Trilinos (distributed matrices) and UMFPACK (sparse direct solves).
+foreach(feature LAPACK ARPACK TRILINOS UMFPACK)
+  if(NOT DEAL_II_WITH_${feature})
+    message(FATAL_ERROR
+      "sphfem needs deal.II configured with ${feature}, but the deal.II ${DEAL_II_PACKAGE_VERSION} "
+      "found at ${DEAL_II_PATH} has DEAL_II_WITH_${feature}=OFF. Install Debian's libdeal.ii-dev "
+      "or rebuild deal.II with -DDEAL_II_WITH_${feature}=ON.")
+  endif()
+endforeach()
+
+deal_ii_initialize_cached_variables()
+project(sphfem VERSION 0.1.0 LANGUAGES CXX)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The git revision is refreshed at every build, not only at configure time, so that
+# run.json names the code that produced it.
+set(SPHFEM_REVISION_SOURCE "${CMAKE_BINARY_DIR}/generated/revision.cc")
+add_custom_target(sphfem-revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SPHFEM_REVISION_SOURCE}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_revision.cmake
+  BYPRODUCTS ${SPHFEM_REVISION_SOURCE}
+  COMMENT "Recording the sphfem version and git revision")
+
+file(GLOB_RECURSE SPHFEM_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/source/*/*.cc")
+
+# Shared, so that every method kind's self-registration is linked into every program.
+add_library(sphfem-library SHARED ${SPHFEM_SOURCES} ${SPHFEM_REVISION_SOURCE})
+add_dependencies(sphfem-library sphfem-revision)
+set_target_properties(sphfem-library PROPERTIES OUTPUT_NAME sphfem)
+target_include_directories(sphfem-library PUBLIC "${CMAKE_SOURCE_DIR}/include")
+# deal_ii_setup_target uses the plain signature, so every call here does too.
+target_link_libraries(sphfem-library Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_features(sphfem-library PUBLIC cxx_std_17)
+deal_ii_setup_target(sphfem-library)
+
+add_executable(sphfem source/main.cc)
+target_link_libraries(sphfem sphfem-library)
+deal_ii_setup_target(sphfem)
+
+enable_testing()
+add_subdirectory(tests)

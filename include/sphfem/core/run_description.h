@@ -1,0 +1,54 @@
+#pragma once
+
+#include <sphfem/core/bar.h>
+#include <sphfem/core/method.h>
+#include <sphfem/core/static_problem.h>
+#include <sphfem/core/study.h>
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sphfem {
+/// One labelled method configuration of a parameter file: `subsection Method <label>`.
+struct MethodConfiguration {
+  std::string label;
+  std::string kind;
+  std::unique_ptr<Method> method;
+};
+
+/// One study of the `Study` list, with its entries from `subsection Study <name>`.
+struct StudyConfiguration {
+  std::string name;
+  std::unique_ptr<Study> study;
+};
+
+/// Everything a parameter file asks for, read and checked before anything runs.
+///
+/// Method configurations are read in three passes of the same file: the first reads the
+/// `Methods` list of labels, the second the `Kind` of each label, the third declares each
+/// configuration with its kind's entries and reads the whole file strictly, so that every
+/// misspelled entry or subsection is reported.
+struct RunDescription {
+  std::string parameter_file;
+  std::string output_directory;
+  bool overwrite = false;
+  std::vector<StudyConfiguration> studies;
+  Bar bar;
+  StaticProblem static_problem;
+  std::vector<MethodConfiguration> methods;
+  /// The parameters actually used, as print_parameters writes them (parameters.prm).
+  std::string parameters_prm;
+  /// The same in deal.II's JSON style.
+  std::string parameters_json;
+
+  /// Throws InputError naming the file and the entry for anything wrong in it.
+  static RunDescription from_file(const std::string& filename);
+
+  /// Every parameter with its documentation, default and allowed values, with one method
+  /// configuration per registered kind (labelled by the kind's name). `json` selects
+  /// deal.II's JSON style instead of the prm style.
+  static void print_template(std::ostream& out, bool json);
+};
+} // namespace sphfem

@@ -1,0 +1,32 @@
+#include <sphfem/core/sparse_submatrix.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+namespace sphfem {
+void extract_submatrix(const dealii::SparseMatrix<double>& matrix,
+                       const std::vector<unsigned int>& kept,
+                       dealii::SparsityPattern& pattern,
+                       dealii::SparseMatrix<double>& result) {
+  constexpr unsigned int dropped = dealii::numbers::invalid_unsigned_int;
+  std::vector<unsigned int> new_index(matrix.m(), dropped);
+  for (unsigned int i = 0; i < kept.size(); ++i) {
+    Assert(kept[i] < matrix.m() && (i == 0 || kept[i - 1] < kept[i]),
+           dealii::ExcMessage("kept indices must be increasing and inside the matrix"));
+    new_index[kept[i]] = i;
+  }
+
+  dealii::DynamicSparsityPattern dsp(kept.size(), kept.size());
+  for (unsigned int i = 0; i < kept.size(); ++i)
+    for (auto entry = matrix.begin(kept[i]); entry != matrix.end(kept[i]); ++entry)
+      if (new_index[entry->column()] != dropped)
+        dsp.add(i, new_index[entry->column()]);
+  pattern.copy_from(dsp);
+
+  result.reinit(pattern);
+  for (unsigned int i = 0; i < kept.size(); ++i)
+    for (auto entry = matrix.begin(kept[i]); entry != matrix.end(kept[i]); ++entry)
+      if (new_index[entry->column()] != dropped)
+        result.set(i, new_index[entry->column()], entry->value());
+}
+} // namespace sphfem

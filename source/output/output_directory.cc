@@ -1,0 +1,114 @@
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/run_description.h>
+#include <sphfem/output/output_directory.h>
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace sphfem {
+namespace fs = std::filesystem;
+
+namespace {
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+std::vector<std::string> files_listed_in(const fs::path& record) {
+  try {
+    return nlohmann::json::parse(read_file(record)).at("files").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception&) {
+    return {};
+  }
+}
+
+bool is_writable_directory(const fs::path& path) {
+  return fs::is_directory(path) && access(path.c_str(), W_OK | X_OK) == 0;
+}
+} // namespace
+
+OutputDirectory::OutputDirectory(const RunDescription& run)
+    : parameter_file(run.parameter_file)
+    , directory(run.output_directory)
+    , overwrite(run.overwrite) {
+  const std::string entry = parameter_file + ": entry 'Output directory' = '" + directory + "'";
+  const fs::path path(directory);
+  std::error_code error;
+  if (fs::exists(path, error)) {
+    if (!fs::is_directory(path))
+      throw InputError(entry + " is a file, not a directory");
+    if (!is_writable_directory(path))
+      throw InputError(entry + " is not writable");
+    const fs::path parameters = path / "parameters.prm";
+    const fs::path record = path / record_name;
+    if (fs::exists(parameters) || fs::exists(record)) {
+      holds_same_results = read_file(parameters) == run.parameters_prm;
+      previous_files = files_listed_in(record);
+      if (!holds_same_results && !overwrite)
+        throw InputError(entry + " holds the results of a different parameter file (its "
+                                 "parameters.prm differs from this run's); choose another "
+                                 "directory or set 'Overwrite = true'");
+    }
+    return;
+  }
+
+  // The directory will be created: its nearest existing ancestor must be a writable directory.
+  fs::path ancestor = fs::absolute(path).parent_path();
+  while (!fs::exists(ancestor, error) && ancestor.has_parent_path() &&
+         ancestor != ancestor.parent_path())
+    ancestor = ancestor.parent_path();
+  if (!fs::is_directory(ancestor))
+    throw InputError(entry + " cannot be created: '" + ancestor.string() +
+                     "' is a file, not a directory");
+  if (!is_writable_directory(ancestor))
+    throw InputError(entry + " cannot be created: '" + ancestor.string() + "' is not writable");
+}
+
+void OutputDirectory::write(const std::vector<ResultFile>& files) const {
+  const fs::path path(directory);
+  fs::create_directories(path);
+
+  std::vector<std::string> names;
+  for (const auto& file : files)
+    names.push_back(file.name);
+  if (!holds_same_results && !overwrite)
+    for (const auto& name : names)
+      if (fs::exists(path / name))
+        throw InputError(parameter_file + ": entry 'Output directory' = '" + directory +
+                         "' already has a file '" + name +
+                         "' that no sphfem run recorded; set 'Overwrite = true' to replace it");
+
+  // Write everything under temporary names first, so that a failure changes nothing.
+  std::vector<fs::path> temporaries;
+  const auto remove_temporaries = [&] {
+    for (const auto& temporary : temporaries)
+      fs::remove(temporary);
+  };
+  for (const auto& file : files) {
+    temporaries.push_back(path / ("." + file.name + ".partial"));
+    std::ofstream out(temporaries.back(), std::ios::binary);
+    out << file.content;
+    out.close();
+    if (!out) {
+      remove_temporaries();
+      throw std::runtime_error("cannot write '" + (path / file.name).string() + "'");
+    }
+  }
+  for (std::size_t i = 0; i < files.size(); ++i)
+    fs::rename(temporaries[i], path / files[i].name);
+
+  for (const auto& stale : previous_files)
+    if (std::find(names.begin(), names.end(), stale) == names.end() &&
+        fs::path(stale).filename() == fs::path(stale))
+      fs::remove(path / stale);
+}
+} // namespace sphfem

@@ -1,0 +1,50 @@
+#include <sphfem/core/run_description.h>
+#include <sphfem/core/run_log.h>
+#include <sphfem/core/study.h>
+#include <sphfem/output/csv_table.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <sstream>
+
+namespace sphfem {
+namespace {
+/// The `static` study: every method solves the static problem once, at its own resolution;
+/// errors in static.csv.
+class StaticStudy : public Study {
+public:
+  static void declare_parameters(dealii::ParameterHandler&) {}
+
+  void parse_parameters(dealii::ParameterHandler&) override {}
+
+  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override {
+    CsvTable table({"method", "case", "N", "h", "error_max", "error_l2"});
+    for (const auto& configuration : run.methods) {
+      const StaticSolution solution = [&] {
+        const auto timing = log.stage("static/" + configuration.label);
+        return configuration.method->solve_static(run.bar, run.static_problem);
+      }();
+      table.new_row()
+          .add(configuration.label)
+          .add(run.static_problem.case_name())
+          .add(solution.n_unknowns)
+          .add(solution.spacing)
+          .add(solution.error_max)
+          .add(solution.error_l2);
+
+      std::ostringstream line;
+      line << "static    " << configuration.label << " (" << configuration.method->description()
+           << "), " << run.static_problem.case_name() << ": max nodal error " << solution.error_max
+           << ", L2 error " << solution.error_l2;
+      log.message(line.str());
+    }
+    return {{"static.csv", table.str()}};
+  }
+};
+} // namespace
+
+SPHFEM_REGISTER_STUDY(StaticStudy,
+                      "static",
+                      "the static problem -EA u'' = f solved once per method; errors in "
+                      "static.csv")
+} // namespace sphfem
