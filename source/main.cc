@@ -4,7 +4,8 @@
 
 #include <iostream>
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv)
+{
   // deal.II's Trilinos and PETSc interfaces need MPI initialised, even for a serial run.
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
   return sphfem::run_application(argc, argv, std::cout, std::cerr);

@@ -9,13 +9,13 @@ deal_ii_setup_target(sphfem-unit-tests)
 gtest_discover_tests(sphfem-unit-tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "unit/")
 
 # Run tests: the sphfem executable on parameter files, judged by exit code, messages and
-# the files it writes.
+# the files it writes. They only start the program, so they need neither deal.II nor MPI.
 file(GLOB RUN_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/run/*.cc")
-add_executable(sphfem-run-tests ${RUN_TEST_SOURCES} test_main.cc)
-target_link_libraries(sphfem-run-tests sphfem-library GTest::gtest nlohmann_json::nlohmann_json)
+add_executable(sphfem-run-tests ${RUN_TEST_SOURCES})
+target_link_libraries(sphfem-run-tests GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_features(sphfem-run-tests PRIVATE cxx_std_17)
 target_compile_definitions(sphfem-run-tests PRIVATE
   SPHFEM_EXECUTABLE="$<TARGET_FILE:sphfem>"
   SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(sphfem-run-tests sphfem)
-deal_ii_setup_target(sphfem-run-tests)
 gtest_discover_tests(sphfem-run-tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "run/")

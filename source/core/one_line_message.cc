@@ -4,8 +4,10 @@
 
 #include <sstream>
 
-namespace sphfem {
-std::string one_line(const std::string& text) {
+namespace sphfem
+{
+std::string one_line(const std::string& text)
+{
   std::istringstream words(text);
   std::string word, line;
   while (words >> word)
@@ -13,7 +15,8 @@ std::string one_line(const std::string& text) {
   return line;
 }
 
-std::string one_line(const dealii::ExceptionBase& error) {
+std::string one_line(const dealii::ExceptionBase& error)
+{
   std::ostringstream message;
   error.print_info(message);
   return one_line(message.str());

@@ -11,25 +11,31 @@
 #include <sstream>
 #include <vector>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 using json = nlohmann::json;
 
-std::string join(const std::vector<std::string>& items, const std::string& separator) {
+std::string join(const std::vector<std::string>& items, const std::string& separator)
+{
   std::string joined;
   for (const auto& item : items)
     joined += (joined.empty() ? "" : separator) + item;
   return joined;
 }
 
-bool is_entry(const json& node) {
+bool is_entry(const json& node)
+{
   return node.is_object() && node.contains("value");
 }
 
 /// The declared node at `path` (subsection names), or nullptr.
-const json* declared_node(const json& declared, const std::vector<std::string>& path) {
+const json* declared_node(const json& declared, const std::vector<std::string>& path)
+{
   const json* node = &declared;
-  for (const auto& name : path) {
+  for (const auto& name : path)
+  {
     if (!node->is_object() || !node->contains(name))
       return nullptr;
     node = &(*node)[name];
@@ -38,7 +44,8 @@ const json* declared_node(const json& declared, const std::vector<std::string>& 
 }
 
 /// "entries: a, b; subsections: c, d" for the declared subsection at `path`.
-std::string allowed_here(const json& declared, const std::vector<std::string>& path) {
+std::string allowed_here(const json& declared, const std::vector<std::string>& path)
+{
   const json* node = declared_node(declared, path);
   if (node == nullptr)
     return "(nothing: the enclosing subsection is unknown)";
@@ -51,7 +58,8 @@ std::string allowed_here(const json& declared, const std::vector<std::string>& p
   return text;
 }
 
-std::string path_name(const std::vector<std::string>& path, const std::string& last = "") {
+std::string path_name(const std::vector<std::string>& path, const std::string& last = "")
+{
   std::vector<std::string> parts = path;
   if (!last.empty())
     parts.push_back(last);
@@ -59,11 +67,13 @@ std::string path_name(const std::vector<std::string>& path, const std::string& l
 }
 
 /// The subsection a .prm file is in just before `line` (1-based), as deal.II reads it.
-std::vector<std::string> subsection_path_at(const std::string& filename, const int line) {
+std::vector<std::string> subsection_path_at(const std::string& filename, const int line)
+{
   std::ifstream in(filename);
   std::vector<std::string> path;
   std::string text;
-  for (int number = 1; number < line && std::getline(in, text); ++number) {
+  for (int number = 1; number < line && std::getline(in, text); ++number)
+  {
     text = one_line(text.substr(0, text.find('#')));
     if (text.rfind("subsection ", 0) == 0)
       path.push_back(text.substr(11));
@@ -76,7 +86,8 @@ std::vector<std::string> subsection_path_at(const std::string& filename, const i
 /// Turns deal.II's message for a line of a .prm file into one line that says what is allowed.
 std::string explain_prm_error(const std::string& message,
                               const std::string& filename,
-                              const dealii::ParameterHandler& prm) {
+                              const dealii::ParameterHandler& prm)
+{
   static const std::regex pattern_mismatch(
       R"(Line <(\d+)> of file <.*?>: The entry value (.*) for the entry named (.*) does not )"
       R"(match the given pattern: (.*))");
@@ -89,20 +100,23 @@ std::string explain_prm_error(const std::string& message,
 
   const json declared = json::parse(declared_parameters_as_json(prm));
   std::smatch match;
-  if (std::regex_match(message, match, pattern_mismatch)) {
+  if (std::regex_match(message, match, pattern_mismatch))
+  {
     const int line = std::stoi(match[1]);
     return filename + ":" + match[1].str() + ": entry '" +
            path_name(subsection_path_at(filename, line), match[3]) + "' = '" + match[2].str() +
            "' is not allowed; allowed: " + match[4].str();
   }
-  if (std::regex_match(message, match, unknown_subsection)) {
+  if (std::regex_match(message, match, unknown_subsection))
+  {
     const int line = std::stoi(match[1]);
     const auto path = subsection_path_at(filename, line);
     return filename + ":" + match[1].str() + ": unknown subsection '" +
            path_name(path, one_line(match[2].str().substr(match[2].str().rfind('.') + 1))) +
            "'; allowed here: " + allowed_here(declared, path);
   }
-  if (std::regex_match(message, match, unknown_entry)) {
+  if (std::regex_match(message, match, unknown_entry))
+  {
     const int line = std::stoi(match[1]);
     const auto path = subsection_path_at(filename, line);
     return filename + ":" + match[1].str() + ": unknown entry '" + path_name(path, match[2]) +
@@ -115,17 +129,20 @@ std::string explain_prm_error(const std::string& message,
   return filename + ": " + message;
 }
 
-void read_prm(dealii::ParameterHandler& prm,
-              const std::string& filename,
-              const bool skip_undefined) {
-  try {
+void read_prm(dealii::ParameterHandler& prm, const std::string& filename, const bool skip_undefined)
+{
+  try
+  {
     prm.parse_input(filename, "", skip_undefined, false);
-  } catch (const dealii::ExceptionBase& error) {
+  }
+  catch (const dealii::ExceptionBase& error)
+  {
     throw InputError(explain_prm_error(one_line(error), filename, prm));
   }
 }
 
-std::string json_value_as_string(const json& value) {
+std::string json_value_as_string(const json& value)
+{
   if (value.is_string())
     return value.get<std::string>();
   if (value.is_boolean())
@@ -139,34 +156,43 @@ void set_from_json(dealii::ParameterHandler& prm,
                    const json& declared,
                    std::vector<std::string>& path,
                    const std::string& filename,
-                   const bool skip_undefined) {
+                   const bool skip_undefined)
+{
   if (!input.is_object())
     throw InputError(filename + ": '" + path_name(path) +
                      "' must be a JSON object of entries and subsections");
-  for (const auto& [name, value] : input.items()) {
+  for (const auto& [name, value] : input.items())
+  {
     const json* known = declared_node(declared, path);
-    if (known == nullptr || !known->contains(name)) {
+    if (known == nullptr || !known->contains(name))
+    {
       if (skip_undefined)
         continue;
       throw InputError(filename + ": unknown entry or subsection '" + path_name(path, name) +
                        "'; allowed here: " + allowed_here(declared, path));
     }
     const json& declaration = (*known)[name];
-    if (is_entry(declaration)) {
+    if (is_entry(declaration))
+    {
       const std::string text = json_value_as_string(
           value.is_object() && value.contains("value") ? value["value"] : value);
       for (const auto& subsection : path)
         prm.enter_subsection(subsection);
-      try {
+      try
+      {
         prm.set(name, text);
-      } catch (const dealii::ExceptionBase&) {
+      }
+      catch (const dealii::ExceptionBase&)
+      {
         throw InputError(
             filename + ": entry '" + path_name(path, name) + "' = '" + text +
             "' is not allowed; allowed: " + declaration["pattern_description"].get<std::string>());
       }
       for (std::size_t i = 0; i < path.size(); ++i)
         prm.leave_subsection();
-    } else {
+    }
+    else
+    {
       path.push_back(name);
       set_from_json(prm, value, declared, path, filename, skip_undefined);
       path.pop_back();
@@ -176,12 +202,16 @@ void set_from_json(dealii::ParameterHandler& prm,
 
 void read_json(dealii::ParameterHandler& prm,
                const std::string& filename,
-               const bool skip_undefined) {
+               const bool skip_undefined)
+{
   std::ifstream in(filename);
   json input;
-  try {
+  try
+  {
     input = json::parse(in);
-  } catch (const json::parse_error& error) {
+  }
+  catch (const json::parse_error& error)
+  {
     throw InputError(filename + ": not valid JSON: " + error.what());
   }
   const json declared = json::parse(declared_parameters_as_json(prm));
@@ -189,13 +219,15 @@ void read_json(dealii::ParameterHandler& prm,
   set_from_json(prm, input, declared, path, filename, skip_undefined);
 }
 
-bool ends_with(const std::string& text, const std::string& suffix) {
+bool ends_with(const std::string& text, const std::string& suffix)
+{
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 } // namespace
 
-std::string declared_parameters_as_json(const dealii::ParameterHandler& prm) {
+std::string declared_parameters_as_json(const dealii::ParameterHandler& prm)
+{
   std::ostringstream out;
   prm.print_parameters(out, dealii::ParameterHandler::JSON);
   return out.str();
@@ -203,7 +235,8 @@ std::string declared_parameters_as_json(const dealii::ParameterHandler& prm) {
 
 void read_parameter_file(dealii::ParameterHandler& prm,
                          const std::string& filename,
-                         const bool skip_undefined) {
+                         const bool skip_undefined)
+{
   const bool is_json = ends_with(filename, ".json");
   if (!is_json && !ends_with(filename, ".prm"))
     throw InputError(filename + ": a parameter file must end in .prm or .json");

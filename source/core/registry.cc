@@ -4,16 +4,19 @@
 
 #include <deal.II/base/exceptions.h>
 
-namespace sphfem {
+namespace sphfem
+{
 template <class Interface>
-std::map<std::string, typename Registry<Interface>::Entry>& Registry<Interface>::mutable_entries() {
+std::map<std::string, typename Registry<Interface>::Entry>& Registry<Interface>::mutable_entries()
+{
   // A function-local static: registration happens during static initialisation, in any order.
   static std::map<std::string, Entry> registered;
   return registered;
 }
 
 template <class Interface>
-void Registry<Interface>::add(Entry entry) {
+void Registry<Interface>::add(Entry entry)
+{
   AssertThrow(mutable_entries().count(entry.name) == 0,
               dealii::ExcMessage("two plugins registered as '" + entry.name + "'"));
   std::string name = entry.name;
@@ -21,12 +24,14 @@ void Registry<Interface>::add(Entry entry) {
 }
 
 template <class Interface>
-const std::map<std::string, typename Registry<Interface>::Entry>& Registry<Interface>::entries() {
+const std::map<std::string, typename Registry<Interface>::Entry>& Registry<Interface>::entries()
+{
   return mutable_entries();
 }
 
 template <class Interface>
-std::string Registry<Interface>::selection() {
+std::string Registry<Interface>::selection()
+{
   std::string names;
   for (const auto& [name, entry] : entries())
     names += (names.empty() ? "" : "|") + name;
@@ -34,7 +39,8 @@ std::string Registry<Interface>::selection() {
 }
 
 template <class Interface>
-std::string Registry<Interface>::documentation() {
+std::string Registry<Interface>::documentation()
+{
   std::string text;
   for (const auto& [name, entry] : entries())
     text += "\n" + name + ": " + entry.description;
@@ -42,7 +48,8 @@ std::string Registry<Interface>::documentation() {
 }
 
 template <class Interface>
-const typename Registry<Interface>::Entry* Registry<Interface>::find(const std::string& name) {
+const typename Registry<Interface>::Entry* Registry<Interface>::find(const std::string& name)
+{
   const auto found = entries().find(name);
   return found == entries().end() ? nullptr : &found->second;
 }

@@ -2,6 +2,8 @@
 #include <sphfem/core/parameter_file.h>
 #include <sphfem/core/run_description.h>
 
+#include <sphfem/core/parameter_declaration.h>
+
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
@@ -10,36 +12,42 @@
 #include <set>
 #include <sstream>
 
-namespace sphfem {
-namespace {
-std::string method_subsection(const std::string& label) {
+namespace sphfem
+{
+namespace
+{
+std::string method_subsection(const std::string& label)
+{
   return "Method " + label;
 }
-std::string study_subsection(const std::string& name) {
+std::string study_subsection(const std::string& name)
+{
   return "Study " + name;
 }
 
 /// Everything but the method configurations, whose entries depend on their kinds.
-void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& default_methods) {
-  prm.declare_entry("Output directory", "output", dealii::Patterns::Anything(),
-                    "Directory for the results (relative to the working directory); created "
-                    "if missing. A run refuses a directory holding results of a different "
-                    "parameter file unless Overwrite is true.");
-  prm.declare_entry("Overwrite", "false", dealii::Patterns::Bool(),
-                    "Replace the results of a different parameter file in the output "
-                    "directory (the files its run.json lists).");
-  prm.declare_entry("Study", "spectrum",
-                    dealii::Patterns::MultipleSelection(StudyRegistry::selection()),
-                    "Comma-separated studies to run, each on every method configuration:" +
-                        StudyRegistry::documentation());
-  prm.declare_entry("Methods", default_methods,
-                    dealii::Patterns::List(dealii::Patterns::Anything()),
-                    "Comma-separated labels of the method configurations to compare. Each label "
-                    "needs a 'subsection Method <label>' with 'set Kind = ...' and that kind's "
-                    "entries; labels use letters, digits, '_', '+' and '-'.");
+void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& default_methods)
+{
+  declare_entry(prm, "Output directory", "output", dealii::Patterns::Anything(),
+                "Directory for the results (relative to the working directory); created "
+                "if missing. A run refuses a directory holding results of a different "
+                "parameter file unless Overwrite is true.");
+  declare_entry(prm, "Overwrite", "false", dealii::Patterns::Bool(),
+                "Replace the results of a different parameter file in the output "
+                "directory (the files its run.json lists).");
+  declare_entry(prm, "Study", "spectrum",
+                dealii::Patterns::MultipleSelection(StudyRegistry::selection()),
+                "Comma-separated studies to run, each on every method configuration:" +
+                    StudyRegistry::documentation());
+  declare_entry(prm, "Methods", default_methods,
+                dealii::Patterns::List(dealii::Patterns::Anything()),
+                "Comma-separated labels of the method configurations to compare. Each label "
+                "needs a 'subsection Method <label>' with 'set Kind = ...' and that kind's "
+                "entries; labels use letters, digits, '_', '+' and '-'.");
   Bar::declare_parameters(prm);
   StaticProblem::declare_parameters(prm);
-  for (const auto& [name, study] : StudyRegistry::entries()) {
+  for (const auto& [name, study] : StudyRegistry::entries())
+  {
     prm.enter_subsection(study_subsection(name));
     study.declare_parameters(prm);
     prm.leave_subsection();
@@ -48,22 +56,25 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
 
 void declare_method(dealii::ParameterHandler& prm,
                     const std::string& label,
-                    const std::string& kind) {
+                    const std::string& kind)
+{
   prm.enter_subsection(method_subsection(label));
-  prm.declare_entry("Kind", kind, dealii::Patterns::Selection(MethodRegistry::selection()),
-                    "The method kind of this configuration:" + MethodRegistry::documentation());
+  declare_entry(prm, "Kind", kind, dealii::Patterns::Selection(MethodRegistry::selection()),
+                "The method kind of this configuration:" + MethodRegistry::documentation());
   MethodRegistry::find(kind)->declare_parameters(prm);
   prm.leave_subsection();
 }
 
-std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std::string& filename) {
+std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std::string& filename)
+{
   static const std::regex label_pattern("[A-Za-z0-9_+-]+");
   const auto labels = dealii::Utilities::split_string_list(prm.get("Methods"));
   if (labels.empty())
     throw InputError(filename + ": entry 'Methods' is empty; list the labels of the method "
                                 "configurations to compare, e.g. 'set Methods = fem-p1'");
   std::set<std::string> seen;
-  for (const auto& label : labels) {
+  for (const auto& label : labels)
+  {
     if (!std::regex_match(label, label_pattern))
       throw InputError(filename + ": entry 'Methods': label '" + label +
                        "' is not allowed; labels use letters, digits, '_', '+' and '-'");
@@ -74,10 +85,12 @@ std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std:
 }
 
 std::vector<std::string> method_kinds(const std::string& filename,
-                                      const std::vector<std::string>& labels) {
+                                      const std::vector<std::string>& labels)
+{
   dealii::ParameterHandler prm;
   declare_run_parameters(prm, "");
-  for (const auto& label : labels) {
+  for (const auto& label : labels)
+  {
     prm.enter_subsection(method_subsection(label));
     prm.declare_entry("Kind", "", dealii::Patterns::Anything());
     prm.leave_subsection();
@@ -85,7 +98,8 @@ std::vector<std::string> method_kinds(const std::string& filename,
   read_parameter_file(prm, filename, true);
 
   std::vector<std::string> kinds;
-  for (const auto& label : labels) {
+  for (const auto& label : labels)
+  {
     prm.enter_subsection(method_subsection(label));
     const std::string kind = prm.get("Kind");
     prm.leave_subsection();
@@ -103,7 +117,8 @@ std::vector<std::string> method_kinds(const std::string& filename,
 }
 } // namespace
 
-RunDescription RunDescription::from_file(const std::string& filename) {
+RunDescription RunDescription::from_file(const std::string& filename)
+{
   // Pass 1: the labels.
   std::vector<std::string> labels;
   {
@@ -124,21 +139,24 @@ RunDescription RunDescription::from_file(const std::string& filename) {
 
   RunDescription run;
   run.parameter_file = filename;
-  try {
+  try
+  {
     run.output_directory = prm.get("Output directory");
     if (run.output_directory.empty())
       throw InputError("entry 'Output directory' is empty; name a directory for the results");
     run.overwrite = prm.get_bool("Overwrite");
     run.bar = Bar::from_parameters(prm);
     run.static_problem = StaticProblem::from_parameters(prm, run.bar);
-    for (const auto& name : dealii::Utilities::split_string_list(prm.get("Study"))) {
+    for (const auto& name : dealii::Utilities::split_string_list(prm.get("Study")))
+    {
       StudyConfiguration study{name, StudyRegistry::find(name)->create()};
       prm.enter_subsection(study_subsection(name));
       study.study->parse_parameters(prm);
       prm.leave_subsection();
       run.studies.push_back(std::move(study));
     }
-    for (std::size_t i = 0; i < labels.size(); ++i) {
+    for (std::size_t i = 0; i < labels.size(); ++i)
+    {
       MethodConfiguration configuration{labels[i], kinds[i],
                                         MethodRegistry::find(kinds[i])->create()};
       prm.enter_subsection(method_subsection(labels[i]));
@@ -146,7 +164,9 @@ RunDescription RunDescription::from_file(const std::string& filename) {
       prm.leave_subsection();
       run.methods.push_back(std::move(configuration));
     }
-  } catch (const InputError& error) {
+  }
+  catch (const InputError& error)
+  {
     throw InputError(filename + ": " + error.what());
   }
 
@@ -157,7 +177,8 @@ RunDescription RunDescription::from_file(const std::string& filename) {
   return run;
 }
 
-void RunDescription::print_template(std::ostream& out, const bool json) {
+void RunDescription::print_template(std::ostream& out, const bool json)
+{
   std::string all_kinds;
   for (const auto& [name, kind] : MethodRegistry::entries())
     all_kinds += (all_kinds.empty() ? "" : ", ") + name;

@@ -3,14 +3,17 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 
-namespace sphfem {
+namespace sphfem
+{
 void extract_submatrix(const dealii::SparseMatrix<double>& matrix,
                        const std::vector<unsigned int>& kept,
                        dealii::SparsityPattern& pattern,
-                       dealii::SparseMatrix<double>& result) {
+                       dealii::SparseMatrix<double>& result)
+{
   constexpr unsigned int dropped = dealii::numbers::invalid_unsigned_int;
   std::vector<unsigned int> new_index(matrix.m(), dropped);
-  for (unsigned int i = 0; i < kept.size(); ++i) {
+  for (unsigned int i = 0; i < kept.size(); ++i)
+  {
     Assert(kept[i] < matrix.m() && (i == 0 || kept[i - 1] < kept[i]),
            dealii::ExcMessage("kept indices must be increasing and inside the matrix"));
     new_index[kept[i]] = i;

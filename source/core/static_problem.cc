@@ -4,6 +4,8 @@
 #include <sphfem/core/static_problem.h>
 
 #include <deal.II/base/function_parser.h>
+#include <sphfem/core/parameter_declaration.h>
+
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
@@ -11,22 +13,29 @@
 #include <iostream>
 #include <sstream>
 
-namespace sphfem {
-namespace {
-BoundaryKind boundary_kind(const std::string& name) {
+namespace sphfem
+{
+namespace
+{
+BoundaryKind boundary_kind(const std::string& name)
+{
   return name == "dirichlet" ? BoundaryKind::dirichlet : BoundaryKind::neumann;
 }
 
-std::string to_string(const BoundaryKind kind) {
+std::string to_string(const BoundaryKind kind)
+{
   return kind == BoundaryKind::dirichlet ? "dirichlet" : "neumann";
 }
 
 /// Keeps std::cerr quiet while it lives: deal.II's FunctionParser prints muparser's diagnosis
 /// there before throwing, and the user is to get one line.
-class QuietStandardError {
+class QuietStandardError
+{
 public:
   QuietStandardError()
-      : saved(std::cerr.rdbuf(discarded.rdbuf())) {}
+      : saved(std::cerr.rdbuf(discarded.rdbuf()))
+  {
+  }
   ~QuietStandardError() { std::cerr.rdbuf(saved); }
 
 private:
@@ -36,21 +45,25 @@ private:
 
 /// Parses `expression` as a function of x with the bar's constants; `entry` names it in errors.
 std::unique_ptr<dealii::FunctionParser<1>>
-parse_expression(const std::string& expression, const Bar& bar, const std::string& entry) {
+parse_expression(const std::string& expression, const Bar& bar, const std::string& entry)
+{
   const std::map<std::string, double> constants = {{"pi", dealii::numbers::PI},
                                                    {"L", bar.length},
                                                    {"EA", bar.axial_stiffness},
                                                    {"rho", bar.linear_density}};
   auto function = std::make_unique<dealii::FunctionParser<1>>();
   std::string problem;
-  try {
+  try
+  {
     const QuietStandardError quiet;
     function->initialize("x", expression, constants);
     // muparser reports some mistakes (an unknown name, a missing operand) only on evaluation.
     const double value = function->value(dealii::Point<1>(0.5 * bar.length));
     if (!std::isfinite(value))
       problem = "evaluates to " + std::to_string(value) + " at x = L/2";
-  } catch (const dealii::ExceptionBase& error) {
+  }
+  catch (const dealii::ExceptionBase& error)
+  {
     // deal.II's ExcParseError reads "Parsing Error at Column <code>. The parser said: ...".
     problem = one_line(error);
     const std::string said = "The parser said: ";
@@ -66,39 +79,45 @@ parse_expression(const std::string& expression, const Bar& bar, const std::strin
 }
 } // namespace
 
-std::string StaticProblem::case_name() const {
+std::string StaticProblem::case_name() const
+{
   return to_string(left.kind) + "-" + to_string(right.kind);
 }
 
-std::unique_ptr<dealii::Function<1, double>> StaticProblem::make_load(const Bar& bar) const {
+std::unique_ptr<dealii::Function<1, double>> StaticProblem::make_load(const Bar& bar) const
+{
   return parse_expression(load, bar, "Static problem/Load");
 }
 
 std::unique_ptr<dealii::Function<1, double>>
-StaticProblem::make_exact_solution(const Bar& bar) const {
+StaticProblem::make_exact_solution(const Bar& bar) const
+{
   return parse_expression(exact_solution, bar, "Static problem/Exact solution");
 }
 
-void StaticProblem::declare_parameters(dealii::ParameterHandler& prm) {
+void StaticProblem::declare_parameters(dealii::ParameterHandler& prm)
+{
   prm.enter_subsection("Static problem");
-  prm.declare_entry("Load", "sin(pi*x)", dealii::Patterns::Anything(),
-                    "Distributed axial load f(x) of -EA u'' = f, in muparser syntax; it may use "
-                    "x, pi, L (the bar length), EA and rho.");
-  prm.declare_entry("Exact solution", "sin(pi*x)/pi^2", dealii::Patterns::Anything(),
-                    "Exact displacement u(x), against which errors are measured; same syntax.");
+  declare_entry(prm, "Load", "sin(pi*x)", dealii::Patterns::Anything(),
+                "Distributed axial load f(x) of -EA u'' = f, in muparser syntax; it may use "
+                "x, pi, L (the bar length), EA and rho.");
+  declare_entry(prm, "Exact solution", "sin(pi*x)/pi^2", dealii::Patterns::Anything(),
+                "Exact displacement u(x), against which errors are measured; same syntax.");
   const char* condition_documentation =
       "dirichlet prescribes the displacement u at this end; neumann prescribes the strain u' "
       "(EA u' is the end force). At least one end must be dirichlet.";
-  for (const char* end : {"Left", "Right"}) {
-    prm.declare_entry(std::string(end) + " condition", "dirichlet",
-                      dealii::Patterns::Selection("dirichlet|neumann"), condition_documentation);
-    prm.declare_entry(std::string(end) + " value", "0", dealii::Patterns::Double(),
-                      "The prescribed u (dirichlet) or u' (neumann) at this end.");
+  for (const char* end : {"Left", "Right"})
+  {
+    declare_entry(prm, std::string(end) + " condition", "dirichlet",
+                  dealii::Patterns::Selection("dirichlet|neumann"), condition_documentation);
+    declare_entry(prm, std::string(end) + " value", "0", dealii::Patterns::Double(),
+                  "The prescribed u (dirichlet) or u' (neumann) at this end.");
   }
   prm.leave_subsection();
 }
 
-StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, const Bar& bar) {
+StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, const Bar& bar)
+{
   StaticProblem problem;
   prm.enter_subsection("Static problem");
   problem.load = prm.get("Load");

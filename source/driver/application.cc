@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 const char* const usage = R"(Usage:
   sphfem [--quiet] FILE.prm|FILE.json    run the studies the parameter file asks for
   sphfem --print-parameters[=prm|=json] [FILE]
@@ -29,7 +31,8 @@ parameters.prm (the parameters used) and run.json (version, date, wall times).
 Exit codes: 0 success, 1 computation failed, 2 bad input (nothing written).
 )";
 
-struct CommandLine {
+struct CommandLine
+{
   bool help = false;
   bool version = false;
   bool quiet = false;
@@ -38,9 +41,11 @@ struct CommandLine {
   std::string file;
 };
 
-CommandLine parse_command_line(const std::vector<std::string>& arguments) {
+CommandLine parse_command_line(const std::vector<std::string>& arguments)
+{
   CommandLine command_line;
-  for (const auto& argument : arguments) {
+  for (const auto& argument : arguments)
+  {
     if (argument == "--help" || argument == "-h")
       command_line.help = true;
     else if (argument == "--version")
@@ -65,10 +70,12 @@ CommandLine parse_command_line(const std::vector<std::string>& arguments) {
   return command_line;
 }
 
-void run(const CommandLine& command_line, std::ostream& out) {
+void run(const CommandLine& command_line, std::ostream& out)
+{
   const std::string started = RunRecord::now();
   RunLog log(out, command_line.quiet);
-  const RunDescription description = [&] {
+  const RunDescription description = [&]
+  {
     const auto timing = log.stage("read parameters");
     return RunDescription::from_file(command_line.file);
   }();
@@ -97,8 +104,10 @@ void run(const CommandLine& command_line, std::ostream& out) {
 }
 } // namespace
 
-int run_application(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  try {
+int run_application(int argc, char** argv, std::ostream& out, std::ostream& err)
+{
+  try
+  {
     const CommandLine command_line = parse_command_line({argv + 1, argv + argc});
     if (command_line.help)
       out << usage;
@@ -106,19 +115,27 @@ int run_application(int argc, char** argv, std::ostream& out, std::ostream& err)
       out << "sphfem " << version << " (" << git_revision << ")\n";
     else if (command_line.print_parameters && command_line.file.empty())
       RunDescription::print_template(out, command_line.json);
-    else if (command_line.print_parameters) {
+    else if (command_line.print_parameters)
+    {
       const RunDescription description = RunDescription::from_file(command_line.file);
       out << (command_line.json ? description.parameters_json : description.parameters_prm);
-    } else
+    }
+    else
       run(command_line, out);
     return 0;
-  } catch (const InputError& error) {
+  }
+  catch (const InputError& error)
+  {
     err << "sphfem: error: " << error.what() << std::endl;
     return 2;
-  } catch (const dealii::ExceptionBase& error) {
+  }
+  catch (const dealii::ExceptionBase& error)
+  {
     err << "sphfem: failed: " << one_line(error) << std::endl;
     return 1;
-  } catch (const std::exception& error) {
+  }
+  catch (const std::exception& error)
+  {
     err << "sphfem: failed: " << error.what() << std::endl;
     return 1;
   }

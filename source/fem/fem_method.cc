@@ -1,31 +1,39 @@
 #include <sphfem/core/method.h>
 #include <sphfem/fem/finite_element_bar.h>
 
+#include <sphfem/core/parameter_declaration.h>
+
 #include <deal.II/base/parameter_handler.h>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 /// The `fem` kind: FE_Q(p) Lagrange elements on a uniform or perturbed mesh.
-class FemMethod : public Method {
+class FemMethod : public Method
+{
 public:
-  static void declare_parameters(dealii::ParameterHandler& prm) {
-    prm.declare_entry("Degree", "1", dealii::Patterns::Integer(1, 8),
-                      "Polynomial degree p of FE_Q(p) (nodes at the Gauss-Lobatto points).");
-    prm.declare_entry("Mass matrix", "consistent", dealii::Patterns::Selection("consistent|lumped"),
-                      "consistent: exact Gauss quadrature (frequencies above exact); lumped: "
-                      "Gauss-Lobatto quadrature at the nodes, a diagonal mass matrix "
-                      "(frequencies below exact).");
-    prm.declare_entry("Number of elements", "100", dealii::Patterns::Integer(1),
-                      "Elements along the bar; a fixed-fixed bar then has p times this minus 1 "
-                      "modes.");
-    prm.declare_entry("Node perturbation", "0", dealii::Patterns::Double(0.0, 0.45),
-                      "Move each interior node randomly by up to this fraction of the adjacent "
-                      "element length (0: uniform mesh).");
-    prm.declare_entry("Random seed", "1", dealii::Patterns::Integer(0),
-                      "Seed of the node perturbation, so that a perturbed mesh is reproducible.");
+  static void declare_parameters(dealii::ParameterHandler& prm)
+  {
+    declare_entry(prm, "Degree", "1", dealii::Patterns::Integer(1, 8),
+                  "Polynomial degree p of FE_Q(p) (nodes at the Gauss-Lobatto points).");
+    declare_entry(prm, "Mass matrix", "consistent",
+                  dealii::Patterns::Selection("consistent|lumped"),
+                  "consistent: exact Gauss quadrature (frequencies above exact); lumped: "
+                  "Gauss-Lobatto quadrature at the nodes, a diagonal mass matrix "
+                  "(frequencies below exact).");
+    declare_entry(prm, "Number of elements", "100", dealii::Patterns::Integer(1),
+                  "Elements along the bar; a fixed-fixed bar then has p times this minus 1 "
+                  "modes.");
+    declare_entry(prm, "Node perturbation", "0", dealii::Patterns::Double(0.0, 0.45),
+                  "Move each interior node randomly by up to this fraction of the adjacent "
+                  "element length (0: uniform mesh).");
+    declare_entry(prm, "Random seed", "1", dealii::Patterns::Integer(0),
+                  "Seed of the node perturbation, so that a perturbed mesh is reproducible.");
   }
 
-  void parse_parameters(dealii::ParameterHandler& prm) override {
+  void parse_parameters(dealii::ParameterHandler& prm) override
+  {
     settings.degree = prm.get_integer("Degree");
     settings.mass_matrix =
         prm.get("Mass matrix") == "lumped" ? MassMatrix::lumped : MassMatrix::consistent;
@@ -34,18 +42,21 @@ public:
     settings.random_seed = prm.get_integer("Random seed");
   }
 
-  std::string description() const override {
+  std::string description() const override
+  {
     return "FE_Q(" + std::to_string(settings.degree) + "), " +
            (settings.mass_matrix == MassMatrix::lumped ? "lumped" : "consistent") + " mass, " +
            std::to_string(settings.n_elements) + " elements" +
            (settings.node_perturbation > 0.0 ? ", perturbed nodes" : "");
   }
 
-  DiscreteProblem eigenproblem(const Bar& bar) const override {
+  DiscreteProblem eigenproblem(const Bar& bar) const override
+  {
     return FiniteElementBar(bar, settings).eigenproblem();
   }
 
-  StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const override {
+  StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const override
+  {
     return FiniteElementBar(bar, settings).solve_static(problem);
   }
 

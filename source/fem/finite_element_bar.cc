@@ -20,15 +20,18 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 // subdivided_hyper_cube with colorize = true numbers the ends so.
 constexpr dealii::types::boundary_id left_end = 0;
 constexpr dealii::types::boundary_id right_end = 1;
 
 /// The DoF sitting at the vertex of one end.
 dealii::types::global_dof_index end_dof(const dealii::DoFHandler<1>& dof_handler,
-                                        const dealii::types::boundary_id end) {
+                                        const dealii::types::boundary_id end)
+{
   const dealii::IndexSet dofs =
       dealii::DoFTools::extract_boundary_dofs(dof_handler, dealii::ComponentMask(), {end});
   Assert(dofs.n_elements() == 1, dealii::ExcInternalError());
@@ -36,11 +39,13 @@ dealii::types::global_dof_index end_dof(const dealii::DoFHandler<1>& dof_handler
 }
 } // namespace
 
-struct FiniteElementBar::Implementation {
+struct FiniteElementBar::Implementation
+{
   Implementation(const Bar& bar, const FiniteElementSettings& settings)
       : bar(bar)
       , settings(settings)
-      , fe(settings.degree) {
+      , fe(settings.degree)
+  {
     dealii::GridGenerator::subdivided_hyper_cube(triangulation, settings.n_elements, 0.0,
                                                  bar.length, /*colorize=*/true);
     if (settings.node_perturbation > 0.0)
@@ -58,12 +63,14 @@ struct FiniteElementBar::Implementation {
   /// p + 5, for the load vector too.
   dealii::QGauss<1> exact_quadrature() const { return dealii::QGauss<1>(settings.degree + 3); }
 
-  void assemble_stiffness(dealii::SparseMatrix<double>& stiffness) const {
+  void assemble_stiffness(dealii::SparseMatrix<double>& stiffness) const
+  {
     stiffness.reinit(sparsity);
     dealii::MatrixCreator::create_laplace_matrix(dof_handler, exact_quadrature(), stiffness);
   }
 
-  void assemble_mass(dealii::SparseMatrix<double>& mass) const {
+  void assemble_mass(dealii::SparseMatrix<double>& mass) const
+  {
     mass.reinit(sparsity);
     if (settings.mass_matrix == MassMatrix::lumped)
       dealii::MatrixCreator::create_mass_matrix(
@@ -73,7 +80,8 @@ struct FiniteElementBar::Implementation {
   }
 
   /// The position of every DoF's support point (a node of the mesh or inside an element).
-  std::vector<double> support_coordinates() const {
+  std::vector<double> support_coordinates() const
+  {
     std::vector<dealii::Point<1>> points(dof_handler.n_dofs());
     dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dof_handler, points);
     std::vector<double> coordinates;
@@ -91,15 +99,19 @@ struct FiniteElementBar::Implementation {
 };
 
 FiniteElementBar::FiniteElementBar(const Bar& bar, const FiniteElementSettings& settings)
-    : implementation(std::make_unique<Implementation>(bar, settings)) {}
+    : implementation(std::make_unique<Implementation>(bar, settings))
+{
+}
 
 FiniteElementBar::~FiniteElementBar() = default;
 
-unsigned int FiniteElementBar::n_dofs() const {
+unsigned int FiniteElementBar::n_dofs() const
+{
   return implementation->dof_handler.n_dofs();
 }
 
-DiscreteProblem FiniteElementBar::eigenproblem() const {
+DiscreteProblem FiniteElementBar::eigenproblem() const
+{
   const Implementation& fem = *implementation;
   const unsigned int n_dofs = fem.dof_handler.n_dofs();
 
@@ -130,7 +142,8 @@ DiscreteProblem FiniteElementBar::eigenproblem() const {
   return problem;
 }
 
-StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) const {
+StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) const
+{
   const Implementation& fem = *implementation;
   const double EA = fem.bar.axial_stiffness;
 
@@ -146,7 +159,8 @@ StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) cons
   std::map<dealii::types::global_dof_index, double> prescribed;
   const std::pair<dealii::types::boundary_id, BoundaryDatum> ends[] = {{left_end, problem.left},
                                                                        {right_end, problem.right}};
-  for (const auto& [end, datum] : ends) {
+  for (const auto& [end, datum] : ends)
+  {
     const double normal = end == left_end ? -1.0 : 1.0;
     if (datum.kind == BoundaryKind::neumann)
       rhs[end_dof(fem.dof_handler, end)] += EA * datum.value * normal;
@@ -164,7 +178,8 @@ StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) cons
   result.n_unknowns = fem.dof_handler.n_dofs();
   result.spacing = fem.bar.length / fem.settings.n_elements;
   result.coordinates = fem.support_coordinates();
-  for (unsigned int i = 0; i < result.coordinates.size(); ++i) {
+  for (unsigned int i = 0; i < result.coordinates.size(); ++i)
+  {
     result.values.push_back(solution[i]);
     const double exact_value = exact->value(dealii::Point<1>(result.coordinates[i]));
     result.error_max = std::max(result.error_max, std::abs(solution[i] - exact_value));

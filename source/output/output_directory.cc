@@ -12,26 +12,34 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace sphfem {
+namespace sphfem
+{
 namespace fs = std::filesystem;
 
-namespace {
-std::string read_file(const fs::path& path) {
+namespace
+{
+std::string read_file(const fs::path& path)
+{
   std::ifstream in(path);
   std::ostringstream content;
   content << in.rdbuf();
   return content.str();
 }
 
-std::vector<std::string> files_listed_in(const fs::path& record) {
-  try {
+std::vector<std::string> files_listed_in(const fs::path& record)
+{
+  try
+  {
     return nlohmann::json::parse(read_file(record)).at("files").get<std::vector<std::string>>();
-  } catch (const nlohmann::json::exception&) {
+  }
+  catch (const nlohmann::json::exception&)
+  {
     return {};
   }
 }
 
-bool is_writable_directory(const fs::path& path) {
+bool is_writable_directory(const fs::path& path)
+{
   return fs::is_directory(path) && access(path.c_str(), W_OK | X_OK) == 0;
 }
 } // namespace
@@ -39,18 +47,21 @@ bool is_writable_directory(const fs::path& path) {
 OutputDirectory::OutputDirectory(const RunDescription& run)
     : parameter_file(run.parameter_file)
     , directory(run.output_directory)
-    , overwrite(run.overwrite) {
+    , overwrite(run.overwrite)
+{
   const std::string entry = parameter_file + ": entry 'Output directory' = '" + directory + "'";
   const fs::path path(directory);
   std::error_code error;
-  if (fs::exists(path, error)) {
+  if (fs::exists(path, error))
+  {
     if (!fs::is_directory(path))
       throw InputError(entry + " is a file, not a directory");
     if (!is_writable_directory(path))
       throw InputError(entry + " is not writable");
     const fs::path parameters = path / "parameters.prm";
     const fs::path record = path / record_name;
-    if (fs::exists(parameters) || fs::exists(record)) {
+    if (fs::exists(parameters) || fs::exists(record))
+    {
       holds_same_results = read_file(parameters) == run.parameters_prm;
       previous_files = files_listed_in(record);
       if (!holds_same_results && !overwrite)
@@ -73,7 +84,8 @@ OutputDirectory::OutputDirectory(const RunDescription& run)
     throw InputError(entry + " cannot be created: '" + ancestor.string() + "' is not writable");
 }
 
-void OutputDirectory::write(const std::vector<ResultFile>& files) const {
+void OutputDirectory::write(const std::vector<ResultFile>& files) const
+{
   const fs::path path(directory);
   fs::create_directories(path);
 
@@ -89,16 +101,19 @@ void OutputDirectory::write(const std::vector<ResultFile>& files) const {
 
   // Write everything under temporary names first, so that a failure changes nothing.
   std::vector<fs::path> temporaries;
-  const auto remove_temporaries = [&] {
+  const auto remove_temporaries = [&]
+  {
     for (const auto& temporary : temporaries)
       fs::remove(temporary);
   };
-  for (const auto& file : files) {
+  for (const auto& file : files)
+  {
     temporaries.push_back(path / ("." + file.name + ".partial"));
     std::ofstream out(temporaries.back(), std::ios::binary);
     out << file.content;
     out.close();
-    if (!out) {
+    if (!out)
+    {
       remove_temporaries();
       throw std::runtime_error("cannot write '" + (path / file.name).string() + "'");
     }

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <ctime>
 
-namespace sphfem {
-std::string RunRecord::now() {
+namespace sphfem
+{
+std::string RunRecord::now()
+{
   const std::time_t seconds =
       std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm utc{};
@@ -17,7 +19,8 @@ std::string RunRecord::now() {
   return text;
 }
 
-std::string RunRecord::json() const {
+std::string RunRecord::json() const
+{
   nlohmann::ordered_json record;
   record["sphfem_version"] = version;
   record["git_revision"] = git_revision;

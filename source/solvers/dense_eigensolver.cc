@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sphfem {
-std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem) {
+namespace sphfem
+{
+std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem)
+{
   const unsigned int n = problem.size();
   std::vector<std::complex<double>> eigenvalues(n);
   if (n == 0)
@@ -16,7 +18,8 @@ std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem&
 
   dealii::LAPACKFullMatrix<double> a(n, n);
   a = problem.A;
-  if (problem.symmetric) {
+  if (problem.symmetric)
+  {
     dealii::LAPACKFullMatrix<double> b(n, n);
     if (problem.has_identity_mass())
       for (unsigned int i = 0; i < n; ++i)
@@ -25,7 +28,9 @@ std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem&
       b = problem.B;
     std::vector<dealii::Vector<double>> no_eigenvectors;
     a.compute_generalized_eigenvalues_symmetric(b, no_eigenvectors);
-  } else {
+  }
+  else
+  {
     AssertThrow(problem.has_identity_mass(),
                 dealii::ExcMessage("the general eigensolver takes B = identity only"));
     a.compute_eigenvalues();

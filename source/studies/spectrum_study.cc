@@ -10,23 +10,29 @@
 #include <algorithm>
 #include <sstream>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 /// The `spectrum` study: omega_h / omega_n of every mode of every method on the same bar,
 /// written to spectrum.csv (the contract other tools read).
-class SpectrumStudy : public Study {
+class SpectrumStudy : public Study
+{
 public:
   static void declare_parameters(dealii::ParameterHandler&) {}
 
   void parse_parameters(dealii::ParameterHandler&) override {}
 
-  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override {
+  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override
+  {
     CsvTable table({"method", "n", "N", "n_over_N", "omega_ratio", "lambda_re", "lambda_im"});
-    for (const auto& configuration : run.methods) {
+    for (const auto& configuration : run.methods)
+    {
       const std::string stage = "spectrum/" + configuration.label;
       std::vector<std::complex<double>> eigenvalues;
       {
-        DiscreteProblem problem = [&] {
+        DiscreteProblem problem = [&]
+        {
           const auto timing = log.stage(stage + "/assemble");
           return configuration.method->eigenproblem(run.bar);
         }();
@@ -37,7 +43,8 @@ public:
 
       const unsigned int N = spectrum.n_modes();
       double lowest = 0.0, highest = 0.0;
-      for (const SpectrumMode& mode : spectrum.modes) {
+      for (const SpectrumMode& mode : spectrum.modes)
+      {
         table.new_row()
             .add(configuration.label)
             .add(mode.n)

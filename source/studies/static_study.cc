@@ -7,20 +7,26 @@
 
 #include <sstream>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 /// The `static` study: every method solves the static problem once, at its own resolution;
 /// errors in static.csv.
-class StaticStudy : public Study {
+class StaticStudy : public Study
+{
 public:
   static void declare_parameters(dealii::ParameterHandler&) {}
 
   void parse_parameters(dealii::ParameterHandler&) override {}
 
-  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override {
+  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override
+  {
     CsvTable table({"method", "case", "N", "h", "error_max", "error_l2"});
-    for (const auto& configuration : run.methods) {
-      const StaticSolution solution = [&] {
+    for (const auto& configuration : run.methods)
+    {
+      const StaticSolution solution = [&]
+      {
         const auto timing = log.stage("static/" + configuration.label);
         return configuration.method->solve_static(run.bar, run.static_problem);
       }();

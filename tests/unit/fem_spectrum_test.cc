@@ -4,15 +4,18 @@
 
 #include <cmath>
 
-namespace sphfem {
-namespace {
+namespace sphfem
+{
+namespace
+{
 using testing::fe_settings;
 using testing::fem_spectrum;
 using testing::observed_rate;
 
 const double pi = std::acos(-1.0);
 
-Bar bar_with(const EndCondition left, const EndCondition right) {
+Bar bar_with(const EndCondition left, const EndCondition right)
+{
   Bar bar;
   bar.length = 1.5;
   bar.axial_stiffness = 3.0;
@@ -25,15 +28,19 @@ Bar bar_with(const EndCondition left, const EndCondition right) {
 const Bar fixed_fixed = bar_with(EndCondition::fixed, EndCondition::fixed);
 
 // Formulas section 6, p = 1 on a uniform mesh, theta = n pi h_e / L.
-double linear_consistent_ratio(const double theta) {
+double linear_consistent_ratio(const double theta)
+{
   return std::sqrt(6.0 * (1.0 - std::cos(theta)) / (2.0 + std::cos(theta))) / theta;
 }
-double linear_lumped_ratio(const double theta) {
+double linear_lumped_ratio(const double theta)
+{
   return 2.0 * std::sin(theta / 2.0) / theta;
 }
 
-TEST(FemSpectrum, FixedEndsAreEliminatedSoModesEqualFreeDofs) {
-  for (unsigned int p = 1; p <= 4; ++p) {
+TEST(FemSpectrum, FixedEndsAreEliminatedSoModesEqualFreeDofs)
+{
+  for (unsigned int p = 1; p <= 4; ++p)
+  {
     const auto spectrum = fem_spectrum(fixed_fixed, fe_settings(p, MassMatrix::consistent, 7));
     EXPECT_EQ(spectrum.n_modes(), 7 * p - 1) << "p = " << p;
     // No spurious eigenvalue from a constrained row: the lowest mode is the first exact one.
@@ -41,12 +48,15 @@ TEST(FemSpectrum, FixedEndsAreEliminatedSoModesEqualFreeDofs) {
   }
 }
 
-TEST(FemSpectrum, LinearElementsMatchClosedFormsToRoundOff) {
+TEST(FemSpectrum, LinearElementsMatchClosedFormsToRoundOff)
+{
   for (const unsigned int n_elements : {10u, 37u, 200u})
-    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped}) {
+    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+    {
       const auto spectrum = fem_spectrum(fixed_fixed, fe_settings(1, mass, n_elements));
       ASSERT_EQ(spectrum.n_modes(), n_elements - 1);
-      for (const auto& mode : spectrum.modes) {
+      for (const auto& mode : spectrum.modes)
+      {
         const double theta = mode.n * pi / n_elements;
         const double expected = mass == MassMatrix::consistent ? linear_consistent_ratio(theta)
                                                                : linear_lumped_ratio(theta);
@@ -57,16 +67,19 @@ TEST(FemSpectrum, LinearElementsMatchClosedFormsToRoundOff) {
     }
 }
 
-TEST(FemSpectrum, QuadraticElementsSatisfyTheirDispersionRelationOnBothBranches) {
+TEST(FemSpectrum, QuadraticElementsSatisfyTheirDispersionRelationOnBothBranches)
+{
   // cos(theta) = (3 W^4 - 104 W^2 + 240) / (W^4 + 16 W^2 + 240), W = omega h_e / c.
   // Modes n <= n_e are the acoustic branch at theta = n pi / n_e; the optical branch comes
   // back from theta = pi, at theta = (2 n_e - n) pi / n_e.
-  for (const unsigned int n_elements : {8u, 25u, 60u}) {
+  for (const unsigned int n_elements : {8u, 25u, 60u})
+  {
     const auto spectrum =
         fem_spectrum(fixed_fixed, fe_settings(2, MassMatrix::consistent, n_elements));
     ASSERT_EQ(spectrum.n_modes(), 2 * n_elements - 1);
     const double h = fixed_fixed.length / n_elements;
-    for (const auto& mode : spectrum.modes) {
+    for (const auto& mode : spectrum.modes)
+    {
       const double W2 = mode.lambda.real() * h * h;
       const double cos_theta = (3 * W2 * W2 - 104 * W2 + 240) / (W2 * W2 + 16 * W2 + 240);
       const double m = mode.n <= n_elements ? mode.n : 2.0 * n_elements - mode.n;
@@ -78,20 +91,21 @@ TEST(FemSpectrum, QuadraticElementsSatisfyTheirDispersionRelationOnBothBranches)
   }
 }
 
-TEST(FemSpectrum, ConsistentMassReproducesReferenceTable) {
+TEST(FemSpectrum, ConsistentMassReproducesReferenceTable)
+{
   // Formulas section 6: omega_h / omega at n/N = 0.25 and 0.5, rounded to four decimals, and
   // at n/N = 0.75, where the table truncates (to 1.194, 1.20, 1.23): an independent assembly
   // with an equispaced Lagrange basis gives 1.19458, 1.20381 and 1.23547 there.
   const double rounded[3][2] = {{1.0259, 1.1027}, {1.0038, 1.0066}, {1.0007, 1.0263}};
   const double truncated[3] = {1.194, 1.20, 1.23};
   const double truncation_step[3] = {1e-3, 1e-2, 1e-2};
-  for (unsigned int p = 1; p <= 3; ++p) {
+  for (unsigned int p = 1; p <= 3; ++p)
+  {
     const unsigned int n_elements = 1200 / p;
     const auto spectrum =
         fem_spectrum(fixed_fixed, fe_settings(p, MassMatrix::consistent, n_elements));
-    const auto ratio_at = [&](const double fraction) {
-      return spectrum.modes[std::lround(fraction * p * n_elements) - 1].omega_ratio;
-    };
+    const auto ratio_at = [&](const double fraction)
+    { return spectrum.modes[std::lround(fraction * p * n_elements) - 1].omega_ratio; };
     EXPECT_NEAR(ratio_at(0.25), rounded[p - 1][0], 5e-5) << "p = " << p;
     EXPECT_NEAR(ratio_at(0.5), rounded[p - 1][1], 5e-5) << "p = " << p;
     EXPECT_GE(ratio_at(0.75), truncated[p - 1]) << "p = " << p;
@@ -99,15 +113,18 @@ TEST(FemSpectrum, ConsistentMassReproducesReferenceTable) {
   }
 }
 
-TEST(FemSpectrum, LowModeConvergesAtRateTwoPFromTheRightSide) {
+TEST(FemSpectrum, LowModeConvergesAtRateTwoPFromTheRightSide)
+{
   // Meshes in the asymptotic range and above round-off (errors 1e-3 .. 1e-11) for mode 2.
   const std::vector<std::vector<unsigned int>> meshes = {
       {16, 32, 64, 128}, {8, 16, 32, 64}, {8, 16, 32}, {4, 8, 16}};
   const unsigned int mode = 2;
   for (unsigned int p = 1; p <= 4; ++p)
-    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped}) {
+    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+    {
       std::vector<double> errors;
-      for (const unsigned int n_elements : meshes[p - 1]) {
+      for (const unsigned int n_elements : meshes[p - 1])
+      {
         const double error = fem_spectrum(fixed_fixed, fe_settings(p, mass, n_elements))
                                  .modes[mode - 1]
                                  .omega_ratio -
@@ -127,7 +144,8 @@ TEST(FemSpectrum, LowModeConvergesAtRateTwoPFromTheRightSide) {
     }
 }
 
-TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers) {
+TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers)
+{
   // A free end is a mirror: the bar is half of a longer fixed-fixed bar, so the p = 1 closed
   // forms hold at theta = k_n h_e, with k_n the exact wavenumber of the end conditions.
   const unsigned int n_elements = 40;
@@ -135,12 +153,14 @@ TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers) {
   for (const Bar& bar : {bar_with(EndCondition::fixed, EndCondition::free),
                          bar_with(EndCondition::free, EndCondition::fixed),
                          bar_with(EndCondition::free, EndCondition::free)})
-    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped}) {
+    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+    {
       const auto spectrum = fem_spectrum(bar, fe_settings(1, mass, n_elements));
       EXPECT_EQ(spectrum.has_rigid_mode, bar.has_rigid_mode());
       // Every node is an unknown but the fixed one; the rigid mode is not counted.
       EXPECT_EQ(spectrum.n_modes(), n_elements) << bar.end_conditions();
-      for (const auto& mode : spectrum.modes) {
+      for (const auto& mode : spectrum.modes)
+      {
         const double theta = bar.exact_wavenumber(mode.n) * h;
         const double expected = mass == MassMatrix::consistent ? linear_consistent_ratio(theta)
                                                                : linear_lumped_ratio(theta);
@@ -150,17 +170,21 @@ TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers) {
     }
 }
 
-TEST(FemSpectrum, OneFreeEndRecoversExactFrequenciesAsMeshIsRefined) {
+TEST(FemSpectrum, OneFreeEndRecoversExactFrequenciesAsMeshIsRefined)
+{
   for (const Bar& bar : {bar_with(EndCondition::fixed, EndCondition::free),
-                         bar_with(EndCondition::free, EndCondition::fixed)}) {
+                         bar_with(EndCondition::free, EndCondition::fixed)})
+  {
     std::vector<std::vector<double>> errors;
-    for (const unsigned int n_elements : {16u, 32u, 64u}) {
+    for (const unsigned int n_elements : {16u, 32u, 64u})
+    {
       const auto spectrum = fem_spectrum(bar, fe_settings(2, MassMatrix::consistent, n_elements));
       errors.emplace_back();
       for (unsigned int n = 1; n <= 4; ++n)
         errors.back().push_back(spectrum.modes[n - 1].omega_ratio - 1.0);
     }
-    for (unsigned int n = 1; n <= 4; ++n) {
+    for (unsigned int n = 1; n <= 4; ++n)
+    {
       EXPECT_LT(errors.back()[n - 1], 1e-6) << bar.end_conditions() << ", mode " << n;
       EXPECT_NEAR(observed_rate(errors[1][n - 1], errors[2][n - 1], 32, 64), 4.0, 0.1)
           << bar.end_conditions() << ", mode " << n;
@@ -168,10 +192,12 @@ TEST(FemSpectrum, OneFreeEndRecoversExactFrequenciesAsMeshIsRefined) {
   }
 }
 
-TEST(FemSpectrum, FreeFreeSkipsItsRigidModeAndRecoversExactFrequencies) {
+TEST(FemSpectrum, FreeFreeSkipsItsRigidModeAndRecoversExactFrequencies)
+{
   const Bar bar = bar_with(EndCondition::free, EndCondition::free);
   std::vector<std::vector<double>> errors;
-  for (const unsigned int n_elements : {16u, 32u, 64u}) {
+  for (const unsigned int n_elements : {16u, 32u, 64u})
+  {
     const auto spectrum = fem_spectrum(bar, fe_settings(2, MassMatrix::lumped, n_elements));
     ASSERT_TRUE(spectrum.has_rigid_mode);
     EXPECT_LT(std::abs(spectrum.rigid_mode_lambda), 1e-9);
@@ -180,14 +206,16 @@ TEST(FemSpectrum, FreeFreeSkipsItsRigidModeAndRecoversExactFrequencies) {
     for (unsigned int n = 1; n <= 4; ++n)
       errors.back().push_back(1.0 - spectrum.modes[n - 1].omega_ratio);
   }
-  for (unsigned int n = 1; n <= 4; ++n) {
+  for (unsigned int n = 1; n <= 4; ++n)
+  {
     EXPECT_LT(errors.back()[n - 1], 1e-6) << "mode " << n;
     EXPECT_NEAR(observed_rate(errors[1][n - 1], errors[2][n - 1], 32, 64), 4.0, 0.1)
         << "mode " << n;
   }
 }
 
-TEST(FemSpectrum, PerturbedMeshIsReproducibleAndStillConverges) {
+TEST(FemSpectrum, PerturbedMeshIsReproducibleAndStillConverges)
+{
   FiniteElementSettings settings = fe_settings(1, MassMatrix::consistent, 64);
   settings.node_perturbation = 0.3;
   const auto first = fem_spectrum(fixed_fixed, settings);

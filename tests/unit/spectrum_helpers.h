@@ -8,9 +8,11 @@
 #include <cmath>
 #include <vector>
 
-namespace sphfem::testing {
+namespace sphfem::testing
+{
 inline FiniteElementSettings
-fe_settings(const unsigned int degree, const MassMatrix mass, const unsigned int n_elements) {
+fe_settings(const unsigned int degree, const MassMatrix mass, const unsigned int n_elements)
+{
   FiniteElementSettings settings;
   settings.degree = degree;
   settings.mass_matrix = mass;
@@ -18,13 +20,15 @@ fe_settings(const unsigned int degree, const MassMatrix mass, const unsigned int
   return settings;
 }
 
-inline FrequencyRatioSpectrum fem_spectrum(const Bar& bar, const FiniteElementSettings& settings) {
+inline FrequencyRatioSpectrum fem_spectrum(const Bar& bar, const FiniteElementSettings& settings)
+{
   return frequency_ratio_spectrum(
       bar, compute_all_eigenvalues(FiniteElementBar(bar, settings).eigenproblem()));
 }
 
 /// Observed convergence rate between two resolutions n0 < n1 with errors e0, e1.
-inline double observed_rate(const double e0, const double e1, const double n0, const double n1) {
+inline double observed_rate(const double e0, const double e1, const double n0, const double n1)
+{
   return std::log(e0 / e1) / std::log(n1 / n0);
 }
 } // namespace sphfem::testing

@@ -2,19 +2,26 @@
 
 #include <string>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 /// How one end of the bar is held during free vibration.
-enum class EndCondition { fixed, free };
+enum class EndCondition
+{
+  fixed,
+  free
+};
 
 std::string to_string(EndCondition condition);
 
 /// The 1D elastic bar every method discretises: length L, axial stiffness EA, linear density
 /// rho_L, and the condition at each end.
-struct Bar {
+struct Bar
+{
   double length = 1.0;
   double axial_stiffness = 1.0;
   double linear_density = 1.0;

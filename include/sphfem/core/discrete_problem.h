@@ -6,12 +6,14 @@
 #include <memory>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 /// What every method hands the harness: the generalised eigenproblem A x = lambda B x with
 /// lambda = (omega / c)^2, on the free unknowns only (fixed ends already eliminated).
 /// FEM gives A = stiffness / EA and B = mass / rho_L; collocation methods give A = -D2 and
 /// leave B empty, meaning the identity.
-struct DiscreteProblem {
+struct DiscreteProblem
+{
   /// Owns the patterns A and B refer to; shared so that the problem can be moved.
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
   dealii::SparseMatrix<double> A;

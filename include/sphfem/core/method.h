@@ -6,18 +6,21 @@
 
 #include <string>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 struct Bar;
 
 /// One way of discretising the bar: a finite element space, a particle operator, ...
 /// A method never knows which study calls it; every study talks to it through this interface.
 /// A kind is one class with a static declare_parameters(ParameterHandler&), in one file
 /// with one SPHFEM_REGISTER_METHOD line.
-class Method {
+class Method
+{
 public:
   virtual ~Method() = default;
 

@@ -2,11 +2,13 @@
 
 #include <string>
 
-namespace dealii {
+namespace dealii
+{
 class ExceptionBase;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 /// `text` with every run of white space (deal.II indents and breaks its messages over
 /// lines) turned into one space: a user gets one line.
 std::string one_line(const std::string& text);

@@ -2,11 +2,13 @@
 
 #include <string>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 /// Reads `filename` (.prm, or .json) into `prm`. With `skip_undefined`, entries and
 /// subsections that `prm` does not declare are ignored (the first passes of the two-pass
 /// reading of method configurations). Throws InputError with one line naming the file, the

@@ -5,19 +5,23 @@
 #include <memory>
 #include <string>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 /// The plugins implementing `Interface` (method kinds, studies), registered by name when the
 /// library is loaded, as ASPECT does: the list of names becomes the Patterns::Selection of
 /// the entry that chooses them, so that validation and documentation come for free.
 /// Instantiated once, in source/core/registry.cc.
 template <class Interface>
-class Registry {
+class Registry
+{
 public:
-  struct Entry {
+  struct Entry
+  {
     std::string name;
     std::string description;
     /// Declares the plugin's own entries in the subsection the handler is in.
@@ -40,8 +44,10 @@ private:
 
 /// Registers Plugin under `name` when constructed; see SPHFEM_REGISTER_METHOD.
 template <class Interface, class Plugin>
-struct Registration {
-  Registration(const char* name, const char* description) {
+struct Registration
+{
+  Registration(const char* name, const char* description)
+  {
     Registry<Interface>::add({name, description, &Plugin::declare_parameters,
                               [] { return std::unique_ptr<Interface>(new Plugin()); }});
   }
@@ -49,6 +55,7 @@ struct Registration {
 } // namespace sphfem
 
 #define SPHFEM_REGISTER_PLUGIN(Interface, Plugin, name, description)                               \
-  namespace {                                                                                      \
+  namespace                                                                                        \
+  {                                                                                                \
   const ::sphfem::Registration<Interface, Plugin> registration_of_##Plugin(name, description);     \
   }

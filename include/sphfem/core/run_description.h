@@ -10,16 +10,19 @@
 #include <string>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 /// One labelled method configuration of a parameter file: `subsection Method <label>`.
-struct MethodConfiguration {
+struct MethodConfiguration
+{
   std::string label;
   std::string kind;
   std::unique_ptr<Method> method;
 };
 
 /// One study of the `Study` list, with its entries from `subsection Study <name>`.
-struct StudyConfiguration {
+struct StudyConfiguration
+{
   std::string name;
   std::unique_ptr<Study> study;
 };
@@ -30,7 +33,8 @@ struct StudyConfiguration {
 /// `Methods` list of labels, the second the `Kind` of each label, the third declares each
 /// configuration with its kind's entries and reads the whole file strictly, so that every
 /// misspelled entry or subsection is reported.
-struct RunDescription {
+struct RunDescription
+{
   std::string parameter_file;
   std::string output_directory;
   bool overwrite = false;

@@ -6,9 +6,11 @@
 #include <map>
 #include <string>
 
-namespace sphfem {
+namespace sphfem
+{
 /// Progress on the terminal and the wall time of every stage of a run (for run.json).
-class RunLog {
+class RunLog
+{
 public:
   RunLog(std::ostream& out, bool quiet);
 

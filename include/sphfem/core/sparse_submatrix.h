@@ -6,7 +6,8 @@
 #include <memory>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 /// The rows and columns `kept` (increasing) of `matrix`, renumbered 0, 1, ...: how a fixed
 /// end is eliminated rather than penalised, so that no spurious eigenvalue appears.
 /// `pattern` receives the sparsity pattern `result` refers to.

@@ -4,29 +4,34 @@
 #include <string>
 #include <vector>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 template <int dim, typename Number>
 class Function;
 } // namespace dealii
 
-namespace sphfem {
+namespace sphfem
+{
 struct Bar;
 
 /// Which quantity is prescribed at one end of the static problem.
-enum class BoundaryKind {
+enum class BoundaryKind
+{
   dirichlet, ///< u = value
   neumann    ///< u' = value (the strain, so that EA u' is the end force)
 };
 
-struct BoundaryDatum {
+struct BoundaryDatum
+{
   BoundaryKind kind = BoundaryKind::dirichlet;
   double value = 0.0;
 };
 
 /// -EA u'' = f on [0, L] with a condition at each end, f and the exact solution given as
 /// expressions in x (seed eqs. 3.8-3.9 by default: f = sin(pi x), u = sin(pi x) / pi^2).
-struct StaticProblem {
+struct StaticProblem
+{
   std::string load = "sin(pi*x)";
   std::string exact_solution = "sin(pi*x)/pi^2";
   BoundaryDatum left;
@@ -46,7 +51,8 @@ struct StaticProblem {
 };
 
 /// A method's solution of a StaticProblem and its error against the exact solution.
-struct StaticSolution {
+struct StaticSolution
+{
   std::vector<double> coordinates; ///< of the nodes or particles
   std::vector<double> values;      ///< u at those points
   unsigned int n_unknowns = 0;     ///< nodes or particles, boundary ones included

@@ -5,16 +5,19 @@
 #include <string>
 #include <vector>
 
-namespace dealii {
+namespace dealii
+{
 class ParameterHandler;
 }
 
-namespace sphfem {
+namespace sphfem
+{
 struct RunDescription;
 class RunLog;
 
 /// A file a study produces, held in memory until the whole run has succeeded.
-struct ResultFile {
+struct ResultFile
+{
   std::string name;
   std::string content;
 };
@@ -23,7 +26,8 @@ struct ResultFile {
 /// on the bar and returns its tables. A study never asks which methods it holds.
 /// A study is one class with a static declare_parameters(ParameterHandler&) (its entries live
 /// in `subsection Study <name>`), in one file with one SPHFEM_REGISTER_STUDY line.
-class Study {
+class Study
+{
 public:
   virtual ~Study() = default;
 

@@ -1,6 +1,7 @@
 #pragma once
 
-namespace sphfem {
+namespace sphfem
+{
 /// The release number, from CMakeLists.txt.
 extern const char* const version;
 /// `git describe` of the sources at build time ("unknown" outside a git checkout).

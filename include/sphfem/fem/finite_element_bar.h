@@ -6,14 +6,17 @@
 
 #include <memory>
 
-namespace sphfem {
+namespace sphfem
+{
 /// How the FEM mass matrix is integrated.
-enum class MassMatrix {
+enum class MassMatrix
+{
   consistent, ///< exact Gauss quadrature
   lumped      ///< Gauss-Lobatto quadrature at the support points: diagonal (spectral elements)
 };
 
-struct FiniteElementSettings {
+struct FiniteElementSettings
+{
   unsigned int degree = 1;
   MassMatrix mass_matrix = MassMatrix::consistent;
   unsigned int n_elements = 100;
@@ -24,7 +27,8 @@ struct FiniteElementSettings {
 
 /// The bar discretised with deal.II: Triangulation<1> on [0, L], FE_Q(p) on Gauss-Lobatto
 /// support points, stiffness and mass matrices, and the static problem.
-class FiniteElementBar {
+class FiniteElementBar
+{
 public:
   FiniteElementBar(const Bar& bar, const FiniteElementSettings& settings);
   ~FiniteElementBar();

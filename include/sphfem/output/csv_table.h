@@ -3,10 +3,12 @@
 #include <string>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 /// A comma-separated table with a header line; numbers keep all 17 significant digits so
 /// that a reader recovers the doubles exactly.
-class CsvTable {
+class CsvTable
+{
 public:
   explicit CsvTable(std::vector<std::string> columns);
 

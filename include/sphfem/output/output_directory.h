@@ -5,12 +5,14 @@
 #include <string>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 struct RunDescription;
 
 /// Where a run's results go. The checks happen when it is constructed, before anything runs,
 /// and create nothing: a run that fails leaves no file behind and changes none.
-class OutputDirectory {
+class OutputDirectory
+{
 public:
   /// Throws InputError if the directory cannot be created or written, or if it holds the
   /// results of a different parameter file and Overwrite is false.

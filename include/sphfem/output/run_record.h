@@ -4,9 +4,11 @@
 #include <string>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 /// What run.json records about a run.
-struct RunRecord {
+struct RunRecord
+{
   std::string parameter_file;
   std::string started;                      ///< UTC, ISO 8601
   std::map<std::string, double> wall_times; ///< seconds per stage

@@ -3,7 +3,8 @@
 #include <complex>
 #include <vector>
 
-namespace sphfem {
+namespace sphfem
+{
 struct DiscreteProblem;
 
 /// Every eigenvalue of A x = lambda B x, sorted by increasing real part, from LAPACK through

@@ -1,0 +1,151 @@
+#include "run_helpers.h"
+
+namespace sphfem::testing
+{
+namespace
+{
+const std::string valid_method = "subsection Method fem-p1\n"
+                                 "  set Kind = fem\n"
+                                 "  set Number of elements = 10\n"
+                                 "end\n";
+const std::string valid_header = "set Output directory = results\n"
+                                 "set Methods = fem-p1\n";
+
+struct BadInput
+{
+  std::string name;
+  std::string file;                 ///< the parameter file's name
+  std::string content;              ///< its text; nothing is written if empty
+  std::vector<std::string> message; ///< fragments the one-line message must contain
+  std::string arguments = "";       ///< instead of the file name
+};
+
+std::ostream& operator<<(std::ostream& out, const BadInput& input)
+{
+  return out << input.name;
+}
+
+class BadInputTest : public RunTest, public ::testing::WithParamInterface<BadInput>
+{
+};
+
+TEST_P(BadInputTest, OneLineNamingTheProblemExitCodeTwoAndNothingWritten)
+{
+  const BadInput& input = GetParam();
+  if (!input.content.empty())
+    write_text(work / input.file, input.content);
+  // A file that exists in the output directory's parent only for the unwritable case.
+  write_text(work / "a-file", "not a directory\n");
+  const auto before = snapshot();
+
+  const RunResult result = sphfem(input.arguments.empty() ? input.file : input.arguments);
+
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_EQ(result.err.rfind("sphfem: error: " + input.file, 0), 0u) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  for (const auto& fragment : input.message)
+    EXPECT_NE(result.err.find(fragment), std::string::npos)
+        << "expected '" << fragment << "' in: " << result.err;
+  EXPECT_EQ(snapshot(), before) << "a failed run must create or change no file";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ,
+    BadInputTest,
+    ::testing::Values(
+        BadInput{"UnknownEntry",
+                 "input.prm",
+                 valid_header +
+                     "subsection Method fem-p1\n  set Kind = fem\n  set Degre = 2\nend\n",
+                 {"input.prm:5:", "unknown entry 'Method fem-p1/Degre'", "'Degree'"}},
+        BadInput{"UnknownTopLevelEntry",
+                 "input.prm",
+                 valid_header + "set Output = x\n" + valid_method,
+                 {"input.prm:3:", "unknown entry 'Output'", "'Output directory'"}},
+        BadInput{"MisspelledSubsection",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bars\n  set Length = 2\nend\n",
+                 {"input.prm:7:", "unknown subsection 'Bars'", "'Bar'"}},
+        BadInput{"ValueOutsidePattern",
+                 "input.prm",
+                 valid_header +
+                     "subsection Method fem-p1\n  set Kind = fem\n  set Degree = 9\nend\n",
+                 {"input.prm:5:", "'Method fem-p1/Degree' = '9'", "[Integer range 1...8"}},
+        BadInput{"UnknownMethodKind",
+                 "input.prm",
+                 valid_header + "subsection Method fem-p1\n  set Kind = galerkin\nend\n",
+                 {"'Method fem-p1/Kind' = 'galerkin'", "allowed: fem"}},
+        BadInput{"LabelWithoutSubsection",
+                 "input.prm",
+                 "set Methods = fem-p1, fem-p2\n" + valid_method,
+                 {"'fem-p2'", "no 'subsection Method fem-p2'"}},
+        BadInput{"EmptyMethodList",
+                 "input.prm",
+                 "set Output directory = results\n",
+                 {"'Methods' is empty"}},
+        BadInput{"DuplicateLabel",
+                 "input.prm",
+                 "set Methods = fem-p1, fem-p1\n" + valid_method,
+                 {"'fem-p1' is listed twice"}},
+        BadInput{"ZeroLength",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bar\n  set Length = 0\nend\n",
+                 {"input.prm:8:", "'Bar/Length' = '0'", "[Double > 0]"}},
+        BadInput{"NegativeLength",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bar\n  set Length = -1\nend\n",
+                 {"'Bar/Length' = '-1'", "[Double > 0]"}},
+        BadInput{"NegativeStiffness",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bar\n  set Axial stiffness = -3\nend\n",
+                 {"'Bar/Axial stiffness' = '-3'"}},
+        BadInput{
+            "ZeroElements",
+            "input.prm",
+            valid_header +
+                "subsection Method fem-p1\n  set Kind = fem\n  set Number of elements = 0\nend\n",
+            {"'Method fem-p1/Number of elements' = '0'", "[Integer range 1..."}},
+        BadInput{
+            "NegativeElements",
+            "input.prm",
+            valid_header +
+                "subsection Method fem-p1\n  set Kind = fem\n  set Number of elements = -4\nend\n",
+            {"'Method fem-p1/Number of elements' = '-4'"}},
+        BadInput{"ZeroDegree",
+                 "input.prm",
+                 valid_header +
+                     "subsection Method fem-p1\n  set Kind = fem\n  set Degree = 0\nend\n",
+                 {"'Method fem-p1/Degree' = '0'", "[Integer range 1...8"}},
+        BadInput{"NoDirichletEnd",
+                 "input.prm",
+                 valid_header + valid_method +
+                     "subsection Static problem\n  set Left condition = neumann\n"
+                     "  set Right condition = neumann\nend\n",
+                 {"'Static problem/Left condition'", "not unique", "dirichlet"}},
+        BadInput{"ExpressionThatDoesNotParse",
+                 "input.prm",
+                 valid_header + valid_method +
+                     "subsection Static problem\n  set Load = sin(pi*\nend\n",
+                 {"'Static problem/Load' = 'sin(pi*'", "muparser"}},
+        BadInput{"UnwritableOutputDirectory",
+                 "input.prm",
+                 "set Output directory = a-file/results\nset Methods = fem-p1\n" + valid_method,
+                 {"'Output directory' = 'a-file/results'", "is a file, not a directory"}},
+        BadInput{"UnbalancedSubsections",
+                 "input.prm",
+                 valid_header + "subsection Method fem-p1\n  set Kind = fem\n",
+                 {"'subsection'", "'end'"}},
+        BadInput{"MissingFile", "missing.prm", "", {"cannot open"}},
+        BadInput{"UnknownExtension", "input.txt", valid_header + valid_method, {".prm or .json"}},
+        BadInput{"JsonValueOutsidePattern",
+                 "input.json",
+                 R"({"Methods": "fem-p1", "Method fem-p1": {"Kind": "fem", "Degree": 12}})",
+                 {"'Method fem-p1/Degree' = '12'", "[Integer range 1...8"}},
+        BadInput{"JsonUnknownEntry",
+                 "input.json",
+                 R"({"Methods": "fem-p1", "Method fem-p1": {"Kind": "fem", "Degre": 1}})",
+                 {"unknown entry or subsection 'Method fem-p1/Degre'", "'Degree'"}},
+        BadInput{"JsonSyntax", "input.json", R"({"Methods": "fem-p1", )", {"not valid JSON"}}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+} // namespace
+} // namespace sphfem::testing

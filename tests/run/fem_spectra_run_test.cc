@@ -1,0 +1,127 @@
+#include "run_helpers.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace sphfem::testing
+{
+namespace
+{
+using FemSpectraRun = RunTest;
+
+const double pi = std::acos(-1.0);
+
+TEST_F(FemSpectraRun, SpectrumCsvMatchesClosedForms)
+{
+  const RunResult result =
+      sphfem("'" + (source_dir / "parameter-files/fem-spectra.prm").string() + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const fs::path output = work / "output" / "fem-spectra";
+
+  // The contract: exactly this header, one row per mode per configuration.
+  const std::string csv_text = read_text(output / "spectrum.csv");
+  EXPECT_EQ(csv_text.substr(0, csv_text.find('\n')),
+            "method,n,N,n_over_N,omega_ratio,lambda_re,lambda_im");
+  const Csv csv = read_csv(output / "spectrum.csv");
+
+  std::map<std::string, unsigned int> rows_per_method;
+  std::map<std::string, double> lambda_max;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+    lambda_max[csv.rows[row].at("method")] =
+        std::max(lambda_max[csv.rows[row].at("method")], csv.number(row, "lambda_re"));
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+  {
+    const std::string method = csv.rows[row].at("method");
+    ++rows_per_method[method];
+    const double n = csv.number(row, "n"), N = csv.number(row, "N");
+    const double ratio = csv.number(row, "omega_ratio");
+    const double lambda = csv.number(row, "lambda_re");
+    EXPECT_EQ(N, 299.0);
+    EXPECT_DOUBLE_EQ(csv.number(row, "n_over_N"), n / N);
+    EXPECT_EQ(csv.number(row, "lambda_im"), 0.0);
+    EXPECT_NEAR(ratio, std::sqrt(lambda) / (n * pi), 1e-14 * ratio)
+        << "omega_ratio is sqrt(lambda) / (n pi / L)";
+
+    // Formulas section 6 with theta = n pi / 300 on the 300-element mesh.
+    const double theta = n * pi / 300.0;
+    if (method == "fem-p1")
+      EXPECT_NEAR(ratio, std::sqrt(6 * (1 - std::cos(theta)) / (2 + std::cos(theta))) / theta,
+                  1e-10 * ratio);
+    else if (method == "fem-p1-lumped")
+      EXPECT_NEAR(ratio, 2 * std::sin(theta / 2) / theta, 1e-10 * ratio);
+    else if (method == "fem-p2")
+    {
+      const double h = 1.0 / 150, W2 = lambda * h * h;
+      const double m = n <= 150 ? n : 300 - n;
+      EXPECT_NEAR((3 * W2 * W2 - 104 * W2 + 240) / (W2 * W2 + 16 * W2 + 240),
+                  std::cos(m * pi / 150), 1e-8)
+          << "quadratic dispersion relation, mode " << n;
+    }
+    else
+    {
+      EXPECT_EQ(method, "fem-p3");
+      // Consistent mass bounds frequencies from above, up to the round-off of the dense
+      // solver, which is of order eps lambda_max / lambda_n in omega_n^2.
+      const double round_off =
+          100 * std::numeric_limits<double>::epsilon() * lambda_max.at(method) / lambda;
+      EXPECT_GT(ratio, 1.0 - round_off) << "mode " << n;
+    }
+  }
+  EXPECT_EQ(rows_per_method,
+            (std::map<std::string, unsigned int>{
+                {"fem-p1", 299}, {"fem-p1-lumped", 299}, {"fem-p2", 299}, {"fem-p3", 299}}));
+
+  // Beside it: the parameters used and the run record.
+  const std::string parameters = read_text(output / "parameters.prm");
+  EXPECT_NE(parameters.find("subsection Method fem-p1-lumped"), std::string::npos);
+  const auto record = nlohmann::json::parse(read_text(output / "run.json"));
+  EXPECT_FALSE(record["sphfem_version"].get<std::string>().empty());
+  EXPECT_FALSE(record["git_revision"].get<std::string>().empty());
+  EXPECT_FALSE(record["started"].get<std::string>().empty());
+  EXPECT_TRUE(record["wall_time_seconds"].contains("spectrum/fem-p2/eigenvalues"));
+  EXPECT_EQ(record["files"], (nlohmann::json{"spectrum.csv", "parameters.prm", "run.json"}));
+  EXPECT_NE(result.out.find("fem-p3"), std::string::npos) << "progress names each method";
+}
+
+TEST_F(FemSpectraRun, JsonParameterFileGivesTheSameSpectrum)
+{
+  write_text(work / "bar.prm", "set Output directory = from-prm\n"
+                               "set Methods = p2\n"
+                               "subsection Bar\n  set Length = 2\n  set Right end = free\nend\n"
+                               "subsection Method p2\n  set Kind = fem\n  set Degree = 2\n"
+                               "  set Mass matrix = lumped\n  set Number of elements = 12\nend\n");
+  write_text(work / "bar.json", R"({"Output directory": "from-json", "Methods": "p2",
+    "Bar": {"Length": 2, "Right end": "free"},
+    "Method p2": {"Kind": "fem", "Degree": 2, "Mass matrix": "lumped", "Number of elements": 12}})");
+  ASSERT_EQ(sphfem("bar.prm").exit_code, 0);
+  ASSERT_EQ(sphfem("bar.json").exit_code, 0);
+  const std::string from_prm = read_text(work / "from-prm" / "spectrum.csv");
+  EXPECT_EQ(from_prm, read_text(work / "from-json" / "spectrum.csv"));
+  EXPECT_EQ(read_csv(work / "from-prm" / "spectrum.csv").rows.size(), 24u)
+      << "fixed-free: 2 x 12 modes";
+}
+
+TEST_F(FemSpectraRun, StaticStudyWritesErrors)
+{
+  write_text(work / "static.prm",
+             "set Output directory = results\n"
+             "set Study = static\n"
+             "set Methods = p1\n"
+             "subsection Static problem\n  set Load = 6*x + 12*x^2\n"
+             "  set Exact solution = 2*x - x^3 - x^4\n"
+             "  set Right condition = neumann\n  set Right value = -5\nend\n"
+             "subsection Method p1\n  set Kind = fem\n  set Number of elements = 7\nend\n");
+  ASSERT_EQ(sphfem("static.prm").exit_code, 0);
+  const Csv csv = read_csv(work / "results" / "static.csv");
+  EXPECT_EQ(csv.header,
+            (std::vector<std::string>{"method", "case", "N", "h", "error_max", "error_l2"}));
+  ASSERT_EQ(csv.rows.size(), 1u);
+  EXPECT_EQ(csv.rows[0].at("case"), "dirichlet-neumann");
+  EXPECT_EQ(csv.number(0, "N"), 8.0);
+  EXPECT_LT(csv.number(0, "error_max"), 1e-13) << "linear elements are nodally exact";
+  EXPECT_FALSE(fs::exists(work / "results" / "spectrum.csv"));
+}
+} // namespace
+} // namespace sphfem::testing
