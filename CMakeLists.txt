@@ -27,11 +27,31 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 
 # The git revision is refreshed at every build, not only at configure time, so that
-# run.json names the code that produced it.
+# run.json names the code that produced it. The script writes the source only when the
+# revision changed, so an unchanged revision rebuilds nothing.
 set(SPHFEM_REVISION_SOURCE "${CMAKE_BINARY_DIR}/generated/revision.cc")
+file(WRITE "${CMAKE_BINARY_DIR}/write_revision.cmake" [==[
+execute_process(
+  COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY "${SOURCE_DIR}"
+  OUTPUT_VARIABLE revision
+  OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET
+  RESULT_VARIABLE status)
+if(NOT status EQUAL 0 OR revision STREQUAL "")
+  set(revision "unknown")
+endif()
+set(content "#include <sphfem/core/version.h>\nnamespace sphfem\n{\nconst char* const version = \"${VERSION}\";\nconst char* const git_revision = \"${revision}\";\n} // namespace sphfem\n")
+if(EXISTS "${OUTPUT}")
+  file(READ "${OUTPUT}" old_content)
+endif()
+if(NOT "${old_content}" STREQUAL "${content}")
+  file(WRITE "${OUTPUT}" "${content}")
+endif()
+]==])
 add_custom_target(sphfem-revision
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SPHFEM_REVISION_SOURCE}
-          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_revision.cmake
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_BINARY_DIR}/write_revision.cmake
   BYPRODUCTS ${SPHFEM_REVISION_SOURCE}
   COMMENT "Recording the sphfem version and git revision")
 
