@@ -160,7 +160,14 @@ RunDescription RunDescription::from_file(const std::string& filename)
       MethodConfiguration configuration{labels[i], kinds[i],
                                         MethodRegistry::find(kinds[i])->create()};
       prm.enter_subsection(method_subsection(labels[i]));
-      configuration.method->parse_parameters(prm);
+      try
+      {
+        configuration.method->parse_parameters(prm);
+      }
+      catch (const InputError& error)
+      {
+        throw InputError("subsection '" + method_subsection(labels[i]) + "': " + error.what());
+      }
       prm.leave_subsection();
       run.methods.push_back(std::move(configuration));
     }

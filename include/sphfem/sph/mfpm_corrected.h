@@ -1,0 +1,24 @@
+#pragma once
+
+#include <sphfem/sph/particle_operators.h>
+
+namespace sphfem
+{
+class Kernel;
+struct ParticleSet;
+
+/// The two constructions of formulas section 3 that make the seed's projection second order
+/// at every particle, the boundary one included.
+enum class MfpmCorrection
+{
+  /// (a) Psi_1 = W (1 + a_i q + b_i q^2), with a_i, b_i such that the moments m_1 and m_3 of
+  /// Psi_1 vanish at particle i, and Psi_2 = W'.
+  moment_corrected,
+  /// (b) third-order Taylor expansion, m = 3, Psi = {W, W', q^2 W'}.
+  third_order
+};
+
+ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
+                                           const Kernel& kernel,
+                                           MfpmCorrection correction);
+} // namespace sphfem

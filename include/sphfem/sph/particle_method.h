@@ -1,0 +1,70 @@
+#pragma once
+
+#include <sphfem/core/method.h>
+#include <sphfem/sph/particle_operators.h>
+
+#include <memory>
+#include <string>
+
+namespace dealii
+{
+class ParameterHandler;
+}
+
+namespace sphfem
+{
+class Kernel;
+struct ParticleSet;
+
+/// How the particles are laid out on the bar.
+struct ParticleSettings
+{
+  unsigned int n_particles = 101;
+  std::string distribution = "uniform"; ///< uniform | perturbed | graded
+  bool half_end_volumes = false;
+  double perturbation = 0.3;
+  double grading_ratio = 1.02;
+  unsigned int random_seed = 1;
+  std::string kernel = "cubic-spline";
+  double smoothing_length_ratio = 2.0;
+
+  /// The particles on [0, length] with their smoothing lengths.
+  ParticleSet make_particles(double length) const;
+};
+
+/// What every particle (collocation) kind shares: the particle set, the kernel, and the use of
+/// its D1 and D2 in the harness (formulas section 4):
+/// - spectrum: A = -D2 on the free particles; a fixed end drops its particle, a free end
+///   eliminates it through its D1 row (u'_b = 0). B is the identity.
+/// - static problem: EA (D2 u)_i = -f(x_i) at the interior particles, u_b = g (dirichlet) or
+///   (D1 u)_b = g (neumann) at the ends, solved with UMFPACK.
+/// A kind derives from it, declares its own entries after declare_particle_parameters() and
+/// builds its operators in assemble().
+class ParticleMethod : public Method
+{
+public:
+  static void declare_particle_parameters(dealii::ParameterHandler& prm);
+
+  void parse_parameters(dealii::ParameterHandler& prm) override;
+  std::string description() const override;
+  DiscreteProblem eigenproblem(const Bar& bar) const override;
+  StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const override;
+
+  /// The operators on the particle set the settings give for `length`. A singular moment
+  /// matrix becomes an InputError that names the particle and the smallest smoothing length
+  /// ratio with which every moment matrix can be solved.
+  ParticleOperators operators(double length) const;
+
+  const ParticleSettings& particle_settings() const { return settings; }
+
+protected:
+  /// The kind's own entries; `prm` is in the configuration's subsection.
+  virtual void parse_operator_parameters(dealii::ParameterHandler& prm) = 0;
+  /// e.g. "mfpm-corrected (third-order)".
+  virtual std::string operator_description() const = 0;
+  virtual ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const = 0;
+
+private:
+  ParticleSettings settings;
+};
+} // namespace sphfem

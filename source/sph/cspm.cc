@@ -1,0 +1,81 @@
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/cspm.h>
+#include <sphfem/sph/particle_method.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace sphfem
+{
+ParticleOperators cspm_operators(const ParticleSet& particles,
+                                 const Kernel& kernel,
+                                 const CspmSecondDerivativeKernel second_derivative_kernel)
+{
+  const NeighbourList neighbours(particles, kernel.support_factor());
+  SparseRowBuilder first(particles.size(), particles.size()),
+      second(particles.size(), particles.size());
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const Neighbourhood nb(i, particles, neighbours, kernel);
+    const Eigen::VectorXd& K =
+        second_derivative_kernel == CspmSecondDerivativeKernel::W ? nb.value : nb.second_derivative;
+    const Eigen::ArrayXd gradient_weight = nb.first_derivative.array() * nb.volume.array();
+    const Eigen::ArrayXd weight = K.array() * nb.volume.array();
+
+    Eigen::VectorXd d1 = gradient_weight / (nb.r.array() * gradient_weight).sum();
+    d1[0] = 0.0;
+    d1[0] = -d1.sum();
+
+    Eigen::VectorXd difference = weight;
+    difference[0] = 0.0;
+    difference[0] = -difference.sum();
+    const double first_moment = (nb.r.array() * weight).sum();
+    const double second_moment = (nb.r.array().square() * weight).sum();
+    const Eigen::VectorXd d2 = (difference - first_moment * d1) / (0.5 * second_moment);
+
+    add_row(first, nb, d1);
+    add_row(second, nb, d2);
+  }
+  return make_operators(first, second);
+}
+
+namespace
+{
+class Cspm : public ParticleMethod
+{
+public:
+  static void declare_parameters(dealii::ParameterHandler& prm)
+  {
+    declare_particle_parameters(prm);
+    declare_entry(prm, "Second derivative kernel", "W", dealii::Patterns::Selection("W|W''"),
+                  "The function the second derivative is projected on: W (seed eq. 3.5) or W'' "
+                  "(Chen and Beraun's paper).");
+  }
+
+protected:
+  void parse_operator_parameters(dealii::ParameterHandler& prm) override
+  {
+    second_derivative_kernel = prm.get("Second derivative kernel") == "W''"
+                                   ? CspmSecondDerivativeKernel::W_second
+                                   : CspmSecondDerivativeKernel::W;
+  }
+  std::string operator_description() const override
+  {
+    return second_derivative_kernel == CspmSecondDerivativeKernel::W ? "CSPM (W)" : "CSPM (W'')";
+  }
+  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  {
+    return cspm_operators(particles, kernel, second_derivative_kernel);
+  }
+
+private:
+  CspmSecondDerivativeKernel second_derivative_kernel = CspmSecondDerivativeKernel::W;
+};
+} // namespace
+
+SPHFEM_REGISTER_METHOD(Cspm,
+                       "cspm",
+                       "corrected SPH of Chen and Beraun (seed eqs. 3.4-3.5), first order at the "
+                       "boundary")
+} // namespace sphfem

@@ -1,0 +1,111 @@
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/mfpm_corrected.h>
+#include <sphfem/sph/particle_method.h>
+#include <sphfem/sph/projection.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace sphfem
+{
+namespace
+{
+/// W (1 + a q + b q^2) with m_1 = m_3 = 0 at the particle; by symmetry a = b = 0 where the
+/// neighbourhood is symmetric.
+Eigen::VectorXd moment_corrected_kernel(const Neighbourhood& nb)
+{
+  const Eigen::ArrayXd q = nb.r.array() / nb.h;
+  const Eigen::ArrayXd q_abs = q.abs();
+  const Eigen::ArrayXd wv = nb.value.array() * nb.volume.array();
+
+  Eigen::Matrix2d moments;
+  Eigen::Vector2d rhs;
+  for (unsigned int row = 0; row < 2; ++row)
+  {
+    const Eigen::ArrayXd odd = q.pow(2 * row + 1) * wv; // q^1 W V, then q^3 W V
+    moments(row, 0) = (odd * q_abs).sum();
+    moments(row, 1) = (odd * q_abs.square()).sum();
+    rhs[row] = -odd.sum();
+  }
+  // The moments vanish (to round-off) for a symmetric neighbourhood: nothing to correct.
+  const double scale = (q_abs * wv * (1.0 + q_abs + q_abs.square())).sum();
+  Eigen::Vector2d ab = Eigen::Vector2d::Zero();
+  if (moments.cwiseAbs().maxCoeff() > 1e-12 * scale)
+  {
+    // With a single unmatched neighbour the two conditions coincide: the minimum-norm (a, b)
+    // then. The threshold must be set before the decomposition is computed.
+    Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix2d> solver;
+    solver.setThreshold(1e-10);
+    solver.compute(moments / scale);
+    ab = solver.solve(rhs / scale);
+  }
+  return nb.value.array() * (1.0 + ab[0] * q_abs + ab[1] * q_abs.square());
+}
+} // namespace
+
+ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
+                                           const Kernel& kernel,
+                                           const MfpmCorrection correction)
+{
+  if (correction == MfpmCorrection::third_order)
+    return projection_operators(particles, kernel, {{0, 0}, {0, 1}, {2, 1}});
+
+  const NeighbourList neighbours(particles, kernel.support_factor());
+  SparseRowBuilder first(particles.size(), particles.size()),
+      second(particles.size(), particles.size());
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
+    Eigen::MatrixXd psi(2, neighbourhood.size());
+    psi.row(0) = moment_corrected_kernel(neighbourhood).transpose();
+    psi.row(1) = neighbourhood.first_derivative.transpose();
+    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, {1, 2}, true);
+    add_row(first, neighbourhood, rows.row(0).transpose());
+    add_row(second, neighbourhood, rows.row(1).transpose());
+  }
+  return make_operators(first, second);
+}
+
+namespace
+{
+class MfpmCorrected : public ParticleMethod
+{
+public:
+  static void declare_parameters(dealii::ParameterHandler& prm)
+  {
+    declare_particle_parameters(prm);
+    declare_entry(prm, "Construction", "third-order",
+                  dealii::Patterns::Selection("third-order|moment-corrected"),
+                  "third-order: m = 3 on {W, W', q^2 W'}, cleanly second order from about 20 "
+                  "particles on; moment-corrected: m = 2 on {W (1 + a q + b q^2), W'} with a, b "
+                  "cancelling the odd moments m_1, m_3 at each particle, second order only from "
+                  "about 80 particles on (formulas section 3, (b) and (a)).");
+  }
+
+protected:
+  void parse_operator_parameters(dealii::ParameterHandler& prm) override
+  {
+    correction = prm.get("Construction") == "moment-corrected" ? MfpmCorrection::moment_corrected
+                                                               : MfpmCorrection::third_order;
+  }
+  std::string operator_description() const override
+  {
+    return correction == MfpmCorrection::third_order ? "MFPM corrected, m = 3 {W, W', q^2 W'}"
+                                                     : "MFPM corrected, {W (1 + a q + b q^2), W'}";
+  }
+  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  {
+    return mfpm_corrected_operators(particles, kernel, correction);
+  }
+
+private:
+  MfpmCorrection correction = MfpmCorrection::third_order;
+};
+} // namespace
+
+SPHFEM_REGISTER_METHOD(MfpmCorrected,
+                       "mfpm-corrected",
+                       "the seed's projection made second order at every particle, boundary "
+                       "included: third-order {W, W', q^2 W'} or moment-corrected W")
+} // namespace sphfem

@@ -1,0 +1,254 @@
+#include <sphfem/core/bar.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/particle_method.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/vector.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace sphfem
+{
+ParticleSet ParticleSettings::make_particles(const double length) const
+{
+  ParticleSet particles =
+      distribution == "perturbed"
+          ? ParticleSet::perturbed(n_particles, length, perturbation, random_seed)
+      : distribution == "graded" ? ParticleSet::graded(n_particles, length, grading_ratio)
+                                 : ParticleSet::uniform(n_particles, length, half_end_volumes);
+  particles.set_smoothing_lengths(smoothing_length_ratio);
+  return particles;
+}
+
+void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
+{
+  declare_entry(prm, "Number of particles", "101", dealii::Patterns::Integer(3),
+                "Particles on the bar, both end particles included.");
+  declare_entry(prm, "Particle distribution", "uniform",
+                dealii::Patterns::Selection("uniform|perturbed|graded"),
+                "uniform: x_j = j L / (N - 1); perturbed: interior particles moved randomly by "
+                "up to 'Perturbation' of the spacing; graded: spacing growing geometrically by "
+                "'Grading ratio'. Volumes from the midpoints between neighbours, except for "
+                "uniform particles, which all get L / (N - 1) unless 'Half end volumes' is set.");
+  declare_entry(prm, "Half end volumes", "false", dealii::Patterns::Bool(),
+                "uniform particles: give the two end particles half a volume.");
+  declare_entry(prm, "Perturbation", "0.3", dealii::Patterns::Double(0.0, 0.45),
+                "perturbed particles: the largest move, as a fraction of the spacing.");
+  declare_entry(prm, "Grading ratio", "1.02", PositiveDouble(),
+                "graded particles: ratio of successive spacings.");
+  declare_entry(prm, "Random seed", "1", dealii::Patterns::Integer(0),
+                "perturbed particles: seed of the random moves, so that a set is reproducible.");
+  declare_entry(prm, "Kernel", "cubic-spline", dealii::Patterns::Selection(kernel_names()),
+                "Smoothing kernel W (formulas section 2).");
+  declare_entry(prm, "Smoothing length ratio", "2", PositiveDouble(),
+                "h / dx: each particle's smoothing length is this times its local spacing.");
+}
+
+void ParticleMethod::parse_parameters(dealii::ParameterHandler& prm)
+{
+  settings.n_particles = prm.get_integer("Number of particles");
+  settings.distribution = prm.get("Particle distribution");
+  settings.half_end_volumes = prm.get_bool("Half end volumes");
+  settings.perturbation = prm.get_double("Perturbation");
+  settings.grading_ratio = prm.get_double("Grading ratio");
+  settings.random_seed = prm.get_integer("Random seed");
+  settings.kernel = prm.get("Kernel");
+  settings.smoothing_length_ratio = prm.get_double("Smoothing length ratio");
+  parse_operator_parameters(prm);
+}
+
+std::string ParticleMethod::description() const
+{
+  std::ostringstream text;
+  text << operator_description() << ", " << settings.kernel
+       << ", h = " << settings.smoothing_length_ratio << " dx, " << settings.n_particles << " "
+       << settings.distribution << " particles";
+  return text.str();
+}
+
+ParticleOperators ParticleMethod::operators(const double length) const
+{
+  const auto kernel = create_kernel(settings.kernel);
+  try
+  {
+    return assemble(settings.make_particles(length), *kernel);
+  }
+  catch (const SingularMomentMatrix& singular)
+  {
+    // Find the smallest ratio, in steps of 0.05, with which every particle can be solved.
+    ParticleSettings larger = settings;
+    std::ostringstream advice;
+    for (unsigned int step = 1; step <= 200; ++step)
+    {
+      larger.smoothing_length_ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
+      try
+      {
+        assemble(larger.make_particles(length), *kernel);
+        advice << "; a 'Smoothing length ratio' of " << larger.smoothing_length_ratio
+               << " would do";
+        break;
+      }
+      catch (const SingularMomentMatrix&)
+      {
+      }
+    }
+    if (advice.str().empty())
+      advice << "; no 'Smoothing length ratio' up to " << larger.smoothing_length_ratio
+             << " would do: use more particles";
+    std::ostringstream message;
+    message << singular.what() << " with 'Smoothing length ratio' "
+            << settings.smoothing_length_ratio << advice.str();
+    throw InputError(message.str());
+  }
+}
+
+namespace
+{
+/// Indices 0..n-1 split into the unknowns that stay, and the free-end particles that are
+/// eliminated through their D1 rows; fixed-end particles belong to neither.
+struct EndElimination
+{
+  std::vector<unsigned int> kept;
+  std::vector<unsigned int> eliminated;
+
+  EndElimination(const unsigned int n, const Bar& bar)
+  {
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      const bool is_end = i == 0 || i + 1 == n;
+      const EndCondition condition = i == 0 ? bar.left : bar.right;
+      if (!is_end)
+        kept.push_back(i);
+      else if (condition == EndCondition::free)
+        eliminated.push_back(i);
+    }
+  }
+};
+} // namespace
+
+DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar) const
+{
+  const ParticleSet particles = settings.make_particles(bar.length);
+  const ParticleOperators ops = operators(bar.length);
+  const EndElimination ends(particles.size(), bar);
+  const unsigned int n_kept = ends.kept.size(), n_eliminated = ends.eliminated.size();
+
+  std::vector<int> kept_index(particles.size(), -1), eliminated_index(particles.size(), -1);
+  for (unsigned int k = 0; k < n_kept; ++k)
+    kept_index[ends.kept[k]] = k;
+  for (unsigned int b = 0; b < n_eliminated; ++b)
+    eliminated_index[ends.eliminated[b]] = b;
+
+  // u_B = -D1_BB^{-1} D1_BK u_K from the free ends' D1 rows (u'_b = 0).
+  dealii::FullMatrix<double> d1_bb(n_eliminated, n_eliminated), elimination(n_eliminated, n_kept);
+  for (unsigned int b = 0; b < n_eliminated; ++b)
+    for (auto entry = ops.first.begin(ends.eliminated[b]);
+         entry != ops.first.end(ends.eliminated[b]); ++entry)
+    {
+      if (eliminated_index[entry->column()] >= 0)
+        d1_bb(b, eliminated_index[entry->column()]) += entry->value();
+      else if (kept_index[entry->column()] >= 0)
+        elimination(b, kept_index[entry->column()]) -= entry->value();
+    }
+  if (n_eliminated > 0)
+  {
+    d1_bb.gauss_jordan();
+    dealii::FullMatrix<double> product(n_eliminated, n_kept);
+    d1_bb.mmult(product, elimination);
+    elimination = product;
+  }
+
+  std::vector<std::vector<std::pair<unsigned int, double>>> elimination_rows(n_eliminated);
+  for (unsigned int b = 0; b < n_eliminated; ++b)
+    for (unsigned int l = 0; l < n_kept; ++l)
+      if (elimination(b, l) != 0.0)
+        elimination_rows[b].emplace_back(l, elimination(b, l));
+
+  // A = -(D2_KK + D2_KB elimination).
+  SparseRowBuilder a(n_kept, n_kept);
+  for (unsigned int k = 0; k < n_kept; ++k)
+    for (auto entry = ops.second.begin(ends.kept[k]); entry != ops.second.end(ends.kept[k]);
+         ++entry)
+    {
+      const unsigned int column = entry->column();
+      if (kept_index[column] >= 0)
+        a.add(k, kept_index[column], -entry->value());
+      else if (eliminated_index[column] >= 0)
+        for (const auto& [l, value] : elimination_rows[eliminated_index[column]])
+          a.add(k, l, -entry->value() * value);
+    }
+
+  DiscreteProblem problem;
+  problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
+  a.build(*problem.patterns[0], problem.A);
+  for (const unsigned int i : ends.kept)
+    problem.coordinates.push_back(particles.position[i]);
+  problem.symmetric = false;
+  return problem;
+}
+
+StaticSolution ParticleMethod::solve_static(const Bar& bar, const StaticProblem& problem) const
+{
+  const ParticleSet particles = settings.make_particles(bar.length);
+  const ParticleOperators ops = operators(bar.length);
+  const auto load = problem.make_load(bar);
+  const auto exact = problem.make_exact_solution(bar);
+  const unsigned int n = particles.size();
+
+  SparseRowBuilder system(n, n);
+  dealii::Vector<double> rhs(n), solution(n);
+  const auto copy_row =
+      [&](const dealii::SparseMatrix<double>& matrix, const unsigned int i, const double factor)
+  {
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      system.add(i, entry->column(), factor * entry->value());
+  };
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const bool is_end = i == 0 || i + 1 == n;
+    if (!is_end)
+    {
+      copy_row(ops.second, i, bar.axial_stiffness);
+      rhs[i] = -load->value(dealii::Point<1>(particles.position[i]));
+      continue;
+    }
+    const BoundaryDatum& datum = i == 0 ? problem.left : problem.right;
+    if (datum.kind == BoundaryKind::dirichlet)
+      system.add(i, i, 1.0);
+    else
+      copy_row(ops.first, i, 1.0);
+    rhs[i] = datum.value;
+  }
+  dealii::SparsityPattern pattern;
+  dealii::SparseMatrix<double> matrix;
+  system.build(pattern, matrix);
+  dealii::SparseDirectUMFPACK direct_solver;
+  direct_solver.initialize(matrix);
+  direct_solver.vmult(solution, rhs);
+
+  StaticSolution result;
+  result.coordinates = particles.position;
+  result.n_unknowns = n;
+  result.spacing = bar.length / (n - 1);
+  double squared_error = 0.0;
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    result.values.push_back(solution[i]);
+    const double error = solution[i] - exact->value(dealii::Point<1>(particles.position[i]));
+    result.error_max = std::max(result.error_max, std::abs(error));
+    squared_error += particles.volume[i] * error * error;
+  }
+  result.error_l2 = std::sqrt(squared_error);
+  return result;
+}
+} // namespace sphfem

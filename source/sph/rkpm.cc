@@ -1,0 +1,78 @@
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/particle_method.h>
+#include <sphfem/sph/projection.h>
+#include <sphfem/sph/rkpm.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace sphfem
+{
+ParticleOperators
+rkpm_operators(const ParticleSet& particles, const Kernel& kernel, const unsigned int basis_degree)
+{
+  // Projecting the Taylor expansion (orders 0..n) on (r/h)^k W, k = 0..n, is the same
+  // system as M^{-1} H W V with the factorials moved into the unknowns.
+  std::vector<ProjectionFunction> basis;
+  std::vector<unsigned int> orders;
+  for (unsigned int k = 0; k <= basis_degree; ++k)
+  {
+    basis.push_back({k, 0, true});
+    orders.push_back(k);
+  }
+
+  const NeighbourList neighbours(particles, kernel.support_factor());
+  SparseRowBuilder first(particles.size(), particles.size()),
+      second(particles.size(), particles.size());
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
+    Eigen::MatrixXd psi(basis.size(), neighbourhood.size());
+    for (unsigned int k = 0; k < basis.size(); ++k)
+      psi.row(k) = basis[k].values(neighbourhood).transpose();
+    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, orders, false);
+    add_row(first, neighbourhood, rows.row(1).transpose());
+    if (basis_degree >= 2)
+      add_row(second, neighbourhood, rows.row(2).transpose());
+  }
+  return basis_degree >= 2 ? make_operators(first, second) : make_iterated_operators(first);
+}
+
+namespace
+{
+class Rkpm : public ParticleMethod
+{
+public:
+  static void declare_parameters(dealii::ParameterHandler& prm)
+  {
+    declare_particle_parameters(prm);
+    declare_entry(prm, "Basis", "quadratic", dealii::Patterns::Selection("linear|quadratic"),
+                  "Polynomials the corrected kernel reproduces: linear (D2 = D1 D1) or quadratic "
+                  "(D2 from the kernel).");
+  }
+
+protected:
+  void parse_operator_parameters(dealii::ParameterHandler& prm) override
+  {
+    basis_degree = prm.get("Basis") == "linear" ? 1 : 2;
+  }
+  std::string operator_description() const override
+  {
+    return basis_degree == 1 ? "RKPM (linear basis)" : "RKPM (quadratic basis)";
+  }
+  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  {
+    return rkpm_operators(particles, kernel, basis_degree);
+  }
+
+private:
+  unsigned int basis_degree = 2;
+};
+} // namespace
+
+SPHFEM_REGISTER_METHOD(Rkpm,
+                       "rkpm",
+                       "reproducing kernel particle method with a linear or quadratic basis, "
+                       "derivatives by the derivative reproducing conditions")
+} // namespace sphfem
