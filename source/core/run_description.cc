@@ -20,6 +20,15 @@ std::string method_subsection(const std::string& label)
 {
   return "Method " + label;
 }
+
+/// "cspm, fem, ..." for messages.
+std::string method_kinds_list()
+{
+  std::string kinds = MethodRegistry::selection();
+  for (std::size_t bar = kinds.find('|'); bar != std::string::npos; bar = kinds.find('|', bar))
+    kinds.replace(bar, 1, ", ");
+  return kinds;
+}
 std::string study_subsection(const std::string& name)
 {
   return "Study " + name;
@@ -107,10 +116,10 @@ std::vector<std::string> method_kinds(const std::string& filename,
       throw InputError(filename + ": method '" + label +
                        "' is listed in 'Methods' but has no 'subsection " +
                        method_subsection(label) +
-                       "' with 'set Kind = ...' (kinds: " + MethodRegistry::selection() + ")");
+                       "' with 'set Kind = ...' (kinds: " + method_kinds_list() + ")");
     if (MethodRegistry::find(kind) == nullptr)
       throw InputError(filename + ": entry '" + method_subsection(label) + "/Kind' = '" + kind +
-                       "' is not a method kind; allowed: " + MethodRegistry::selection());
+                       "' is not a method kind; allowed: " + method_kinds_list());
     kinds.push_back(kind);
   }
   return kinds;

@@ -110,8 +110,9 @@ void StaticProblem::declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_entry(prm, std::string(end) + " condition", "dirichlet",
                   dealii::Patterns::Selection("dirichlet|neumann"), condition_documentation);
-    declare_entry(prm, std::string(end) + " value", "0", dealii::Patterns::Double(),
-                  "The prescribed u (dirichlet) or u' (neumann) at this end.");
+    declare_entry(prm, std::string(end) + " value", "0", dealii::Patterns::Anything(),
+                  "The prescribed u (dirichlet) or u' (neumann) at this end: a number or an "
+                  "expression of pi, L, EA and rho, such as -1/pi.");
   }
   prm.leave_subsection();
 }
@@ -122,8 +123,13 @@ StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, cons
   prm.enter_subsection("Static problem");
   problem.load = prm.get("Load");
   problem.exact_solution = prm.get("Exact solution");
-  problem.left = {boundary_kind(prm.get("Left condition")), prm.get_double("Left value")};
-  problem.right = {boundary_kind(prm.get("Right condition")), prm.get_double("Right value")};
+  const auto end_value = [&](const std::string& end, const double x)
+  {
+    return parse_expression(prm.get(end + " value"), bar, "Static problem/" + end + " value")
+        ->value(dealii::Point<1>(x));
+  };
+  problem.left = {boundary_kind(prm.get("Left condition")), end_value("Left", 0.0)};
+  problem.right = {boundary_kind(prm.get("Right condition")), end_value("Right", bar.length)};
   prm.leave_subsection();
 
   if (problem.left.kind == BoundaryKind::neumann && problem.right.kind == BoundaryKind::neumann)

@@ -29,20 +29,23 @@ public:
     for (const auto& configuration : run.methods)
     {
       const std::string stage = "spectrum/" + configuration.label;
-      std::vector<std::complex<double>> eigenvalues;
-      {
-        DiscreteProblem problem = [&]
-        {
-          const auto timing = log.stage(stage + "/assemble");
-          return configuration.method->eigenproblem(run.bar);
-        }();
-        const auto timing = log.stage(stage + "/eigenvalues");
-        eigenvalues = compute_all_eigenvalues(problem);
-      }
+      const std::vector<std::complex<double>> eigenvalues =
+          for_configuration(run, configuration,
+                            [&]
+                            {
+                              DiscreteProblem problem = [&]
+                              {
+                                const auto timing = log.stage(stage + "/assemble");
+                                return configuration.method->eigenproblem(run.bar);
+                              }();
+                              const auto timing = log.stage(stage + "/eigenvalues");
+                              return compute_all_eigenvalues(problem);
+                            });
       const FrequencyRatioSpectrum spectrum = frequency_ratio_spectrum(run.bar, eigenvalues);
 
       const unsigned int N = spectrum.n_modes();
       double lowest = 0.0, highest = 0.0;
+      unsigned int complex_pairs = 0, negative_real = 0;
       for (const SpectrumMode& mode : spectrum.modes)
       {
         table.new_row()
@@ -53,13 +56,19 @@ public:
             .add(mode.omega_ratio)
             .add(mode.lambda.real())
             .add(mode.lambda.imag());
+        // Conjugate pairs come in twos; LAPACK leaves real eigenvalues exactly real.
+        if (mode.lambda.imag() > 0.0)
+          ++complex_pairs;
+        if (mode.lambda.real() < 0.0)
+          ++negative_real;
         lowest = mode.n == 1 ? mode.omega_ratio : std::min(lowest, mode.omega_ratio);
         highest = mode.n == 1 ? mode.omega_ratio : std::max(highest, mode.omega_ratio);
       }
 
       std::ostringstream line;
       line << "spectrum  " << configuration.label << " (" << configuration.method->description()
-           << "): " << N << " modes, omega_h/omega from " << lowest << " to " << highest;
+           << "): " << N << " modes, omega_h/omega from " << lowest << " to " << highest << ", "
+           << complex_pairs << " complex pairs, " << negative_real << " with Re(lambda) < 0";
       if (spectrum.has_rigid_mode)
         line << "; rigid-body mode lambda = " << spectrum.rigid_mode_lambda.real() << " skipped";
       log.message(line.str());

@@ -5,6 +5,8 @@
 #include <sphfem/core/static_problem.h>
 #include <sphfem/core/study.h>
 
+#include <sphfem/core/input_error.h>
+
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -55,4 +57,22 @@ struct RunDescription
   /// deal.II's JSON style instead of the prm style.
   static void print_template(std::ostream& out, bool json);
 };
+
+/// Runs `work` for one method configuration; an InputError it throws (a particle whose
+/// moment matrix cannot be solved, say) is passed on naming the file and the configuration.
+template <typename Work>
+auto for_configuration(const RunDescription& run,
+                       const MethodConfiguration& configuration,
+                       Work&& work) -> decltype(work())
+{
+  try
+  {
+    return work();
+  }
+  catch (const InputError& error)
+  {
+    throw InputError(run.parameter_file + ": subsection 'Method " + configuration.label +
+                     "': " + error.what());
+  }
+}
 } // namespace sphfem
