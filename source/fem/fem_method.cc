@@ -50,17 +50,37 @@ public:
            (settings.node_perturbation > 0.0 ? ", perturbed nodes" : "");
   }
 
-  DiscreteProblem eigenproblem(const Bar& bar) const override
+  unsigned int resolution() const override { return settings.n_elements; }
+
+  unsigned int polynomial_degree() const override { return settings.degree; }
+
+  DiscreteProblem eigenproblem(const Bar& bar, const unsigned int intervals) const override
   {
-    return FiniteElementBar(bar, settings).eigenproblem();
+    return FiniteElementBar(bar, at(intervals)).eigenproblem();
   }
 
-  StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const override
+  StaticSolution solve_static(const Bar& bar,
+                              const StaticProblem& problem,
+                              const unsigned int intervals) const override
   {
-    return FiniteElementBar(bar, settings).solve_static(problem);
+    return FiniteElementBar(bar, at(intervals)).solve_static(problem);
+  }
+
+  DerivativeSample derivatives(const Bar& bar,
+                               const dealii::Function<1, double>& f,
+                               const unsigned int intervals) const override
+  {
+    return FiniteElementBar(bar, at(intervals)).derivatives(f);
   }
 
 private:
+  FiniteElementSettings at(const unsigned int intervals) const
+  {
+    FiniteElementSettings resolved = settings;
+    resolved.n_elements = intervals;
+    return resolved;
+  }
+
   FiniteElementSettings settings;
 };
 } // namespace

@@ -6,6 +6,7 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
@@ -140,6 +141,69 @@ DiscreteProblem FiniteElementBar::eigenproblem() const
   for (const unsigned int i : free_dofs)
     problem.coordinates.push_back(support_coordinates[i]);
   return problem;
+}
+
+DerivativeSample FiniteElementBar::derivatives(const dealii::Function<1, double>& f) const
+{
+  const Implementation& fem = *implementation;
+  const unsigned int n = fem.dof_handler.n_dofs();
+  const dealii::QGauss<1> quadrature = fem.exact_quadrature();
+
+  // The consistent mass matrix, whatever the configuration's mass choice: these are L2
+  // projections.
+  dealii::SparseMatrix<double> mass(fem.sparsity), stiffness, gradient(fem.sparsity);
+  dealii::MatrixCreator::create_mass_matrix(fem.dof_handler, quadrature, mass);
+  fem.assemble_stiffness(stiffness);
+
+  // gradient_ij = int phi_i phi_j'.
+  dealii::FEValues<1> values(fem.fe, quadrature,
+                             dealii::update_values | dealii::update_gradients |
+                                 dealii::update_JxW_values);
+  std::vector<dealii::types::global_dof_index> dofs(fem.fe.n_dofs_per_cell());
+  for (const auto& cell : fem.dof_handler.active_cell_iterators())
+  {
+    values.reinit(cell);
+    cell->get_dof_indices(dofs);
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+      for (unsigned int i = 0; i < dofs.size(); ++i)
+        for (unsigned int j = 0; j < dofs.size(); ++j)
+          gradient.add(dofs[i], dofs[j],
+                       values.shape_value(i, q) * values.shape_grad(j, q)[0] * values.JxW(q));
+  }
+
+  dealii::SparseDirectUMFPACK mass_solver;
+  mass_solver.initialize(mass);
+  dealii::Vector<double> rhs(n), projection(n), first(n), second(n);
+  dealii::VectorTools::create_right_hand_side(fem.dof_handler, quadrature, f, rhs);
+  mass_solver.vmult(projection, rhs);
+
+  gradient.vmult(rhs, projection);
+  mass_solver.vmult(first, rhs);
+
+  // int phi_i w = [phi_i (P f)']_0^L - int phi_i' (P f)'.
+  stiffness.vmult(rhs, projection);
+  rhs *= -1.0;
+  rhs[end_dof(fem.dof_handler, right_end)] += dealii::VectorTools::point_gradient(
+      fem.dof_handler, projection, dealii::Point<1>(fem.bar.length))[0];
+  rhs[end_dof(fem.dof_handler, left_end)] -=
+      dealii::VectorTools::point_gradient(fem.dof_handler, projection, dealii::Point<1>(0.0))[0];
+  mass_solver.vmult(second, rhs);
+
+  // Interior: outside the two end elements.
+  const double first_inner_vertex = fem.triangulation.begin_active()->vertex(1)[0];
+  const double last_inner_vertex = fem.triangulation.last_active()->vertex(0)[0];
+  DerivativeSample sample;
+  sample.coordinates = fem.support_coordinates();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    sample.first.push_back(first[i]);
+    sample.second.push_back(second[i]);
+    const double x = sample.coordinates[i];
+    const double tolerance = 1e-12 * fem.bar.length;
+    sample.interior.push_back(x >= first_inner_vertex - tolerance &&
+                              x <= last_inner_vertex + tolerance);
+  }
+  return sample;
 }
 
 StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) const

@@ -1,52 +1,143 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 
-#include <deal.II/lac/lapack_full_matrix.h>
-#include <deal.II/lac/vector.h>
+#include <deal.II/base/exceptions.h>
+#include <deal.II/lac/lapack_templates.h>
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace sphfem
 {
+namespace
+{
+using blas_int = dealii::types::blas_int;
+
+/// Column-major dense copy of a sparse matrix.
+std::vector<double> dense(const dealii::SparseMatrix<double>& matrix)
+{
+  const std::size_t n = matrix.m();
+  std::vector<double> values(n * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      values[entry->column() * n + i] = entry->value();
+  return values;
+}
+
+void check(const blas_int info, const char* routine)
+{
+  AssertThrow(info == 0,
+              dealii::ExcMessage(std::string("LAPACK ") + routine +
+                                 " failed with info = " + std::to_string(info) +
+                                 (info > 0 ? " (no convergence, or B not positive definite)"
+                                           : " (an argument was invalid)")));
+}
+
+Eigenpairs symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+{
+  const blas_int n = problem.size();
+  std::vector<double> a = dense(problem.A), b(n * n, 0.0);
+  if (problem.has_identity_mass())
+    for (blas_int i = 0; i < n; ++i)
+      b[i * n + i] = 1.0;
+  else
+    b = dense(problem.B);
+
+  const blas_int itype = 1;
+  const char jobz = with_vectors ? 'V' : 'N', uplo = 'U';
+  std::vector<double> w(n);
+  blas_int lwork = -1, info = 0;
+  double optimal_work = 0.0;
+  dealii::sygv(&itype, &jobz, &uplo, &n, a.data(), &n, b.data(), &n, w.data(), &optimal_work,
+               &lwork, &info);
+  check(info, "dsygv (workspace query)");
+  lwork = static_cast<blas_int>(optimal_work);
+  std::vector<double> work(lwork);
+  dealii::sygv(&itype, &jobz, &uplo, &n, a.data(), &n, b.data(), &n, w.data(), work.data(), &lwork,
+               &info);
+  check(info, "dsygv");
+
+  // xSYGV returns the eigenvalues in ascending order.
+  Eigenpairs pairs;
+  pairs.values.assign(w.begin(), w.end());
+  if (with_vectors)
+    for (blas_int k = 0; k < n; ++k)
+      pairs.vectors.emplace_back(a.begin() + k * n, a.begin() + (k + 1) * n);
+  return pairs;
+}
+
+Eigenpairs general_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+{
+  AssertThrow(problem.has_identity_mass(),
+              dealii::ExcMessage("the general eigensolver takes B = identity only"));
+  const blas_int n = problem.size();
+  std::vector<double> a = dense(problem.A), wr(n), wi(n), vr(with_vectors ? n * n : 1);
+  const char jobvl = 'N', jobvr = with_vectors ? 'V' : 'N';
+  const blas_int one = 1, ldvr = with_vectors ? n : 1;
+  blas_int lwork = -1, info = 0;
+  double optimal_work = 0.0, unused = 0.0;
+  dealii::geev(&jobvl, &jobvr, &n, a.data(), &n, wr.data(), wi.data(), &unused, &one, vr.data(),
+               &ldvr, &optimal_work, &lwork, &info);
+  check(info, "dgeev (workspace query)");
+  lwork = static_cast<blas_int>(optimal_work);
+  std::vector<double> work(lwork);
+  dealii::geev(&jobvl, &jobvr, &n, a.data(), &n, wr.data(), wi.data(), &unused, &one, vr.data(),
+               &ldvr, work.data(), &lwork, &info);
+  check(info, "dgeev");
+
+  std::vector<std::complex<double>> values(n);
+  for (blas_int k = 0; k < n; ++k)
+    values[k] = {wr[k], wi[k]};
+  std::vector<std::vector<std::complex<double>>> vectors;
+  if (with_vectors)
+    for (blas_int k = 0; k < n; ++k)
+    {
+      // A complex pair k, k+1 stores the real part in column k and the imaginary part in k+1.
+      std::vector<std::complex<double>> v(n);
+      const bool second_of_pair = k > 0 && wi[k] != 0.0 && wi[k] == -wi[k - 1];
+      const blas_int real_column = second_of_pair ? k - 1 : k;
+      for (blas_int i = 0; i < n; ++i)
+      {
+        const double re = vr[real_column * n + i];
+        const double im =
+            wi[k] == 0.0 ? 0.0 : (second_of_pair ? -1.0 : 1.0) * vr[(real_column + 1) * n + i];
+        v[i] = {re, im};
+      }
+      vectors.push_back(std::move(v));
+    }
+
+  // Sort by increasing real part; a stable sort keeps each conjugate pair in LAPACK's order.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y)
+                   { return values[x].real() < values[y].real(); });
+  Eigenpairs pairs;
+  for (const std::size_t k : order)
+  {
+    pairs.values.push_back(values[k]);
+    if (with_vectors)
+      pairs.vectors.push_back(std::move(vectors[k]));
+  }
+  return pairs;
+}
+} // namespace
+
+Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+{
+  if (problem.size() == 0)
+    return {};
+  Eigenpairs pairs = problem.symmetric ? symmetric_eigenpairs(problem, with_vectors)
+                                       : general_eigenpairs(problem, with_vectors);
+  for (const auto& lambda : pairs.values)
+    AssertThrow(std::isfinite(lambda.real()) && std::isfinite(lambda.imag()),
+                dealii::ExcMessage("LAPACK returned a non-finite eigenvalue"));
+  return pairs;
+}
+
 std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem)
 {
-  const unsigned int n = problem.size();
-  std::vector<std::complex<double>> eigenvalues(n);
-  if (n == 0)
-    return eigenvalues;
-
-  dealii::LAPACKFullMatrix<double> a(n, n);
-  a = problem.A;
-  if (problem.symmetric)
-  {
-    dealii::LAPACKFullMatrix<double> b(n, n);
-    if (problem.has_identity_mass())
-      for (unsigned int i = 0; i < n; ++i)
-        b(i, i) = 1.0;
-    else
-      b = problem.B;
-    std::vector<dealii::Vector<double>> no_eigenvectors;
-    a.compute_generalized_eigenvalues_symmetric(b, no_eigenvectors);
-  }
-  else
-  {
-    AssertThrow(problem.has_identity_mass(),
-                dealii::ExcMessage("the general eigensolver takes B = identity only"));
-    a.compute_eigenvalues();
-  }
-  for (unsigned int i = 0; i < n; ++i)
-    eigenvalues[i] = a.eigenvalue(i);
-
-  // deal.II reports a LAPACK failure only on the terminal; a failed solve leaves non-finite
-  // values behind, which must not reach a spectrum.
-  for (const auto& lambda : eigenvalues)
-    AssertThrow(std::isfinite(lambda.real()) && std::isfinite(lambda.imag()),
-                dealii::ExcMessage("LAPACK returned a non-finite eigenvalue: the eigensolver "
-                                   "failed (is the mass matrix positive definite?)"));
-
-  std::stable_sort(eigenvalues.begin(), eigenvalues.end(),
-                   [](const auto& x, const auto& y) { return x.real() < y.real(); });
-  return eigenvalues;
+  return compute_eigenpairs(problem, false).values;
 }
 } // namespace sphfem

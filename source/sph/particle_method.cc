@@ -19,13 +19,12 @@
 
 namespace sphfem
 {
-ParticleSet ParticleSettings::make_particles(const double length) const
+ParticleSet ParticleSettings::make_particles(const double length, const unsigned int n) const
 {
   ParticleSet particles =
-      distribution == "perturbed"
-          ? ParticleSet::perturbed(n_particles, length, perturbation, random_seed)
-      : distribution == "graded" ? ParticleSet::graded(n_particles, length, grading_ratio)
-                                 : ParticleSet::uniform(n_particles, length, half_end_volumes);
+      distribution == "perturbed" ? ParticleSet::perturbed(n, length, perturbation, random_seed)
+      : distribution == "graded"  ? ParticleSet::graded(n, length, grading_ratio)
+                                  : ParticleSet::uniform(n, length, half_end_volumes);
   particles.set_smoothing_lengths(smoothing_length_ratio);
   return particles;
 }
@@ -76,12 +75,12 @@ std::string ParticleMethod::description() const
   return text.str();
 }
 
-ParticleOperators ParticleMethod::operators(const double length) const
+ParticleOperators ParticleMethod::operators(const ParticleSet& particles, const double length) const
 {
   const auto kernel = create_kernel(settings.kernel);
   try
   {
-    return assemble(settings.make_particles(length), *kernel);
+    return assemble(particles, *kernel);
   }
   catch (const SingularMomentMatrix& singular)
   {
@@ -93,7 +92,7 @@ ParticleOperators ParticleMethod::operators(const double length) const
       larger.smoothing_length_ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
       try
       {
-        assemble(larger.make_particles(length), *kernel);
+        assemble(larger.make_particles(length, particles.size()), *kernel);
         advice << "; a 'Smoothing length ratio' of " << larger.smoothing_length_ratio
                << " would do";
         break;
@@ -107,7 +106,8 @@ ParticleOperators ParticleMethod::operators(const double length) const
              << " would do: use more particles";
     std::ostringstream message;
     message << singular.what() << " with 'Smoothing length ratio' "
-            << settings.smoothing_length_ratio << advice.str();
+            << settings.smoothing_length_ratio << " and " << particles.size() << " particles"
+            << advice.str();
     throw InputError(message.str());
   }
 }
@@ -136,10 +136,10 @@ struct EndElimination
 };
 } // namespace
 
-DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar) const
+DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar, const unsigned int intervals) const
 {
-  const ParticleSet particles = settings.make_particles(bar.length);
-  const ParticleOperators ops = operators(bar.length);
+  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
+  const ParticleOperators ops = operators(particles, bar.length);
   const EndElimination ends(particles.size(), bar);
   const unsigned int n_kept = ends.kept.size(), n_eliminated = ends.eliminated.size();
 
@@ -197,10 +197,12 @@ DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar) const
   return problem;
 }
 
-StaticSolution ParticleMethod::solve_static(const Bar& bar, const StaticProblem& problem) const
+StaticSolution ParticleMethod::solve_static(const Bar& bar,
+                                            const StaticProblem& problem,
+                                            const unsigned int intervals) const
 {
-  const ParticleSet particles = settings.make_particles(bar.length);
-  const ParticleOperators ops = operators(bar.length);
+  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
+  const ParticleOperators ops = operators(particles, bar.length);
   const auto load = problem.make_load(bar);
   const auto exact = problem.make_exact_solution(bar);
   const unsigned int n = particles.size();
@@ -250,5 +252,34 @@ StaticSolution ParticleMethod::solve_static(const Bar& bar, const StaticProblem&
   }
   result.error_l2 = std::sqrt(squared_error);
   return result;
+}
+
+DerivativeSample ParticleMethod::derivatives(const Bar& bar,
+                                             const dealii::Function<1, double>& f,
+                                             const unsigned int intervals) const
+{
+  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
+  const ParticleOperators ops = operators(particles, bar.length);
+  dealii::Vector<double> values(particles.size()), first(particles.size()),
+      second(particles.size());
+  for (unsigned int j = 0; j < particles.size(); ++j)
+    values[j] = f.value(dealii::Point<1>(particles.position[j]));
+  ops.first.vmult(first, values);
+  ops.second.vmult(second, values);
+
+  // Interior: two supports from either end, clear of every stencil an end particle is in,
+  // also for an iterated D1 D1.
+  const double support = create_kernel(settings.kernel)->support_factor();
+  DerivativeSample sample;
+  sample.coordinates = particles.position;
+  for (unsigned int j = 0; j < particles.size(); ++j)
+  {
+    sample.first.push_back(first[j]);
+    sample.second.push_back(second[j]);
+    const double layer = 2 * support * particles.smoothing_length[j];
+    const double x = particles.position[j];
+    sample.interior.push_back(x >= layer && x <= bar.length - layer);
+  }
+  return sample;
 }
 } // namespace sphfem

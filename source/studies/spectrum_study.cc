@@ -36,7 +36,8 @@ public:
                               DiscreteProblem problem = [&]
                               {
                                 const auto timing = log.stage(stage + "/assemble");
-                                return configuration.method->eigenproblem(run.bar);
+                                return configuration.method->eigenproblem(
+                                    run.bar, configuration.method->resolution());
                               }();
                               const auto timing = log.stage(stage + "/eigenvalues");
                               return compute_all_eigenvalues(problem);

@@ -28,7 +28,8 @@ public:
       const StaticSolution solution = [&]
       {
         const auto timing = log.stage("static/" + configuration.label);
-        return configuration.method->solve_static(run.bar, run.static_problem);
+        return configuration.method->solve_static(run.bar, run.static_problem,
+                                                  configuration.method->resolution());
       }();
       table.new_row()
           .add(configuration.label)

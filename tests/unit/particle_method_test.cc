@@ -58,11 +58,9 @@ TEST_P(CorrectedStatic, NodalMaxErrorConvergesAtRateTwo)
     std::vector<double> errors;
     const std::vector<unsigned int> intervals = {20, 40, 80, 160};
     for (const unsigned int n : intervals)
-      errors.push_back(
-          make_method("mfpm-corrected", {{"Construction", GetParam()},
-                                         {"Number of particles", std::to_string(n + 1)}})
-              ->solve_static(Bar(), seed_problem(right))
-              .error_max);
+      errors.push_back(make_method("mfpm-corrected", {{"Construction", GetParam()}})
+                           ->solve_static(Bar(), seed_problem(right), n)
+                           .error_max);
     for (std::size_t k = 1; k < errors.size(); ++k)
       EXPECT_NEAR(std::log2(errors[k - 1] / errors[k]), 2.0, 0.15)
           << GetParam() << ", " << seed_problem(right).case_name() << ", " << intervals[k - 1]
@@ -81,7 +79,10 @@ TEST(ParticleSpectrum, EndConditionsFixTheNumberOfModes)
 {
   const auto method = make_method("mfpm-corrected", {{"Number of particles", "41"}});
   const auto modes = [&](const Bar& bar)
-  { return frequency_ratio_spectrum(bar, compute_all_eigenvalues(method->eigenproblem(bar))); };
+  {
+    return frequency_ratio_spectrum(
+        bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
+  };
   // Each end particle leaves the unknowns: dropped at a fixed end, eliminated through its D1
   // row at a free one.
   EXPECT_EQ(modes(bar_with(EndCondition::fixed, EndCondition::fixed)).n_modes(), 39u);
@@ -104,8 +105,8 @@ TEST(ParticleSpectrum, LowModesConvergeOnEveryEndCondition)
     {
       const auto method =
           make_method("mfpm-corrected", {{"Number of particles", std::to_string(n)}});
-      const auto spectrum =
-          frequency_ratio_spectrum(bar, compute_all_eigenvalues(method->eigenproblem(bar)));
+      const auto spectrum = frequency_ratio_spectrum(
+          bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
       errors.push_back(std::abs(spectrum.modes[1].omega_ratio - 1.0));
       EXPECT_EQ(spectrum.modes[1].lambda.imag(), 0.0);
     }
@@ -120,7 +121,7 @@ TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
       "mfpm-corrected", {{"Number of particles", "41"}, {"Smoothing length ratio", "1.2"}});
   try
   {
-    method->eigenproblem(Bar());
+    method->eigenproblem(Bar(), method->resolution());
     FAIL() << "a singular moment matrix was solved";
   }
   catch (const InputError& error)
@@ -138,9 +139,9 @@ TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
           make_method("mfpm-corrected", {{"Number of particles", "41"},
                                          {"Smoothing length ratio", std::to_string(ratio)}});
       if (ratio == suggested)
-        EXPECT_NO_THROW(retry->eigenproblem(Bar()));
+        EXPECT_NO_THROW(retry->eigenproblem(Bar(), retry->resolution()));
       else
-        EXPECT_THROW(retry->eigenproblem(Bar()), InputError);
+        EXPECT_THROW(retry->eigenproblem(Bar(), retry->resolution()), InputError);
     }
   }
 }

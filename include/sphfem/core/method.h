@@ -5,15 +5,29 @@
 #include <sphfem/core/static_problem.h>
 
 #include <string>
+#include <vector>
 
 namespace dealii
 {
 class ParameterHandler;
-}
+template <int dim, typename Number>
+class Function;
+} // namespace dealii
 
 namespace sphfem
 {
 struct Bar;
+
+/// A method's first and second derivatives of a given function at its nodes or particles.
+struct DerivativeSample
+{
+  std::vector<double> coordinates;
+  std::vector<double> first;
+  std::vector<double> second;
+  /// The point lies outside the layer the ends influence (for particles two supports, for
+  /// elements the end elements).
+  std::vector<bool> interior;
+};
 
 /// One way of discretising the bar: a finite element space, a particle operator, ...
 /// A method never knows which study calls it; every study talks to it through this interface.
@@ -30,11 +44,27 @@ public:
   /// One line for the terminal and the summary, e.g. "FE_Q(2), consistent mass, 100 elements".
   virtual std::string description() const = 0;
 
-  /// A x = lambda B x on the free unknowns of `bar`, lambda = (omega / c)^2.
-  virtual DiscreteProblem eigenproblem(const Bar& bar) const = 0;
+  /// The resolution the configuration asks for: the number of intervals of length h = L / n
+  /// (elements for FEM, spacings between particles). Studies that sweep resolutions pass
+  /// their own instead.
+  virtual unsigned int resolution() const = 0;
+
+  /// The polynomial degree p of a finite element method (its frequencies converge at 2p), or
+  /// 0 for a particle method; plots draw the matching reference slopes.
+  virtual unsigned int polynomial_degree() const { return 0; }
+
+  /// A x = lambda B x on the free unknowns of `bar` at `intervals`, lambda = (omega / c)^2.
+  virtual DiscreteProblem eigenproblem(const Bar& bar, unsigned int intervals) const = 0;
 
   /// Solves -EA u'' = f with the problem's end conditions and measures the error.
-  virtual StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const = 0;
+  virtual StaticSolution
+  solve_static(const Bar& bar, const StaticProblem& problem, unsigned int intervals) const = 0;
+
+  /// The method's own approximations of f' and f'' (formulas section 3 for particles; for
+  /// elements the L2 projections of the derivatives of the L2 projection of f).
+  virtual DerivativeSample derivatives(const Bar& bar,
+                                       const dealii::Function<1, double>& f,
+                                       unsigned int intervals) const = 0;
 };
 
 using MethodRegistry = Registry<Method>;

@@ -2,9 +2,16 @@
 
 #include <sphfem/core/bar.h>
 #include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/method.h>
 #include <sphfem/core/static_problem.h>
 
 #include <memory>
+
+namespace dealii
+{
+template <int dim, typename Number>
+class Function;
+}
 
 namespace sphfem
 {
@@ -38,6 +45,10 @@ public:
 
   /// -EA u'' = f, solved with UMFPACK; nodal max error over all support points and L2 error.
   StaticSolution solve_static(const StaticProblem& problem) const;
+
+  /// The L2 projection P f, then the L2 projections of (P f)' and (P f)'' (the latter with
+  /// the boundary terms of integration by parts), at the support points.
+  DerivativeSample derivatives(const dealii::Function<1, double>& f) const;
 
   unsigned int n_dofs() const;
 

@@ -7,8 +7,20 @@ namespace sphfem
 {
 struct DiscreteProblem;
 
-/// Every eigenvalue of A x = lambda B x, sorted by increasing real part, from LAPACK through
-/// deal.II's LAPACKFullMatrix: the symmetric generalised solver (xSYGV) when the problem is
-/// symmetric, the general one (xGEEV, complex eigenvalues kept) otherwise.
+/// Eigenvalues of A x = lambda B x sorted by increasing real part and, if asked for, the
+/// eigenvectors in the same order (column k belongs to values[k]).
+struct Eigenpairs
+{
+  std::vector<std::complex<double>> values;
+  /// vectors[k][i]: component i of eigenvector k; empty unless requested.
+  std::vector<std::vector<std::complex<double>>> vectors;
+};
+
+/// Every eigenpair from LAPACK through deal.II's wrappers: xSYGV when the problem is symmetric
+/// (B positive definite), xGEEV (complex eigenvalues kept) otherwise. A LAPACK failure is an
+/// error, not a warning.
+Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, bool with_vectors);
+
+/// The eigenvalues alone.
 std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem);
 } // namespace sphfem

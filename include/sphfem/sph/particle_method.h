@@ -28,8 +28,8 @@ struct ParticleSettings
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;
 
-  /// The particles on [0, length] with their smoothing lengths.
-  ParticleSet make_particles(double length) const;
+  /// `n` particles on [0, length] with their smoothing lengths.
+  ParticleSet make_particles(double length, unsigned int n) const;
 };
 
 /// What every particle (collocation) kind shares: the particle set, the kernel, and the use of
@@ -47,13 +47,18 @@ public:
 
   void parse_parameters(dealii::ParameterHandler& prm) override;
   std::string description() const override;
-  DiscreteProblem eigenproblem(const Bar& bar) const override;
-  StaticSolution solve_static(const Bar& bar, const StaticProblem& problem) const override;
+  unsigned int resolution() const override { return settings.n_particles - 1; }
+  DiscreteProblem eigenproblem(const Bar& bar, unsigned int intervals) const override;
+  StaticSolution
+  solve_static(const Bar& bar, const StaticProblem& problem, unsigned int intervals) const override;
+  DerivativeSample derivatives(const Bar& bar,
+                               const dealii::Function<1, double>& f,
+                               unsigned int intervals) const override;
 
-  /// The operators on the particle set the settings give for `length`. A singular moment
-  /// matrix becomes an InputError that names the particle and the smallest smoothing length
-  /// ratio with which every moment matrix can be solved.
-  ParticleOperators operators(double length) const;
+  /// The operators on `particles`. A singular moment matrix becomes an InputError that names
+  /// the particle and the smallest smoothing length ratio with which every moment matrix of
+  /// this particle distribution can be solved.
+  ParticleOperators operators(const ParticleSet& particles, double length) const;
 
   const ParticleSettings& particle_settings() const { return settings; }
 
