@@ -57,8 +57,9 @@ void Bar::declare_parameters(dealii::ParameterHandler& prm)
 
 Bar Bar::from_parameters(dealii::ParameterHandler& prm)
 {
-  const auto end_condition = [&](const char* entry)
-  { return prm.get(entry) == "fixed" ? EndCondition::fixed : EndCondition::free; };
+  const auto end_condition = [&](const char* entry) {
+    return prm.get(entry) == "fixed" ? EndCondition::fixed : EndCondition::free;
+  };
   Bar bar;
   prm.enter_subsection("Bar");
   bar.length = prm.get_double("Length");

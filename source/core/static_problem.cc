@@ -123,8 +123,7 @@ StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, cons
   prm.enter_subsection("Static problem");
   problem.load = prm.get("Load");
   problem.exact_solution = prm.get("Exact solution");
-  const auto end_value = [&](const std::string& end, const double x)
-  {
+  const auto end_value = [&](const std::string& end, const double x) {
     return parse_expression(prm.get(end + " value"), bar, "Static problem/" + end + " value")
         ->value(dealii::Point<1>(x));
   };

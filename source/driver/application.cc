@@ -74,8 +74,7 @@ void run(const CommandLine& command_line, std::ostream& out)
 {
   const std::string started = RunRecord::now();
   RunLog log(out, command_line.quiet);
-  const RunDescription description = [&]
-  {
+  const RunDescription description = [&] {
     const auto timing = log.stage("read parameters");
     return RunDescription::from_file(command_line.file);
   }();

@@ -157,20 +157,17 @@ const std::map<std::string, std::function<std::unique_ptr<Kernel>()>>& kernel_fa
       {"cubic-spline", [] { return std::make_unique<CubicSplineKernel>(); }},
       {"quintic-spline", [] { return std::make_unique<QuinticSplineKernel>(); }},
       {"wendland-c2",
-       []
-       {
+       [] {
          return std::make_unique<WendlandKernel>("wendland-c2", 3, std::vector<double>{1.0, 1.5},
                                                  5.0 / 8.0);
        }},
       {"wendland-c4",
-       []
-       {
+       [] {
          return std::make_unique<WendlandKernel>("wendland-c4", 5,
                                                  std::vector<double>{1.0, 2.5, 2.0}, 3.0 / 4.0);
        }},
       {"wendland-c6",
-       []
-       {
+       [] {
          return std::make_unique<WendlandKernel>(
              "wendland-c6", 7, std::vector<double>{1.0, 3.5, 19.0 / 4.0, 21.0 / 8.0}, 55.0 / 64.0);
        }},

@@ -101,8 +101,7 @@ void OutputDirectory::write(const std::vector<ResultFile>& files) const
 
   // Write everything under temporary names first, so that a failure changes nothing.
   std::vector<fs::path> temporaries;
-  const auto remove_temporaries = [&]
-  {
+  const auto remove_temporaries = [&] {
     for (const auto& temporary : temporaries)
       fs::remove(temporary);
   };

@@ -110,9 +110,9 @@ Eigenpairs general_eigenpairs(const DiscreteProblem& problem, const bool with_ve
   // Sort by increasing real part; a stable sort keeps each conjugate pair in LAPACK's order.
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t x, std::size_t y)
-                   { return values[x].real() < values[y].real(); });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return values[x].real() < values[y].real();
+  });
   Eigenpairs pairs;
   for (const std::size_t k : order)
   {

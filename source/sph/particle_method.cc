@@ -209,9 +209,8 @@ StaticSolution ParticleMethod::solve_static(const Bar& bar,
 
   SparseRowBuilder system(n, n);
   dealii::Vector<double> rhs(n), solution(n);
-  const auto copy_row =
-      [&](const dealii::SparseMatrix<double>& matrix, const unsigned int i, const double factor)
-  {
+  const auto copy_row = [&](const dealii::SparseMatrix<double>& matrix, const unsigned int i,
+                            const double factor) {
     for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
       system.add(i, entry->column(), factor * entry->value());
   };

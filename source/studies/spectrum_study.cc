@@ -30,18 +30,15 @@ public:
     {
       const std::string stage = "spectrum/" + configuration.label;
       const std::vector<std::complex<double>> eigenvalues =
-          for_configuration(run, configuration,
-                            [&]
-                            {
-                              DiscreteProblem problem = [&]
-                              {
-                                const auto timing = log.stage(stage + "/assemble");
-                                return configuration.method->eigenproblem(
-                                    run.bar, configuration.method->resolution());
-                              }();
-                              const auto timing = log.stage(stage + "/eigenvalues");
-                              return compute_all_eigenvalues(problem);
-                            });
+          for_configuration(run, configuration, [&] {
+            DiscreteProblem problem = [&] {
+              const auto timing = log.stage(stage + "/assemble");
+              return configuration.method->eigenproblem(run.bar,
+                                                        configuration.method->resolution());
+            }();
+            const auto timing = log.stage(stage + "/eigenvalues");
+            return compute_all_eigenvalues(problem);
+          });
       const FrequencyRatioSpectrum spectrum = frequency_ratio_spectrum(run.bar, eigenvalues);
 
       const unsigned int N = spectrum.n_modes();

@@ -25,8 +25,7 @@ public:
     CsvTable table({"method", "case", "N", "h", "error_max", "error_l2"});
     for (const auto& configuration : run.methods)
     {
-      const StaticSolution solution = [&]
-      {
+      const StaticSolution solution = [&] {
         const auto timing = log.stage("static/" + configuration.label);
         return configuration.method->solve_static(run.bar, run.static_problem,
                                                   configuration.method->resolution());

@@ -35,13 +35,11 @@ TEST(DenseEigensolver, GeneralSolverKeepsComplexPairsSortedByRealPart)
   // Blocks [a -b; b a] have eigenvalues a +- i b; the diagonal ones are real.
   const double a[] = {3.0, -1.0};
   const double b[] = {2.0, 0.5};
-  const auto problem = dense_problem(5,
-                                     [&](unsigned int i, unsigned int j)
-                                     {
-                                       if (i < 4 && j < 4 && i / 2 == j / 2)
-                                         return i == j ? a[i / 2] : (i < j ? -b[i / 2] : b[i / 2]);
-                                       return i == 4 && j == 4 ? 1.5 : 0.0;
-                                     });
+  const auto problem = dense_problem(5, [&](unsigned int i, unsigned int j) {
+    if (i < 4 && j < 4 && i / 2 == j / 2)
+      return i == j ? a[i / 2] : (i < j ? -b[i / 2] : b[i / 2]);
+    return i == 4 && j == 4 ? 1.5 : 0.0;
+  });
   const auto eigenvalues = compute_all_eigenvalues(problem);
   ASSERT_EQ(eigenvalues.size(), 5u);
   EXPECT_NEAR(eigenvalues[0].real(), -1.0, 1e-14);

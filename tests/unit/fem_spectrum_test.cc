@@ -104,8 +104,9 @@ TEST(FemSpectrum, ConsistentMassReproducesReferenceTable)
     const unsigned int n_elements = 1200 / p;
     const auto spectrum =
         fem_spectrum(fixed_fixed, fe_settings(p, MassMatrix::consistent, n_elements));
-    const auto ratio_at = [&](const double fraction)
-    { return spectrum.modes[std::lround(fraction * p * n_elements) - 1].omega_ratio; };
+    const auto ratio_at = [&](const double fraction) {
+      return spectrum.modes[std::lround(fraction * p * n_elements) - 1].omega_ratio;
+    };
     EXPECT_NEAR(ratio_at(0.25), rounded[p - 1][0], 5e-5) << "p = " << p;
     EXPECT_NEAR(ratio_at(0.5), rounded[p - 1][1], 5e-5) << "p = " << p;
     EXPECT_GE(ratio_at(0.75), truncated[p - 1]) << "p = " << p;

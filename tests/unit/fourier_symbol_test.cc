@@ -38,40 +38,39 @@ double projection_lambda(const Kernel& W, const double h, const double theta)
 
 const std::vector<SymbolCase> symbol_cases = {
     {"classical_iterated",
-     [](const ParticleSet& p, const Kernel& k)
-     { return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated); },
-     [](const Kernel& W, double h, double theta)
-     {
-       return std::pow(
-           2 * lattice_sum(W, h,
-                           [&](double j)
-                           { return std::abs(W.first_derivative(j, h)) * std::sin(j * theta); }),
-           2);
+     [](const ParticleSet& p, const Kernel& k) {
+       return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated);
+     },
+     [](const Kernel& W, double h, double theta) {
+       return std::pow(2 * lattice_sum(W, h,
+                                       [&](double j) {
+                                         return std::abs(W.first_derivative(j, h)) *
+                                                std::sin(j * theta);
+                                       }),
+                       2);
      }},
     {"classical_direct",
-     [](const ParticleSet& p, const Kernel& k)
-     { return classical_sph_operators(p, k, ClassicalSecondDerivative::direct); },
-     [](const Kernel& W, double h, double theta)
-     {
-       return 2 * lattice_sum(W, h,
-                              [&](double j)
-                              { return W.second_derivative(j, h) * (1 - std::cos(j * theta)); });
+     [](const ParticleSet& p, const Kernel& k) {
+       return classical_sph_operators(p, k, ClassicalSecondDerivative::direct);
+     },
+     [](const Kernel& W, double h, double theta) {
+       return 2 * lattice_sum(W, h, [&](double j) {
+                return W.second_derivative(j, h) * (1 - std::cos(j * theta));
+              });
      }},
     {"brookshaw", [](const ParticleSet& p, const Kernel& k) { return brookshaw_operators(p, k); },
-     [](const Kernel& W, double h, double theta)
-     {
-       return 4 * lattice_sum(W, h,
-                              [&](double j) {
-                                return (1 - std::cos(j * theta)) *
-                                       std::abs(W.first_derivative(j, h)) / j;
-                              });
+     [](const Kernel& W, double h, double theta) {
+       return 4 * lattice_sum(W, h, [&](double j) {
+                return (1 - std::cos(j * theta)) * std::abs(W.first_derivative(j, h)) / j;
+              });
      }},
     {"mfpm", mfpm_case.build, projection_lambda},
     {"mfpm_corrected_a", corrected_a_case.build, projection_lambda},
     {"mfpm_corrected_b", corrected_b_case.build, projection_lambda},
     {"cspm",
-     [](const ParticleSet& p, const Kernel& k)
-     { return cspm_operators(p, k, CspmSecondDerivativeKernel::W); },
+     [](const ParticleSet& p, const Kernel& k) {
+       return cspm_operators(p, k, CspmSecondDerivativeKernel::W);
+     },
      projection_lambda}};
 
 struct SymbolTestCase
@@ -128,19 +127,15 @@ std::vector<SymbolTestCase> all_symbol_cases()
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(,
-                         FourierSymbol,
-                         ::testing::ValuesIn(all_symbol_cases()),
-                         [](const auto& info)
-                         {
-                           std::string name = info.param.symbol.name + "_" + info.param.kernel +
-                                              "_h" +
-                                              std::to_string(int(std::round(10 * info.param.h)));
-                           for (char& c : name)
-                             if (c == '-')
-                               c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    , FourierSymbol, ::testing::ValuesIn(all_symbol_cases()), [](const auto& info) {
+      std::string name = info.param.symbol.name + "_" + info.param.kernel + "_h" +
+                         std::to_string(int(std::round(10 * info.param.h)));
+      for (char& c : name)
+        if (c == '-')
+          c = '_';
+      return name;
+    });
 
 TEST(ThreePointStencil, ProjectionWithSmoothingLengthOfOneSpacingIsLumpedLinearFem)
 {

@@ -87,8 +87,7 @@ INSTANTIATE_TEST_SUITE_P(,
                          KernelTest,
                          ::testing::ValuesIn(dealii::Utilities::split_string_list(kernel_names(),
                                                                                   '|')),
-                         [](const auto& info)
-                         {
+                         [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name)
                              if (c == '-')

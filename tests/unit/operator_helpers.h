@@ -30,16 +30,18 @@ inline const OperatorCase mfpm_case{"mfpm",
                                       return projection_operators(p, k, {{0, 0}, {0, 1}});
                                     },
                                     2};
-inline const OperatorCase corrected_a_case{
-    "mfpm_corrected_a",
-    [](const ParticleSet& p, const Kernel& k)
-    { return mfpm_corrected_operators(p, k, MfpmCorrection::moment_corrected); },
-    2};
-inline const OperatorCase corrected_b_case{
-    "mfpm_corrected_b",
-    [](const ParticleSet& p, const Kernel& k)
-    { return mfpm_corrected_operators(p, k, MfpmCorrection::third_order); },
-    3};
+inline const OperatorCase corrected_a_case{"mfpm_corrected_a",
+                                           [](const ParticleSet& p, const Kernel& k) {
+                                             return mfpm_corrected_operators(
+                                                 p, k, MfpmCorrection::moment_corrected);
+                                           },
+                                           2};
+inline const OperatorCase corrected_b_case{"mfpm_corrected_b",
+                                           [](const ParticleSet& p, const Kernel& k) {
+                                             return mfpm_corrected_operators(
+                                                 p, k, MfpmCorrection::third_order);
+                                           },
+                                           3};
 
 /// `matrix` applied to f at the particles.
 inline std::vector<double> apply(const dealii::SparseMatrix<double>& matrix,

@@ -29,15 +29,17 @@ std::ostream& operator<<(std::ostream& out, const OrderCase& order)
 
 const OrderCase order_cases[] = {
     {{"sph_classical_iterated",
-      [](const ParticleSet& p, const Kernel& k)
-      { return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated); },
+      [](const ParticleSet& p, const Kernel& k) {
+        return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated);
+      },
       0},
      0,
      -1,
      2},
     {{"sph_classical_direct",
-      [](const ParticleSet& p, const Kernel& k)
-      { return classical_sph_operators(p, k, ClassicalSecondDerivative::direct); },
+      [](const ParticleSet& p, const Kernel& k) {
+        return classical_sph_operators(p, k, ClassicalSecondDerivative::direct);
+      },
       0},
      0,
      -1,
@@ -48,15 +50,17 @@ const OrderCase order_cases[] = {
      -1,
      2},
     {{"cspm_W",
-      [](const ParticleSet& p, const Kernel& k)
-      { return cspm_operators(p, k, CspmSecondDerivativeKernel::W); },
+      [](const ParticleSet& p, const Kernel& k) {
+        return cspm_operators(p, k, CspmSecondDerivativeKernel::W);
+      },
       0},
      2,
      1,
      2},
     {{"cspm_W_second",
-      [](const ParticleSet& p, const Kernel& k)
-      { return cspm_operators(p, k, CspmSecondDerivativeKernel::W_second); },
+      [](const ParticleSet& p, const Kernel& k) {
+        return cspm_operators(p, k, CspmSecondDerivativeKernel::W_second);
+      },
       0},
      2,
      1,
@@ -119,8 +123,9 @@ TEST_P(OperatorOrder, OnUniformParticles)
         errors_of(order.kind, particles_with_ratio(ParticleSet::uniform(n + 1, 1.0, false), 2.0)));
   for (std::size_t k = 1; k < errors.size(); ++k)
   {
-    const auto rate = [&](double Errors::*member)
-    { return std::log2(errors[k - 1].*member / errors[k].*member); };
+    const auto rate = [&](double Errors::*member) {
+      return std::log2(errors[k - 1].*member / errors[k].*member);
+    };
     const std::string step =
         std::to_string(intervals[k - 1]) + " -> " + std::to_string(intervals[k]);
     EXPECT_NEAR(rate(&Errors::first_all), order.first_all, 0.15) << "D1, all particles, " << step;
@@ -130,10 +135,9 @@ TEST_P(OperatorOrder, OnUniformParticles)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(,
-                         OperatorOrder,
-                         ::testing::ValuesIn(order_cases),
-                         [](const auto& info) { return info.param.kind.name; });
+INSTANTIATE_TEST_SUITE_P(, OperatorOrder, ::testing::ValuesIn(order_cases), [](const auto& info) {
+  return info.param.kind.name;
+});
 
 TEST(PerturbedOperatorOrder, ThirdOrderCorrectionStaysSecondOrderOnPerturbedParticles)
 {

@@ -78,8 +78,7 @@ INSTANTIATE_TEST_SUITE_P(,
 TEST(ParticleSpectrum, EndConditionsFixTheNumberOfModes)
 {
   const auto method = make_method("mfpm-corrected", {{"Number of particles", "41"}});
-  const auto modes = [&](const Bar& bar)
-  {
+  const auto modes = [&](const Bar& bar) {
     return frequency_ratio_spectrum(
         bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
   };
