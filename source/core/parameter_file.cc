@@ -109,10 +109,12 @@ std::string explain_prm_error(const std::string& message,
   }
   if (std::regex_match(message, match, unknown_subsection))
   {
+    // The name is read off the file: deal.II's message joins the path with dots, which
+    // labels may contain.
     const int line = std::stoi(match[1]);
     const auto path = subsection_path_at(filename, line);
     return filename + ":" + match[1].str() + ": unknown subsection '" +
-           path_name(path, one_line(match[2].str().substr(match[2].str().rfind('.') + 1))) +
+           path_name(subsection_path_at(filename, line + 1)) +
            "'; allowed here: " + allowed_here(declared, path);
   }
   if (std::regex_match(message, match, unknown_entry))

@@ -52,7 +52,7 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 dealii::Patterns::List(dealii::Patterns::Anything()),
                 "Comma-separated labels of the method configurations to compare. Each label "
                 "needs a 'subsection Method <label>' with 'set Kind = ...' and that kind's "
-                "entries; labels use letters, digits, '_', '+' and '-'.");
+                "entries; labels use letters, digits, '_', '.', '+' and '-'.");
   Bar::declare_parameters(prm);
   StaticProblem::declare_parameters(prm);
   for (const auto& [name, study] : StudyRegistry::entries())
@@ -76,7 +76,7 @@ void declare_method(dealii::ParameterHandler& prm,
 
 std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std::string& filename)
 {
-  static const std::regex label_pattern("[A-Za-z0-9_+-]+");
+  static const std::regex label_pattern("[A-Za-z0-9_.+-]+");
   const auto labels = dealii::Utilities::split_string_list(prm.get("Methods"));
   if (labels.empty())
     throw InputError(filename + ": entry 'Methods' is empty; list the labels of the method "
@@ -86,7 +86,7 @@ std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std:
   {
     if (!std::regex_match(label, label_pattern))
       throw InputError(filename + ": entry 'Methods': label '" + label +
-                       "' is not allowed; labels use letters, digits, '_', '+' and '-'");
+                       "' is not allowed; labels use letters, digits, '_', '.', '+' and '-'");
     if (!seen.insert(label).second)
       throw InputError(filename + ": entry 'Methods': label '" + label + "' is listed twice");
   }

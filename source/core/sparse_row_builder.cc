@@ -7,8 +7,8 @@
 namespace sphfem
 {
 SparseRowBuilder::SparseRowBuilder(const unsigned int n_rows, const unsigned int n_columns)
-    : n_columns(n_columns)
-    , rows(n_rows)
+  : n_columns(n_columns)
+  , rows(n_rows)
 {
 }
 

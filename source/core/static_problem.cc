@@ -1,4 +1,5 @@
 #include <sphfem/core/bar.h>
+#include <sphfem/core/expression.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/one_line_message.h>
 #include <sphfem/core/static_problem.h>
@@ -27,56 +28,6 @@ std::string to_string(const BoundaryKind kind)
   return kind == BoundaryKind::dirichlet ? "dirichlet" : "neumann";
 }
 
-/// Keeps std::cerr quiet while it lives: deal.II's FunctionParser prints muparser's diagnosis
-/// there before throwing, and the user is to get one line.
-class QuietStandardError
-{
-public:
-  QuietStandardError()
-      : saved(std::cerr.rdbuf(discarded.rdbuf()))
-  {
-  }
-  ~QuietStandardError() { std::cerr.rdbuf(saved); }
-
-private:
-  std::ostringstream discarded;
-  std::streambuf* saved;
-};
-
-/// Parses `expression` as a function of x with the bar's constants; `entry` names it in errors.
-std::unique_ptr<dealii::FunctionParser<1>>
-parse_expression(const std::string& expression, const Bar& bar, const std::string& entry)
-{
-  const std::map<std::string, double> constants = {{"pi", dealii::numbers::PI},
-                                                   {"L", bar.length},
-                                                   {"EA", bar.axial_stiffness},
-                                                   {"rho", bar.linear_density}};
-  auto function = std::make_unique<dealii::FunctionParser<1>>();
-  std::string problem;
-  try
-  {
-    const QuietStandardError quiet;
-    function->initialize("x", expression, constants);
-    // muparser reports some mistakes (an unknown name, a missing operand) only on evaluation.
-    const double value = function->value(dealii::Point<1>(0.5 * bar.length));
-    if (!std::isfinite(value))
-      problem = "evaluates to " + std::to_string(value) + " at x = L/2";
-  }
-  catch (const dealii::ExceptionBase& error)
-  {
-    // deal.II's ExcParseError reads "Parsing Error at Column <code>. The parser said: ...".
-    problem = one_line(error);
-    const std::string said = "The parser said: ";
-    if (problem.find(said) != std::string::npos)
-      problem = problem.substr(problem.find(said) + said.size());
-  }
-  if (!problem.empty())
-    throw InputError("entry '" + entry + "' = '" + expression +
-                     "' is not a function of x (allowed: muparser syntax with x, pi, L, EA, "
-                     "rho): " +
-                     problem);
-  return function;
-}
 } // namespace
 
 std::string StaticProblem::case_name() const
@@ -95,6 +46,31 @@ StaticProblem::make_exact_solution(const Bar& bar) const
   return parse_expression(exact_solution, bar, "Static problem/Exact solution");
 }
 
+std::unique_ptr<dealii::Function<1, double>>
+StaticProblem::make_exact_derivative(const Bar& bar) const
+{
+  return parse_expression(exact_derivative, bar, "Static problem/Exact derivative");
+}
+
+StaticProblem StaticProblem::with_case(const BoundaryKind left_kind,
+                                       const BoundaryKind right_kind,
+                                       const Bar& bar) const
+{
+  const auto u = make_exact_solution(bar);
+  const auto du = make_exact_derivative(bar);
+  if (left_kind == BoundaryKind::neumann || right_kind == BoundaryKind::neumann)
+    check_derivative(*u, *du, bar, "Static problem/Exact solution",
+                     "Static problem/Exact derivative");
+  const auto datum = [&](const BoundaryKind kind, const double x) {
+    const dealii::Point<1> end(x);
+    return BoundaryDatum{kind, kind == BoundaryKind::dirichlet ? u->value(end) : du->value(end)};
+  };
+  StaticProblem problem = *this;
+  problem.left = datum(left_kind, 0.0);
+  problem.right = datum(right_kind, bar.length);
+  return problem;
+}
+
 void StaticProblem::declare_parameters(dealii::ParameterHandler& prm)
 {
   prm.enter_subsection("Static problem");
@@ -103,6 +79,9 @@ void StaticProblem::declare_parameters(dealii::ParameterHandler& prm)
                 "x, pi, L (the bar length), EA and rho.");
   declare_entry(prm, "Exact solution", "sin(pi*x)/pi^2", dealii::Patterns::Anything(),
                 "Exact displacement u(x), against which errors are measured; same syntax.");
+  declare_entry(prm, "Exact derivative", "cos(pi*x)/pi", dealii::Patterns::Anything(),
+                "u'(x), the derivative of the exact solution (checked against it): the convergence "
+                "study takes its neumann data from it.");
   const char* condition_documentation =
       "dirichlet prescribes the displacement u at this end; neumann prescribes the strain u' "
       "(EA u' is the end force). At least one end must be dirichlet.";
@@ -123,6 +102,7 @@ StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, cons
   prm.enter_subsection("Static problem");
   problem.load = prm.get("Load");
   problem.exact_solution = prm.get("Exact solution");
+  problem.exact_derivative = prm.get("Exact derivative");
   const auto end_value = [&](const std::string& end, const double x) {
     return parse_expression(prm.get(end + " value"), bar, "Static problem/" + end + " value")
         ->value(dealii::Point<1>(x));
@@ -137,6 +117,7 @@ StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, cons
                      "constant may be added); set at least one end to dirichlet");
   problem.make_load(bar);
   problem.make_exact_solution(bar);
+  problem.make_exact_derivative(bar);
   return problem;
 }
 } // namespace sphfem

@@ -4,12 +4,15 @@
 #include <sphfem/core/run_log.h>
 #include <sphfem/core/version.h>
 #include <sphfem/driver/application.h>
+#include <sphfem/output/interrupt.h>
 #include <sphfem/output/output_directory.h>
 #include <sphfem/output/run_record.h>
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -70,10 +73,41 @@ CommandLine parse_command_line(const std::vector<std::string>& arguments)
   return command_line;
 }
 
-void run(const CommandLine& command_line, std::ostream& out)
+/// summary.md: the run, its method configurations, then each study's section with its plots.
+std::string summary_markdown(const RunDescription& description,
+                             const RunRecord& record,
+                             const std::vector<StudyOutput>& studies,
+                             const std::vector<std::string>& names)
 {
-  const std::string started = RunRecord::now();
-  RunLog log(out, command_line.quiet);
+  std::ostringstream md;
+  md << "# sphfem results: " << description.parameter_file << "\n\n"
+     << "sphfem " << version << " (" << git_revision << "), started " << record.started
+     << ". Bar of length " << description.bar.length << ", EA = " << description.bar.axial_stiffness
+     << ", rho_L = " << description.bar.linear_density << ", " << description.bar.end_conditions()
+     << ". The parameters used are in [parameters.prm](parameters.prm).\n\n"
+     << "| method | kind | discretisation |\n|---|---|---|\n";
+  for (const auto& configuration : description.methods)
+    md << "| " << configuration.label << " | " << configuration.kind << " | "
+       << configuration.method->description() << " |\n";
+  for (const auto& study : studies)
+  {
+    md << "\n" << study.summary;
+    for (const auto& plot : study.plots)
+    {
+      if (std::find(names.begin(), names.end(), plot + ".svg") != names.end())
+        md << "\n![" << plot << "](" << plot << ".svg)\n";
+      else
+        md << "\n`" << plot << ".gp` was not rendered (is gnuplot installed?).\n";
+    }
+  }
+  return md.str();
+}
+
+int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
+{
+  interrupt::install_handler();
+  RunLog log(out, err, command_line.quiet);
+  RunRecord record{command_line.file, RunRecord::now(), {}, {}};
   const RunDescription description = [&] {
     const auto timing = log.stage("read parameters");
     return RunDescription::from_file(command_line.file);
@@ -83,23 +117,33 @@ void run(const CommandLine& command_line, std::ostream& out)
               ", " + std::to_string(description.methods.size()) + " method configurations, bar " +
               description.bar.end_conditions());
 
+  std::vector<StudyOutput> studies;
   std::vector<ResultFile> files;
+  std::vector<std::string> plots;
   for (const auto& configuration : description.studies)
-    for (auto& file : configuration.study->run(description, log))
-      files.push_back(std::move(file));
+  {
+    studies.push_back(configuration.study->run(description, log));
+    files.insert(files.end(), studies.back().files.begin(), studies.back().files.end());
+    plots.insert(plots.end(), studies.back().plots.begin(), studies.back().plots.end());
+  }
   files.push_back({"parameters.prm", description.parameters_prm});
 
-  RunRecord record{command_line.file, started, log.wall_times(), {}};
-  for (const auto& file : files)
-    record.files.push_back(file.name);
-  record.files.push_back(OutputDirectory::record_name);
-  files.push_back({OutputDirectory::record_name, record.json()});
+  const auto finalize = [&](const std::vector<std::string>& names) {
+    const std::string summary = summary_markdown(description, record, studies, names);
+    record.wall_times = log.wall_times();
+    record.files = names;
+    record.files.push_back("summary.md");
+    record.files.push_back(OutputDirectory::record_name);
+    return std::vector<ResultFile>{{"summary.md", summary},
+                                   {OutputDirectory::record_name, record.json()}};
+  };
+  output.write(files, plots, finalize, log);
 
-  output.write(files);
   std::string written;
   for (const auto& name : record.files)
     written += (written.empty() ? "" : ", ") + name;
   log.message("wrote " + output.path() + ": " + written);
+  return 0;
 }
 } // namespace
 
@@ -120,8 +164,13 @@ int run_application(int argc, char** argv, std::ostream& out, std::ostream& err)
       out << (command_line.json ? description.parameters_json : description.parameters_prm);
     }
     else
-      run(command_line, out);
+      return run(command_line, out, err);
     return 0;
+  }
+  catch (const Interrupted&)
+  {
+    err << "sphfem: interrupted; nothing written" << std::endl;
+    return 130;
   }
   catch (const InputError& error)
   {

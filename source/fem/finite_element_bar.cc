@@ -43,9 +43,9 @@ dealii::types::global_dof_index end_dof(const dealii::DoFHandler<1>& dof_handler
 struct FiniteElementBar::Implementation
 {
   Implementation(const Bar& bar, const FiniteElementSettings& settings)
-      : bar(bar)
-      , settings(settings)
-      , fe(settings.degree)
+    : bar(bar)
+    , settings(settings)
+    , fe(settings.degree)
   {
     dealii::GridGenerator::subdivided_hyper_cube(triangulation, settings.n_elements, 0.0,
                                                  bar.length, /*colorize=*/true);
@@ -100,7 +100,7 @@ struct FiniteElementBar::Implementation
 };
 
 FiniteElementBar::FiniteElementBar(const Bar& bar, const FiniteElementSettings& settings)
-    : implementation(std::make_unique<Implementation>(bar, settings))
+  : implementation(std::make_unique<Implementation>(bar, settings))
 {
 }
 

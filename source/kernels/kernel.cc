@@ -83,10 +83,10 @@ class WendlandKernel : public Kernel
 {
 public:
   WendlandKernel(std::string name, const unsigned int k, std::vector<double> p, const double sigma)
-      : kernel_name(std::move(name))
-      , k(k)
-      , p(std::move(p))
-      , sigma(sigma)
+    : kernel_name(std::move(name))
+    , k(k)
+    , p(std::move(p))
+    , sigma(sigma)
   {
   }
   double support_factor() const override { return 2.0; }

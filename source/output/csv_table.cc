@@ -9,7 +9,7 @@
 namespace sphfem
 {
 CsvTable::CsvTable(std::vector<std::string> columns)
-    : columns(std::move(columns))
+  : columns(std::move(columns))
 {
 }
 

@@ -1,6 +1,9 @@
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/run_description.h>
+#include <sphfem/core/run_log.h>
+#include <sphfem/output/interrupt.h>
 #include <sphfem/output/output_directory.h>
+#include <sphfem/output/plot_renderer.h>
 
 #include <nlohmann/json.hpp>
 
@@ -45,9 +48,9 @@ bool is_writable_directory(const fs::path& path)
 } // namespace
 
 OutputDirectory::OutputDirectory(const RunDescription& run)
-    : parameter_file(run.parameter_file)
-    , directory(run.output_directory)
-    , overwrite(run.overwrite)
+  : parameter_file(run.parameter_file)
+  , directory(run.output_directory)
+  , overwrite(run.overwrite)
 {
   const std::string entry = parameter_file + ": entry 'Output directory' = '" + directory + "'";
   const fs::path path(directory);
@@ -84,45 +87,86 @@ OutputDirectory::OutputDirectory(const RunDescription& run)
     throw InputError(entry + " cannot be created: '" + ancestor.string() + "' is not writable");
 }
 
-void OutputDirectory::write(const std::vector<ResultFile>& files) const
+void OutputDirectory::write(const std::vector<ResultFile>& files,
+                            const std::vector<std::string>& plots,
+                            const Finalizer& finalize,
+                            RunLog& log) const
 {
   const fs::path path(directory);
+  const bool existed = fs::exists(path);
   fs::create_directories(path);
-
-  std::vector<std::string> names;
-  for (const auto& file : files)
-    names.push_back(file.name);
-  if (!holds_same_results && !overwrite)
-    for (const auto& name : names)
-      if (fs::exists(path / name))
-        throw InputError(parameter_file + ": entry 'Output directory' = '" + directory +
-                         "' already has a file '" + name +
-                         "' that no sphfem run recorded; set 'Overwrite = true' to replace it");
-
-  // Write everything under temporary names first, so that a failure changes nothing.
-  std::vector<fs::path> temporaries;
-  const auto remove_temporaries = [&] {
-    for (const auto& temporary : temporaries)
-      fs::remove(temporary);
+  const fs::path staging = path / (".sphfem-staging-" + std::to_string(::getpid()));
+  fs::remove_all(staging);
+  fs::create_directory(staging);
+  // Whatever happens before the results are published, the staging goes, and so does a
+  // directory this run created.
+  bool published = false;
+  const auto clean_up = [&] {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    if (!existed && fs::is_empty(path, ignored))
+      fs::remove(path, ignored);
   };
-  for (const auto& file : files)
-  {
-    temporaries.push_back(path / ("." + file.name + ".partial"));
-    std::ofstream out(temporaries.back(), std::ios::binary);
+  const auto write_file = [&](const ResultFile& file) {
+    std::ofstream out(staging / file.name, std::ios::binary);
     out << file.content;
     out.close();
     if (!out)
-    {
-      remove_temporaries();
-      throw std::runtime_error("cannot write '" + (path / file.name).string() + "'");
-    }
-  }
-  for (std::size_t i = 0; i < files.size(); ++i)
-    fs::rename(temporaries[i], path / files[i].name);
+      throw std::runtime_error("cannot write '" + (staging / file.name).string() + "'");
+  };
 
-  for (const auto& stale : previous_files)
-    if (std::find(names.begin(), names.end(), stale) == names.end() &&
-        fs::path(stale).filename() == fs::path(stale))
-      fs::remove(path / stale);
+  try
+  {
+    interrupt::begin_staging();
+    std::vector<std::string> names;
+    for (const auto& file : files)
+    {
+      write_file(file);
+      names.push_back(file.name);
+    }
+    if (!plots.empty() && !gnuplot_available())
+      log.warning("gnuplot not found: the plots are not rendered; their scripts and data are in " +
+                  directory);
+    else
+      for (const auto& script : plots)
+      {
+        const std::string problem = render_plot(staging.string(), script + ".gp");
+        if (!problem.empty())
+          log.warning("gnuplot could not render " + script + ".gp: " + problem);
+        for (const char* extension : {".svg", ".png"})
+          if (fs::exists(staging / (script + extension)))
+            names.push_back(script + extension);
+      }
+    for (const auto& file : finalize(names))
+    {
+      write_file(file);
+      names.push_back(file.name);
+    }
+
+    const interrupt::Deferred deferred;
+    if (interrupt::end_staging())
+      throw Interrupted();
+    if (!holds_same_results && !overwrite)
+      for (const auto& name : names)
+        if (fs::exists(path / name))
+          throw InputError(parameter_file + ": entry 'Output directory' = '" + directory +
+                           "' already has a file '" + name +
+                           "' that no sphfem run recorded; set 'Overwrite = true' to replace it");
+    for (const auto& name : names)
+      fs::rename(staging / name, path / name);
+    published = true;
+    for (const auto& stale : previous_files)
+      if (std::find(names.begin(), names.end(), stale) == names.end() &&
+          fs::path(stale).filename() == fs::path(stale))
+        fs::remove(path / stale);
+    clean_up();
+  }
+  catch (...)
+  {
+    interrupt::end_staging();
+    if (!published)
+      clean_up();
+    throw;
+  }
 }
 } // namespace sphfem

@@ -63,11 +63,15 @@ ParticleSet ParticleSet::perturbed(const unsigned int n,
   return particles;
 }
 
-ParticleSet ParticleSet::graded(const unsigned int n, const double length, const double ratio)
+ParticleSet
+ParticleSet::graded(const unsigned int n, const double length, const double last_over_first)
 {
   AssertThrow(n >= 2, dealii::ExcMessage("a particle set needs at least two particles"));
   ParticleSet particles;
-  // Spacings dx_0 ratio^k, k = 0 .. n-2, adding up to the length.
+  // Spacings dx_0 ratio^k, k = 0 .. n-2, adding up to the length; the ratio is such that the
+  // last spacing is last_over_first times the first, whatever n, so that refining keeps the
+  // shape of the distribution.
+  const double ratio = n > 2 ? std::pow(last_over_first, 1.0 / (n - 2)) : 1.0;
   double total = 0.0;
   for (unsigned int k = 0; k + 1 < n; ++k)
     total += std::pow(ratio, k);
@@ -91,7 +95,7 @@ void ParticleSet::set_smoothing_lengths(const double ratio)
 }
 
 NeighbourList::NeighbourList(const ParticleSet& particles, const double support_factor)
-    : neighbours(particles.size())
+  : neighbours(particles.size())
 {
   const auto& x = particles.position;
   for (unsigned int i = 0; i < particles.size(); ++i)

@@ -36,15 +36,17 @@ void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
   declare_entry(prm, "Particle distribution", "uniform",
                 dealii::Patterns::Selection("uniform|perturbed|graded"),
                 "uniform: x_j = j L / (N - 1); perturbed: interior particles moved randomly by "
-                "up to 'Perturbation' of the spacing; graded: spacing growing geometrically by "
-                "'Grading ratio'. Volumes from the midpoints between neighbours, except for "
+                "up to 'Perturbation' of the spacing; graded: spacing growing geometrically from "
+                "left to right, the last spacing 'Grading ratio' times the first. Volumes from the "
+                "midpoints between neighbours, except for "
                 "uniform particles, which all get L / (N - 1) unless 'Half end volumes' is set.");
   declare_entry(prm, "Half end volumes", "false", dealii::Patterns::Bool(),
                 "uniform particles: give the two end particles half a volume.");
   declare_entry(prm, "Perturbation", "0.3", dealii::Patterns::Double(0.0, 0.45),
                 "perturbed particles: the largest move, as a fraction of the spacing.");
-  declare_entry(prm, "Grading ratio", "1.02", PositiveDouble(),
-                "graded particles: ratio of successive spacings.");
+  declare_entry(prm, "Grading ratio", "4", PositiveDouble(),
+                "graded particles: the last spacing over the first, kept at every number of "
+                "particles so that refinement keeps the shape of the distribution.");
   declare_entry(prm, "Random seed", "1", dealii::Patterns::Integer(0),
                 "perturbed particles: seed of the random moves, so that a set is reproducible.");
   declare_entry(prm, "Kernel", "cubic-spline", dealii::Patterns::Selection(kernel_names()),

@@ -13,10 +13,10 @@ Neighbourhood::Neighbourhood(const unsigned int i,
                              const ParticleSet& particles,
                              const NeighbourList& neighbours,
                              const Kernel& kernel)
-    : particle(i)
-    , position(particles.position[i])
-    , h(particles.smoothing_length[i])
-    , index(neighbours.of(i))
+  : particle(i)
+  , position(particles.position[i])
+  , h(particles.smoothing_length[i])
+  , index(neighbours.of(i))
 {
   const unsigned int n = index.size();
   r.resize(n);
@@ -55,11 +55,11 @@ SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
                                            const double position,
                                            const unsigned int n_neighbours,
                                            const double reciprocal_condition)
-    : std::runtime_error(singular_message(particle, position, n_neighbours, reciprocal_condition))
-    , particle(particle)
-    , position(position)
-    , n_neighbours(n_neighbours)
-    , reciprocal_condition(reciprocal_condition)
+  : std::runtime_error(singular_message(particle, position, n_neighbours, reciprocal_condition))
+  , particle(particle)
+  , position(position)
+  , n_neighbours(n_neighbours)
+  , reciprocal_condition(reciprocal_condition)
 {
 }
 

@@ -1,49 +1,134 @@
+#include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
+#include <sphfem/output/gnuplot_script.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace sphfem
 {
 namespace
 {
+/// What a structural dynamicist reads off one spectrum.
+struct SpectrumFigures
+{
+  double omega_max = 0.0; ///< c sqrt(max |lambda|)
+  unsigned int complex = 0;
+  unsigned int negative_real = 0;
+  unsigned int spurious = 0;
+  double within_1_percent = 0.0;
+  double within_10_percent = 0.0;
+
+  /// Stability limit of the central-difference scheme, 2 / omega_max.
+  double critical_time_step() const { return 2.0 / omega_max; }
+
+  SpectrumFigures(const FrequencyRatioSpectrum& spectrum, const double wave_speed)
+  {
+    double largest = 0.0;
+    unsigned int accurate_1 = 0, accurate_10 = 0;
+    for (const SpectrumMode& mode : spectrum.modes)
+    {
+      largest = std::max(largest, std::abs(mode.lambda));
+      complex += mode.lambda.imag() != 0.0;
+      negative_real += mode.lambda.real() < 0.0;
+      spurious += mode.spurious;
+      const double error = std::abs(mode.omega_ratio - 1.0);
+      accurate_1 += !mode.spurious && error <= 0.01;
+      accurate_10 += !mode.spurious && error <= 0.1;
+    }
+    omega_max = wave_speed * std::sqrt(largest);
+    within_1_percent = double(accurate_1) / spectrum.n_modes();
+    within_10_percent = double(accurate_10) / spectrum.n_modes();
+  }
+};
+
 /// The `spectrum` study: omega_h / omega_n of every mode of every method on the same bar,
-/// written to spectrum.csv (the contract other tools read).
+/// written to spectrum.csv (the contract other tools read), with the figures of each
+/// spectrum in spectrum-summary.csv and a plot.
 class SpectrumStudy : public Study
 {
 public:
-  static void declare_parameters(dealii::ParameterHandler&) {}
-
-  void parse_parameters(dealii::ParameterHandler&) override {}
-
-  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override
+  static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    CsvTable table({"method", "n", "N", "n_over_N", "omega_ratio", "lambda_re", "lambda_im"});
+    declare_entry(
+        prm, "Mode ordering", "sorted", dealii::Patterns::Selection("sorted|matched"),
+        "sorted: mode n is the n-th eigenvalue in increasing Re(lambda) (the seed's reading); "
+        "matched: each computed mode is identified with an exact mode by the modal assurance "
+        "criterion (MAC) of its eigenvector against the exact shapes, so that spurious modes "
+        "are named as such instead of shifting every later mode. spectrum.csv then has two "
+        "more columns, mac and spurious.");
+    declare_entry(
+        prm, "Minimum MAC", "0.5", dealii::Patterns::Double(0.0, 1.0),
+        "matched ordering: a mode whose largest MAC against every exact shape is below this is "
+        "spurious.");
+    declare_entry(
+        prm, "Spurious frequency ratio", "0.1", dealii::Patterns::Double(0.0, 1.0),
+        "matched ordering: a mode below this fraction of its exact frequency (less than its "
+        "square of the exact strain energy), or with Re(lambda) < 0, is a spurious "
+        "zero-energy mode.");
+  }
+
+  void parse_parameters(dealii::ParameterHandler& prm) override
+  {
+    matched = prm.get("Mode ordering") == "matched";
+    matching.minimum_mac = prm.get_double("Minimum MAC");
+    matching.spurious_frequency_ratio = prm.get_double("Spurious frequency ratio");
+  }
+
+  StudyOutput run(const RunDescription& run, RunLog& log) const override
+  {
+    std::vector<std::string> columns = {"method",      "n",         "N",        "n_over_N",
+                                        "omega_ratio", "lambda_re", "lambda_im"};
+    if (matched)
+      columns.insert(columns.end(), {"mac", "spurious"});
+    CsvTable table(columns);
+    CsvTable figures_table({"method", "N", "omega_max", "dt_crit", "complex", "negative_real",
+                            "spurious", "within_1pct", "within_10pct"});
+    std::ostringstream summary;
+    summary
+        << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
+        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of "
+           "the "
+           "central-difference scheme; the last two columns are the fractions of modes within 1% "
+           "and "
+           "10% of exact"
+        << (matched ? ", spurious ones not counted"
+                    : "; spurious modes are identified in the matched ordering only")
+        << ". Data: [spectrum.csv](spectrum.csv), [spectrum-summary.csv](spectrum-summary.csv).\n\n"
+        << "| method | modes | omega_max | dt_crit | complex | Re(lambda) < 0 | spurious | within "
+           "1% | within 10% |\n"
+        << "|---|---|---|---|---|---|---|---|---|\n";
+
+    GnuplotScript plot("spectrum", "Numerical spectra: omega_h / omega against n / N");
+    plot.set("set xlabel \"n / N\"").set("set ylabel \"omega_h / omega\"").set("set xrange [0:1]");
+    plot.function("1", "with lines dashtype 2 linecolor rgb \"black\"", "exact");
+
+    log.begin("spectrum", run.methods.size());
     for (const auto& configuration : run.methods)
     {
       const std::string stage = "spectrum/" + configuration.label;
-      const std::vector<std::complex<double>> eigenvalues =
-          for_configuration(run, configuration, [&] {
-            DiscreteProblem problem = [&] {
-              const auto timing = log.stage(stage + "/assemble");
-              return configuration.method->eigenproblem(run.bar,
-                                                        configuration.method->resolution());
-            }();
-            const auto timing = log.stage(stage + "/eigenvalues");
-            return compute_all_eigenvalues(problem);
-          });
-      const FrequencyRatioSpectrum spectrum = frequency_ratio_spectrum(run.bar, eigenvalues);
+      const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
+        const DiscreteProblem problem = [&] {
+          const auto timing = log.stage(stage + "/assemble");
+          return configuration.method->eigenproblem(run.bar, configuration.method->resolution());
+        }();
+        const auto timing = log.stage(stage + "/eigenvalues");
+        if (!matched)
+          return frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
+        return matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
+                                                compute_eigenpairs(problem, true), matching);
+      });
 
       const unsigned int N = spectrum.n_modes();
-      double lowest = 0.0, highest = 0.0;
-      unsigned int complex_pairs = 0, negative_real = 0;
       for (const SpectrumMode& mode : spectrum.modes)
       {
         table.new_row()
@@ -54,29 +139,65 @@ public:
             .add(mode.omega_ratio)
             .add(mode.lambda.real())
             .add(mode.lambda.imag());
-        // Conjugate pairs come in twos; LAPACK leaves real eigenvalues exactly real.
-        if (mode.lambda.imag() > 0.0)
-          ++complex_pairs;
-        if (mode.lambda.real() < 0.0)
-          ++negative_real;
-        lowest = mode.n == 1 ? mode.omega_ratio : std::min(lowest, mode.omega_ratio);
-        highest = mode.n == 1 ? mode.omega_ratio : std::max(highest, mode.omega_ratio);
+        if (matched)
+          table.add(mode.mac).add(static_cast<unsigned int>(mode.spurious));
       }
 
+      const SpectrumFigures figures(spectrum, run.bar.wave_speed());
+      figures_table.new_row()
+          .add(configuration.label)
+          .add(N)
+          .add(figures.omega_max)
+          .add(figures.critical_time_step())
+          .add(figures.complex)
+          .add(figures.negative_real);
+      if (matched)
+        figures_table.add(figures.spurious);
+      else
+        figures_table.add(std::string());
+      figures_table.add(figures.within_1_percent).add(figures.within_10_percent);
+
+      summary << std::setprecision(4) << "| " << configuration.label << " | " << N << " | "
+              << figures.omega_max << " | " << figures.critical_time_step() << " | "
+              << figures.complex << " | " << figures.negative_real << " | "
+              << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
+              << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
+              << 100 * figures.within_10_percent << "% |\n";
+
+      plot.curve(
+          "spectrum.csv",
+          GnuplotScript::rows_of(configuration.label, "4", matched ? "($9 == 0 ? $5 : 1/0)" : "$5"),
+          "with lines linewidth 2", configuration.label);
+
       std::ostringstream line;
-      line << "spectrum  " << configuration.label << " (" << configuration.method->description()
-           << "): " << N << " modes, omega_h/omega from " << lowest << " to " << highest << ", "
-           << complex_pairs << " complex pairs, " << negative_real << " with Re(lambda) < 0";
+      line << configuration.label << " (" << configuration.method->description() << "): " << N
+           << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step() << ", "
+           << figures.complex / 2 << " complex pairs, " << figures.negative_real
+           << " with Re(lambda) < 0";
+      if (matched)
+        line << ", " << figures.spurious << " spurious";
       if (spectrum.has_rigid_mode)
         line << "; rigid-body mode lambda = " << spectrum.rigid_mode_lambda.real() << " skipped";
-      log.message(line.str());
+      log.step_done(line.str());
     }
-    return {{"spectrum.csv", table.str()}};
+
+    StudyOutput output;
+    output.files = {{"spectrum.csv", table.str()},
+                    {"spectrum-summary.csv", figures_table.str()},
+                    {plot.file_name(), plot.str()}};
+    output.plots = {plot.name()};
+    output.summary = summary.str();
+    return output;
   }
+
+private:
+  bool matched = false;
+  ModeMatching matching;
 };
 } // namespace
 
 SPHFEM_REGISTER_STUDY(SpectrumStudy,
                       "spectrum",
-                      "omega_h/omega for every mode of every method, in spectrum.csv")
+                      "omega_h/omega for every mode of every method, in spectrum.csv, with "
+                      "dt_crit and the accurate fractions in spectrum-summary.csv")
 } // namespace sphfem

@@ -20,16 +20,23 @@ public:
 
   void parse_parameters(dealii::ParameterHandler&) override {}
 
-  std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const override
+  StudyOutput run(const RunDescription& run, RunLog& log) const override
   {
     CsvTable table({"method", "case", "N", "h", "error_max", "error_l2"});
+    std::ostringstream summary;
+    summary << "## Static problem, " << run.static_problem.case_name() << "\n\n"
+            << "-EA u'' = " << run.static_problem.load
+            << " against u = " << run.static_problem.exact_solution
+            << ", each method at its own resolution. Data: [static.csv](static.csv).\n\n"
+            << "| method | N | h | max nodal error | L2 error |\n|---|---|---|---|---|\n";
+    log.begin("static", run.methods.size());
     for (const auto& configuration : run.methods)
     {
-      const StaticSolution solution = [&] {
+      const StaticSolution solution = for_configuration(run, configuration, [&] {
         const auto timing = log.stage("static/" + configuration.label);
         return configuration.method->solve_static(run.bar, run.static_problem,
                                                   configuration.method->resolution());
-      }();
+      });
       table.new_row()
           .add(configuration.label)
           .add(run.static_problem.case_name())
@@ -37,20 +44,25 @@ public:
           .add(solution.spacing)
           .add(solution.error_max)
           .add(solution.error_l2);
+      summary << "| " << configuration.label << " | " << solution.n_unknowns << " | "
+              << solution.spacing << " | " << solution.error_max << " | " << solution.error_l2
+              << " |\n";
 
       std::ostringstream line;
-      line << "static    " << configuration.label << " (" << configuration.method->description()
-           << "), " << run.static_problem.case_name() << ": max nodal error " << solution.error_max
+      line << configuration.label << " (" << configuration.method->description() << "), "
+           << run.static_problem.case_name() << ": max nodal error " << solution.error_max
            << ", L2 error " << solution.error_l2;
-      log.message(line.str());
+      log.step_done(line.str());
     }
-    return {{"static.csv", table.str()}};
+    StudyOutput output;
+    output.files = {{"static.csv", table.str()}};
+    output.summary = summary.str();
+    return output;
   }
 };
 } // namespace
 
 SPHFEM_REGISTER_STUDY(StaticStudy,
                       "static",
-                      "the static problem -EA u'' = f solved once per method; errors in "
-                      "static.csv")
+                      "the static problem -EA u'' = f solved once per method; errors in static.csv")
 } // namespace sphfem

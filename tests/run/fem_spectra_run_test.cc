@@ -81,7 +81,13 @@ TEST_F(FemSpectraRun, SpectrumCsvMatchesClosedForms)
   EXPECT_FALSE(record["git_revision"].get<std::string>().empty());
   EXPECT_FALSE(record["started"].get<std::string>().empty());
   EXPECT_TRUE(record["wall_time_seconds"].contains("spectrum/fem-p2/eigenvalues"));
-  EXPECT_EQ(record["files"], (nlohmann::json{"spectrum.csv", "parameters.prm", "run.json"}));
+  const auto expected_files =
+      gnuplot_installed()
+          ? nlohmann::json{"spectrum.csv", "spectrum-summary.csv", "spectrum.gp", "parameters.prm",
+                           "spectrum.svg", "spectrum.png",         "summary.md",  "run.json"}
+          : nlohmann::json{"spectrum.csv",   "spectrum-summary.csv", "spectrum.gp",
+                           "parameters.prm", "summary.md",           "run.json"};
+  EXPECT_EQ(record["files"], expected_files);
   EXPECT_NE(result.out.find("fem-p3"), std::string::npos) << "progress names each method";
 }
 

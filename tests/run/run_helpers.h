@@ -87,6 +87,12 @@ protected:
 
 inline const fs::path source_dir = SPHFEM_SOURCE_DIR;
 
+/// Plots are rendered only where gnuplot is installed (scripts/test installs it).
+inline bool gnuplot_installed()
+{
+  return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+}
+
 /// A CSV file as a header and rows of fields.
 struct Csv
 {

@@ -51,12 +51,14 @@ TEST(ParticleSet, PerturbedMovesInteriorParticlesWithinTheFractionReproducibly)
 
 TEST(ParticleSet, GradedSpacingGrowsGeometrically)
 {
-  const ParticleSet particles = ParticleSet::graded(21, 3.0, 1.1);
+  const ParticleSet particles = ParticleSet::graded(21, 3.0, 5.0);
   EXPECT_EQ(particles.position.back(), 3.0);
+  const auto spacing = [&](unsigned int j) {
+    return particles.position[j + 1] - particles.position[j];
+  };
   for (unsigned int j = 1; j + 1 < 21; ++j)
-    EXPECT_NEAR((particles.position[j + 1] - particles.position[j]) /
-                    (particles.position[j] - particles.position[j - 1]),
-                1.1, 1e-12);
+    EXPECT_NEAR(spacing(j) / spacing(j - 1), std::pow(5.0, 1.0 / 19), 1e-12);
+  EXPECT_NEAR(spacing(19) / spacing(0), 5.0, 1e-12) << "the last spacing over the first, at any N";
   EXPECT_NEAR(total_volume(particles), 3.0, 1e-14);
 }
 

@@ -12,10 +12,20 @@ namespace sphfem
 class RunLog
 {
 public:
-  RunLog(std::ostream& out, bool quiet);
+  RunLog(std::ostream& out, std::ostream& err, bool quiet);
+
+  /// One line on the error stream, even when quiet.
+  void warning(const std::string& line);
 
   /// One line of progress; nothing when quiet.
   void message(const std::string& line);
+
+  /// Starts counting the `total` steps of a study, for the estimate of the time left.
+  void begin(const std::string& study, unsigned int total);
+
+  /// One step of the study begun last is done: prints `line` with the step count, the
+  /// elapsed time and an estimate of the time left.
+  void step_done(const std::string& line);
 
   /// Times a stage for as long as the returned object lives; stages with the same name add up.
   dealii::TimerOutput::Scope stage(const std::string& name);
@@ -25,7 +35,12 @@ public:
 
 private:
   std::ostream& out;
+  std::ostream& err;
   bool quiet;
   dealii::TimerOutput timer;
+  std::string study;
+  unsigned int total_steps = 0;
+  unsigned int steps_done = 0;
+  dealii::Timer study_timer;
 };
 } // namespace sphfem

@@ -34,6 +34,7 @@ struct StaticProblem
 {
   std::string load = "sin(pi*x)";
   std::string exact_solution = "sin(pi*x)/pi^2";
+  std::string exact_derivative = "cos(pi*x)/pi";
   BoundaryDatum left;
   BoundaryDatum right;
 
@@ -43,6 +44,12 @@ struct StaticProblem
   /// f(x) and u(x) as deal.II functions; the expressions may use x, pi, L, EA and rho.
   std::unique_ptr<dealii::Function<1, double>> make_load(const Bar& bar) const;
   std::unique_ptr<dealii::Function<1, double>> make_exact_solution(const Bar& bar) const;
+  std::unique_ptr<dealii::Function<1, double>> make_exact_derivative(const Bar& bar) const;
+
+  /// The same load and exact solution with other end conditions, their values taken from the
+  /// exact solution (dirichlet) or its derivative (neumann, which must then be the derivative
+  /// of the exact solution: InputError otherwise).
+  StaticProblem with_case(BoundaryKind left, BoundaryKind right, const Bar& bar) const;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Throws InputError for an expression that does not parse or a problem without a

@@ -22,6 +22,17 @@ struct ResultFile
   std::string content;
 };
 
+/// What a study hands back: its files (tables and gnuplot scripts), which of them are
+/// scripts to render, and its section of summary.md.
+struct StudyOutput
+{
+  std::vector<ResultFile> files;
+  /// Names of the gnuplot scripts among `files`; each renders <name>.svg and <name>.png.
+  std::vector<std::string> plots;
+  /// Markdown, starting with a level-2 heading.
+  std::string summary;
+};
+
 /// What a user asks for with `set Study = ...`: runs every method configuration of the run
 /// on the bar and returns its tables. A study never asks which methods it holds.
 /// A study is one class with a static declare_parameters(ParameterHandler&) (its entries live
@@ -33,7 +44,7 @@ public:
 
   virtual void parse_parameters(dealii::ParameterHandler& prm) = 0;
 
-  virtual std::vector<ResultFile> run(const RunDescription& run, RunLog& log) const = 0;
+  virtual StudyOutput run(const RunDescription& run, RunLog& log) const = 0;
 };
 
 using StudyRegistry = Registry<Study>;

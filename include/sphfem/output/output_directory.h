@@ -2,12 +2,14 @@
 
 #include <sphfem/core/study.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace sphfem
 {
 struct RunDescription;
+class RunLog;
 
 /// Where a run's results go. The checks happen when it is constructed, before anything runs,
 /// and create nothing: a run that fails leaves no file behind and changes none.
@@ -18,11 +20,20 @@ public:
   /// results of a different parameter file and Overwrite is false.
   explicit OutputDirectory(const RunDescription& run);
 
-  /// Creates the directory and writes every file completely or not at all (temporary name,
-  /// then rename), in order; the last one marks the run as complete. When overwriting the
-  /// results of a different parameter file, the files its run.json lists and this run does
-  /// not write are removed, so that the directory describes one run only.
-  void write(const std::vector<ResultFile>& files) const;
+  /// Builds the files that describe the whole run (summary.md, run.json) from the names of
+  /// every other file, once the plots are rendered.
+  using Finalizer = std::function<std::vector<ResultFile>(const std::vector<std::string>& names)>;
+
+  /// Creates the directory and stages every file in a hidden subdirectory, renders the gnuplot
+  /// scripts `plots` there (a warning if gnuplot is missing or fails), adds what `finalize`
+  /// returns, and only then moves everything into place: a file is complete or absent, also
+  /// after an interrupt (which throws Interrupted). When overwriting the results of a
+  /// different parameter file, the files its run.json lists and this run does not write are
+  /// removed, so that the directory describes one run only.
+  void write(const std::vector<ResultFile>& files,
+             const std::vector<std::string>& plots,
+             const Finalizer& finalize,
+             RunLog& log) const;
 
   const std::string& path() const { return directory; }
 

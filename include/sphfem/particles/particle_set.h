@@ -26,8 +26,9 @@ struct ParticleSet
   /// most `fraction`, of the spacing (fixed `seed`); volumes from the midpoints.
   static ParticleSet perturbed(unsigned int n, double length, double fraction, unsigned int seed);
 
-  /// Spacing growing geometrically by `ratio` from left to right; volumes from the midpoints.
-  static ParticleSet graded(unsigned int n, double length, double ratio);
+  /// Spacing growing geometrically from left to right, the last spacing `last_over_first`
+  /// times the first (the same family at every n); volumes from the midpoints.
+  static ParticleSet graded(unsigned int n, double length, double last_over_first);
 
   /// Sets every smoothing length to `ratio` times the particle's local spacing.
   void set_smoothing_lengths(double ratio);

@@ -23,7 +23,7 @@ struct ParticleSettings
   std::string distribution = "uniform"; ///< uniform | perturbed | graded
   bool half_end_volumes = false;
   double perturbation = 0.3;
-  double grading_ratio = 1.02;
+  double grading_ratio = 4.0;
   unsigned int random_seed = 1;
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;

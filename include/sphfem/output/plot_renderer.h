@@ -1,0 +1,14 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace sphfem
+{
+/// Whether a gnuplot program is on the PATH.
+bool gnuplot_available();
+
+/// Runs `gnuplot <script>` in `directory`. Returns an empty string on success, or what went
+/// wrong (gnuplot's first error line). Sets the interrupt flag if gnuplot died of SIGINT.
+std::string render_plot(const std::string& directory, const std::string& script);
+} // namespace sphfem

@@ -1,0 +1,64 @@
+#include <sphfem/output/gnuplot_script.h>
+
+#include <sstream>
+
+namespace sphfem
+{
+GnuplotScript::GnuplotScript(std::string name, std::string title)
+  : script_name(std::move(name))
+  , title(std::move(title))
+{
+}
+
+GnuplotScript& GnuplotScript::set(const std::string& line)
+{
+  settings.push_back(line);
+  return *this;
+}
+
+GnuplotScript& GnuplotScript::curve(const std::string& data,
+                                    const std::string& using_columns,
+                                    const std::string& style,
+                                    const std::string& curve_title)
+{
+  curves.push_back("'" + data + "' using " + using_columns + " " + style + " title \"" +
+                   curve_title + "\"");
+  return *this;
+}
+
+GnuplotScript& GnuplotScript::function(const std::string& expression,
+                                       const std::string& style,
+                                       const std::string& curve_title)
+{
+  curves.push_back(expression + " " + style + " title \"" + curve_title + "\"");
+  return *this;
+}
+
+std::string
+GnuplotScript::rows_of(const std::string& method, const std::string& x, const std::string& y)
+{
+  return x + ":(strcol(1) eq \"" + method + "\" ? " + y + " : 1/0)";
+}
+
+std::string GnuplotScript::str() const
+{
+  std::ostringstream out;
+  out << "# Written by sphfem; restyle freely, then run: gnuplot " << file_name() << "\n"
+      << "set datafile separator comma\n"
+      << "set title \"" << title << "\" noenhanced\n"
+      << "set key outside right top noenhanced\n"
+      << "set grid\n"
+      << "set termoption noenhanced\n";
+  for (const auto& line : settings)
+    out << line << "\n";
+  out << "\nset terminal svg size 960,600 dynamic font \"sans,12\"\n"
+      << "set output '" << script_name << ".svg'\n"
+      << "plot \\\n";
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    out << "  " << curves[i] << (i + 1 < curves.size() ? ", \\\n" : "\n");
+  out << "\nset terminal pngcairo size 960,600 font \"sans,11\"\n"
+      << "set output '" << script_name << ".png'\n"
+      << "replot\n";
+  return out.str();
+}
+} // namespace sphfem

@@ -1,0 +1,179 @@
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/run_description.h>
+#include <sphfem/core/run_log.h>
+#include <sphfem/core/study.h>
+#include <sphfem/output/csv_table.h>
+#include <sphfem/output/gnuplot_script.h>
+#include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/studies/convergence_tools.h>
+#include <sphfem/studies/frequency_ratio_spectrum.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace sphfem
+{
+namespace
+{
+/// The `frequency-convergence` study: omega_h / omega of the first modes (identified by their
+/// shapes) for a list of resolutions, with rates, and how many unknowns per wavelength a
+/// method needs for 1% frequency error.
+class FrequencyConvergenceStudy : public Study
+{
+public:
+  static void declare_parameters(dealii::ParameterHandler& prm)
+  {
+    declare_resolutions(prm, "10, 20, 40, 80, 160, 320");
+    declare_entry(prm, "Modes", "4", dealii::Patterns::Integer(1),
+                  "How many of the lowest exact modes to follow.");
+  }
+
+  void parse_parameters(dealii::ParameterHandler& prm) override
+  {
+    resolutions = parse_resolutions(prm);
+    n_modes = prm.get_integer("Modes");
+  }
+
+  StudyOutput run(const RunDescription& run, RunLog& log) const override
+  {
+    CsvTable table({"method", "N", "h", "mode", "omega_ratio", "error", "rate"});
+    CsvTable accuracy({"method", "N", "h", "modes_within_1pct", "unknowns_per_wavelength_1pct"});
+    std::ostringstream summary;
+    summary
+        << "## Convergence of the frequencies\n\n"
+        << "Modes identified by their shapes (matched ordering); error = |omega_h / omega - 1|. "
+           "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
+           "which every mode is within 1% of exact, over the mean spacing L / N of the N unknowns, "
+           "at "
+           "the finest resolution: what a method needs to resolve a wave to 1%. Data: "
+           "[frequency-convergence.csv](frequency-convergence.csv), "
+           "[frequency-accuracy.csv](frequency-accuracy.csv).\n\n"
+        << "| method | finest N | error of mode 1 | rate of mode 1 | error of mode " << n_modes
+        << " | rate of mode " << n_modes
+        << " | unknowns per wavelength for 1% |\n|---|---|---|---|---|---|---|\n";
+    GnuplotScript plot("frequency-convergence",
+                       "Frequency error of modes 1 and " + std::to_string(n_modes) + " against h");
+    plot.set("set logscale xy")
+        .set("set format y \"%.0e\"")
+        .set("set xlabel \"h\"")
+        .set("set ylabel \"|omega_h / omega - 1|\"");
+    double anchor_h = 0.0, anchor_error = 0.0;
+    std::set<double> slopes = {1.0, 2.0};
+
+    log.begin("frequency-convergence", run.methods.size() * resolutions.size());
+    for (const auto& configuration : run.methods)
+    {
+      std::vector<double> h;
+      std::vector<unsigned int> n_unknowns;
+      std::vector<std::vector<double>> ratios(n_modes); // [mode][resolution]
+      double unknowns_per_wavelength = std::numeric_limits<double>::quiet_NaN();
+      for (const unsigned int n : resolutions)
+      {
+        const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
+          const auto timing = log.stage("frequency-convergence/" + configuration.label);
+          const DiscreteProblem problem = configuration.method->eigenproblem(run.bar, n);
+          return matched_frequency_ratio_spectrum(
+              run.bar, problem.coordinates, compute_eigenpairs(problem, true), ModeMatching());
+        });
+        h.push_back(run.bar.length / n);
+        n_unknowns.push_back(spectrum.n_modes());
+        // Physical modes come first, by exact mode number.
+        unsigned int within = 0;
+        for (const auto& mode : spectrum.modes)
+          if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
+            ++within;
+        for (unsigned int m = 1; m <= n_modes; ++m)
+        {
+          double ratio = std::numeric_limits<double>::quiet_NaN();
+          for (const auto& mode : spectrum.modes)
+            if (!mode.spurious && mode.n == m)
+              ratio = mode.omega_ratio;
+          ratios[m - 1].push_back(ratio);
+        }
+        // Unknowns per wavelength: the wavelength 2 pi / k over the mean spacing L / N.
+        unknowns_per_wavelength = within > 0 ? 2 * M_PI / run.bar.exact_wavenumber(within) *
+                                                   n_unknowns.back() / run.bar.length
+                                             : std::numeric_limits<double>::quiet_NaN();
+        accuracy.new_row()
+            .add(configuration.label)
+            .add(n_unknowns.back())
+            .add(h.back())
+            .add(within)
+            .add(unknowns_per_wavelength);
+        std::ostringstream line;
+        line << configuration.label << ", " << n_unknowns.back() << " modes: " << within
+             << " lowest within 1%, mode 1 error " << std::setprecision(3)
+             << std::abs(ratios[0].back() - 1.0);
+        log.step_done(line.str());
+      }
+
+      std::vector<std::vector<double>> rates;
+      for (unsigned int m = 0; m < n_modes; ++m)
+      {
+        std::vector<double> error;
+        for (const double ratio : ratios[m])
+          error.push_back(std::abs(ratio - 1.0));
+        rates.push_back(observed_rates(h, error));
+        for (std::size_t k = 0; k < h.size(); ++k)
+          table.new_row()
+              .add(configuration.label)
+              .add(n_unknowns[k])
+              .add(h[k])
+              .add(m + 1)
+              .add(ratios[m][k])
+              .add(error[k])
+              .add(rates[m][k]);
+        if (m == 0 && h.front() > anchor_h)
+        {
+          anchor_h = h.front();
+          anchor_error = error.front();
+        }
+      }
+      summary << std::setprecision(3) << "| " << configuration.label << " | " << n_unknowns.back()
+              << " | " << std::abs(ratios[0].back() - 1) << " | " << std::fixed
+              << std::setprecision(2) << rates[0].back() << " | " << std::defaultfloat
+              << std::setprecision(3) << std::abs(ratios[n_modes - 1].back() - 1) << " | "
+              << std::fixed << std::setprecision(2) << rates[n_modes - 1].back() << " | "
+              << std::setprecision(1) << unknowns_per_wavelength << " |\n"
+              << std::defaultfloat;
+
+      for (const unsigned int m : {1u, n_modes})
+      {
+        plot.curve("frequency-convergence.csv",
+                   "3:(strcol(1) eq \"" + configuration.label + "\" && $4 == " + std::to_string(m) +
+                       " ? $6 : 1/0)",
+                   m == 1 ? "with linespoints linewidth 2" : "with linespoints dashtype 2",
+                   configuration.label + ", mode " + std::to_string(m));
+        if (n_modes == 1)
+          break;
+      }
+      if (configuration.method->polynomial_degree() > 0)
+        slopes.insert(2.0 * configuration.method->polynomial_degree());
+    }
+    add_reference_slopes(plot, {slopes.begin(), slopes.end()}, anchor_h, anchor_error);
+
+    StudyOutput output;
+    output.files = {{"frequency-convergence.csv", table.str()},
+                    {"frequency-accuracy.csv", accuracy.str()},
+                    {plot.file_name(), plot.str()}};
+    output.plots = {plot.name()};
+    output.summary = summary.str();
+    return output;
+  }
+
+private:
+  std::vector<unsigned int> resolutions;
+  unsigned int n_modes = 4;
+};
+} // namespace
+
+SPHFEM_REGISTER_STUDY(FrequencyConvergenceStudy,
+                      "frequency-convergence",
+                      "omega_h/omega of the first modes for a list of resolutions, with rates and "
+                      "the unknowns per wavelength needed for 1% error")
+} // namespace sphfem
