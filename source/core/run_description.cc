@@ -160,7 +160,14 @@ RunDescription RunDescription::from_file(const std::string& filename)
     {
       StudyConfiguration study{name, StudyRegistry::find(name)->create()};
       prm.enter_subsection(study_subsection(name));
-      study.study->parse_parameters(prm);
+      try
+      {
+        study.study->parse_parameters(prm);
+      }
+      catch (const InputError& error)
+      {
+        throw InputError("subsection '" + study_subsection(name) + "': " + error.what());
+      }
       prm.leave_subsection();
       run.studies.push_back(std::move(study));
     }

@@ -1,0 +1,195 @@
+#include "run_helpers.h"
+
+#include <cmath>
+
+namespace sphfem::testing
+{
+namespace
+{
+/// Runs one of the project's parameter files in the test's working directory.
+class ParameterFileRun : public RunTest
+{
+protected:
+  fs::path run_file(const std::string& name)
+  {
+    const RunResult result =
+        sphfem("-q '" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return work / "output" / name;
+  }
+
+  /// Rows of `csv` whose columns have the given values.
+  static std::vector<std::size_t> rows_where(const Csv& csv,
+                                             const std::map<std::string, std::string>& values)
+  {
+    std::vector<std::size_t> rows;
+    for (std::size_t row = 0; row < csv.rows.size(); ++row)
+    {
+      bool all = true;
+      for (const auto& [column, value] : values)
+        all = all && csv.rows[row].at(column) == value;
+      if (all)
+        rows.push_back(row);
+    }
+    return rows;
+  }
+};
+
+const double pi = std::acos(-1.0);
+
+TEST_F(ParameterFileRun, SeedFigureTwoShowsSecondOrderForTheCorrectedVariants)
+{
+  const Csv csv = read_csv(run_file("seed-figure-2") / "convergence.csv");
+  for (const std::string method : {"mfpm-corrected", "mfpm-moment-corrected"})
+    for (const std::string case_name : {"dirichlet-dirichlet", "dirichlet-neumann"})
+    {
+      const auto rows = rows_where(csv, {{"method", method}, {"case", case_name}});
+      ASSERT_EQ(rows.size(), 9u) << method << ", " << case_name;
+      // The asymptotic range: every doubling from 40 intervals on.
+      for (std::size_t k = 3; k < rows.size(); ++k)
+        EXPECT_NEAR(csv.number(rows[k], "rate_max"), 2.0, 0.15)
+            << method << ", " << case_name << ", N = " << csv.rows[rows[k]].at("N");
+    }
+}
+
+TEST_F(ParameterFileRun, FemHigherOrderBranchesMatchFormulasSectionSix)
+{
+  const fs::path output = run_file("fem-higher-order");
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  const auto ratio = [&](const std::string& method, const unsigned int n) {
+    const auto rows = rows_where(spectrum, {{"method", method}, {"n", std::to_string(n)}});
+    EXPECT_EQ(rows.size(), 1u);
+    return spectrum.number(rows.at(0), "omega_ratio");
+  };
+  // p = 1: closed forms at theta = n pi / 240.
+  for (unsigned int n = 1; n <= 239; ++n)
+  {
+    const double theta = n * pi / 240;
+    EXPECT_NEAR(ratio("p1", n),
+                std::sqrt(6 * (1 - std::cos(theta)) / (2 + std::cos(theta))) / theta, 1e-10);
+    EXPECT_NEAR(ratio("p1-lumped", n), 2 * std::sin(theta / 2) / theta, 1e-10);
+  }
+  // p = 2: both branches on the dispersion relation, 120 elements.
+  for (unsigned int n = 1; n <= 239; ++n)
+  {
+    const double W2 = std::pow(ratio("p2", n) * n * pi / 120, 2);
+    const double m = n <= 120 ? n : 240.0 - n;
+    EXPECT_NEAR((3 * W2 * W2 - 104 * W2 + 240) / (W2 * W2 + 16 * W2 + 240), std::cos(m * pi / 120),
+                1e-8)
+        << n;
+  }
+  // The reference table at n/N = 0.25 and 0.5 (N = 240 here counts the modes plus one).
+  EXPECT_NEAR(ratio("p1", 60), 1.0259, 5e-4);
+  EXPECT_NEAR(ratio("p1", 120), 1.1027, 5e-4);
+  EXPECT_NEAR(ratio("p2", 60), 1.0038, 5e-4);
+  EXPECT_NEAR(ratio("p2", 120), 1.0066, 5e-4);
+  EXPECT_NEAR(ratio("p3", 60), 1.0007, 5e-4);
+  EXPECT_NEAR(ratio("p3", 120), 1.0263, 5e-4);
+  // The acoustic branch of every degree: consistent above, lumped below exact, up to the
+  // dense solver's round-off, of order eps lambda_max / lambda_n in omega_n^2.
+  for (unsigned int p = 1; p <= 4; ++p)
+    for (const std::string mass : {"", "-lumped"})
+    {
+      const std::string method = "p" + std::to_string(p) + mass;
+      double lambda_max = 0.0;
+      for (const auto row : rows_where(spectrum, {{"method", method}}))
+        lambda_max = std::max(lambda_max, spectrum.number(row, "lambda_re"));
+      for (unsigned int n = 1; n <= 240 / p / 2; ++n)
+      {
+        const double round_off = 100 * 2.2e-16 * lambda_max / std::pow(n * pi, 2);
+        if (mass.empty())
+          EXPECT_GT(ratio(method, n), 1.0 - round_off) << method << ", mode " << n;
+        else
+          EXPECT_LT(ratio(method, n), 1.0 + round_off) << method << ", mode " << n;
+      }
+    }
+
+  // Rate 2p for the two lowest modes, over the finest doubling whose errors stay clear of
+  // round-off (1e-11).
+  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
+  for (unsigned int p = 1; p <= 4; ++p)
+    for (const std::string mass : {"", "-lumped"})
+      for (const std::string mode : {"1", "2"})
+      {
+        const auto rows =
+            rows_where(frequencies, {{"method", "p" + std::to_string(p) + mass}, {"mode", mode}});
+        ASSERT_EQ(rows.size(), 3u);
+        std::size_t k = rows.size() - 1;
+        while (k > 1 && frequencies.number(rows[k], "error") < 1e-11)
+          --k;
+        EXPECT_NEAR(frequencies.number(rows[k], "rate"), 2.0 * p, 0.15)
+            << "p" << p << mass << ", mode " << mode;
+      }
+}
+
+TEST_F(ParameterFileRun, KernelStudyIsSecondOrderWithEveryKernel)
+{
+  const fs::path output = run_file("kernel-study");
+  const Csv consistency = read_csv(output / "consistency.csv");
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  for (const std::string kernel :
+       {"cubic-spline", "quintic-spline", "wendland-c2", "wendland-c4", "wendland-c6", "gaussian"})
+  {
+    const auto rows = rows_where(consistency, {{"method", kernel}});
+    ASSERT_EQ(rows.size(), 5u) << kernel;
+    for (std::size_t k = 2; k < rows.size(); ++k)
+      EXPECT_NEAR(consistency.number(rows[k], "rate_d2_max"), 2.0, 0.15) << kernel;
+    EXPECT_NEAR(spectrum.number(rows_where(spectrum, {{"method", kernel}, {"n", "1"}}).at(0),
+                                "omega_ratio"),
+                1.0, 1e-3)
+        << kernel;
+  }
+}
+
+TEST_F(ParameterFileRun, WiderSmoothingLengthLowersTheTopOfTheSpectrum)
+{
+  const fs::path output = run_file("smoothing-length-study");
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  const Csv consistency = read_csv(output / "consistency.csv");
+  double previous_ratio = 2.0, previous_error = 0.0;
+  for (const std::string h : {"h1.6", "h2", "h2.5", "h3", "h4"})
+  {
+    // n/N = 0.9 of 99 modes.
+    const double ratio =
+        spectrum.number(rows_where(spectrum, {{"method", h}, {"n", "89"}}).at(0), "omega_ratio");
+    EXPECT_LT(ratio, previous_ratio) << h;
+    previous_ratio = ratio;
+    const auto rows = rows_where(consistency, {{"method", h}});
+    EXPECT_NEAR(consistency.number(rows.back(), "rate_d2_max"), 2.0, 0.15) << h;
+    const double error = consistency.number(rows.back(), "error_d2_max");
+    EXPECT_GT(error, previous_error) << h << ": the constant grows with h";
+    previous_error = error;
+    EXPECT_NEAR(
+        spectrum.number(rows_where(spectrum, {{"method", h}, {"n", "1"}}).at(0), "omega_ratio"),
+        1.0, 1e-3);
+  }
+}
+
+TEST_F(ParameterFileRun, IrregularParticlesKeepSecondOrderOnlyWithTheThirdOrderCorrection)
+{
+  const fs::path output = run_file("irregular-particles");
+  const Csv consistency = read_csv(output / "consistency.csv");
+  const auto last_rate = [&](const Csv& csv, const std::map<std::string, std::string>& where,
+                             const std::string& column) {
+    return csv.number(rows_where(csv, where).back(), column);
+  };
+  EXPECT_NEAR(last_rate(consistency, {{"method", "corrected-perturbed"}}, "rate_d2_max"), 2.0,
+              0.15);
+  EXPECT_NEAR(last_rate(consistency, {{"method", "corrected-graded"}}, "rate_d2_max"), 2.0, 0.15);
+  EXPECT_NEAR(last_rate(consistency, {{"method", "mfpm-perturbed"}}, "rate_d2_max"), 1.0, 0.15);
+  const Csv convergence = read_csv(output / "convergence.csv");
+  for (const std::string case_name : {"dirichlet-dirichlet", "dirichlet-neumann"})
+  {
+    EXPECT_NEAR(last_rate(convergence, {{"method", "corrected-perturbed"}, {"case", case_name}},
+                          "rate_max"),
+                2.0, 0.15);
+    EXPECT_NEAR(
+        last_rate(convergence, {{"method", "corrected-graded"}, {"case", case_name}}, "rate_max"),
+        2.0, 0.15);
+    EXPECT_NEAR(
+        last_rate(convergence, {{"method", "fem-p1-perturbed"}, {"case", case_name}}, "rate_l2"),
+        2.0, 0.15);
+  }
+}
+} // namespace
+} // namespace sphfem::testing

@@ -1,0 +1,151 @@
+#include "run_helpers.h"
+
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+namespace sphfem::testing
+{
+namespace
+{
+using StudyOutputRun = RunTest;
+
+TEST_F(StudyOutputRun, PlotsAreValidSvgAndPng)
+{
+  if (!gnuplot_installed())
+    GTEST_SKIP() << "gnuplot is not installed: plots are not rendered";
+  const RunResult result =
+      sphfem("-q '" + (source_dir / "parameter-files/seed-figure-3.prm").string() + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const fs::path output = work / "output/seed-figure-3";
+
+  boost::property_tree::ptree svg;
+  ASSERT_NO_THROW(boost::property_tree::read_xml((output / "spectrum.svg").string(), svg));
+  EXPECT_EQ(svg.count("svg"), 1u) << "the root element is <svg>";
+  EXPECT_NE(read_text(output / "spectrum.svg").find("sph-iterated"), std::string::npos)
+      << "the legend";
+
+  const std::string png = read_text(output / "spectrum.png");
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  const auto big_endian = [&](std::size_t at) {
+    return (std::uint32_t(std::uint8_t(png[at])) << 24) |
+           (std::uint32_t(std::uint8_t(png[at + 1])) << 16) |
+           (std::uint32_t(std::uint8_t(png[at + 2])) << 8) |
+           std::uint32_t(std::uint8_t(png[at + 3]));
+  };
+  EXPECT_EQ(big_endian(16), 960u) << "width";
+  EXPECT_EQ(big_endian(20), 600u) << "height";
+
+  // summary.md links what was rendered; the script stays for restyling.
+  const std::string summary = read_text(output / "summary.md");
+  EXPECT_NE(summary.find("![spectrum](spectrum.svg)"), std::string::npos);
+  EXPECT_NE(summary.find("| sph-iterated | 99 |"), std::string::npos);
+  EXPECT_NE(read_text(output / "spectrum.gp").find("set output 'spectrum.png'"), std::string::npos);
+}
+
+TEST_F(StudyOutputRun, MatchedOrderingNamesSpuriousModes)
+{
+  write_text(
+      work / "matched.prm",
+      "set Output directory = results\n"
+      "set Methods = sph, fem\n"
+      "subsection Study spectrum\n  set Mode ordering = matched\nend\n"
+      "subsection Method sph\n  set Kind = sph-classical\n  set Number of particles = 41\nend\n"
+      "subsection Method fem\n  set Kind = fem\n  set Number of elements = 40\nend\n");
+  const RunResult result = sphfem("matched.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv csv = read_csv(work / "results/spectrum.csv");
+  EXPECT_EQ(csv.header, (std::vector<std::string>{"method", "n", "N", "n_over_N", "omega_ratio",
+                                                  "lambda_re", "lambda_im", "mac", "spurious"}));
+  std::map<std::string, std::set<std::string>> physical_numbers;
+  std::map<std::string, unsigned int> spurious;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+  {
+    const std::string method = csv.rows[row].at("method");
+    if (csv.rows[row].at("spurious") == "1")
+      ++spurious[method];
+    else
+      EXPECT_TRUE(physical_numbers[method].insert(csv.rows[row].at("n")).second)
+          << method << " row " << row;
+    // Zero-energy modes are spurious whatever their shape.
+    if (csv.number(row, "omega_ratio") < 0.1)
+      EXPECT_EQ(csv.rows[row].at("spurious"), "1") << method << " row " << row;
+  }
+  EXPECT_EQ(spurious["fem"], 0u);
+  EXPECT_EQ(physical_numbers["fem"].size(), 39u);
+  EXPECT_GE(spurious["sph"], 10u);
+  EXPECT_NE(result.out.find("spurious"), std::string::npos);
+  const Csv figures = read_csv(work / "results/spectrum-summary.csv");
+  EXPECT_EQ(figures.rows[0].at("spurious"), std::to_string(spurious["sph"]));
+  EXPECT_NEAR(figures.number(1, "dt_crit"), 2.0 / figures.number(1, "omega_max"), 1e-15);
+}
+
+TEST_F(StudyOutputRun, InterruptLeavesNoPartialResults)
+{
+  // Four dense spectra of 1500 particles: seconds of work.
+  std::string text = "set Output directory = results\nset Methods = a, b, c, d\n";
+  for (const std::string label : {"a", "b", "c", "d"})
+    text += "subsection Method " + label +
+            "\n  set Kind = sph-classical\n  set Number of particles = 1500\nend\n";
+  write_text(work / "long.prm", text);
+
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0)
+  {
+    if (chdir(work.c_str()) != 0)
+      _exit(99);
+    freopen("stdout.txt", "w", stdout);
+    freopen("stderr.txt", "w", stderr);
+    execl(SPHFEM_EXECUTABLE, SPHFEM_EXECUTABLE, "long.prm", static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(work / "stderr.txt");
+  EXPECT_NE(read_text(work / "stderr.txt").find("interrupted; nothing written"), std::string::npos);
+  EXPECT_FALSE(fs::exists(work / "results")) << "no directory, no CSV";
+}
+
+TEST_F(StudyOutputRun, StudyEntriesAreChecked)
+{
+  write_text(work / "decreasing.prm",
+             "set Methods = p1\nset Study = convergence\n"
+             "subsection Study convergence\n  set Resolutions = 10, 40, 20\nend\n"
+             "subsection Method p1\n  set Kind = fem\nend\n");
+  RunResult result = sphfem("decreasing.prm");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(
+      result.err.find(
+          "decreasing.prm: subsection 'Study convergence': entry 'Resolutions' = '10, 40, 20' must "
+          "increase strictly"),
+      std::string::npos)
+      << result.err;
+
+  write_text(work / "derivative.prm",
+             "set Methods = p1\nset Study = convergence\n"
+             "subsection Static problem\n  set Load = 2\n  set Exact solution = x*(1-x)\nend\n"
+             "subsection Study convergence\n  set Cases = dirichlet-neumann\nend\n"
+             "subsection Method p1\n  set Kind = fem\nend\n");
+  result = sphfem("derivative.prm");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(
+      result.err.find("case dirichlet-neumann: entry 'Static problem/Exact derivative' is not the "
+                      "derivative of 'Static problem/Exact solution'"),
+      std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(work / "output"));
+}
+} // namespace
+} // namespace sphfem::testing
