@@ -1,0 +1,35 @@
+#pragma once
+
+#include <sphfem/solvers/dense_eigensolver.h>
+
+#include <complex>
+
+namespace sphfem
+{
+struct DiscreteProblem;
+
+/// A pair whose normwise backward error ||A x - lambda B x|| / ((||A|| + |lambda| ||B||) ||x||)
+/// exceeds this is refused: ARPACK through deal.II checks its own error codes only in debug
+/// builds, so every pair is checked here.
+constexpr double maximum_arpack_backward_error = 1e-10;
+
+/// The `n` eigenpairs of A x = lambda B x nearest `shift`, by ARPACK in shift-invert mode
+/// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise) with A - shift B
+/// factorised by UMFPACK; sorted by increasing real part, eigenvectors included. `tolerance`
+/// is ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B. Throws when a pair's
+/// backward error exceeds `maximum_backward_error` (ARPACK did not converge).
+Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
+                             unsigned int n,
+                             double shift,
+                             double tolerance = 1e-12,
+                             double maximum_backward_error = maximum_arpack_backward_error);
+
+/// The eigenvalue of largest real part, to about 1e-7 relative, by the same solver shifted just
+/// above an upper bound of the spectrum (for dt_crit).
+std::complex<double> arpack_highest_eigenvalue(const DiscreteProblem& problem);
+
+/// An upper bound of |lambda|: ||A||_inf for B = identity; ||A||_inf over Gershgorin's lower
+/// bound of the smallest eigenvalue of B when that is positive; otherwise twice a power
+/// iteration's estimate.
+double eigenvalue_upper_bound(const DiscreteProblem& problem);
+} // namespace sphfem
