@@ -2,10 +2,13 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 
+#include <deal.II/base/exceptions.h>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace sphfem
@@ -18,8 +21,9 @@ double omega_ratio(const Bar& bar, const std::complex<double> lambda, const unsi
 }
 } // namespace
 
-FrequencyRatioSpectrum
-frequency_ratio_spectrum(const Bar& bar, const std::vector<std::complex<double>>& eigenvalues)
+FrequencyRatioSpectrum frequency_ratio_spectrum(const Bar& bar,
+                                                const std::vector<std::complex<double>>& eigenvalues,
+                                                const unsigned int total_modes)
 {
   FrequencyRatioSpectrum spectrum;
   std::size_t first = 0;
@@ -34,6 +38,7 @@ frequency_ratio_spectrum(const Bar& bar, const std::vector<std::complex<double>>
     const unsigned int n = i - first + 1;
     spectrum.modes.push_back({n, eigenvalues[i], omega_ratio(bar, eigenvalues[i], n)});
   }
+  spectrum.total_modes = total_modes > 0 ? total_modes : spectrum.modes.size();
   return spectrum;
 }
 
@@ -47,12 +52,37 @@ double exact_mode_shape(const Bar& bar, const unsigned int n, const double x)
 FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
                                                         const std::vector<double>& coordinates,
                                                         const Eigenpairs& eigenpairs,
-                                                        const ModeMatching& matching)
+                                                        const ModeMatching& matching,
+                                                        const unsigned int total_modes)
 {
   const unsigned int n_points = coordinates.size();
   const unsigned int n_computed = eigenpairs.values.size();
-  const unsigned int first_exact = bar.has_rigid_mode() ? 0 : 1;
-  const unsigned int n_modes = bar.has_rigid_mode() ? n_computed - 1 : n_computed;
+  const unsigned int n_total =
+    total_modes > 0 ? total_modes : (bar.has_rigid_mode() ? n_computed - 1 : n_computed);
+
+  // Candidate exact modes first_exact .. n_modes: all of them, or for a partial spectrum
+  // those from half to twice the wavenumbers found.
+  unsigned int first_exact = bar.has_rigid_mode() ? 0 : 1;
+  unsigned int n_modes = n_total;
+  if (n_computed < n_total)
+  {
+    double k_low = std::numeric_limits<double>::max(), k_high = 0.0;
+    for (const auto& lambda : eigenpairs.values)
+    {
+      const double k = std::sqrt(std::max(lambda.real(), 0.0));
+      k_low = std::min(k_low, k);
+      k_high = std::max(k_high, k);
+    }
+    const double k1 = bar.exact_wavenumber(1);
+    // n grows like k / k1 for every end condition (k_n = (n - 1/2) k1 / (1/2) with one free end).
+    const double per_mode = bar.exact_wavenumber(2) - k1;
+    first_exact = bar.has_rigid_mode() && k_low < k1 ? 0 : std::max(1.0, std::floor((0.5 * k_low - k1) / per_mode));
+    n_modes = std::min<double>(n_total, std::ceil((2.0 * k_high - k1) / per_mode) + 2 + n_computed);
+    AssertThrow(n_modes + 1 - first_exact <= 4000,
+                dealii::ExcMessage("matched ordering of a partial spectrum compares with at most 4000 exact modes; "
+                                   "these frequencies need " +
+                                   std::to_string(n_modes + 1 - first_exact) + ": use the dense solver"));
+  }
 
   // Unit columns: computed shapes phi_k and exact shapes psi_n (n = first_exact .. n_modes).
   Eigen::MatrixXcd phi(n_points, n_computed);
@@ -80,7 +110,7 @@ FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
 
   // The rigid mode is the computed mode most like a constant.
   int rigid = -1;
-  if (bar.has_rigid_mode())
+  if (bar.has_rigid_mode() && first_exact == 0)
   {
     Eigen::Index row;
     mac.col(0).maxCoeff(&row);
@@ -97,6 +127,7 @@ FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
   std::vector<bool> taken(n_modes + 1, false);
   if (rigid >= 0)
     taken[0] = true;
+  spectrum.total_modes = n_total;
   std::vector<SpectrumMode> physical, spurious;
   for (const unsigned int k : order)
   {
@@ -107,7 +138,7 @@ FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
     if (n == 0)
     {
       Eigen::Index column;
-      mac.row(k).tail(n_modes).maxCoeff(&column);
+      mac.row(k).tail(mac.cols() - 1).maxCoeff(&column);
       n = column + 1;
     }
     const std::complex<double> lambda = eigenpairs.values[k];

@@ -4,6 +4,8 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace sphfem
@@ -31,7 +34,8 @@ struct SpectrumFigures
   /// Stability limit of the central-difference scheme, 2 / omega_max.
   double critical_time_step() const { return 2.0 / omega_max; }
 
-  SpectrumFigures(const FrequencyRatioSpectrum& spectrum, const double wave_speed)
+  /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise).
+  SpectrumFigures(const FrequencyRatioSpectrum& spectrum, const double wave_speed, const double highest)
   {
     double largest = 0.0;
     unsigned int accurate_1 = 0, accurate_10 = 0;
@@ -45,7 +49,8 @@ struct SpectrumFigures
       accurate_1 += !mode.spurious && error <= 0.01;
       accurate_10 += !mode.spurious && error <= 0.1;
     }
-    omega_max = wave_speed * std::sqrt(largest);
+    omega_max = wave_speed * std::sqrt(std::isnan(highest) ? largest : highest);
+    // Of the modes computed: all of them, or those a partial solve returned.
     within_1_percent = double(accurate_1) / spectrum.n_modes();
     within_10_percent = double(accurate_10) / spectrum.n_modes();
   }
@@ -75,13 +80,34 @@ public:
         "matched ordering: a mode below this fraction of its exact frequency (less than its "
         "square of the exact strain energy), or with Re(lambda) < 0, is a spurious "
         "zero-energy mode.");
+    declare_entry(prm, "Eigen solver", "auto", dealii::Patterns::Selection("dense|arpack|auto"),
+                  "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
+                  "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
+                  "factorisation, and the highest one for dt_crit; auto: dense up to " +
+                    std::to_string(largest_dense_problem) + " unknowns, arpack above.");
+    declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
+                  "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
+                  "frequency'); modes not computed are absent from spectrum.csv.");
+    declare_entry(prm, "Target frequency", "0", dealii::Patterns::Double(0.0),
+                  "arpack: 0 for the lowest modes, or the angular frequency omega (rad/s) whose nearest "
+                  "modes are wanted; then the mode numbers come from the matched ordering.");
   }
+
+  /// The largest problem `auto` solves densely.
+  static constexpr unsigned int largest_dense_problem = 2500;
 
   void parse_parameters(dealii::ParameterHandler& prm) override
   {
     matched = prm.get("Mode ordering") == "matched";
     matching.minimum_mac = prm.get_double("Minimum MAC");
     matching.spurious_frequency_ratio = prm.get_double("Spurious frequency ratio");
+    solver = prm.get("Eigen solver");
+    n_wanted = prm.get_integer("Number of modes");
+    target_frequency = prm.get_double("Target frequency");
+    if (target_frequency > 0.0 && !matched)
+      throw InputError("entry 'Target frequency' = " + prm.get("Target frequency") +
+                       " needs 'Mode ordering = matched': the number of a mode found near a target is "
+                       "known only from its shape");
   }
 
   StudyOutput run(const RunDescription& run, RunLog& log) const override
@@ -91,16 +117,14 @@ public:
     if (matched)
       columns.insert(columns.end(), {"mac", "spurious"});
     CsvTable table(columns);
-    CsvTable figures_table({"method", "N", "omega_max", "dt_crit", "complex", "negative_real",
+    CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex", "negative_real",
                             "spurious", "within_1pct", "within_10pct"});
     std::ostringstream summary;
     summary
         << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
-        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of "
-           "the "
-           "central-difference scheme; the last two columns are the fractions of modes within 1% "
-           "and "
-           "10% of exact"
+        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of the "
+           "central-difference scheme; the last two columns are the fractions of the computed modes "
+           "within 1% and 10% of exact"
         << (matched ? ", spurious ones not counted"
                     : "; spurious modes are identified in the matched ordering only")
         << ". Data: [spectrum.csv](spectrum.csv), [spectrum-summary.csv](spectrum-summary.csv).\n\n"
@@ -116,19 +140,17 @@ public:
     for (const auto& configuration : run.methods)
     {
       const std::string stage = "spectrum/" + configuration.label;
-      const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
+      const Solved solved = for_configuration(run, configuration, [&] {
         const DiscreteProblem problem = [&] {
           const auto timing = log.stage(stage + "/assemble");
           return configuration.method->eigenproblem(run.bar, configuration.method->resolution());
         }();
         const auto timing = log.stage(stage + "/eigenvalues");
-        if (!matched)
-          return frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
-        return matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
-                                                compute_eigenpairs(problem, true), matching);
+        return solve(run, problem);
       });
+      const FrequencyRatioSpectrum& spectrum = solved.spectrum;
 
-      const unsigned int N = spectrum.n_modes();
+      const unsigned int N = spectrum.total_modes;
       for (const SpectrumMode& mode : spectrum.modes)
       {
         table.new_row()
@@ -143,10 +165,11 @@ public:
           table.add(mode.mac).add(static_cast<unsigned int>(mode.spurious));
       }
 
-      const SpectrumFigures figures(spectrum, run.bar.wave_speed());
+      const SpectrumFigures figures(spectrum, run.bar.wave_speed(), solved.highest);
       figures_table.new_row()
           .add(configuration.label)
           .add(N)
+          .add(spectrum.n_modes())
           .add(figures.omega_max)
           .add(figures.critical_time_step())
           .add(figures.complex)
@@ -157,7 +180,8 @@ public:
         figures_table.add(std::string());
       figures_table.add(figures.within_1_percent).add(figures.within_10_percent);
 
-      summary << std::setprecision(4) << "| " << configuration.label << " | " << N << " | "
+      summary << std::setprecision(4) << "| " << configuration.label << " | "
+              << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of " : std::string()) << N << " | "
               << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << figures.complex << " | " << figures.negative_real << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
@@ -170,8 +194,10 @@ public:
           "with lines linewidth 2", configuration.label);
 
       std::ostringstream line;
-      line << configuration.label << " (" << configuration.method->description() << "): " << N
-           << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step() << ", "
+      line << configuration.label << " (" << configuration.method->description() << "): ";
+      if (spectrum.n_modes() < N)
+        line << spectrum.n_modes() << " of ";
+      line << N << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step() << ", "
            << figures.complex / 2 << " complex pairs, " << figures.negative_real
            << " with Re(lambda) < 0";
       if (matched)
@@ -191,8 +217,43 @@ public:
   }
 
 private:
+  /// The modes of one configuration and, for a partial spectrum, its highest eigenvalue.
+  struct Solved
+  {
+    FrequencyRatioSpectrum spectrum;
+    double highest = std::numeric_limits<double>::quiet_NaN();
+  };
+
+  Solved solve(const RunDescription& run, const DiscreteProblem& problem) const
+  {
+    const bool partial = solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
+    Solved solved;
+    if (!partial)
+    {
+      solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
+                                                                   compute_eigenpairs(problem, true), matching)
+                                : frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
+      return solved;
+    }
+    // Below every eigenvalue of a stable method for the lowest modes (a free-free bar's rigid
+    // mode is then among them), at (omega / c)^2 for a target.
+    const double c = run.bar.wave_speed();
+    const double shift = target_frequency > 0.0 ? std::pow(target_frequency / c, 2)
+                                                : -0.5 * std::pow(run.bar.exact_wavenumber(1), 2);
+    const unsigned int total = problem.size() - (run.bar.has_rigid_mode() ? 1 : 0);
+    const unsigned int wanted = std::min(n_wanted + (run.bar.has_rigid_mode() ? 1 : 0), problem.size() - 3);
+    const Eigenpairs pairs = arpack_eigenpairs(problem, wanted, shift);
+    solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates, pairs, matching, total)
+                              : frequency_ratio_spectrum(run.bar, pairs.values, total);
+    solved.highest = arpack_highest_eigenvalue(problem).real();
+    return solved;
+  }
+
   bool matched = false;
   ModeMatching matching;
+  std::string solver = "auto";
+  unsigned int n_wanted = 20;
+  double target_frequency = 0.0;
 };
 } // namespace
 

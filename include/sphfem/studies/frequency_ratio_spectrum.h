@@ -25,6 +25,9 @@ struct SpectrumMode
 struct FrequencyRatioSpectrum
 {
   std::vector<SpectrumMode> modes;
+  /// How many modes the discretisation has (its unknowns, the rigid mode not counted); more
+  /// than modes.size() for a partial spectrum.
+  unsigned int total_modes = 0;
   /// Whether modes were matched to exact shapes (and `spurious` means anything).
   bool matched = false;
   /// A free-free bar's rigid-body mode: reported here, not in modes.
@@ -35,9 +38,11 @@ struct FrequencyRatioSpectrum
 };
 
 /// The seed's reading: mode n is the n-th eigenvalue in increasing real part (after the
-/// rigid mode of a free-free bar).
-FrequencyRatioSpectrum
-frequency_ratio_spectrum(const Bar& bar, const std::vector<std::complex<double>>& eigenvalues);
+/// rigid mode of a free-free bar). `eigenvalues` are all of them, or the lowest ones of a
+/// discretisation with `total_modes` modes (0: as many as eigenvalues, the rigid one aside).
+FrequencyRatioSpectrum frequency_ratio_spectrum(const Bar& bar,
+                                                const std::vector<std::complex<double>>& eigenvalues,
+                                                unsigned int total_modes = 0);
 
 /// How computed modes are told from spurious ones in the matched ordering.
 struct ModeMatching
@@ -59,9 +64,12 @@ double exact_mode_shape(const Bar& bar, unsigned int n, double x);
 /// at the unknowns' coordinates. When several modes pick the same exact mode, the one with
 /// the largest MAC keeps it. The others, those resembling no exact mode and the zero-energy
 /// ones are spurious: listed after the physical modes, in increasing Re(lambda), compared
-/// with the exact mode they resemble most.
+/// with the exact mode they resemble most. For a partial spectrum (fewer eigenpairs than
+/// `total_modes`, the discretisation's number of modes) the candidates are the exact modes
+/// from half to twice the frequencies found, at most 4000 of them.
 FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
                                                         const std::vector<double>& coordinates,
                                                         const Eigenpairs& eigenpairs,
-                                                        const ModeMatching& matching);
+                                                        const ModeMatching& matching,
+                                                        unsigned int total_modes = 0);
 } // namespace sphfem
