@@ -34,8 +34,77 @@ void check(const blas_int info, const char* routine)
                                            : " (an argument was invalid)")));
 }
 
+/// Whether B is diagonal (a lumped mass): then D^-1/2 A D^-1/2 y = lambda y is a standard
+/// symmetric problem with x = D^-1/2 y, which xSYEVR (MRRR) solves faster than xSYGV.
+bool has_diagonal_mass(const DiscreteProblem& problem)
+{
+  if (problem.has_identity_mass())
+    return true;
+  for (unsigned int i = 0; i < problem.size(); ++i)
+    for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
+      if (entry->column() != i && entry->value() != 0.0)
+        return false;
+  return true;
+}
+
+Eigenpairs scaled_symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+{
+  const blas_int n = problem.size();
+  std::vector<double> scale(n, 1.0);
+  if (!problem.has_identity_mass())
+    for (blas_int i = 0; i < n; ++i)
+    {
+      const double mass = problem.B.el(i, i);
+      AssertThrow(mass > 0.0, dealii::ExcMessage("a lumped mass entry is not positive"));
+      scale[i] = 1.0 / std::sqrt(mass);
+    }
+  std::vector<double> a(n * n, 0.0);
+  for (blas_int i = 0; i < n; ++i)
+    for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
+      a[entry->column() * n + i] = scale[i] * entry->value() * scale[entry->column()];
+
+  const char jobz = with_vectors ? 'V' : 'N', range = 'A', uplo = 'U';
+  const double unused_bound = 0.0, abstol = 0.0;
+  const blas_int unused_index = 0;
+  blas_int found = 0, info = 0, lwork = -1, liwork = -1, optimal_iwork = 0;
+  double optimal_work = 0.0;
+  std::vector<double> w(n), z(with_vectors ? n * n : 1);
+  std::vector<blas_int> support(2 * n);
+  const blas_int ldz = with_vectors ? n : 1;
+  dealii::syevr(&jobz, &range, &uplo, &n, a.data(), &n, &unused_bound, &unused_bound, &unused_index,
+                &unused_index, &abstol, &found, w.data(), z.data(), &ldz, support.data(),
+                &optimal_work, &lwork, &optimal_iwork, &liwork, &info);
+  check(info, "dsyevr (workspace query)");
+  lwork = static_cast<blas_int>(optimal_work);
+  liwork = optimal_iwork;
+  std::vector<double> work(lwork);
+  std::vector<blas_int> iwork(liwork);
+  dealii::syevr(&jobz, &range, &uplo, &n, a.data(), &n, &unused_bound, &unused_bound, &unused_index,
+                &unused_index, &abstol, &found, w.data(), z.data(), &ldz, support.data(),
+                work.data(), &lwork, iwork.data(), &liwork, &info);
+  check(info, "dsyevr");
+  AssertThrow(found == n, dealii::ExcMessage("dsyevr found " + std::to_string(found) + " of " +
+                                             std::to_string(n) + " eigenvalues"));
+
+  // xSYEVR returns the eigenvalues in ascending order.
+  Eigenpairs pairs;
+  pairs.values.assign(w.begin(), w.end());
+  if (with_vectors)
+    for (blas_int k = 0; k < n; ++k)
+    {
+      std::vector<std::complex<double>> x(n);
+      for (blas_int i = 0; i < n; ++i)
+        x[i] = scale[i] * z[k * n + i];
+      pairs.vectors.push_back(std::move(x));
+    }
+  return pairs;
+}
+
 Eigenpairs symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
 {
+  if (has_diagonal_mass(problem))
+    return scaled_symmetric_eigenpairs(problem, with_vectors);
+
   const blas_int n = problem.size();
   std::vector<double> a = dense(problem.A), b(n * n, 0.0);
   if (problem.has_identity_mass())

@@ -21,9 +21,10 @@ double omega_ratio(const Bar& bar, const std::complex<double> lambda, const unsi
 }
 } // namespace
 
-FrequencyRatioSpectrum frequency_ratio_spectrum(const Bar& bar,
-                                                const std::vector<std::complex<double>>& eigenvalues,
-                                                const unsigned int total_modes)
+FrequencyRatioSpectrum
+frequency_ratio_spectrum(const Bar& bar,
+                         const std::vector<std::complex<double>>& eigenvalues,
+                         const unsigned int total_modes)
 {
   FrequencyRatioSpectrum spectrum;
   std::size_t first = 0;
@@ -58,7 +59,7 @@ FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
   const unsigned int n_points = coordinates.size();
   const unsigned int n_computed = eigenpairs.values.size();
   const unsigned int n_total =
-    total_modes > 0 ? total_modes : (bar.has_rigid_mode() ? n_computed - 1 : n_computed);
+      total_modes > 0 ? total_modes : (bar.has_rigid_mode() ? n_computed - 1 : n_computed);
 
   // Candidate exact modes first_exact .. n_modes: all of them, or for a partial spectrum
   // those from half to twice the wavenumbers found.
@@ -76,12 +77,16 @@ FrequencyRatioSpectrum matched_frequency_ratio_spectrum(const Bar& bar,
     const double k1 = bar.exact_wavenumber(1);
     // n grows like k / k1 for every end condition (k_n = (n - 1/2) k1 / (1/2) with one free end).
     const double per_mode = bar.exact_wavenumber(2) - k1;
-    first_exact = bar.has_rigid_mode() && k_low < k1 ? 0 : std::max(1.0, std::floor((0.5 * k_low - k1) / per_mode));
+    first_exact = bar.has_rigid_mode() && k_low < k1
+                      ? 0
+                      : std::max(1.0, std::floor((0.5 * k_low - k1) / per_mode));
     n_modes = std::min<double>(n_total, std::ceil((2.0 * k_high - k1) / per_mode) + 2 + n_computed);
-    AssertThrow(n_modes + 1 - first_exact <= 4000,
-                dealii::ExcMessage("matched ordering of a partial spectrum compares with at most 4000 exact modes; "
-                                   "these frequencies need " +
-                                   std::to_string(n_modes + 1 - first_exact) + ": use the dense solver"));
+    AssertThrow(
+        n_modes + 1 - first_exact <= 4000,
+        dealii::ExcMessage(
+            "matched ordering of a partial spectrum compares with at most 4000 exact modes; "
+            "these frequencies need " +
+            std::to_string(n_modes + 1 - first_exact) + ": use the dense solver"));
   }
 
   // Unit columns: computed shapes phi_k and exact shapes psi_n (n = first_exact .. n_modes).

@@ -1,10 +1,10 @@
+#include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
-#include <sphfem/core/input_error.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
@@ -35,7 +35,9 @@ struct SpectrumFigures
   double critical_time_step() const { return 2.0 / omega_max; }
 
   /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise).
-  SpectrumFigures(const FrequencyRatioSpectrum& spectrum, const double wave_speed, const double highest)
+  SpectrumFigures(const FrequencyRatioSpectrum& spectrum,
+                  const double wave_speed,
+                  const double highest)
   {
     double largest = 0.0;
     unsigned int accurate_1 = 0, accurate_10 = 0;
@@ -80,17 +82,19 @@ public:
         "matched ordering: a mode below this fraction of its exact frequency (less than its "
         "square of the exact strain energy), or with Re(lambda) < 0, is a spurious "
         "zero-energy mode.");
-    declare_entry(prm, "Eigen solver", "auto", dealii::Patterns::Selection("dense|arpack|auto"),
-                  "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
-                  "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
-                  "factorisation, and the highest one for dt_crit; auto: dense up to " +
-                    std::to_string(largest_dense_problem) + " unknowns, arpack above.");
+    declare_entry(
+        prm, "Eigen solver", "auto", dealii::Patterns::Selection("dense|arpack|auto"),
+        "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
+        "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
+        "factorisation, and the highest one for dt_crit; auto: dense up to " +
+            std::to_string(largest_dense_problem) + " unknowns, arpack above.");
     declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
                   "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
                   "frequency'); modes not computed are absent from spectrum.csv.");
-    declare_entry(prm, "Target frequency", "0", dealii::Patterns::Double(0.0),
-                  "arpack: 0 for the lowest modes, or the angular frequency omega (rad/s) whose nearest "
-                  "modes are wanted; then the mode numbers come from the matched ordering.");
+    declare_entry(
+        prm, "Target frequency", "0", dealii::Patterns::Double(0.0),
+        "arpack: 0 for the lowest modes, or the angular frequency omega (rad/s) whose nearest "
+        "modes are wanted; then the mode numbers come from the matched ordering.");
   }
 
   /// The largest problem `auto` solves densely.
@@ -105,9 +109,10 @@ public:
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
     if (target_frequency > 0.0 && !matched)
-      throw InputError("entry 'Target frequency' = " + prm.get("Target frequency") +
-                       " needs 'Mode ordering = matched': the number of a mode found near a target is "
-                       "known only from its shape");
+      throw InputError(
+          "entry 'Target frequency' = " + prm.get("Target frequency") +
+          " needs 'Mode ordering = matched': the number of a mode found near a target is "
+          "known only from its shape");
   }
 
   StudyOutput run(const RunDescription& run, RunLog& log) const override
@@ -117,13 +122,15 @@ public:
     if (matched)
       columns.insert(columns.end(), {"mac", "spurious"});
     CsvTable table(columns);
-    CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex", "negative_real",
-                            "spurious", "within_1pct", "within_10pct"});
+    CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
+                            "negative_real", "spurious", "within_1pct", "within_10pct"});
     std::ostringstream summary;
     summary
         << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
-        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of the "
-           "central-difference scheme; the last two columns are the fractions of the computed modes "
+        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of "
+           "the "
+           "central-difference scheme; the last two columns are the fractions of the computed "
+           "modes "
            "within 1% and 10% of exact"
         << (matched ? ", spurious ones not counted"
                     : "; spurious modes are identified in the matched ordering only")
@@ -181,8 +188,9 @@ public:
       figures_table.add(figures.within_1_percent).add(figures.within_10_percent);
 
       summary << std::setprecision(4) << "| " << configuration.label << " | "
-              << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of " : std::string()) << N << " | "
-              << figures.omega_max << " | " << figures.critical_time_step() << " | "
+              << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
+                                         : std::string())
+              << N << " | " << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << figures.complex << " | " << figures.negative_real << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
@@ -197,8 +205,8 @@ public:
       line << configuration.label << " (" << configuration.method->description() << "): ";
       if (spectrum.n_modes() < N)
         line << spectrum.n_modes() << " of ";
-      line << N << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step() << ", "
-           << figures.complex / 2 << " complex pairs, " << figures.negative_real
+      line << N << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step()
+           << ", " << figures.complex / 2 << " complex pairs, " << figures.negative_real
            << " with Re(lambda) < 0";
       if (matched)
         line << ", " << figures.spurious << " spurious";
@@ -226,13 +234,15 @@ private:
 
   Solved solve(const RunDescription& run, const DiscreteProblem& problem) const
   {
-    const bool partial = solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
+    const bool partial =
+        solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
     Solved solved;
     if (!partial)
     {
-      solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
-                                                                   compute_eigenpairs(problem, true), matching)
-                                : frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
+      solved.spectrum =
+          matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
+                                                     compute_eigenpairs(problem, true), matching)
+                  : frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
       return solved;
     }
     // Below every eigenvalue of a stable method for the lowest modes (a free-free bar's rigid
@@ -241,9 +251,11 @@ private:
     const double shift = target_frequency > 0.0 ? std::pow(target_frequency / c, 2)
                                                 : -0.5 * std::pow(run.bar.exact_wavenumber(1), 2);
     const unsigned int total = problem.size() - (run.bar.has_rigid_mode() ? 1 : 0);
-    const unsigned int wanted = std::min(n_wanted + (run.bar.has_rigid_mode() ? 1 : 0), problem.size() - 3);
+    const unsigned int wanted =
+        std::min(n_wanted + (run.bar.has_rigid_mode() ? 1 : 0), problem.size() - 3);
     const Eigenpairs pairs = arpack_eigenpairs(problem, wanted, shift);
-    solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates, pairs, matching, total)
+    solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
+                                                                 pairs, matching, total)
                               : frequency_ratio_spectrum(run.bar, pairs.values, total);
     solved.highest = arpack_highest_eigenvalue(problem).real();
     return solved;

@@ -81,6 +81,11 @@ TEST_F(FemSpectraRun, SpectrumCsvMatchesClosedForms)
   EXPECT_FALSE(record["git_revision"].get<std::string>().empty());
   EXPECT_FALSE(record["started"].get<std::string>().empty());
   EXPECT_TRUE(record["wall_time_seconds"].contains("spectrum/fem-p2/eigenvalues"));
+  ASSERT_FALSE(record["blas_lapack"].empty()) << "the LAPACK in use is named";
+  bool lapack = false;
+  for (const auto& library : record["blas_lapack"])
+    lapack = lapack || library.get<std::string>().find("lapack") != std::string::npos;
+  EXPECT_TRUE(lapack) << record["blas_lapack"];
   const auto expected_files =
       gnuplot_installed()
           ? nlohmann::json{"spectrum.csv", "spectrum-summary.csv", "spectrum.gp", "parameters.prm",

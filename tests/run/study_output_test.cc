@@ -168,13 +168,14 @@ double linear_ratio(const double n, const double n_elements)
 
 TEST_F(PartialSpectrumRun, ArpackGivesTheLowestModesAndDtCritOfALargeBar)
 {
-  write_text(work / "large.prm", "set Output directory = results\n"
-                                 "set Methods = fem, corrected\n"
-                                 "subsection Study spectrum\n  set Eigen solver = arpack\n"
-                                 "  set Number of modes = 12\nend\n"
-                                 "subsection Method fem\n  set Kind = fem\n  set Number of elements = 20000\nend\n"
-                                 "subsection Method corrected\n  set Kind = mfpm-corrected\n"
-                                 "  set Number of particles = 20001\nend\n");
+  write_text(work / "large.prm",
+             "set Output directory = results\n"
+             "set Methods = fem, corrected\n"
+             "subsection Study spectrum\n  set Eigen solver = arpack\n"
+             "  set Number of modes = 12\nend\n"
+             "subsection Method fem\n  set Kind = fem\n  set Number of elements = 20000\nend\n"
+             "subsection Method corrected\n  set Kind = mfpm-corrected\n"
+             "  set Number of particles = 20001\nend\n");
   const RunResult result = sphfem("large.prm");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("12 of 19999 modes"), std::string::npos) << result.out;
@@ -186,25 +187,29 @@ TEST_F(PartialSpectrumRun, ArpackGivesTheLowestModesAndDtCritOfALargeBar)
     EXPECT_EQ(csv.number(row, "N"), 19999.0) << "N is still the number of modes";
     // A stiffness matrix of 20000 elements fixes lambda_n only to eps lambda_max, 1e-7 lambda_1.
     const double round_off = 2.2e-16 * 12 * std::pow(20000.0, 2) / std::pow((row + 1) * pi, 2);
-    EXPECT_NEAR(csv.number(row, "omega_ratio"), linear_ratio(row + 1, 20000), std::max(1e-9, round_off));
-    EXPECT_NEAR(csv.number(row + 12, "omega_ratio"), 1.0, 1e-6) << "the corrected particles' low modes";
+    EXPECT_NEAR(csv.number(row, "omega_ratio"), linear_ratio(row + 1, 20000),
+                std::max(1e-9, round_off));
+    EXPECT_NEAR(csv.number(row + 12, "omega_ratio"), 1.0, 1e-6)
+        << "the corrected particles' low modes";
   }
   const Csv figures = read_csv(work / "results/spectrum-summary.csv");
   EXPECT_EQ(figures.rows[0].at("computed"), "12");
   // omega_max of the consistent linear mesh: c sqrt(6 (1 - cos theta) / (2 + cos theta)) / h at
   // theta = 19999 pi / 20000.
-  EXPECT_NEAR(figures.number(0, "omega_max") / (linear_ratio(19999, 20000) * 19999 * pi), 1.0, 1e-7);
+  EXPECT_NEAR(figures.number(0, "omega_max") / (linear_ratio(19999, 20000) * 19999 * pi), 1.0,
+              1e-7);
   EXPECT_NEAR(figures.number(0, "dt_crit"), 2 / figures.number(0, "omega_max"), 1e-18);
 }
 
 TEST_F(PartialSpectrumRun, ModesNearATargetFrequencyAreNumberedByTheirShapes)
 {
-  write_text(work / "target.prm", "set Output directory = results\n"
-                                  "set Methods = fem\n"
-                                  "subsection Study spectrum\n  set Eigen solver = arpack\n"
-                                  "  set Mode ordering = matched\n  set Number of modes = 6\n"
-                                  "  set Target frequency = 1000\nend\n"
-                                  "subsection Method fem\n  set Kind = fem\n  set Number of elements = 5000\nend\n");
+  write_text(work / "target.prm",
+             "set Output directory = results\n"
+             "set Methods = fem\n"
+             "subsection Study spectrum\n  set Eigen solver = arpack\n"
+             "  set Mode ordering = matched\n  set Number of modes = 6\n"
+             "  set Target frequency = 1000\nend\n"
+             "subsection Method fem\n  set Kind = fem\n  set Number of elements = 5000\nend\n");
   const RunResult result = sphfem("target.prm");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const Csv csv = read_csv(work / "results/spectrum.csv");
@@ -224,8 +229,9 @@ TEST_F(PartialSpectrumRun, ModesNearATargetFrequencyAreNumberedByTheirShapes)
                                   "subsection Method fem\n  set Kind = fem\nend\n");
   const RunResult refused = sphfem("sorted.prm");
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.err.find("'Target frequency' = 1000 needs 'Mode ordering = matched'"), std::string::npos)
-    << refused.err;
+  EXPECT_NE(refused.err.find("'Target frequency' = 1000 needs 'Mode ordering = matched'"),
+            std::string::npos)
+      << refused.err;
 }
 } // namespace
 } // namespace sphfem::testing

@@ -16,9 +16,9 @@ struct Eigenpairs
   std::vector<std::vector<std::complex<double>>> vectors;
 };
 
-/// Every eigenpair from LAPACK through deal.II's wrappers: xSYGV when the problem is symmetric
-/// (B positive definite), xGEEV (complex eigenvalues kept) otherwise. A LAPACK failure is an
-/// error, not a warning.
+/// Every eigenpair from LAPACK through deal.II's wrappers: for a symmetric problem xSYEVR after
+/// diagonal scaling when B is diagonal (lumped mass), xSYGV otherwise; xGEEV (complex
+/// eigenvalues kept) for a non-symmetric one. A LAPACK failure is an error, not a warning.
 Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, bool with_vectors);
 
 /// The eigenvalues alone.

@@ -40,9 +40,10 @@ struct FrequencyRatioSpectrum
 /// The seed's reading: mode n is the n-th eigenvalue in increasing real part (after the
 /// rigid mode of a free-free bar). `eigenvalues` are all of them, or the lowest ones of a
 /// discretisation with `total_modes` modes (0: as many as eigenvalues, the rigid one aside).
-FrequencyRatioSpectrum frequency_ratio_spectrum(const Bar& bar,
-                                                const std::vector<std::complex<double>>& eigenvalues,
-                                                unsigned int total_modes = 0);
+FrequencyRatioSpectrum
+frequency_ratio_spectrum(const Bar& bar,
+                         const std::vector<std::complex<double>>& eigenvalues,
+                         unsigned int total_modes = 0);
 
 /// How computed modes are told from spurious ones in the matched ordering.
 struct ModeMatching
