@@ -71,5 +71,10 @@ add_executable(sphfem source/main.cc)
 target_link_libraries(sphfem sphfem-library)
 deal_ii_setup_target(sphfem)
 
+# Benchmarks print ratios against the libraries underneath, measured in the same process.
+add_executable(sphfem-bench source/sphfem_bench.cc)
+target_link_libraries(sphfem-bench sphfem-library)
+deal_ii_setup_target(sphfem-bench)
+
 enable_testing()
 add_subdirectory(tests)

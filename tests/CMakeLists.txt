@@ -16,6 +16,7 @@ target_link_libraries(sphfem-run-tests GTest::gtest_main nlohmann_json::nlohmann
 target_compile_features(sphfem-run-tests PRIVATE cxx_std_17)
 target_compile_definitions(sphfem-run-tests PRIVATE
   SPHFEM_EXECUTABLE="$<TARGET_FILE:sphfem>"
+  SPHFEM_BENCH_EXECUTABLE="$<TARGET_FILE:sphfem-bench>"
   SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(sphfem-run-tests sphfem)
+add_dependencies(sphfem-run-tests sphfem sphfem-bench)
 gtest_discover_tests(sphfem-run-tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "run/")

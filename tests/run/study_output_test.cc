@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <thread>
 
 namespace sphfem::testing
@@ -232,6 +233,35 @@ TEST_F(PartialSpectrumRun, ModesNearATargetFrequencyAreNumberedByTheirShapes)
   EXPECT_NE(refused.err.find("'Target frequency' = 1000 needs 'Mode ordering = matched'"),
             std::string::npos)
       << refused.err;
+}
+} // namespace
+} // namespace sphfem::testing
+
+namespace sphfem::testing
+{
+namespace
+{
+using BenchmarkRun = RunTest;
+
+TEST_F(BenchmarkRun, QuickRunWritesEveryBenchmark)
+{
+  // Not a timing test: the benchmark program runs and reports every benchmark it promises.
+  const std::string command = "cd '" + work.string() +
+                              "' && '" SPHFEM_BENCH_EXECUTABLE
+                              "' --quick --output quick.csv > out.txt 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(work / "out.txt");
+  const Csv csv = read_csv(work / "quick.csv");
+  EXPECT_EQ(csv.header,
+            (std::vector<std::string>{"benchmark", "method", "N", "seconds", "per_unit", "ratio"}));
+  std::map<std::string, std::set<std::string>> methods;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+    methods[csv.rows[row].at("benchmark")].insert(csv.rows[row].at("method"));
+  for (const std::string benchmark :
+       {"assembly", "assembly exponent", "dense spectrum", "arpack lowest 20", "convergence sweep"})
+    EXPECT_FALSE(methods[benchmark].empty()) << benchmark;
+  EXPECT_EQ(methods["assembly"].size(), 8u) << "every particle kind";
+  EXPECT_EQ(methods["convergence sweep"].size(), 9u) << "every method kind";
+  EXPECT_NE(read_text(work / "out.txt").find("ratio"), std::string::npos);
 }
 } // namespace
 } // namespace sphfem::testing
