@@ -16,6 +16,7 @@
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/mpi.h>
@@ -76,16 +77,6 @@ std::unique_ptr<Method> make_method(const std::string& kind,
   auto method = MethodRegistry::find(kind)->create();
   method->parse_parameters(prm);
   return method;
-}
-
-std::vector<double> dense_column_major(const dealii::SparseMatrix<double>& matrix)
-{
-  const std::size_t n = matrix.m();
-  std::vector<double> values(n * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      values[entry->column() * n + i] = entry->value();
-  return values;
 }
 
 /// The bare LAPACK call the harness makes for `problem`, on dense copies made beforehand.

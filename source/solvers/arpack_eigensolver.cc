@@ -1,6 +1,7 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/lac/arpack_solver.h>
 #include <deal.II/lac/identity_matrix.h>
@@ -47,22 +48,6 @@ void apply_mass(const DiscreteProblem& problem,
     dst = src;
   else
     problem.B.vmult(dst, src);
-}
-
-/// The largest row sum of |M| (the infinity norm); 1 for an empty M, the identity.
-double infinity_norm(const dealii::SparseMatrix<double>& matrix)
-{
-  if (matrix.empty())
-    return 1.0;
-  double norm = 0.0;
-  for (unsigned int i = 0; i < matrix.m(); ++i)
-  {
-    double row = 0.0;
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      row += std::abs(entry->value());
-    norm = std::max(norm, row);
-  }
-  return norm;
 }
 
 /// The normwise backward error ||A x - lambda B x|| / ((||A|| + |lambda| ||B||) ||x||) of the
@@ -181,21 +166,16 @@ Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
 double eigenvalue_upper_bound(const DiscreteProblem& problem)
 {
   const unsigned int n = problem.size();
-  double a_norm = 0.0, b_lower = std::numeric_limits<double>::max();
-  for (unsigned int i = 0; i < n; ++i)
-  {
-    double row = 0.0;
-    for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
-      row += std::abs(entry->value());
-    a_norm = std::max(a_norm, row);
-    if (!problem.has_identity_mass())
+  const double a_norm = infinity_norm(problem.A);
+  double b_lower = std::numeric_limits<double>::max();
+  if (!problem.has_identity_mass())
+    for (unsigned int i = 0; i < n; ++i)
     {
       double diagonal = 0.0, off_diagonal = 0.0;
       for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
         (entry->column() == i ? diagonal : off_diagonal) += std::abs(entry->value());
       b_lower = std::min(b_lower, diagonal - off_diagonal);
     }
-  }
   if (problem.has_identity_mass())
     return a_norm;
   if (b_lower > 0.0)

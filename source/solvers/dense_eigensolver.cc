@@ -1,5 +1,6 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/lac/lapack_templates.h>
@@ -13,17 +14,6 @@ namespace sphfem
 namespace
 {
 using blas_int = dealii::types::blas_int;
-
-/// Column-major dense copy of a sparse matrix.
-std::vector<double> dense(const dealii::SparseMatrix<double>& matrix)
-{
-  const std::size_t n = matrix.m();
-  std::vector<double> values(n * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      values[entry->column() * n + i] = entry->value();
-  return values;
-}
 
 void check(const blas_int info, const char* routine)
 {
@@ -106,12 +96,12 @@ Eigenpairs symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_
     return scaled_symmetric_eigenpairs(problem, with_vectors);
 
   const blas_int n = problem.size();
-  std::vector<double> a = dense(problem.A), b(n * n, 0.0);
+  std::vector<double> a = dense_column_major(problem.A), b(n * n, 0.0);
   if (problem.has_identity_mass())
     for (blas_int i = 0; i < n; ++i)
       b[i * n + i] = 1.0;
   else
-    b = dense(problem.B);
+    b = dense_column_major(problem.B);
 
   const blas_int itype = 1;
   const char jobz = with_vectors ? 'V' : 'N', uplo = 'U';
@@ -141,7 +131,7 @@ Eigenpairs general_eigenpairs(const DiscreteProblem& problem, const bool with_ve
   AssertThrow(problem.has_identity_mass(),
               dealii::ExcMessage("the general eigensolver takes B = identity only"));
   const blas_int n = problem.size();
-  std::vector<double> a = dense(problem.A), wr(n), wi(n), vr(with_vectors ? n * n : 1);
+  std::vector<double> a = dense_column_major(problem.A), wr(n), wi(n), vr(with_vectors ? n * n : 1);
   const char jobvl = 'N', jobvr = with_vectors ? 'V' : 'N';
   const blas_int one = 1, ldvr = with_vectors ? n : 1;
   blas_int lwork = -1, info = 0;

@@ -2,6 +2,7 @@
 
 #include <sphfem/core/method.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -39,15 +40,7 @@ void expect_agreement(const DiscreteProblem& problem,
   // Both solvers are backward stable: they fix an eigenvalue to about eps ||A|| absolutely.
   // Above that the agreement is 1e-9 relative; near-zero-energy modes of some kinds
   // (|lambda| of 1e-12 to 1e-5) are determined only to that round-off.
-  double a_norm = 0.0;
-  for (unsigned int i = 0; i < problem.size(); ++i)
-  {
-    double row = 0.0;
-    for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
-      row += std::abs(entry->value());
-    a_norm = std::max(a_norm, row);
-  }
-  const double round_off = 100 * std::numeric_limits<double>::epsilon() * a_norm;
+  const double round_off = 100 * std::numeric_limits<double>::epsilon() * infinity_norm(problem.A);
   const auto agree = [&](const std::complex<double> a, const std::complex<double> b) {
     return std::abs(a - b) <= std::max(1e-9 * std::abs(b), round_off);
   };
