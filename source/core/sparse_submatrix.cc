@@ -1,7 +1,7 @@
+#include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/core/sparse_submatrix.h>
 
 #include <deal.II/base/exceptions.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 namespace sphfem
 {
@@ -19,17 +19,11 @@ void extract_submatrix(const dealii::SparseMatrix<double>& matrix,
     new_index[kept[i]] = i;
   }
 
-  dealii::DynamicSparsityPattern dsp(kept.size(), kept.size());
+  SparseRowBuilder builder(kept.size(), kept.size());
   for (unsigned int i = 0; i < kept.size(); ++i)
     for (auto entry = matrix.begin(kept[i]); entry != matrix.end(kept[i]); ++entry)
       if (new_index[entry->column()] != dropped)
-        dsp.add(i, new_index[entry->column()]);
-  pattern.copy_from(dsp);
-
-  result.reinit(pattern);
-  for (unsigned int i = 0; i < kept.size(); ++i)
-    for (auto entry = matrix.begin(kept[i]); entry != matrix.end(kept[i]); ++entry)
-      if (new_index[entry->column()] != dropped)
-        result.set(i, new_index[entry->column()], entry->value());
+        builder.add(i, new_index[entry->column()], entry->value());
+  builder.build(pattern, result);
 }
 } // namespace sphfem
