@@ -1,5 +1,6 @@
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/one_line_message.h>
+#include <sphfem/core/parallel.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
 #include <sphfem/core/version.h>
@@ -9,8 +10,10 @@
 #include <sphfem/output/run_record.h>
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -112,7 +115,22 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
     const auto timing = log.stage("read parameters");
     return RunDescription::from_file(command_line.file);
   }();
-  const OutputDirectory output(description);
+  // The output directory is rank 0's; under MPI the other ranks learn whether it is usable.
+  std::optional<OutputDirectory> output;
+  std::string refusal;
+  if (parallel::is_root())
+    try
+    {
+      output.emplace(description);
+    }
+    catch (const InputError& error)
+    {
+      refusal = error.what();
+    }
+  if (parallel::n_ranks() > 1)
+    refusal = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, refusal, 0);
+  if (!refusal.empty())
+    throw InputError(refusal);
   log.message(std::string("sphfem ") + version + " (" + git_revision + "): " + command_line.file +
               ", " + std::to_string(description.methods.size()) + " method configurations, bar " +
               description.bar.end_conditions());
@@ -137,18 +155,24 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
     return std::vector<ResultFile>{{"summary.md", summary},
                                    {OutputDirectory::record_name, record.json()}};
   };
-  output.write(files, plots, finalize, log);
+  if (!parallel::is_root())
+    return 0;
+  output->write(files, plots, finalize, log);
 
   std::string written;
   for (const auto& name : record.files)
     written += (written.empty() ? "" : ", ") + name;
-  log.message("wrote " + output.path() + ": " + written);
+  log.message("wrote " + output->path() + ": " + written);
   return 0;
 }
 } // namespace
 
-int run_application(int argc, char** argv, std::ostream& out, std::ostream& err)
+int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& all_err)
 {
+  // Under MPI every rank computes and only rank 0 speaks.
+  std::ostream silent(nullptr);
+  std::ostream& out = parallel::is_root() ? all_out : silent;
+  std::ostream& err = parallel::is_root() ? all_err : silent;
   try
   {
     const CommandLine command_line = parse_command_line({argv + 1, argv + argc});

@@ -1,5 +1,6 @@
 #include <sphfem/core/sparse_submatrix.h>
 #include <sphfem/fem/finite_element_bar.h>
+#include <sphfem/solvers/sparse_direct_solver.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -233,9 +234,7 @@ StaticSolution FiniteElementBar::solve_static(const StaticProblem& problem) cons
   }
   dealii::MatrixTools::apply_boundary_values(prescribed, stiffness, solution, rhs);
 
-  dealii::SparseDirectUMFPACK direct_solver;
-  direct_solver.initialize(stiffness);
-  direct_solver.vmult(solution, rhs);
+  solution = solve_sparse_direct(stiffness, rhs);
 
   const auto exact = problem.make_exact_solution(fem.bar);
   StaticSolution result;

@@ -1,12 +1,16 @@
 #include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/parallel.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/lac/arpack_solver.h>
 #include <deal.II/lac/identity_matrix.h>
+#include <deal.II/lac/parpack_solver.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/vector.h>
 
 #include <algorithm>
@@ -76,6 +80,101 @@ double backward_error(const DiscreteProblem& problem,
   return residual /
          ((infinity_norm(problem.A) + std::abs(lambda) * infinity_norm(problem.B)) * x_norm);
 }
+/// A start vector that no mode is orthogonal to by symmetry.
+double start_component(const unsigned int i)
+{
+  return 1.0 + 0.1 * std::sin(1.3 * i);
+}
+
+/// deal.II's ArpackSolver with UMFPACK; returns ARPACK's eigenvectors as it stores them.
+std::vector<dealii::Vector<double>> serial_arpack(const DiscreteProblem& problem,
+                                                  const dealii::SparseMatrix<double>& shifted,
+                                                  const double shift,
+                                                  const unsigned int n_wanted,
+                                                  const unsigned int arnoldi_vectors,
+                                                  dealii::SolverControl& control,
+                                                  std::vector<std::complex<double>>& values)
+{
+  const unsigned int n = problem.size();
+  dealii::SparseDirectUMFPACK inverse;
+  inverse.initialize(shifted);
+  dealii::ArpackSolver::AdditionalData data(
+      arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric);
+  dealii::ArpackSolver solver(control, data);
+  solver.set_shift(shift);
+  std::vector<dealii::Vector<double>> vectors(n_wanted + 1, dealii::Vector<double>(n));
+  dealii::Vector<double> start(n);
+  for (unsigned int i = 0; i < n; ++i)
+    start[i] = start_component(i);
+  solver.set_initial_vector(start);
+  if (problem.has_identity_mass())
+    solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
+  else
+    solver.solve(problem.A, problem.B, inverse, values, vectors, n_wanted);
+  return vectors;
+}
+
+/// (A - shift B)^-1 for PArpackSolver, which wants vmult: Amesos through SolverDirect.
+class DistributedInverse
+{
+public:
+  explicit DistributedInverse(const dealii::TrilinosWrappers::SparseMatrix& matrix)
+    : solver(control)
+  {
+    solver.initialize(matrix);
+  }
+  void vmult(dealii::TrilinosWrappers::MPI::Vector& dst,
+             const dealii::TrilinosWrappers::MPI::Vector& src) const
+  {
+    solver.solve(dst, src);
+  }
+
+private:
+  dealii::SolverControl control;
+  mutable dealii::TrilinosWrappers::SolverDirect solver;
+};
+
+/// The same with the rows distributed over the ranks: Trilinos matrices, PArpackSolver and
+/// Amesos; the eigenvectors are gathered whole on every rank.
+std::vector<dealii::Vector<double>> parallel_arpack(const DiscreteProblem& problem,
+                                                    const dealii::SparseMatrix<double>& shifted,
+                                                    const double shift,
+                                                    const unsigned int n_wanted,
+                                                    const unsigned int arnoldi_vectors,
+                                                    dealii::SolverControl& control,
+                                                    std::vector<std::complex<double>>& values)
+{
+  const unsigned int n = problem.size();
+  const dealii::IndexSet owned = owned_rows(n);
+  dealii::TrilinosWrappers::SparseMatrix a, b, a_shifted;
+  distribute(problem.A, owned, a);
+  distribute(shifted, owned, a_shifted);
+  const DistributedInverse inverse(a_shifted);
+
+  using Vector = dealii::TrilinosWrappers::MPI::Vector;
+  typename dealii::PArpackSolver<Vector>::AdditionalData data(
+      arnoldi_vectors, dealii::PArpackSolver<Vector>::largest_magnitude, problem.symmetric);
+  dealii::PArpackSolver<Vector> solver(control, MPI_COMM_WORLD, data);
+  solver.reinit(owned);
+  solver.set_shift(shift);
+  Vector start(owned, MPI_COMM_WORLD);
+  for (const auto i : owned)
+    start[i] = start_component(i);
+  start.compress(dealii::VectorOperation::insert);
+  solver.set_initial_vector(start);
+  std::vector<Vector> distributed(n_wanted + 1, Vector(owned, MPI_COMM_WORLD));
+  if (problem.has_identity_mass())
+    solver.solve(a, dealii::IdentityMatrix(n), inverse, values, distributed, n_wanted);
+  else
+  {
+    distribute(problem.B, owned, b);
+    solver.solve(a, b, inverse, values, distributed, n_wanted);
+  }
+  std::vector<dealii::Vector<double>> vectors;
+  for (const auto& vector : distributed)
+    vectors.push_back(gather(vector));
+  return vectors;
+}
 } // namespace
 
 Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
@@ -93,28 +192,14 @@ Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
   dealii::SparsityPattern pattern;
   dealii::SparseMatrix<double> shifted;
   shifted_matrix(problem, shift, pattern, shifted);
-  dealii::SparseDirectUMFPACK inverse;
-  inverse.initialize(shifted);
-
   // ARPACK wants more than 2 n + 1 Arnoldi vectors; more of them converge faster.
   const unsigned int arnoldi_vectors = std::min(n - 1, std::max(2 * n_wanted + 2, n_wanted + 40));
   dealii::SolverControl control(std::max(1000u, 10 * n_wanted), tolerance);
-  dealii::ArpackSolver::AdditionalData data(
-      arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric);
-  dealii::ArpackSolver solver(control, data);
-  solver.set_shift(shift);
-
   std::vector<std::complex<double>> values(n_wanted);
-  std::vector<dealii::Vector<double>> vectors(n_wanted + 1, dealii::Vector<double>(n));
-  // A start vector that no mode is orthogonal to by symmetry.
-  dealii::Vector<double> start(n);
-  for (unsigned int i = 0; i < n; ++i)
-    start[i] = 1.0 + 0.1 * std::sin(1.3 * i);
-  solver.set_initial_vector(start);
-  if (problem.has_identity_mass())
-    solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
-  else
-    solver.solve(problem.A, problem.B, inverse, values, vectors, n_wanted);
+  const std::vector<dealii::Vector<double>> vectors =
+      parallel::n_ranks() == 1
+          ? serial_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values)
+          : parallel_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values);
 
   // Complex pairs store the real and imaginary parts of their first eigenvector in two
   // consecutive vectors; the second is the conjugate.

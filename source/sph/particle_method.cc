@@ -4,6 +4,7 @@
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/sparse_direct_solver.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/function.h>
@@ -235,9 +236,7 @@ StaticSolution ParticleMethod::solve_static(const Bar& bar,
   dealii::SparsityPattern pattern;
   dealii::SparseMatrix<double> matrix;
   system.build(pattern, matrix);
-  dealii::SparseDirectUMFPACK direct_solver;
-  direct_solver.initialize(matrix);
-  direct_solver.vmult(solution, rhs);
+  solution = solve_sparse_direct(matrix, rhs);
 
   StaticSolution result;
   result.coordinates = particles.position;
