@@ -47,16 +47,16 @@ std::string GnuplotScript::str() const
       << "set datafile separator comma\n"
       << "set title \"" << title << "\" noenhanced\n"
       << "set key outside right top noenhanced\n"
-      << "set grid\n"
-      << "set termoption noenhanced\n";
+      << "set grid\n";
   for (const auto& line : settings)
     out << line << "\n";
-  out << "\nset terminal svg size 960,600 dynamic font \"sans,12\"\n"
+  // Labels are plain text: method labels and omega_h carry underscores.
+  out << "\nset terminal svg size 960,600 dynamic noenhanced font \"sans,12\"\n"
       << "set output '" << script_name << ".svg'\n"
       << "plot \\\n";
   for (std::size_t i = 0; i < curves.size(); ++i)
     out << "  " << curves[i] << (i + 1 < curves.size() ? ", \\\n" : "\n");
-  out << "\nset terminal pngcairo size 960,600 font \"sans,11\"\n"
+  out << "\nset terminal pngcairo size 960,600 noenhanced font \"sans,11\"\n"
       << "set output '" << script_name << ".png'\n"
       << "replot\n";
   return out.str();
