@@ -67,18 +67,6 @@ double fitted_exponent(const std::vector<double>& n, const std::vector<double>& 
   return (m * sxy - sx * sy) / (m * sxx - sx * sx);
 }
 
-std::unique_ptr<Method> make_method(const std::string& kind,
-                                    const std::map<std::string, std::string>& entries = {})
-{
-  dealii::ParameterHandler prm;
-  MethodRegistry::find(kind)->declare_parameters(prm);
-  for (const auto& [name, value] : entries)
-    prm.set(name, value);
-  auto method = MethodRegistry::find(kind)->create();
-  method->parse_parameters(prm);
-  return method;
-}
-
 /// The bare LAPACK call the harness makes for `problem`, on dense copies made beforehand.
 std::function<void()> bare_lapack(const DiscreteProblem& problem, const std::string& driver)
 {
@@ -163,7 +151,7 @@ int main(int argc, char** argv)
   {
     if (name == "fem")
       continue;
-    const auto method = make_method(name);
+    const auto method = create_method(name);
     const auto& particles_method = dynamic_cast<const ParticleMethod&>(*method);
     std::vector<double> times;
     std::cout << "  " << std::setw(16) << std::left << name << std::right;
@@ -203,8 +191,8 @@ int main(int argc, char** argv)
   const std::vector<std::tuple<std::string, std::unique_ptr<Method>, std::string>> dense_cases =
       [] {
         std::vector<std::tuple<std::string, std::unique_ptr<Method>, std::string>> cases;
-        cases.emplace_back("fem-p1", make_method("fem"), "dsygv");
-        cases.emplace_back("mfpm-corrected", make_method("mfpm-corrected"), "dgeev");
+        cases.emplace_back("fem-p1", create_method("fem"), "dsygv");
+        cases.emplace_back("mfpm-corrected", create_method("mfpm-corrected"), "dgeev");
         return cases;
       }();
   for (const auto& [label, method, driver] : dense_cases)
@@ -233,7 +221,7 @@ int main(int argc, char** argv)
   std::cout << "\nARPACK, 20 lowest modes (assembly excluded):\n";
   for (const std::string kind : {"fem", "mfpm-corrected"})
   {
-    const auto method = make_method(kind);
+    const auto method = create_method(kind);
     std::vector<double> times;
     for (const double n : arpack_sizes)
     {
@@ -271,7 +259,7 @@ int main(int argc, char** argv)
   const StaticProblem seed;
   for (const auto& [name, kind] : MethodRegistry::entries())
   {
-    const auto method = make_method(name);
+    const auto method = create_method(name);
     const double t = seconds(
         [&] {
           for (const auto right : {BoundaryKind::dirichlet, BoundaryKind::neumann})

@@ -3,6 +3,7 @@
 #include <sphfem/core/study.h>
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
 
 namespace sphfem
 {
@@ -55,5 +56,19 @@ const typename Registry<Interface>::Entry* Registry<Interface>::find(const std::
 }
 
 template class Registry<Method>;
+
+std::unique_ptr<Method> create_method(const std::string& kind,
+                                      const std::map<std::string, std::string>& entries)
+{
+  const auto* entry = MethodRegistry::find(kind);
+  AssertThrow(entry != nullptr, dealii::ExcMessage("no method kind '" + kind + "'"));
+  dealii::ParameterHandler prm;
+  entry->declare_parameters(prm);
+  for (const auto& [name, value] : entries)
+    prm.set(name, value);
+  auto method = entry->create();
+  method->parse_parameters(prm);
+  return method;
+}
 template class Registry<Study>;
 } // namespace sphfem

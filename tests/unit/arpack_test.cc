@@ -86,11 +86,7 @@ TEST(Arpack, LowestModesOfEveryParticleKindAgreeWithTheDenseSolver)
   {
     if (name == "fem")
       continue;
-    dealii::ParameterHandler prm;
-    kind.declare_parameters(prm);
-    auto method = kind.create();
-    method->parse_parameters(prm);
-    expect_agreement(method->eigenproblem(bar, 400), lowest_shift(bar), 20, name);
+    expect_agreement(create_method(name)->eigenproblem(bar, 400), lowest_shift(bar), 20, name);
   }
 }
 
@@ -105,13 +101,7 @@ TEST(Arpack, HighestEigenvalueIsTheDenseSolversLargest)
           FiniteElementBar(bar, testing::fe_settings(p, mass, 400 / p)).eigenproblem());
   for (const auto& [name, kind] : MethodRegistry::entries())
     if (name != "fem")
-    {
-      dealii::ParameterHandler prm;
-      kind.declare_parameters(prm);
-      auto method = kind.create();
-      method->parse_parameters(prm);
-      problems.emplace_back(name, method->eigenproblem(bar, 400));
-    }
+      problems.emplace_back(name, create_method(name)->eigenproblem(bar, 400));
   for (const auto& [name, problem] : problems)
   {
     const auto dense = compute_all_eigenvalues(problem);

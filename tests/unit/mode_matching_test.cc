@@ -94,11 +94,7 @@ TEST(ModeMatching, FreeFreeRigidModeIsFoundByItsShape)
 
 TEST(ModeMatching, ClassicalSphZeroEnergyModesAreSpuriousAndPhysicalModesKeepTheirNumbers)
 {
-  dealii::ParameterHandler prm;
-  MethodRegistry::find("sph-classical")->declare_parameters(prm);
-  prm.set("Number of particles", "41");
-  const auto method = MethodRegistry::find("sph-classical")->create();
-  method->parse_parameters(prm);
+  const auto method = create_method("sph-classical", {{"Number of particles", "41"}});
   const Bar bar;
   const DiscreteProblem problem = method->eigenproblem(bar, method->resolution());
 

@@ -17,19 +17,6 @@ namespace
 {
 const double pi = std::acos(-1.0);
 
-/// A method of a registered kind with some entries set, as a parameter file would.
-std::unique_ptr<Method> make_method(const std::string& kind,
-                                    const std::map<std::string, std::string>& entries)
-{
-  dealii::ParameterHandler prm;
-  MethodRegistry::find(kind)->declare_parameters(prm);
-  for (const auto& [name, value] : entries)
-    prm.set(name, value);
-  auto method = MethodRegistry::find(kind)->create();
-  method->parse_parameters(prm);
-  return method;
-}
-
 Bar bar_with(const EndCondition left, const EndCondition right)
 {
   Bar bar;
@@ -58,7 +45,7 @@ TEST_P(CorrectedStatic, NodalMaxErrorConvergesAtRateTwo)
     std::vector<double> errors;
     const std::vector<unsigned int> intervals = {20, 40, 80, 160};
     for (const unsigned int n : intervals)
-      errors.push_back(make_method("mfpm-corrected", {{"Construction", GetParam()}})
+      errors.push_back(create_method("mfpm-corrected", {{"Construction", GetParam()}})
                            ->solve_static(Bar(), seed_problem(right), n)
                            .error_max);
     for (std::size_t k = 1; k < errors.size(); ++k)
@@ -77,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(,
 
 TEST(ParticleSpectrum, EndConditionsFixTheNumberOfModes)
 {
-  const auto method = make_method("mfpm-corrected", {{"Number of particles", "41"}});
+  const auto method = create_method("mfpm-corrected", {{"Number of particles", "41"}});
   const auto modes = [&](const Bar& bar) {
     return frequency_ratio_spectrum(
         bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
@@ -103,7 +90,7 @@ TEST(ParticleSpectrum, LowModesConvergeOnEveryEndCondition)
     for (const unsigned int n : {41u, 81u, 161u})
     {
       const auto method =
-          make_method("mfpm-corrected", {{"Number of particles", std::to_string(n)}});
+          create_method("mfpm-corrected", {{"Number of particles", std::to_string(n)}});
       const auto spectrum = frequency_ratio_spectrum(
           bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
       errors.push_back(std::abs(spectrum.modes[1].omega_ratio - 1.0));
@@ -116,7 +103,7 @@ TEST(ParticleSpectrum, LowModesConvergeOnEveryEndCondition)
 
 TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
 {
-  const auto method = make_method(
+  const auto method = create_method(
       "mfpm-corrected", {{"Number of particles", "41"}, {"Smoothing length ratio", "1.2"}});
   try
   {
@@ -135,8 +122,8 @@ TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
     for (const double ratio : {suggested - 0.05, suggested})
     {
       const auto retry =
-          make_method("mfpm-corrected", {{"Number of particles", "41"},
-                                         {"Smoothing length ratio", std::to_string(ratio)}});
+          create_method("mfpm-corrected", {{"Number of particles", "41"},
+                                           {"Smoothing length ratio", std::to_string(ratio)}});
       if (ratio == suggested)
         EXPECT_NO_THROW(retry->eigenproblem(Bar(), retry->resolution()));
       else

@@ -4,6 +4,8 @@
 #include <sphfem/core/registry.h>
 #include <sphfem/core/static_problem.h>
 
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,11 @@ public:
 
 using MethodRegistry = Registry<Method>;
 extern template class Registry<Method>;
+
+/// A method of the registered `kind` with its defaults and `entries` set, as its subsection of
+/// a parameter file would configure it (for programs and tests that build methods directly).
+std::unique_ptr<Method> create_method(const std::string& kind,
+                                      const std::map<std::string, std::string>& entries = {});
 } // namespace sphfem
 
 /// The one line that makes a method kind selectable by `set Kind = name`.
