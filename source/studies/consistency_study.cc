@@ -84,13 +84,9 @@ public:
         << "| method | finest N | D1 max | D1 interior | D2 max | D2 interior | rate D1 | rate D1 "
            "int. | rate D2 | "
            "rate D2 int. |\n|---|---|---|---|---|---|---|---|---|---|\n";
-    GnuplotScript plot("consistency", "Second derivative of " + function + ": max error against h");
-    plot.set("set logscale xy")
-        .set("set format y \"%.0e\"")
-        .set("set xlabel \"h\"")
-        .set("set ylabel \"max error\"");
-    double anchor_h = 0.0, anchor_error = 0.0;
-    std::set<double> slopes = {1.0, 2.0};
+    GnuplotScript plot = log_log_error_plot(
+        "consistency", "Second derivative of " + function + ": max error against h", "max error");
+    ReferenceSlopes slopes;
 
     log.begin("operator-consistency", run.methods.size() * resolutions.size());
     for (const auto& configuration : run.methods)
@@ -166,15 +162,10 @@ public:
       plot.curve("consistency.csv", GnuplotScript::rows_of(configuration.label, "3", "$7"),
                  "with linespoints dashtype 2", configuration.label + ", interior");
       if (configuration.method->polynomial_degree() > 0)
-        slopes.insert(configuration.method->polynomial_degree() - 1.0);
-      if (h.front() > anchor_h)
-      {
-        anchor_h = h.front();
-        anchor_error = d2.front();
-      }
+        slopes.add(configuration.method->polynomial_degree() - 1.0);
+      slopes.anchor_at(h.front(), d2.front());
     }
-    slopes.erase(0.0);
-    add_reference_slopes(plot, {slopes.begin(), slopes.end()}, anchor_h, anchor_error);
+    slopes.draw(plot);
 
     StudyOutput output;
     output.files = {{"consistency.csv", table.str()}, {plot.file_name(), plot.str()}};

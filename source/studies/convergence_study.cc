@@ -66,13 +66,9 @@ public:
             << "| method | case | finest N | max error | L2 error | rate (max) | rate (L2) |\n"
             << "|---|---|---|---|---|---|---|\n";
 
-    GnuplotScript plot("convergence", "Static problem: max nodal error against h");
-    plot.set("set logscale xy")
-        .set("set format y \"%.0e\"")
-        .set("set xlabel \"h\"")
-        .set("set ylabel \"max error\"");
-    double anchor_h = 0.0, anchor_error = 0.0;
-    std::set<double> slopes = {1.0, 2.0};
+    GnuplotScript plot =
+        log_log_error_plot("convergence", "Static problem: max nodal error against h", "max error");
+    ReferenceSlopes slopes;
 
     log.begin("convergence", run.methods.size() * cases.size() * resolutions.size());
     for (const auto& configuration : run.methods)
@@ -144,14 +140,10 @@ public:
                        case_name + "\" ? $5 : 1/0)",
                    "with linespoints linewidth 2", configuration.label + ", " + case_name);
         if (configuration.method->polynomial_degree() > 0)
-          slopes.insert(configuration.method->polynomial_degree() + 1.0);
-        if (h.front() > anchor_h)
-        {
-          anchor_h = h.front();
-          anchor_error = error_max.front();
-        }
+          slopes.add(configuration.method->polynomial_degree() + 1.0);
+        slopes.anchor_at(h.front(), error_max.front());
       }
-    add_reference_slopes(plot, {slopes.begin(), slopes.end()}, anchor_h, anchor_error);
+    slopes.draw(plot);
 
     StudyOutput output;
     output.files = {{"convergence.csv", table.str()},

@@ -46,15 +46,38 @@ std::vector<double> observed_rates(const std::vector<double>& h, const std::vect
   return rates;
 }
 
-void add_reference_slopes(GnuplotScript& plot,
-                          const std::vector<double>& slopes,
-                          const double h_anchor,
-                          const double e_anchor)
+GnuplotScript
+log_log_error_plot(const std::string& name, const std::string& title, const std::string& ylabel)
+{
+  GnuplotScript plot(name, title);
+  plot.set("set logscale xy")
+      .set("set format y \"%.0e\"")
+      .set("set xlabel \"h\"")
+      .set("set ylabel \"" + ylabel + "\"");
+  return plot;
+}
+
+void ReferenceSlopes::add(const double slope)
+{
+  if (slope > 0.0)
+    slopes.insert(slope);
+}
+
+void ReferenceSlopes::anchor_at(const double h, const double error)
+{
+  if (h > anchor_h)
+  {
+    anchor_h = h;
+    anchor_error = error;
+  }
+}
+
+void ReferenceSlopes::draw(GnuplotScript& plot) const
 {
   for (const double slope : slopes)
   {
     std::ostringstream expression, title;
-    expression << std::setprecision(17) << e_anchor << " * (x / " << h_anchor << ")**" << slope;
+    expression << std::setprecision(17) << anchor_error << " * (x / " << anchor_h << ")**" << slope;
     title << "slope " << slope;
     plot.function(expression.str(), "with lines dashtype 3 linecolor rgb \"gray40\"", title.str());
   }

@@ -56,14 +56,11 @@ public:
         << "| method | finest N | error of mode 1 | rate of mode 1 | error of mode " << n_modes
         << " | rate of mode " << n_modes
         << " | unknowns per wavelength for 1% |\n|---|---|---|---|---|---|---|\n";
-    GnuplotScript plot("frequency-convergence",
-                       "Frequency error of modes 1 and " + std::to_string(n_modes) + " against h");
-    plot.set("set logscale xy")
-        .set("set format y \"%.0e\"")
-        .set("set xlabel \"h\"")
-        .set("set ylabel \"|omega_h / omega - 1|\"");
-    double anchor_h = 0.0, anchor_error = 0.0;
-    std::set<double> slopes = {1.0, 2.0};
+    GnuplotScript plot = log_log_error_plot("frequency-convergence",
+                                            "Frequency error of modes 1 and " +
+                                                std::to_string(n_modes) + " against h",
+                                            "|omega_h / omega - 1|");
+    ReferenceSlopes slopes;
 
     log.begin("frequency-convergence", run.methods.size() * resolutions.size());
     for (const auto& configuration : run.methods)
@@ -128,11 +125,8 @@ public:
               .add(ratios[m][k])
               .add(error[k])
               .add(rates[m][k]);
-        if (m == 0 && h.front() > anchor_h)
-        {
-          anchor_h = h.front();
-          anchor_error = error.front();
-        }
+        if (m == 0)
+          slopes.anchor_at(h.front(), error.front());
       }
       summary << std::setprecision(3) << "| " << configuration.label << " | " << n_unknowns.back()
               << " | " << std::abs(ratios[0].back() - 1) << " | " << std::fixed
@@ -153,9 +147,9 @@ public:
           break;
       }
       if (configuration.method->polynomial_degree() > 0)
-        slopes.insert(2.0 * configuration.method->polynomial_degree());
+        slopes.add(2.0 * configuration.method->polynomial_degree());
     }
-    add_reference_slopes(plot, {slopes.begin(), slopes.end()}, anchor_h, anchor_error);
+    slopes.draw(plot);
 
     StudyOutput output;
     output.files = {{"frequency-convergence.csv", table.str()},
