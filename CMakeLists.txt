@@ -55,7 +55,9 @@ add_custom_target(sphfem-revision
   BYPRODUCTS ${SPHFEM_REVISION_SOURCE}
   COMMENT "Recording the sphfem version and git revision")
 
+# The library is everything under source/ but the applications in source/apps/.
 file(GLOB_RECURSE SPHFEM_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/source/*/*.cc")
+list(FILTER SPHFEM_SOURCES EXCLUDE REGEX "/source/apps/")
 
 # Shared, so that every method kind's self-registration is linked into every program.
 add_library(sphfem-library SHARED ${SPHFEM_SOURCES} ${SPHFEM_REVISION_SOURCE})
@@ -67,12 +69,12 @@ target_link_libraries(sphfem-library Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_features(sphfem-library PUBLIC cxx_std_17)
 deal_ii_setup_target(sphfem-library)
 
-add_executable(sphfem source/main.cc)
+add_executable(sphfem source/apps/main.cc)
 target_link_libraries(sphfem sphfem-library)
 deal_ii_setup_target(sphfem)
 
 # Benchmarks print ratios against the libraries underneath, measured in the same process.
-add_executable(sphfem-bench source/sphfem_bench.cc)
+add_executable(sphfem-bench source/apps/sphfem_bench.cc)
 target_link_libraries(sphfem-bench sphfem-library)
 deal_ii_setup_target(sphfem-bench)
 

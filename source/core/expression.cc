@@ -1,10 +1,11 @@
-#include <sphfem/core/bar.h>
+#include <sphfem/core/domain.h>
 #include <sphfem/core/expression.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/one_line_message.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
+#include <deal.II/base/utilities.h>
 
 #include <cmath>
 #include <iostream>
@@ -30,26 +31,62 @@ private:
   std::streambuf* saved;
 };
 
+template <int dim>
+std::string variables()
+{
+  return dim == 1 ? "x" : dim == 2 ? "x,y" : "x,y,z";
+}
+
+template <int dim>
+std::string variable_list()
+{
+  return dim == 1 ? "x" : dim == 2 ? "x, y" : "x, y, z";
+}
+
+/// Where an expression is first evaluated: the middle of the bar in 1D, a point inside the
+/// domain otherwise.
+template <int dim>
+dealii::Point<dim> probe_point(const Domain<dim>& domain)
+{
+  if (dim == 1)
+    return dealii::Point<dim>::unit_vector(0) * (0.5 * domain.edge_lengths[0]);
+  return domain.sample_points().front();
+}
 } // namespace
 
-std::unique_ptr<dealii::Function<1, double>>
-parse_expression(const std::string& expression, const Bar& bar, const std::string& entry)
-
+template <int dim>
+std::unique_ptr<dealii::Function<dim, double>> parse_expression(const std::string& expression,
+                                                                const Domain<dim>& domain,
+                                                                const std::string& entry,
+                                                                const unsigned int n_components)
 {
-  const std::map<std::string, double> constants = {{"pi", dealii::numbers::PI},
-                                                   {"L", bar.length},
-                                                   {"EA", bar.axial_stiffness},
-                                                   {"rho", bar.linear_density}};
-  auto function = std::make_unique<dealii::FunctionParser<1>>();
+  std::string constants_list;
+  for (const auto& [name, value] : domain.expression_constants())
+    constants_list += ", " + name;
+  const std::string allowed =
+      "allowed: muparser syntax with " + variable_list<dim>() + constants_list +
+      (n_components > 1 ? "; " + std::to_string(n_components) + " expressions separated by ';'"
+                        : std::string());
+  const auto parts = dealii::Utilities::split_string_list(expression, ';');
+  if (parts.size() != n_components)
+    throw InputError("entry '" + entry + "' = '" + expression + "' has " +
+                     std::to_string(parts.size()) + " expressions, not " +
+                     std::to_string(n_components) + " (" + allowed + ")");
+
+  auto function = std::make_unique<dealii::FunctionParser<dim>>(n_components);
   std::string problem;
   try
   {
     const QuietStandardError quiet;
-    function->initialize("x", expression, constants);
+    function->initialize(variables<dim>(), expression, domain.expression_constants());
     // muparser reports some mistakes (an unknown name, a missing operand) only on evaluation.
-    const double value = function->value(dealii::Point<1>(0.5 * bar.length));
-    if (!std::isfinite(value))
-      problem = "evaluates to " + std::to_string(value) + " at x = L/2";
+    for (unsigned int component = 0; component < n_components; ++component)
+    {
+      const double value = function->value(probe_point(domain), component);
+      if (!std::isfinite(value))
+        problem = "evaluates to " + std::to_string(value) +
+                  (dim == 1 ? std::string(" at x = L/2") : std::string(" inside the domain"));
+    }
   }
   catch (const dealii::ExceptionBase& error)
   {
@@ -60,34 +97,82 @@ parse_expression(const std::string& expression, const Bar& bar, const std::strin
       problem = problem.substr(problem.find(said) + said.size());
   }
   if (!problem.empty())
-    throw InputError("entry '" + entry + "' = '" + expression +
-                     "' is not a function of x (allowed: muparser syntax with x, pi, L, EA, "
-                     "rho): " +
-                     problem);
+    throw InputError("entry '" + entry + "' = '" + expression + "' is not a function of " +
+                     variable_list<dim>() + " (" + allowed + "): " + problem);
   return function;
 }
 
-void check_derivative(const dealii::Function<1, double>& f,
-                      const dealii::Function<1, double>& derivative,
-                      const Bar& bar,
-                      const std::string& f_entry,
-                      const std::string& derivative_entry)
+template <int dim>
+void check_gradient(const dealii::Function<dim, double>& f,
+                    const dealii::Function<dim, double>& gradient,
+                    const Domain<dim>& domain,
+                    const std::string& f_entry,
+                    const std::string& gradient_entry)
 {
-  const double step = 1e-3 * bar.length;
-  for (unsigned int k = 0; k <= 10; ++k)
+  const double step = 1e-3 * domain.characteristic_length();
+  const char* const names[] = {"x", "y", "z"};
+  for (const dealii::Point<dim>& x : domain.sample_points())
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const auto at = [&](const double offset) {
+        return f.value(x + offset * dealii::Point<dim>::unit_vector(d));
+      };
+      const double difference =
+          (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
+      const double given = gradient.value(x, d);
+      if (std::abs(given - difference) > 1e-6 * (1 + std::abs(difference)))
+      {
+        std::ostringstream message;
+        message << "entry '" << gradient_entry << "' is not the "
+                << (dim == 1 ? "derivative" : "gradient") << " of '" << f_entry << "': at "
+                << (dim == 1 ? "x = " : "(") << x << (dim == 1 ? "" : ")") << " it"
+                << (dim == 1 ? "" : std::string("s d/d") + names[d] + " component") << " is "
+                << given << ", the derivative is " << difference;
+        throw InputError(message.str());
+      }
+    }
+}
+
+template <int dim>
+void check_divergence(const dealii::Function<dim, double>& field,
+                      const dealii::Function<dim, double>& divergence,
+                      const Domain<dim>& domain,
+                      const std::string& field_entry,
+                      const std::string& divergence_entry)
+{
+  const double step = 1e-3 * domain.characteristic_length();
+  for (const dealii::Point<dim>& x : domain.sample_points())
   {
-    const double x = k * bar.length / 10;
-    const auto at = [&](const double offset) { return f.value(dealii::Point<1>(x + offset)); };
-    const double difference =
-        (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
-    const double given = derivative.value(dealii::Point<1>(x));
+    double difference = 0.0;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const auto at = [&](const double offset) {
+        return field.value(x + offset * dealii::Point<dim>::unit_vector(d), d);
+      };
+      difference += (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
+    }
+    const double given = divergence.value(x);
     if (std::abs(given - difference) > 1e-6 * (1 + std::abs(difference)))
     {
       std::ostringstream message;
-      message << "entry '" << derivative_entry << "' is not the derivative of '" << f_entry
-              << "': at x = " << x << " it is " << given << ", the derivative is " << difference;
+      message << "entry '" << divergence_entry << "' is not the divergence of '" << field_entry
+              << "': at (" << x << ") it is " << given << ", the divergence is " << difference;
       throw InputError(message.str());
     }
   }
 }
+
+#define SPHFEM_INSTANTIATE(dim)                                                                    \
+  template std::unique_ptr<dealii::Function<dim, double>> parse_expression(                        \
+      const std::string&, const Domain<dim>&, const std::string&, unsigned int);                   \
+  template void check_gradient(const dealii::Function<dim, double>&,                               \
+                               const dealii::Function<dim, double>&, const Domain<dim>&,           \
+                               const std::string&, const std::string&);                            \
+  template void check_divergence(const dealii::Function<dim, double>&,                             \
+                                 const dealii::Function<dim, double>&, const Domain<dim>&,         \
+                                 const std::string&, const std::string&);
+SPHFEM_INSTANTIATE(1)
+SPHFEM_INSTANTIATE(2)
+SPHFEM_INSTANTIATE(3)
+#undef SPHFEM_INSTANTIATE
 } // namespace sphfem

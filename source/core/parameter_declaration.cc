@@ -2,7 +2,9 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace sphfem
@@ -24,14 +26,17 @@ void declare_entry(dealii::ParameterHandler& prm,
 
 bool PositiveDouble::match(const std::string& test_string) const
 {
-  std::istringstream in(test_string);
-  double value;
-  in >> value;
-  if (in.fail())
+  // As deal.II converts it (strtod): a value that underflows to a subnormal number or
+  // overflows is refused here rather than when it is read.
+  const char* begin = test_string.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(begin, &end);
+  if (end == begin || errno == ERANGE)
     return false;
-  std::string rest;
-  in >> rest;
-  return rest.empty() && std::isfinite(value) && value > 0.0;
+  while (*end == ' ' || *end == '\t')
+    ++end;
+  return *end == '\0' && std::isfinite(value) && value > 0.0;
 }
 
 std::string PositiveDouble::description(const OutputStyle style) const

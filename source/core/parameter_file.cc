@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -131,11 +132,44 @@ std::string explain_prm_error(const std::string& message,
   return filename + ": " + message;
 }
 
-void read_prm(dealii::ParameterHandler& prm, const std::string& filename, const bool skip_undefined)
+/// The text of a .prm file with the lines of the top-level subsections `ignored` blanked
+/// out, so that the other lines keep their numbers.
+std::string prm_without(const std::string& filename, const std::set<std::string>& ignored)
+{
+  std::ifstream in(filename);
+  std::ostringstream kept;
+  std::string line;
+  int depth = 0;
+  bool skipping = false;
+  while (std::getline(in, line))
+  {
+    const std::string text = one_line(line.substr(0, line.find('#')));
+    const bool opens = text.rfind("subsection ", 0) == 0;
+    const bool closes = text == "end" || text == "END";
+    if (opens && depth == 0 && ignored.count(text.substr(11)) > 0)
+      skipping = true;
+    depth += opens ? 1 : closes ? -1 : 0;
+    kept << (skipping ? "" : line) << '\n';
+    if (skipping && closes && depth == 0)
+      skipping = false;
+  }
+  return kept.str();
+}
+
+void read_prm(dealii::ParameterHandler& prm,
+              const std::string& filename,
+              const bool skip_undefined,
+              const std::set<std::string>& ignored)
 {
   try
   {
-    prm.parse_input(filename, "", skip_undefined, false);
+    if (ignored.empty())
+      prm.parse_input(filename, "", skip_undefined, false);
+    else
+    {
+      std::istringstream text(prm_without(filename, ignored));
+      prm.parse_input(text, filename, "", skip_undefined);
+    }
   }
   catch (const dealii::ExceptionBase& error)
   {
@@ -202,20 +236,28 @@ void set_from_json(dealii::ParameterHandler& prm,
   }
 }
 
-void read_json(dealii::ParameterHandler& prm,
-               const std::string& filename,
-               const bool skip_undefined)
+json parse_json_file(const std::string& filename)
 {
   std::ifstream in(filename);
-  json input;
   try
   {
-    input = json::parse(in);
+    return json::parse(in);
   }
   catch (const json::parse_error& error)
   {
     throw InputError(filename + ": not valid JSON: " + error.what());
   }
+}
+
+void read_json(dealii::ParameterHandler& prm,
+               const std::string& filename,
+               const bool skip_undefined,
+               const std::set<std::string>& ignored)
+{
+  json input = parse_json_file(filename);
+  if (input.is_object())
+    for (const auto& name : ignored)
+      input.erase(name);
   const json declared = json::parse(declared_parameters_as_json(prm));
   std::vector<std::string> path;
   set_from_json(prm, input, declared, path, filename, skip_undefined);
@@ -235,18 +277,93 @@ std::string declared_parameters_as_json(const dealii::ParameterHandler& prm)
   return out.str();
 }
 
-void read_parameter_file(dealii::ParameterHandler& prm,
-                         const std::string& filename,
-                         const bool skip_undefined)
+namespace
 {
-  const bool is_json = ends_with(filename, ".json");
-  if (!is_json && !ends_with(filename, ".prm"))
+void check_readable(const std::string& filename)
+{
+  if (!ends_with(filename, ".json") && !ends_with(filename, ".prm"))
     throw InputError(filename + ": a parameter file must end in .prm or .json");
   if (!std::ifstream(filename))
     throw InputError(filename + ": cannot open the parameter file (missing or unreadable)");
-  if (is_json)
-    read_json(prm, filename, skip_undefined);
+}
+} // namespace
+
+void read_parameter_file(dealii::ParameterHandler& prm,
+                         const std::string& filename,
+                         const bool skip_undefined,
+                         const std::set<std::string>& ignored_subsections)
+{
+  check_readable(filename);
+  if (ends_with(filename, ".json"))
+    read_json(prm, filename, skip_undefined, ignored_subsections);
   else
-    read_prm(prm, filename, skip_undefined);
+    read_prm(prm, filename, skip_undefined, ignored_subsections);
+}
+
+std::vector<std::string> top_level_subsections(const std::string& filename)
+{
+  check_readable(filename);
+  std::vector<std::string> names;
+  if (ends_with(filename, ".json"))
+  {
+    const json input = parse_json_file(filename);
+    if (input.is_object())
+      for (const auto& [name, value] : input.items())
+        if (value.is_object() && !is_entry(value))
+          names.push_back(name);
+    return names;
+  }
+  std::ifstream in(filename);
+  std::string line;
+  int depth = 0;
+  while (std::getline(in, line))
+  {
+    const std::string text = one_line(line.substr(0, line.find('#')));
+    if (text.rfind("subsection ", 0) == 0)
+    {
+      if (depth == 0)
+        names.push_back(text.substr(11));
+      ++depth;
+    }
+    else if ((text == "end" || text == "END") && depth > 0)
+      --depth;
+  }
+  return names;
+}
+
+std::string unconvertible_value_message(const std::string& message, const std::string& filename)
+{
+  static const std::regex conversion(
+      R"(.*Can't convert the parameter value <(.*)> for entry <(.*)> to (a|an) (.*)\.?)");
+  std::smatch match;
+  if (!std::regex_match(message, match, conversion))
+    return "";
+  const std::string value = match[1], entry = match[2];
+  std::string type = match[4];
+  if (!type.empty() && type.back() == '.')
+    type.pop_back();
+  // The entry's line, where the file is a .prm file that sets it with this value.
+  std::string where = filename + ": entry '" + entry + "'";
+  if (ends_with(filename, ".prm"))
+  {
+    std::ifstream in(filename);
+    std::string line;
+    static const std::regex setting(R"(\s*set\s+(.*?)\s*=\s*(.*?)\s*)");
+    for (int number = 1; std::getline(in, line); ++number)
+    {
+      std::smatch set;
+      const std::string text = line.substr(0, line.find('#'));
+      if (std::regex_match(text, set, setting) && set[1] == entry && set[2] == value)
+      {
+        where = filename + ":" + std::to_string(number) + ": entry '" +
+                path_name(subsection_path_at(filename, number), entry) + "'";
+        break;
+      }
+    }
+  }
+  return where + " = '" + value + "' cannot be represented as " + type +
+         (type.find("double") != std::string::npos
+              ? " (a double must be 0 or of magnitude between 2.2e-308 and 1.8e308)"
+              : "");
 }
 } // namespace sphfem

@@ -55,20 +55,10 @@ const typename Registry<Interface>::Entry* Registry<Interface>::find(const std::
   return found == entries().end() ? nullptr : &found->second;
 }
 
-template class Registry<Method>;
-
-std::unique_ptr<Method> create_method(const std::string& kind,
-                                      const std::map<std::string, std::string>& entries)
-{
-  const auto* entry = MethodRegistry::find(kind);
-  AssertThrow(entry != nullptr, dealii::ExcMessage("no method kind '" + kind + "'"));
-  dealii::ParameterHandler prm;
-  entry->declare_parameters(prm);
-  for (const auto& [name, value] : entries)
-    prm.set(name, value);
-  auto method = entry->create();
-  method->parse_parameters(prm);
-  return method;
-}
-template class Registry<Study>;
+template class Registry<Method<1>>;
+template class Registry<Method<2>>;
+template class Registry<Method<3>>;
+template class Registry<Study<1>>;
+template class Registry<Study<2>>;
+template class Registry<Study<3>>;
 } // namespace sphfem

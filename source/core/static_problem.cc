@@ -1,123 +1,283 @@
-#include <sphfem/core/bar.h>
+#include <sphfem/core/boundary_parts.h>
+#include <sphfem/core/domain.h>
 #include <sphfem/core/expression.h>
 #include <sphfem/core/input_error.h>
-#include <sphfem/core/one_line_message.h>
+#include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/static_problem.h>
 
-#include <deal.II/base/function_parser.h>
-#include <sphfem/core/parameter_declaration.h>
-
+#include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
 #include <cmath>
-#include <iostream>
-#include <sstream>
 
 namespace sphfem
 {
 namespace
 {
-BoundaryKind boundary_kind(const std::string& name)
+const SelectionTable<BoundaryKind>& boundary_kind_names()
 {
-  return name == "dirichlet" ? BoundaryKind::dirichlet : BoundaryKind::neumann;
+  static const SelectionTable<BoundaryKind> names{{"dirichlet", BoundaryKind::dirichlet},
+                                                  {"neumann", BoundaryKind::neumann}};
+  return names;
 }
 
-std::string to_string(const BoundaryKind kind)
+/// The defaults: the seed's problem in 1D; u = prod_i sin(pi x_i) on the unit square or cube.
+template <int dim>
+struct Defaults
 {
-  return kind == BoundaryKind::dirichlet ? "dirichlet" : "neumann";
-}
+  static std::string load()
+  {
+    return dim == 1   ? "sin(pi*x)"
+           : dim == 2 ? "2*pi^2*T*sin(pi*x)*sin(pi*y)"
+                      : "3*pi^2*T*sin(pi*x)*sin(pi*y)*sin(pi*z)";
+  }
+  static std::string exact_solution()
+  {
+    return dim == 1   ? "sin(pi*x)/pi^2"
+           : dim == 2 ? "sin(pi*x)*sin(pi*y)"
+                      : "sin(pi*x)*sin(pi*y)*sin(pi*z)";
+  }
+  static std::string exact_gradient()
+  {
+    return dim == 1   ? "cos(pi*x)/pi"
+           : dim == 2 ? "pi*cos(pi*x)*sin(pi*y); pi*sin(pi*x)*cos(pi*y)"
+                      : "pi*cos(pi*x)*sin(pi*y)*sin(pi*z); pi*sin(pi*x)*cos(pi*y)*sin(pi*z); "
+                        "pi*sin(pi*x)*sin(pi*y)*cos(pi*z)";
+  }
+};
 
+const char* gradient_entry(const int dim)
+{
+  return dim == 1 ? "Exact derivative" : "Exact gradient";
+}
 } // namespace
 
-std::string StaticProblem::case_name() const
+template <int dim>
+StaticProblem<dim>::StaticProblem()
+  : load(Defaults<dim>::load())
+  , exact_solution(Defaults<dim>::exact_solution())
+  , exact_gradient(Defaults<dim>::exact_gradient())
+  , boundary(2 * dim)
 {
-  return to_string(left.kind) + "-" + to_string(right.kind);
 }
 
-std::unique_ptr<dealii::Function<1, double>> StaticProblem::make_load(const Bar& bar) const
+template <int dim>
+std::string StaticProblem<dim>::case_name() const
 {
-  return parse_expression(load, bar, "Static problem/Load");
+  if (dim == 1)
+    return boundary_kind_names().name(boundary[0].kind) + "-" +
+           boundary_kind_names().name(boundary[1].kind);
+  for (const BoundaryDatum& datum : boundary)
+    if (datum.kind != BoundaryKind::dirichlet)
+      return "mixed";
+  return "dirichlet";
 }
 
-std::unique_ptr<dealii::Function<1, double>>
-StaticProblem::make_exact_solution(const Bar& bar) const
+template <int dim>
+std::unique_ptr<dealii::Function<dim, double>>
+StaticProblem<dim>::make_load(const Domain<dim>& domain) const
 {
-  return parse_expression(exact_solution, bar, "Static problem/Exact solution");
+  return parse_expression(load, domain, "Static problem/Load");
 }
 
-std::unique_ptr<dealii::Function<1, double>>
-StaticProblem::make_exact_derivative(const Bar& bar) const
+template <int dim>
+std::unique_ptr<dealii::Function<dim, double>>
+StaticProblem<dim>::make_exact_solution(const Domain<dim>& domain) const
 {
-  return parse_expression(exact_derivative, bar, "Static problem/Exact derivative");
+  return parse_expression(exact_solution, domain, "Static problem/Exact solution");
 }
 
-StaticProblem StaticProblem::with_case(const BoundaryKind left_kind,
-                                       const BoundaryKind right_kind,
-                                       const Bar& bar) const
+template <int dim>
+std::unique_ptr<dealii::Function<dim, double>>
+StaticProblem<dim>::make_exact_gradient(const Domain<dim>& domain) const
 {
-  const auto u = make_exact_solution(bar);
-  const auto du = make_exact_derivative(bar);
-  if (left_kind == BoundaryKind::neumann || right_kind == BoundaryKind::neumann)
-    check_derivative(*u, *du, bar, "Static problem/Exact solution",
-                     "Static problem/Exact derivative");
-  const auto datum = [&](const BoundaryKind kind, const double x) {
-    const dealii::Point<1> end(x);
-    return BoundaryDatum{kind, kind == BoundaryKind::dirichlet ? u->value(end) : du->value(end)};
-  };
+  return parse_expression(exact_gradient, domain,
+                          std::string("Static problem/") + gradient_entry(dim), dim);
+}
+
+template <int dim>
+std::string StaticProblem<dim>::case_names()
+{
+  return dim == 1 ? "dirichlet-dirichlet|dirichlet-neumann|neumann-dirichlet" : "dirichlet|mixed";
+}
+
+template <int dim>
+StaticProblem<dim> StaticProblem<dim>::with_case(const std::string& name,
+                                                 const Domain<dim>& domain) const
+{
   StaticProblem problem = *this;
-  problem.left = datum(left_kind, 0.0);
-  problem.right = datum(right_kind, bar.length);
+  if (dim > 1)
+  {
+    if (name == "dirichlet")
+      for (BoundaryDatum& datum : problem.boundary)
+        datum.kind = BoundaryKind::dirichlet;
+    else if (problem.case_name() == "mixed")
+      check_gradient(*make_exact_solution(domain), *make_exact_gradient(domain), domain,
+                     "Static problem/Exact solution", "Static problem/Exact gradient");
+    return problem;
+  }
+
+  const auto dash = name.find('-');
+  const BoundaryKind kinds[] = {boundary_kind_names().value(name.substr(0, dash)),
+                                boundary_kind_names().value(name.substr(dash + 1))};
+  const auto u = make_exact_solution(domain);
+  const auto du = make_exact_gradient(domain);
+  if (kinds[0] == BoundaryKind::neumann || kinds[1] == BoundaryKind::neumann)
+    check_gradient(*u, *du, domain, "Static problem/Exact solution",
+                   "Static problem/Exact derivative");
+  for (unsigned int end = 0; end < 2; ++end)
+  {
+    const dealii::Point<dim> x =
+        dealii::Point<dim>::unit_vector(0) * (end == 0 ? 0.0 : domain.edge_lengths[0]);
+    problem.boundary[end] = {kinds[end],
+                             kinds[end] == BoundaryKind::dirichlet ? u->value(x) : du->value(x)};
+  }
   return problem;
 }
 
-void StaticProblem::declare_parameters(dealii::ParameterHandler& prm)
+template <int dim>
+void StaticProblem<dim>::declare_parameters(dealii::ParameterHandler& prm)
 {
   prm.enter_subsection("Static problem");
-  declare_entry(prm, "Load", "sin(pi*x)", dealii::Patterns::Anything(),
-                "Distributed axial load f(x) of -EA u'' = f, in muparser syntax; it may use "
-                "x, pi, L (the bar length), EA and rho.");
-  declare_entry(prm, "Exact solution", "sin(pi*x)/pi^2", dealii::Patterns::Anything(),
-                "Exact displacement u(x), against which errors are measured; same syntax.");
-  declare_entry(prm, "Exact derivative", "cos(pi*x)/pi", dealii::Patterns::Anything(),
-                "u'(x), the derivative of the exact solution (checked against it): the convergence "
-                "study takes its neumann data from it.");
-  const char* condition_documentation =
-      "dirichlet prescribes the displacement u at this end; neumann prescribes the strain u' "
-      "(EA u' is the end force). At least one end must be dirichlet.";
-  for (const char* end : {"Left", "Right"})
+  const std::string variables = dim == 1 ? "x" : dim == 2 ? "x, y" : "x, y, z";
+  declare_entry(prm, "Load", Defaults<dim>::load(), dealii::Patterns::Anything(),
+                std::string(dim == 1 ? "Distributed axial load f(x) of -EA u'' = f"
+                                     : "Load f of -T lap u = f") +
+                    ", in muparser syntax; it may use " + variables +
+                    ", pi, L (the bar length, the first edge of a box, the half side of an "
+                    "L-shape, the radius of a ball), T (also EA) and rho.");
+  declare_entry(prm, "Exact solution", Defaults<dim>::exact_solution(),
+                dealii::Patterns::Anything(),
+                "Exact displacement u, against which errors are measured; same syntax.");
+  if (dim == 1)
   {
-    declare_entry(prm, std::string(end) + " condition", "dirichlet",
-                  dealii::Patterns::Selection("dirichlet|neumann"), condition_documentation);
-    declare_entry(prm, std::string(end) + " value", "0", dealii::Patterns::Anything(),
-                  "The prescribed u (dirichlet) or u' (neumann) at this end: a number or an "
-                  "expression of pi, L, EA and rho, such as -1/pi.");
+    declare_entry(prm, "Exact derivative", Defaults<dim>::exact_gradient(),
+                  dealii::Patterns::Anything(),
+                  "u'(x), the derivative of the exact solution (checked against it): the "
+                  "convergence study takes its neumann data from it.");
+    const char* condition_documentation =
+        "dirichlet prescribes the displacement u at this end; neumann prescribes the strain u' "
+        "(EA u' is the end force). At least one end must be dirichlet.";
+    for (const char* end : {"Left", "Right"})
+    {
+      declare_entry(prm, std::string(end) + " condition", "dirichlet",
+                    boundary_kind_names().pattern(), condition_documentation);
+      declare_entry(prm, std::string(end) + " value", "0", dealii::Patterns::Anything(),
+                    "The prescribed u (dirichlet) or u' (neumann) at this end: a number or an "
+                    "expression of pi, L, EA and rho, such as -1/pi.");
+    }
+  }
+  else
+  {
+    declare_entry(prm, "Exact gradient", Defaults<dim>::exact_gradient(),
+                  dealii::Patterns::Anything(),
+                  "The gradient of the exact solution, its " + std::to_string(dim) +
+                      " components separated by ';' (checked against it): the neumann data "
+                      "du/dn come from it.");
+    declare_entry(prm, "Boundary conditions", "dirichlet", dealii::Patterns::Anything(),
+                  "dirichlet prescribes u (the exact solution) on a part of the boundary, "
+                  "neumann its normal derivative du/dn (from the exact gradient; T du/dn is the "
+                  "traction): one kind for the whole boundary, or per part of a box 'part: "
+                  "kind', e.g. 'right: neumann, top: neumann' (parts not named are dirichlet). "
+                  "At least one part must be dirichlet.");
   }
   prm.leave_subsection();
 }
 
-StaticProblem StaticProblem::from_parameters(dealii::ParameterHandler& prm, const Bar& bar)
+template <int dim>
+StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler& prm,
+                                                       const Domain<dim>& domain)
 {
   StaticProblem problem;
   prm.enter_subsection("Static problem");
   problem.load = prm.get("Load");
   problem.exact_solution = prm.get("Exact solution");
-  problem.exact_derivative = prm.get("Exact derivative");
-  const auto end_value = [&](const std::string& end, const double x) {
-    return parse_expression(prm.get(end + " value"), bar, "Static problem/" + end + " value")
-        ->value(dealii::Point<1>(x));
-  };
-  problem.left = {boundary_kind(prm.get("Left condition")), end_value("Left", 0.0)};
-  problem.right = {boundary_kind(prm.get("Right condition")), end_value("Right", bar.length)};
+  problem.exact_gradient = prm.get(gradient_entry(dim));
+  if (dim == 1)
+  {
+    const auto end_value = [&](const std::string& end, const double x) {
+      return parse_expression(prm.get(end + " value"), domain, "Static problem/" + end + " value")
+          ->value(dealii::Point<dim>::unit_vector(0) * x);
+    };
+    problem.boundary = {
+        {boundary_kind_names().value(prm.get("Left condition")), end_value("Left", 0.0)},
+        {boundary_kind_names().value(prm.get("Right condition")),
+         end_value("Right", domain.edge_lengths[0])}};
+  }
+  else
+  {
+    std::vector<std::string> parts;
+    for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+      parts.push_back(domain.boundary_part_name(part));
+    const auto kinds =
+        parse_boundary_parts("Static problem/Boundary conditions", prm.get("Boundary conditions"),
+                             parts, boundary_kind_names(), BoundaryKind::dirichlet);
+    problem.boundary.assign(kinds.size(), BoundaryDatum());
+    for (unsigned int part = 0; part < kinds.size(); ++part)
+      problem.boundary[part].kind = kinds[part];
+  }
   prm.leave_subsection();
 
-  if (problem.left.kind == BoundaryKind::neumann && problem.right.kind == BoundaryKind::neumann)
-    throw InputError("entries 'Static problem/Left condition' and 'Static problem/Right "
-                     "condition' are both neumann: the solution is then not unique (any "
-                     "constant may be added); set at least one end to dirichlet");
-  problem.make_load(bar);
-  problem.make_exact_solution(bar);
-  problem.make_exact_derivative(bar);
+  bool has_dirichlet = false;
+  for (const BoundaryDatum& datum : problem.boundary)
+    has_dirichlet = has_dirichlet || datum.kind == BoundaryKind::dirichlet;
+  if (!has_dirichlet)
+    throw InputError(
+        dim == 1 ? "entries 'Static problem/Left condition' and 'Static problem/Right "
+                   "condition' are both neumann: the solution is then not unique (any "
+                   "constant may be added); set at least one end to dirichlet"
+                 : "entry 'Static problem/Boundary conditions' makes the whole boundary neumann: "
+                   "the solution is then not unique (any constant may be added); make at least "
+                   "one part dirichlet");
+  problem.make_load(domain);
+  const auto u = problem.make_exact_solution(domain);
+  const auto gradient = problem.make_exact_gradient(domain);
+  if (dim > 1 && problem.case_name() == "mixed")
+    check_gradient(*u, *gradient, domain, "Static problem/Exact solution",
+                   "Static problem/Exact gradient");
   return problem;
 }
+
+namespace error_norms
+{
+template <int dim>
+double nodal_max(const std::vector<dealii::Point<dim>>& points,
+                 const std::vector<double>& values,
+                 const dealii::Function<dim, double>& exact)
+{
+  double error = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    error = std::max(error, std::abs(values[i] - exact.value(points[i])));
+  return error;
+}
+
+template <int dim>
+double weighted_l2(const std::vector<dealii::Point<dim>>& points,
+                   const std::vector<double>& values,
+                   const std::vector<double>& weights,
+                   const dealii::Function<dim, double>& exact)
+{
+  double squared = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const double error = values[i] - exact.value(points[i]);
+    squared += weights[i] * error * error;
+  }
+  return std::sqrt(squared);
+}
+} // namespace error_norms
+
+#define SPHFEM_INSTANTIATE(dim)                                                                    \
+  template struct StaticProblem<dim>;                                                              \
+  template double error_norms::nodal_max(const std::vector<dealii::Point<dim>>&,                   \
+                                         const std::vector<double>&,                               \
+                                         const dealii::Function<dim, double>&);                    \
+  template double error_norms::weighted_l2(const std::vector<dealii::Point<dim>>&,                 \
+                                           const std::vector<double>&, const std::vector<double>&, \
+                                           const dealii::Function<dim, double>&);
+SPHFEM_INSTANTIATE(1)
+SPHFEM_INSTANTIATE(2)
+SPHFEM_INSTANTIATE(3)
+#undef SPHFEM_INSTANTIATE
 } // namespace sphfem

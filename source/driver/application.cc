@@ -25,10 +25,11 @@ namespace
 {
 const char* const usage = R"(Usage:
   sphfem [--quiet] FILE.prm|FILE.json    run the studies the parameter file asks for
-  sphfem --print-parameters[=prm|=json] [FILE]
+  sphfem --print-parameters[=prm|=json] [--dimension=1|2|3] [FILE]
                                          print every parameter with its documentation,
-                                         default and allowed values (with FILE: the values
-                                         FILE sets), then exit
+                                         default and allowed values for that dimension
+                                         (default 1; with FILE: the values FILE sets, in
+                                         its dimension), then exit
   sphfem --help                          this text
   sphfem --version                       version and git revision
 
@@ -44,6 +45,7 @@ struct CommandLine
   bool quiet = false;
   bool print_parameters = false;
   bool json = false;
+  unsigned int dimension = 1;
   std::string file;
 };
 
@@ -62,6 +64,13 @@ CommandLine parse_command_line(const std::vector<std::string>& arguments)
       command_line.print_parameters = true;
     else if (argument == "--print-parameters=json")
       command_line.print_parameters = command_line.json = true;
+    else if (argument == "--dimension=1" || argument == "--dimension=2" ||
+             argument == "--dimension=3")
+      command_line.dimension = argument.back() - '0';
+    else if (argument.rfind("--dimension", 0) == 0)
+      throw InputError("option '" + argument +
+                       "': the dimension is 1, 2 or 3, as in "
+                       "--dimension=2");
     else if (argument.rfind("-", 0) == 0)
       throw InputError("unknown option '" + argument + "'; see sphfem --help");
     else if (!command_line.file.empty())
@@ -76,22 +85,34 @@ CommandLine parse_command_line(const std::vector<std::string>& arguments)
   return command_line;
 }
 
+/// "configuration 'x' is not in Methods; ignored" for every switched-off configuration.
+template <int dim>
+std::vector<std::string> ignored_notices(const RunDescription<dim>& description)
+{
+  std::vector<std::string> notices;
+  for (const auto& label : description.ignored_labels)
+    notices.push_back("configuration '" + label + "' is not in Methods; ignored");
+  return notices;
+}
+
 /// summary.md: the run, its method configurations, then each study's section with its plots.
-std::string summary_markdown(const RunDescription& description,
+template <int dim>
+std::string summary_markdown(const RunDescription<dim>& description,
                              const RunRecord& record,
                              const std::vector<StudyOutput>& studies,
                              const std::vector<std::string>& names)
 {
   std::ostringstream md;
   md << "# sphfem results: " << description.parameter_file << "\n\n"
-     << "sphfem " << version << " (" << git_revision << "), started " << record.started
-     << ". Bar of length " << description.bar.length << ", EA = " << description.bar.axial_stiffness
-     << ", rho_L = " << description.bar.linear_density << ", " << description.bar.end_conditions()
+     << "sphfem " << version << " (" << git_revision << "), started " << record.started << ". "
+     << description.domain.description()
      << ". The parameters used are in [parameters.prm](parameters.prm).\n\n"
      << "| method | kind | discretisation |\n|---|---|---|\n";
   for (const auto& configuration : description.methods)
     md << "| " << configuration.label << " | " << configuration.kind << " | "
-       << configuration.method->description() << " |\n";
+       << configuration.method->description(description.domain) << " |\n";
+  for (const auto& notice : ignored_notices(description))
+    md << "\nNote: " << notice << ".\n";
   for (const auto& study : studies)
   {
     md << "\n" << study.summary;
@@ -106,14 +127,15 @@ std::string summary_markdown(const RunDescription& description,
   return md.str();
 }
 
+template <int dim>
 int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
 {
   interrupt::install_handler();
   RunLog log(out, err, command_line.quiet);
   RunRecord record{command_line.file, RunRecord::now(), {}, {}};
-  const RunDescription description = [&] {
+  const RunDescription<dim> description = [&] {
     const auto timing = log.stage("read parameters");
-    return RunDescription::from_file(command_line.file);
+    return RunDescription<dim>::from_file(command_line.file);
   }();
   // The output directory is rank 0's; under MPI the other ranks learn whether it is usable.
   std::optional<OutputDirectory> output;
@@ -121,7 +143,8 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
   if (parallel::is_root())
     try
     {
-      output.emplace(description);
+      output.emplace(description.parameter_file, description.output_directory,
+                     description.overwrite, description.parameters_prm);
     }
     catch (const InputError& error)
     {
@@ -132,8 +155,11 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
   if (!refusal.empty())
     throw InputError(refusal);
   log.message(std::string("sphfem ") + version + " (" + git_revision + "): " + command_line.file +
-              ", " + std::to_string(description.methods.size()) + " method configurations, bar " +
-              description.bar.end_conditions());
+              ", " + std::to_string(description.methods.size()) + " method configurations, " +
+              (dim == 1 ? "bar " + description.domain.boundary_description()
+                        : description.domain.description()));
+  for (const auto& notice : ignored_notices(description))
+    log.message("notice: " + notice);
 
   std::vector<StudyOutput> studies;
   std::vector<ResultFile> files;
@@ -165,6 +191,21 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
   log.message("wrote " + output->path() + ": " + written);
   return 0;
 }
+/// What the command line asks for, below the one line where the dimension is chosen.
+template <int dim>
+int run_in(const CommandLine& command_line, std::ostream& out, std::ostream& err)
+{
+  if (command_line.print_parameters && command_line.file.empty())
+    RunDescription<dim>::print_template(out, command_line.json);
+  else if (command_line.print_parameters)
+  {
+    const RunDescription<dim> description = RunDescription<dim>::from_file(command_line.file);
+    out << (command_line.json ? description.parameters_json : description.parameters_prm);
+  }
+  else
+    return run<dim>(command_line, out, err);
+  return 0;
+}
 } // namespace
 
 int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& all_err)
@@ -180,15 +221,14 @@ int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& 
       out << usage;
     else if (command_line.version)
       out << "sphfem " << version << " (" << git_revision << ")\n";
-    else if (command_line.print_parameters && command_line.file.empty())
-      RunDescription::print_template(out, command_line.json);
-    else if (command_line.print_parameters)
-    {
-      const RunDescription description = RunDescription::from_file(command_line.file);
-      out << (command_line.json ? description.parameters_json : description.parameters_prm);
-    }
     else
-      return run(command_line, out, err);
+    {
+      const unsigned int dim =
+          command_line.file.empty() ? command_line.dimension : read_dimension(command_line.file);
+      return dim == 1   ? run_in<1>(command_line, out, err)
+             : dim == 2 ? run_in<2>(command_line, out, err)
+                        : run_in<3>(command_line, out, err);
+    }
     return 0;
   }
   catch (const Interrupted&)

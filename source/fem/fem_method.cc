@@ -1,7 +1,7 @@
+#include <sphfem/core/domain.h>
 #include <sphfem/core/method.h>
-#include <sphfem/fem/finite_element_bar.h>
-
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/fem/finite_element_model.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -9,25 +9,41 @@ namespace sphfem
 {
 namespace
 {
-/// The `fem` kind: FE_Q(p) Lagrange elements on a uniform or perturbed mesh.
-class FemMethod : public Method
+/// The `fem` kind: FE_Q(p) Lagrange elements on the domain's mesh.
+template <int dim>
+class FemMethod : public Method<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_entry(prm, "Degree", "1", dealii::Patterns::Integer(1, 8),
                   "Polynomial degree p of FE_Q(p) (nodes at the Gauss-Lobatto points).");
-    declare_entry(prm, "Mass matrix", "consistent",
-                  dealii::Patterns::Selection("consistent|lumped"),
-                  "consistent: exact Gauss quadrature (frequencies above exact); lumped: "
-                  "Gauss-Lobatto quadrature at the nodes, a diagonal mass matrix "
-                  "(frequencies below exact).");
+    // In 1D spectral-element lumping gives the matrices of `lumped` (K is exact either way),
+    // so the bar offers the two that differ.
+    declare_entry(
+        prm, "Mass matrix", "consistent",
+        dim == 1 ? dealii::Patterns::Selection("consistent|lumped") : mass_matrix_names().pattern(),
+        dim == 1 ? "consistent: exact Gauss quadrature (frequencies above exact); lumped: "
+                   "Gauss-Lobatto quadrature at the nodes, a diagonal mass matrix (frequencies "
+                   "below exact). (The spectral-element choice of 2D and 3D, Gauss-Lobatto "
+                   "quadrature for the stiffness too, gives the lumped matrices in 1D.)"
+                 : "consistent: Gauss quadrature for stiffness and mass (frequencies above "
+                   "exact); lumped: Gauss-Lobatto quadrature at the nodes for the mass only, a "
+                   "diagonal mass matrix, stiffness by Gauss (the usual engineering lumping); "
+                   "spectral-element: Gauss-Lobatto quadrature for both (deal.II's step-48).");
     declare_entry(prm, "Number of elements", "100", dealii::Patterns::Integer(1),
-                  "Elements along the bar; a fixed-fixed bar then has p times this minus 1 "
-                  "modes.");
+                  dim == 1 ? "Elements along the bar; a fixed-fixed bar then has p times this "
+                             "minus 1 modes."
+                           : "Cells along each edge of a box (its first edge; the others get "
+                             "cells of about the same length), along each side of the "
+                             "L-shape's square (an even number). Not used for a ball.");
+    if (dim > 1)
+      declare_entry(prm, "Number of refinements", "3", dealii::Patterns::Integer(0, 10),
+                    "Ball: global refinements of deal.II's coarse ball (5 cells in 2D, 7 in "
+                    "3D). Not used for other shapes.");
     declare_entry(prm, "Node perturbation", "0", dealii::Patterns::Double(0.0, 0.45),
-                  "Move each interior node randomly by up to this fraction of the adjacent "
-                  "element length (0: uniform mesh).");
+                  "Move each interior vertex randomly by up to this fraction of the adjacent "
+                  "cell size (0: uniform mesh).");
     declare_entry(prm, "Random seed", "1", dealii::Patterns::Integer(0),
                   "Seed of the node perturbation, so that a perturbed mesh is reproducible.");
   }
@@ -35,57 +51,74 @@ public:
   void parse_parameters(dealii::ParameterHandler& prm) override
   {
     settings.degree = prm.get_integer("Degree");
-    settings.mass_matrix =
-        prm.get("Mass matrix") == "lumped" ? MassMatrix::lumped : MassMatrix::consistent;
-    settings.n_elements = prm.get_integer("Number of elements");
+    settings.mass_matrix = mass_matrix_names().value(prm.get("Mass matrix"));
+    n_elements = prm.get_integer("Number of elements");
+    if (dim > 1)
+      n_refinements = prm.get_integer("Number of refinements");
     settings.node_perturbation = prm.get_double("Node perturbation");
     settings.random_seed = prm.get_integer("Random seed");
   }
 
-  std::string description() const override
+  void check(const Domain<dim>& domain) const override
   {
+    domain.check_resolution(resolution(domain), domain.resolution_is_refinement_level()
+                                                    ? "Number of refinements"
+                                                    : "Number of elements");
+  }
+
+  std::string description(const Domain<dim>& domain) const override
+  {
+    const unsigned int n = resolution(domain);
+    const std::string cells = dim == 1                                  ? " elements"
+                              : domain.resolution_is_refinement_level() ? " refinements"
+                                                                        : " cells per edge";
     return "FE_Q(" + std::to_string(settings.degree) + "), " +
-           (settings.mass_matrix == MassMatrix::lumped ? "lumped" : "consistent") + " mass, " +
-           std::to_string(settings.n_elements) + " elements" +
+           mass_matrix_names().name(settings.mass_matrix) + " mass, " + std::to_string(n) + cells +
            (settings.node_perturbation > 0.0 ? ", perturbed nodes" : "");
   }
 
-  unsigned int resolution() const override { return settings.n_elements; }
+  unsigned int resolution(const Domain<dim>& domain) const override
+  {
+    return domain.resolution_is_refinement_level() ? n_refinements : n_elements;
+  }
 
   unsigned int polynomial_degree() const override { return settings.degree; }
 
-  DiscreteProblem eigenproblem(const Bar& bar, const unsigned int intervals) const override
+  DiscreteProblem<dim> eigenproblem(const Domain<dim>& domain, const unsigned int n) const override
   {
-    return FiniteElementBar(bar, at(intervals)).eigenproblem();
+    return FiniteElementModel<dim>(domain, at(n)).eigenproblem();
   }
 
-  StaticSolution solve_static(const Bar& bar,
-                              const StaticProblem& problem,
-                              const unsigned int intervals) const override
+  StaticSystem<dim> static_system(const Domain<dim>& domain,
+                                  const StaticProblem<dim>& problem,
+                                  const unsigned int n) const override
   {
-    return FiniteElementBar(bar, at(intervals)).solve_static(problem);
+    return FiniteElementModel<dim>(domain, at(n)).static_system(problem);
   }
 
-  DerivativeSample derivatives(const Bar& bar,
-                               const dealii::Function<1, double>& f,
-                               const unsigned int intervals) const override
+  DerivativeSample<dim> derivatives(const Domain<dim>& domain,
+                                    const dealii::Function<dim, double>& f,
+                                    const unsigned int n) const override
   {
-    return FiniteElementBar(bar, at(intervals)).derivatives(f);
+    return FiniteElementModel<dim>(domain, at(n), /*distributed=*/false).derivatives(f);
   }
 
 private:
-  FiniteElementSettings at(const unsigned int intervals) const
+  FiniteElementSettings at(const unsigned int n) const
   {
     FiniteElementSettings resolved = settings;
-    resolved.n_elements = intervals;
+    resolved.resolution = n;
     return resolved;
   }
 
   FiniteElementSettings settings;
+  unsigned int n_elements = 100;
+  unsigned int n_refinements = 3;
 };
 } // namespace
 
 SPHFEM_REGISTER_METHOD(FemMethod,
                        "fem",
-                       "Lagrange finite elements FE_Q(p) of deal.II, consistent or lumped mass")
+                       "Lagrange finite elements FE_Q(p) of deal.II, consistent, lumped or "
+                       "spectral-element mass")
 } // namespace sphfem

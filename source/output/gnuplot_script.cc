@@ -37,7 +37,7 @@ GnuplotScript& GnuplotScript::function(const std::string& expression,
 std::string
 GnuplotScript::rows_of(const std::string& method, const std::string& x, const std::string& y)
 {
-  return x + ":(strcol(1) eq \"" + method + "\" ? " + y + " : 1/0)";
+  return "\"" + x + "\":(strcol(\"method\") eq \"" + method + "\" ? " + y + " : 1/0)";
 }
 
 std::string GnuplotScript::str() const
@@ -46,7 +46,7 @@ std::string GnuplotScript::str() const
   out << "# Written by sphfem; restyle freely, then run: gnuplot " << file_name() << "\n"
       << "set datafile separator comma\n"
       << "set title \"" << title << "\" noenhanced\n"
-      << "set key outside right top noenhanced\n"
+      << "set key below center horizontal noenhanced\n"
       << "set grid\n";
   for (const auto& line : settings)
     out << line << "\n";

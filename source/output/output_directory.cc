@@ -1,5 +1,4 @@
 #include <sphfem/core/input_error.h>
-#include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
 #include <sphfem/output/interrupt.h>
 #include <sphfem/output/output_directory.h>
@@ -47,10 +46,13 @@ bool is_writable_directory(const fs::path& path)
 }
 } // namespace
 
-OutputDirectory::OutputDirectory(const RunDescription& run)
-  : parameter_file(run.parameter_file)
-  , directory(run.output_directory)
-  , overwrite(run.overwrite)
+OutputDirectory::OutputDirectory(const std::string& parameter_file,
+                                 const std::string& directory,
+                                 const bool overwrite,
+                                 const std::string& parameters_prm)
+  : parameter_file(parameter_file)
+  , directory(directory)
+  , overwrite(overwrite)
 {
   const std::string entry = parameter_file + ": entry 'Output directory' = '" + directory + "'";
   const fs::path path(directory);
@@ -65,7 +67,7 @@ OutputDirectory::OutputDirectory(const RunDescription& run)
     const fs::path record = path / record_name;
     if (fs::exists(parameters) || fs::exists(record))
     {
-      holds_same_results = read_file(parameters) == run.parameters_prm;
+      holds_same_results = read_file(parameters) == parameters_prm;
       previous_files = files_listed_in(record);
       if (!holds_same_results && !overwrite)
         throw InputError(entry + " holds the results of a different parameter file (its "

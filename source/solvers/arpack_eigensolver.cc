@@ -1,4 +1,5 @@
 #include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/parallel.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
@@ -24,7 +25,7 @@ namespace sphfem
 namespace
 {
 /// A - shift B (B = identity when empty), on a pattern owned by `pattern`.
-void shifted_matrix(const DiscreteProblem& problem,
+void shifted_matrix(const MatrixPair& problem,
                     const double shift,
                     dealii::SparsityPattern& pattern,
                     dealii::SparseMatrix<double>& result)
@@ -44,31 +45,45 @@ void shifted_matrix(const DiscreteProblem& problem,
   builder.build(pattern, result);
 }
 
-void apply_mass(const DiscreteProblem& problem,
-                dealii::Vector<double>& dst,
-                const dealii::Vector<double>& src)
+/// y = A x or y = B x (`mass`) for whole vectors, the matrices whole or distributed.
+dealii::Vector<double>
+apply(const MatrixPair& problem, const bool mass, const dealii::Vector<double>& x)
 {
-  if (problem.has_identity_mass())
-    dst = src;
-  else
-    problem.B.vmult(dst, src);
+  if (mass && problem.has_identity_mass())
+    return x;
+  if (!problem.distributed)
+  {
+    dealii::Vector<double> y(x.size());
+    (mass ? problem.B : problem.A).vmult(y, x);
+    return y;
+  }
+  const auto& matrix = mass ? problem.distributed->B : problem.distributed->A;
+  dealii::TrilinosWrappers::MPI::Vector y(problem.distributed->owned, MPI_COMM_WORLD);
+  matrix.vmult(y, distribute(x, problem.distributed->owned));
+  return gather(y);
+}
+
+double matrix_norm(const MatrixPair& problem, const bool mass)
+{
+  if (mass && problem.has_identity_mass())
+    return 1.0;
+  if (!problem.distributed)
+    return infinity_norm(mass ? problem.B : problem.A);
+  return (mass ? problem.distributed->B : problem.distributed->A).linfty_norm();
 }
 
 /// The normwise backward error ||A x - lambda B x|| / ((||A|| + |lambda| ||B||) ||x||) of the
 /// pair (lambda, re + i im), infinity norms (Higham, Accuracy and Stability, section 15.5).
 /// Relative to |lambda| ||B x|| alone the residual would measure the round-off of A x, which
 /// grows like 1/h^2: a converged pair of 100000 linear elements shows 3e-7 that way.
-double backward_error(const DiscreteProblem& problem,
+double backward_error(const MatrixPair& problem,
                       const std::complex<double> lambda,
                       const dealii::Vector<double>& re,
                       const dealii::Vector<double>& im)
 {
   const unsigned int n = problem.size();
-  dealii::Vector<double> a_re(n), a_im(n), b_re(n), b_im(n);
-  problem.A.vmult(a_re, re);
-  problem.A.vmult(a_im, im);
-  apply_mass(problem, b_re, re);
-  apply_mass(problem, b_im, im);
+  const dealii::Vector<double> a_re = apply(problem, false, re), a_im = apply(problem, false, im),
+                               b_re = apply(problem, true, re), b_im = apply(problem, true, im);
   double residual = 0.0, x_norm = 0.0;
   for (unsigned int i = 0; i < n; ++i)
   {
@@ -78,7 +93,7 @@ double backward_error(const DiscreteProblem& problem,
     x_norm = std::max(x_norm, std::abs(std::complex<double>(re[i], im[i])));
   }
   return residual /
-         ((infinity_norm(problem.A) + std::abs(lambda) * infinity_norm(problem.B)) * x_norm);
+         ((matrix_norm(problem, false) + std::abs(lambda) * matrix_norm(problem, true)) * x_norm);
 }
 /// A start vector that no mode is orthogonal to by symmetry.
 double start_component(const unsigned int i)
@@ -87,7 +102,7 @@ double start_component(const unsigned int i)
 }
 
 /// deal.II's ArpackSolver with UMFPACK; returns ARPACK's eigenvectors as it stores them.
-std::vector<dealii::Vector<double>> serial_arpack(const DiscreteProblem& problem,
+std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
                                                   const dealii::SparseMatrix<double>& shifted,
                                                   const double shift,
                                                   const unsigned int n_wanted,
@@ -136,8 +151,7 @@ private:
 
 /// The same with the rows distributed over the ranks: Trilinos matrices, PArpackSolver and
 /// Amesos; the eigenvectors are gathered whole on every rank.
-std::vector<dealii::Vector<double>> parallel_arpack(const DiscreteProblem& problem,
-                                                    const dealii::SparseMatrix<double>& shifted,
+std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
                                                     const double shift,
                                                     const unsigned int n_wanted,
                                                     const unsigned int arnoldi_vectors,
@@ -145,10 +159,34 @@ std::vector<dealii::Vector<double>> parallel_arpack(const DiscreteProblem& probl
                                                     std::vector<std::complex<double>>& values)
 {
   const unsigned int n = problem.size();
-  const dealii::IndexSet owned = owned_rows(n);
-  dealii::TrilinosWrappers::SparseMatrix a, b, a_shifted;
-  distribute(problem.A, owned, a);
-  distribute(shifted, owned, a_shifted);
+  // Matrices every rank holds whole have their rows distributed here; a method that
+  // assembled in parallel gave them distributed already.
+  dealii::IndexSet owned;
+  dealii::TrilinosWrappers::SparseMatrix own_a, own_b;
+  const dealii::TrilinosWrappers::SparseMatrix *a = &own_a, *b = &own_b;
+  if (problem.distributed)
+  {
+    owned = problem.distributed->owned;
+    a = &problem.distributed->A;
+    b = &problem.distributed->B;
+  }
+  else
+  {
+    owned = owned_rows(n);
+    distribute(problem.A, owned, own_a);
+    if (!problem.has_identity_mass())
+      distribute(problem.B, owned, own_b);
+  }
+  dealii::TrilinosWrappers::SparseMatrix a_shifted;
+  a_shifted.copy_from(*a);
+  if (problem.has_identity_mass())
+  {
+    for (const auto i : owned)
+      a_shifted.add(i, i, -shift);
+    a_shifted.compress(dealii::VectorOperation::add);
+  }
+  else
+    a_shifted.add(-shift, *b);
   const DistributedInverse inverse(a_shifted);
 
   using Vector = dealii::TrilinosWrappers::MPI::Vector;
@@ -164,12 +202,9 @@ std::vector<dealii::Vector<double>> parallel_arpack(const DiscreteProblem& probl
   solver.set_initial_vector(start);
   std::vector<Vector> distributed(n_wanted + 1, Vector(owned, MPI_COMM_WORLD));
   if (problem.has_identity_mass())
-    solver.solve(a, dealii::IdentityMatrix(n), inverse, values, distributed, n_wanted);
+    solver.solve(*a, dealii::IdentityMatrix(n), inverse, values, distributed, n_wanted);
   else
-  {
-    distribute(problem.B, owned, b);
-    solver.solve(a, b, inverse, values, distributed, n_wanted);
-  }
+    solver.solve(*a, *b, inverse, values, distributed, n_wanted);
   std::vector<dealii::Vector<double>> vectors;
   for (const auto& vector : distributed)
     vectors.push_back(gather(vector));
@@ -177,11 +212,12 @@ std::vector<dealii::Vector<double>> parallel_arpack(const DiscreteProblem& probl
 }
 } // namespace
 
-Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
+Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                              const unsigned int n_wanted,
                              const double shift,
                              const double tolerance,
-                             const double maximum_backward_error)
+                             const double maximum_backward_error,
+                             const unsigned int maximum_restarts)
 {
   const unsigned int n = problem.size();
   AssertThrow(n_wanted > 0 && n_wanted + 2 < n,
@@ -189,17 +225,21 @@ Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
                                  ") than unknowns (" + std::to_string(n) +
                                  ") minus two; use the dense solver"));
 
-  dealii::SparsityPattern pattern;
-  dealii::SparseMatrix<double> shifted;
-  shifted_matrix(problem, shift, pattern, shifted);
   // ARPACK wants more than 2 n + 1 Arnoldi vectors; more of them converge faster.
   const unsigned int arnoldi_vectors = std::min(n - 1, std::max(2 * n_wanted + 2, n_wanted + 40));
-  dealii::SolverControl control(std::max(1000u, 10 * n_wanted), tolerance);
+  dealii::SolverControl control(
+      maximum_restarts > 0 ? maximum_restarts : std::max(1000u, 10 * n_wanted), tolerance);
   std::vector<std::complex<double>> values(n_wanted);
-  const std::vector<dealii::Vector<double>> vectors =
-      parallel::n_ranks() == 1
-          ? serial_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values)
-          : parallel_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values);
+  std::vector<dealii::Vector<double>> vectors;
+  if (parallel::n_ranks() == 1)
+  {
+    dealii::SparsityPattern pattern;
+    dealii::SparseMatrix<double> shifted;
+    shifted_matrix(problem, shift, pattern, shifted);
+    vectors = serial_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values);
+  }
+  else
+    vectors = parallel_arpack(problem, shift, n_wanted, arnoldi_vectors, control, values);
 
   // Complex pairs store the real and imaginary parts of their first eigenvector in two
   // consecutive vectors; the second is the conjugate.
@@ -248,55 +288,4 @@ Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
   return pairs;
 }
 
-double eigenvalue_upper_bound(const DiscreteProblem& problem)
-{
-  const unsigned int n = problem.size();
-  const double a_norm = infinity_norm(problem.A);
-  double b_lower = std::numeric_limits<double>::max();
-  if (!problem.has_identity_mass())
-    for (unsigned int i = 0; i < n; ++i)
-    {
-      double diagonal = 0.0, off_diagonal = 0.0;
-      for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
-        (entry->column() == i ? diagonal : off_diagonal) += std::abs(entry->value());
-      b_lower = std::min(b_lower, diagonal - off_diagonal);
-    }
-  if (problem.has_identity_mass())
-    return a_norm;
-  if (b_lower > 0.0)
-    return a_norm / b_lower;
-
-  // Power iteration on B^-1 A; the Rayleigh quotient approaches lambda_max from below.
-  dealii::SparseDirectUMFPACK mass_inverse;
-  mass_inverse.initialize(problem.B);
-  dealii::Vector<double> x(n), y(n);
-  for (unsigned int i = 0; i < n; ++i)
-    x[i] = 1.0 + 0.1 * std::sin(1.3 * i);
-  for (unsigned int step = 0; step < 100; ++step)
-  {
-    problem.A.vmult(y, x);
-    mass_inverse.vmult(x, y);
-    x /= x.l2_norm();
-  }
-  problem.A.vmult(y, x);
-  const double numerator = x * y;
-  problem.B.vmult(y, x);
-  return 2.0 * numerator / (x * y);
-}
-
-std::complex<double> arpack_highest_eigenvalue(const DiscreteProblem& problem)
-{
-  // Just above every eigenvalue, the highest one is the nearest. The top of a spectrum is a
-  // dense cluster (a flat maximum of the dispersion relation): the closer the shift, the
-  // better 1 / (lambda - shift) separates the highest eigenvalue from its neighbours. For
-  // elements on a uniform mesh the bound is within O(1/N^2) of lambda_max. Two of them,
-  // because the two ends of a symmetric bar give a pair of boundary modes at the top, split
-  // only by round-off (a third would reach into the cluster below). Some operators have a
-  // whole cluster at the top, equal to eight digits, whose eigenvectors no Krylov space of
-  // reasonable size separates: a tolerance of 1e-6 on 1 / (lambda - shift) accepts a Ritz
-  // vector in it and still fixes lambda to about 1e-6 (shift - lambda) / lambda.
-  const double shift = (1.0 + 1e-9) * eigenvalue_upper_bound(problem);
-  const Eigenpairs top = arpack_eigenpairs(problem, 2, shift, 1e-6, 1e-5);
-  return top.values.back();
-}
 } // namespace sphfem

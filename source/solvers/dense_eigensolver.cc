@@ -1,5 +1,6 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/base/exceptions.h>
@@ -26,7 +27,7 @@ void check(const blas_int info, const char* routine)
 
 /// Whether B is diagonal (a lumped mass): then D^-1/2 A D^-1/2 y = lambda y is a standard
 /// symmetric problem with x = D^-1/2 y, which xSYEVR (MRRR) solves faster than xSYGV.
-bool has_diagonal_mass(const DiscreteProblem& problem)
+bool has_diagonal_mass(const MatrixPair& problem)
 {
   if (problem.has_identity_mass())
     return true;
@@ -37,7 +38,7 @@ bool has_diagonal_mass(const DiscreteProblem& problem)
   return true;
 }
 
-Eigenpairs scaled_symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+Eigenpairs scaled_symmetric_eigenpairs(const MatrixPair& problem, const bool with_vectors)
 {
   const blas_int n = problem.size();
   std::vector<double> scale(n, 1.0);
@@ -90,7 +91,7 @@ Eigenpairs scaled_symmetric_eigenpairs(const DiscreteProblem& problem, const boo
   return pairs;
 }
 
-Eigenpairs symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+Eigenpairs symmetric_eigenpairs(const MatrixPair& problem, const bool with_vectors)
 {
   if (has_diagonal_mass(problem))
     return scaled_symmetric_eigenpairs(problem, with_vectors);
@@ -126,7 +127,7 @@ Eigenpairs symmetric_eigenpairs(const DiscreteProblem& problem, const bool with_
   return pairs;
 }
 
-Eigenpairs general_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+Eigenpairs general_eigenpairs(const MatrixPair& problem, const bool with_vectors)
 {
   AssertThrow(problem.has_identity_mass(),
               dealii::ExcMessage("the general eigensolver takes B = identity only"));
@@ -183,10 +184,12 @@ Eigenpairs general_eigenpairs(const DiscreteProblem& problem, const bool with_ve
 }
 } // namespace
 
-Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, const bool with_vectors)
+Eigenpairs compute_eigenpairs(const MatrixPair& problem, const bool with_vectors)
 {
   if (problem.size() == 0)
     return {};
+  if (problem.distributed)
+    return compute_eigenpairs(gathered(problem), with_vectors);
   Eigenpairs pairs = problem.symmetric ? symmetric_eigenpairs(problem, with_vectors)
                                        : general_eigenpairs(problem, with_vectors);
   for (const auto& lambda : pairs.values)
@@ -195,7 +198,7 @@ Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, const bool with_ve
   return pairs;
 }
 
-std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem)
+std::vector<std::complex<double>> compute_all_eigenvalues(const MatrixPair& problem)
 {
   return compute_eigenpairs(problem, false).values;
 }

@@ -1,3 +1,6 @@
+#include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/distributed_matrix_pair.h>
+#include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/solvers/distributed_matrix.h>
 
 #include <deal.II/base/mpi.h>
@@ -53,6 +56,60 @@ dealii::Vector<double> gather(const dealii::TrilinosWrappers::MPI::Vector& distr
   for (const auto& block : blocks)
     for (const double value : block)
       whole[next++] = value;
+  return whole;
+}
+} // namespace sphfem
+
+namespace sphfem
+{
+namespace
+{
+/// One entry of a matrix, as MPI sends it (deal.II packs it with boost serialization).
+struct MatrixEntry
+{
+  unsigned int row;
+  unsigned int column;
+  double value;
+
+  template <class Archive>
+  void serialize(Archive& archive, const unsigned int)
+  {
+    archive& row& column& value;
+  }
+};
+
+/// Every row of a distributed matrix, whole on every rank.
+void gather_rows(const dealii::TrilinosWrappers::SparseMatrix& distributed,
+                 const dealii::IndexSet& owned,
+                 dealii::SparsityPattern& pattern,
+                 dealii::SparseMatrix<double>& whole)
+{
+  std::vector<MatrixEntry> entries;
+  for (const auto row : owned)
+    for (auto entry = distributed.begin(row); entry != distributed.end(row); ++entry)
+      entries.push_back({static_cast<unsigned int>(row), static_cast<unsigned int>(entry->column()),
+                         entry->value()});
+  const unsigned int n = owned.size();
+  SparseRowBuilder builder(n, n);
+  for (const auto& block : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, entries))
+    for (const auto& entry : block)
+      builder.add(entry.row, entry.column, entry.value);
+  builder.build(pattern, whole);
+}
+} // namespace
+
+MatrixPair gathered(const MatrixPair& pair)
+{
+  if (!pair.distributed)
+    return pair;
+  MatrixPair whole;
+  whole.symmetric = pair.symmetric;
+  whole.eigenvalue_bound = pair.eigenvalue_bound;
+  whole.patterns = {std::make_shared<dealii::SparsityPattern>(),
+                    std::make_shared<dealii::SparsityPattern>()};
+  gather_rows(pair.distributed->A, pair.distributed->owned, *whole.patterns[0], whole.A);
+  if (!pair.distributed->identity_mass)
+    gather_rows(pair.distributed->B, pair.distributed->owned, *whole.patterns[1], whole.B);
   return whole;
 }
 } // namespace sphfem

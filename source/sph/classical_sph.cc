@@ -8,41 +8,22 @@
 
 namespace sphfem
 {
-namespace
-{
-/// Difference form: coefficient w_j V_j of each neighbour, minus their sum for the particle.
-Eigen::VectorXd difference_row(const Neighbourhood& neighbourhood, const Eigen::VectorXd& weight)
-{
-  Eigen::VectorXd row = weight.cwiseProduct(neighbourhood.volume);
-  row[0] = 0.0;
-  row[0] = -row.sum();
-  return row;
-}
-} // namespace
-
 Eigen::VectorXd classical_first_derivative_row(const Neighbourhood& neighbourhood)
 {
   // The gradient of W_ij with respect to x_i is -W'_ij.
-  return difference_row(neighbourhood, -neighbourhood.first_derivative);
+  return to_difference_form((-neighbourhood.first_derivative).cwiseProduct(neighbourhood.volume));
 }
 
 ParticleOperators classical_sph_operators(const ParticleSet& particles,
                                           const Kernel& kernel,
                                           const ClassicalSecondDerivative second_derivative)
 {
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    add_row(first, neighbourhood, classical_first_derivative_row(neighbourhood));
-    if (second_derivative == ClassicalSecondDerivative::direct)
-      add_row(second, neighbourhood,
-              difference_row(neighbourhood, neighbourhood.second_derivative));
-  }
-  return second_derivative == ClassicalSecondDerivative::iterated ? make_iterated_operators(first)
-                                                                  : make_operators(first, second);
+  if (second_derivative == ClassicalSecondDerivative::iterated)
+    return assemble_iterated(particles, kernel, classical_first_derivative_row);
+  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
+    return OperatorRows{classical_first_derivative_row(nb),
+                        to_difference_form(nb.second_derivative.cwiseProduct(nb.volume))};
+  });
 }
 
 namespace
@@ -82,8 +63,9 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(ClassicalSph,
-                       "sph-classical",
-                       "classical SPH, difference-form D1 (seed eq. 3.2) and D2 = D1 D1 (eq. 3.3) "
-                       "or the direct W'' form")
+SPHFEM_REGISTER_METHOD_1D(
+    ClassicalSph,
+    "sph-classical",
+    "classical SPH, difference-form D1 (seed eq. 3.2) and D2 = D1 D1 (eq. 3.3) "
+    "or the direct W'' form")
 } // namespace sphfem

@@ -12,32 +12,19 @@ ParticleOperators cspm_operators(const ParticleSet& particles,
                                  const Kernel& kernel,
                                  const CspmSecondDerivativeKernel second_derivative_kernel)
 {
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood nb(i, particles, neighbours, kernel);
+  return assemble_rows(particles, kernel, [second_derivative_kernel](const Neighbourhood& nb) {
     const Eigen::VectorXd& K =
         second_derivative_kernel == CspmSecondDerivativeKernel::W ? nb.value : nb.second_derivative;
     const Eigen::ArrayXd gradient_weight = nb.first_derivative.array() * nb.volume.array();
     const Eigen::ArrayXd weight = K.array() * nb.volume.array();
 
-    Eigen::VectorXd d1 = gradient_weight / (nb.r.array() * gradient_weight).sum();
-    d1[0] = 0.0;
-    d1[0] = -d1.sum();
-
-    Eigen::VectorXd difference = weight;
-    difference[0] = 0.0;
-    difference[0] = -difference.sum();
+    const Eigen::VectorXd d1 =
+        to_difference_form(gradient_weight / (nb.r.array() * gradient_weight).sum());
+    const Eigen::VectorXd difference = to_difference_form(weight);
     const double first_moment = (nb.r.array() * weight).sum();
     const double second_moment = (nb.r.array().square() * weight).sum();
-    const Eigen::VectorXd d2 = (difference - first_moment * d1) / (0.5 * second_moment);
-
-    add_row(first, nb, d1);
-    add_row(second, nb, d2);
-  }
-  return make_operators(first, second);
+    return OperatorRows{d1, (difference - first_moment * d1) / (0.5 * second_moment)};
+  });
 }
 
 namespace
@@ -74,8 +61,9 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(Cspm,
-                       "cspm",
-                       "corrected SPH of Chen and Beraun (seed eqs. 3.4-3.5), first order at the "
-                       "boundary")
+SPHFEM_REGISTER_METHOD_1D(
+    Cspm,
+    "cspm",
+    "corrected SPH of Chen and Beraun (seed eqs. 3.4-3.5), first order at the "
+    "boundary")
 } // namespace sphfem

@@ -7,34 +7,19 @@ namespace sphfem
 {
 ParticleOperators fpm_operators(const ParticleSet& particles, const Kernel& kernel)
 {
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    Eigen::MatrixXd psi(3, neighbourhood.size());
-    psi << neighbourhood.value.transpose(), neighbourhood.first_derivative.transpose(),
-        neighbourhood.second_derivative.transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, {0, 1, 2}, false);
-    add_row(first, neighbourhood, rows.row(1).transpose());
-    add_row(second, neighbourhood, rows.row(2).transpose());
-  }
-  return make_operators(first, second);
+  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
+    Eigen::MatrixXd psi(3, nb.size());
+    psi << nb.value.transpose(), nb.first_derivative.transpose(), nb.second_derivative.transpose();
+    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, {0, 1, 2}, false);
+    return OperatorRows{rows.row(1).transpose(), rows.row(2).transpose()};
+  });
 }
 
 namespace
 {
 class Fpm : public ParticleMethod
 {
-public:
-  static void declare_parameters(dealii::ParameterHandler& prm)
-  {
-    declare_particle_parameters(prm);
-  }
-
 protected:
-  void parse_operator_parameters(dealii::ParameterHandler&) override {}
   std::string operator_description() const override { return "FPM"; }
   ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
   {
@@ -43,8 +28,8 @@ protected:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(Fpm,
-                       "fpm",
-                       "finite particle method of Liu, Xie and Liu: (A, A', A'') from a 3 x 3 "
-                       "projection on (W, W', W'')")
+SPHFEM_REGISTER_METHOD_1D(Fpm,
+                          "fpm",
+                          "finite particle method of Liu, Xie and Liu: (A, A', A'') from a 3 x 3 "
+                          "projection on (W, W', W'')")
 } // namespace sphfem

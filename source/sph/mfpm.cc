@@ -9,14 +9,7 @@ namespace
 /// order at interior particles, first order at the boundary (formulas section 3).
 class Mfpm : public ParticleMethod
 {
-public:
-  static void declare_parameters(dealii::ParameterHandler& prm)
-  {
-    declare_particle_parameters(prm);
-  }
-
 protected:
-  void parse_operator_parameters(dealii::ParameterHandler&) override {}
   std::string operator_description() const override { return "MFPM {W, W'}"; }
   ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
   {
@@ -25,8 +18,8 @@ protected:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(Mfpm,
-                       "mfpm",
-                       "the seed's projection of the second-order Taylor expansion on {W, W'} "
-                       "(eqs. 3.6-3.7)")
+SPHFEM_REGISTER_METHOD_1D(Mfpm,
+                          "mfpm",
+                          "the seed's projection of the second-order Taylor expansion on {W, W'} "
+                          "(eqs. 3.6-3.7)")
 } // namespace sphfem

@@ -51,20 +51,13 @@ ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
   if (correction == MfpmCorrection::third_order)
     return projection_operators(particles, kernel, {{0, 0}, {0, 1}, {2, 1}});
 
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    Eigen::MatrixXd psi(2, neighbourhood.size());
-    psi.row(0) = moment_corrected_kernel(neighbourhood).transpose();
-    psi.row(1) = neighbourhood.first_derivative.transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, {1, 2}, true);
-    add_row(first, neighbourhood, rows.row(0).transpose());
-    add_row(second, neighbourhood, rows.row(1).transpose());
-  }
-  return make_operators(first, second);
+  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
+    Eigen::MatrixXd psi(2, nb.size());
+    psi.row(0) = moment_corrected_kernel(nb).transpose();
+    psi.row(1) = nb.first_derivative.transpose();
+    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, {1, 2}, true);
+    return OperatorRows{rows.row(0).transpose(), rows.row(1).transpose()};
+  });
 }
 
 namespace
@@ -77,10 +70,11 @@ public:
     declare_particle_parameters(prm);
     declare_entry(prm, "Construction", "third-order",
                   dealii::Patterns::Selection("third-order|moment-corrected"),
-                  "third-order: m = 3 on {W, W', q^2 W'}, cleanly second order from about 20 "
-                  "particles on; moment-corrected: m = 2 on {W (1 + a q + b q^2), W'} with a, b "
-                  "cancelling the odd moments m_1, m_3 at each particle, second order only from "
-                  "about 80 particles on (formulas section 3, (b) and (a)).");
+                  "third-order: m = 3 on {W, W', q^2 W'}; moment-corrected: m = 2 on {W (1 + a q "
+                  "+ b q^2), W'} with a, b cancelling the odd moments m_1, m_3 at each particle "
+                  "(minimum-norm where the two conditions coincide). Both are second order at "
+                  "every particle from about 20 particles on; off the lattice only third-order "
+                  "stays so (formulas section 3, (b) and (a)).");
   }
 
 protected:
@@ -104,8 +98,8 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(MfpmCorrected,
-                       "mfpm-corrected",
-                       "the seed's projection made second order at every particle, boundary "
-                       "included: third-order {W, W', q^2 W'} or moment-corrected W")
+SPHFEM_REGISTER_METHOD_1D(MfpmCorrected,
+                          "mfpm-corrected",
+                          "the seed's projection made second order at every particle, boundary "
+                          "included: third-order {W, W', q^2 W'} or moment-corrected W")
 } // namespace sphfem

@@ -1,10 +1,10 @@
-#include <sphfem/core/bar.h>
+#include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/method.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
-#include <sphfem/solvers/sparse_direct_solver.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/function.h>
@@ -68,7 +68,7 @@ void ParticleMethod::parse_parameters(dealii::ParameterHandler& prm)
   parse_operator_parameters(prm);
 }
 
-std::string ParticleMethod::description() const
+std::string ParticleMethod::description(const Domain<1>&) const
 {
   std::ostringstream text;
   text << operator_description() << ", " << settings.kernel
@@ -123,26 +123,33 @@ struct EndElimination
   std::vector<unsigned int> kept;
   std::vector<unsigned int> eliminated;
 
-  EndElimination(const unsigned int n, const Bar& bar)
+  EndElimination(const unsigned int n, const Domain<1>& domain)
   {
     for (unsigned int i = 0; i < n; ++i)
     {
       const bool is_end = i == 0 || i + 1 == n;
-      const EndCondition condition = i == 0 ? bar.left : bar.right;
+      const BoundaryCondition condition = domain.condition(i == 0 ? 0 : 1);
       if (!is_end)
         kept.push_back(i);
-      else if (condition == EndCondition::free)
+      else if (condition == BoundaryCondition::free)
         eliminated.push_back(i);
     }
   }
 };
+
+dealii::Point<1> at(const double x)
+{
+  return dealii::Point<1>(x);
+}
 } // namespace
 
-DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar, const unsigned int intervals) const
+DiscreteProblem<1> ParticleMethod::eigenproblem(const Domain<1>& domain,
+                                                const unsigned int intervals) const
 {
-  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
-  const ParticleOperators ops = operators(particles, bar.length);
-  const EndElimination ends(particles.size(), bar);
+  const double length = domain.edge_lengths[0];
+  const ParticleSet particles = settings.make_particles(length, intervals + 1);
+  const ParticleOperators ops = operators(particles, length);
+  const EndElimination ends(particles.size(), domain);
   const unsigned int n_kept = ends.kept.size(), n_eliminated = ends.eliminated.size();
 
   std::vector<int> kept_index(particles.size(), -1), eliminated_index(particles.size(), -1);
@@ -190,27 +197,28 @@ DiscreteProblem ParticleMethod::eigenproblem(const Bar& bar, const unsigned int 
           a.add(k, l, -entry->value() * value);
     }
 
-  DiscreteProblem problem;
+  DiscreteProblem<1> problem;
   problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
   a.build(*problem.patterns[0], problem.A);
   for (const unsigned int i : ends.kept)
-    problem.coordinates.push_back(particles.position[i]);
+    problem.coordinates.push_back(at(particles.position[i]));
   problem.symmetric = false;
   return problem;
 }
 
-StaticSolution ParticleMethod::solve_static(const Bar& bar,
-                                            const StaticProblem& problem,
-                                            const unsigned int intervals) const
+StaticSystem<1> ParticleMethod::static_system(const Domain<1>& domain,
+                                              const StaticProblem<1>& problem,
+                                              const unsigned int intervals) const
 {
-  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
-  const ParticleOperators ops = operators(particles, bar.length);
-  const auto load = problem.make_load(bar);
-  const auto exact = problem.make_exact_solution(bar);
+  const double length = domain.edge_lengths[0];
+  const ParticleSet particles = settings.make_particles(length, intervals + 1);
+  const ParticleOperators ops = operators(particles, length);
+  const auto load = problem.make_load(domain);
   const unsigned int n = particles.size();
 
   SparseRowBuilder system(n, n);
-  dealii::Vector<double> rhs(n), solution(n);
+  StaticSystem<1> result;
+  result.rhs.reinit(n);
   const auto copy_row = [&](const dealii::SparseMatrix<double>& matrix, const unsigned int i,
                             const double factor) {
     for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
@@ -221,63 +229,63 @@ StaticSolution ParticleMethod::solve_static(const Bar& bar,
     const bool is_end = i == 0 || i + 1 == n;
     if (!is_end)
     {
-      copy_row(ops.second, i, bar.axial_stiffness);
-      rhs[i] = -load->value(dealii::Point<1>(particles.position[i]));
+      copy_row(ops.second, i, domain.tension);
+      result.rhs[i] = -load->value(at(particles.position[i]));
       continue;
     }
-    const BoundaryDatum& datum = i == 0 ? problem.left : problem.right;
+    const BoundaryDatum& datum = problem.boundary[i == 0 ? 0 : 1];
     if (datum.kind == BoundaryKind::dirichlet)
       system.add(i, i, 1.0);
     else
       copy_row(ops.first, i, 1.0);
-    rhs[i] = datum.value;
+    result.rhs[i] = datum.value;
   }
-  dealii::SparsityPattern pattern;
-  dealii::SparseMatrix<double> matrix;
-  system.build(pattern, matrix);
-  solution = solve_sparse_direct(matrix, rhs);
+  result.system.patterns = {std::make_shared<dealii::SparsityPattern>()};
+  system.build(*result.system.patterns[0], result.system.A);
 
-  StaticSolution result;
-  result.coordinates = particles.position;
-  result.n_unknowns = n;
-  result.spacing = bar.length / (n - 1);
-  double squared_error = 0.0;
-  for (unsigned int i = 0; i < n; ++i)
-  {
-    result.values.push_back(solution[i]);
-    const double error = solution[i] - exact->value(dealii::Point<1>(particles.position[i]));
-    result.error_max = std::max(result.error_max, std::abs(error));
-    squared_error += particles.volume[i] * error * error;
-  }
-  result.error_l2 = std::sqrt(squared_error);
+  // The nodal values against the exact solution; the L2 norm with the particle volumes.
+  result.evaluate = [particles, problem, domain](const dealii::Vector<double>& solution) {
+    const auto exact = problem.make_exact_solution(domain);
+    StaticSolution<1> evaluated;
+    for (const double x : particles.position)
+      evaluated.coordinates.push_back(at(x));
+    evaluated.values.assign(solution.begin(), solution.end());
+    evaluated.n_unknowns = particles.size();
+    evaluated.spacing = domain.edge_lengths[0] / (particles.size() - 1);
+    evaluated.error_max = error_norms::nodal_max(evaluated.coordinates, evaluated.values, *exact);
+    evaluated.error_l2 =
+        error_norms::weighted_l2(evaluated.coordinates, evaluated.values, particles.volume, *exact);
+    return evaluated;
+  };
   return result;
 }
 
-DerivativeSample ParticleMethod::derivatives(const Bar& bar,
-                                             const dealii::Function<1, double>& f,
-                                             const unsigned int intervals) const
+DerivativeSample<1> ParticleMethod::derivatives(const Domain<1>& domain,
+                                                const dealii::Function<1, double>& f,
+                                                const unsigned int intervals) const
 {
-  const ParticleSet particles = settings.make_particles(bar.length, intervals + 1);
-  const ParticleOperators ops = operators(particles, bar.length);
+  const double length = domain.edge_lengths[0];
+  const ParticleSet particles = settings.make_particles(length, intervals + 1);
+  const ParticleOperators ops = operators(particles, length);
   dealii::Vector<double> values(particles.size()), first(particles.size()),
       second(particles.size());
   for (unsigned int j = 0; j < particles.size(); ++j)
-    values[j] = f.value(dealii::Point<1>(particles.position[j]));
+    values[j] = f.value(at(particles.position[j]));
   ops.first.vmult(first, values);
   ops.second.vmult(second, values);
 
   // Interior: two supports from either end, clear of every stencil an end particle is in,
   // also for an iterated D1 D1.
   const double support = create_kernel(settings.kernel)->support_factor();
-  DerivativeSample sample;
-  sample.coordinates = particles.position;
+  DerivativeSample<1> sample;
   for (unsigned int j = 0; j < particles.size(); ++j)
   {
-    sample.first.push_back(first[j]);
-    sample.second.push_back(second[j]);
+    sample.coordinates.push_back(at(particles.position[j]));
+    sample.gradient.push_back({{first[j]}});
+    sample.laplacian.push_back(second[j]);
     const double layer = 2 * support * particles.smoothing_length[j];
     const double x = particles.position[j];
-    sample.interior.push_back(x >= layer && x <= bar.length - layer);
+    sample.interior.push_back(x >= layer && x <= length - layer);
   }
   return sample;
 }

@@ -105,7 +105,9 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
     coefficients.row(p) /= std::pow(neighbourhood.h, orders[p]);
     if (difference_form)
     {
-      // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i).
+      // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i). (Summed along the row of
+      // the matrix in place: the order of the sum is that of the results sphfem has always
+      // given.)
       coefficients(p, 0) = 0.0;
       coefficients(p, 0) = -coefficients.row(p).sum();
     }
@@ -113,6 +115,16 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
   return coefficients;
 }
 
+Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
+{
+  // Neighbour 0 is the particle itself.
+  weights[0] = 0.0;
+  weights[0] = -weights.sum();
+  return weights;
+}
+
+namespace
+{
 void add_row(SparseRowBuilder& builder,
              const Neighbourhood& neighbourhood,
              const Eigen::VectorXd& coefficients)
@@ -121,21 +133,48 @@ void add_row(SparseRowBuilder& builder,
     builder.add(neighbourhood.particle, neighbourhood.index[j], coefficients[j]);
 }
 
-ParticleOperators make_operators(SparseRowBuilder& first, SparseRowBuilder& second)
+ParticleOperators with_patterns()
 {
   ParticleOperators operators;
   operators.patterns = {std::make_shared<dealii::SparsityPattern>(),
                         std::make_shared<dealii::SparsityPattern>()};
+  return operators;
+}
+} // namespace
+
+ParticleOperators assemble_rows(const ParticleSet& particles,
+                                const Kernel& kernel,
+                                const RowsOfNeighbourhood& rows_of)
+{
+  const NeighbourList neighbours(particles, kernel.support_factor());
+  SparseRowBuilder first(particles.size(), particles.size()),
+      second(particles.size(), particles.size());
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
+    const OperatorRows rows = rows_of(neighbourhood);
+    add_row(first, neighbourhood, rows.first);
+    add_row(second, neighbourhood, rows.second);
+  }
+  ParticleOperators operators = with_patterns();
   first.build(*operators.patterns[0], operators.first);
   second.build(*operators.patterns[1], operators.second);
   return operators;
 }
 
-ParticleOperators make_iterated_operators(SparseRowBuilder& first)
+ParticleOperators
+assemble_iterated(const ParticleSet& particles,
+                  const Kernel& kernel,
+                  const std::function<Eigen::VectorXd(const Neighbourhood&)>& first_row_of)
 {
-  ParticleOperators operators;
-  operators.patterns = {std::make_shared<dealii::SparsityPattern>(),
-                        std::make_shared<dealii::SparsityPattern>()};
+  const NeighbourList neighbours(particles, kernel.support_factor());
+  SparseRowBuilder first(particles.size(), particles.size());
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
+    add_row(first, neighbourhood, first_row_of(neighbourhood));
+  }
+  ParticleOperators operators = with_patterns();
   first.build(*operators.patterns[0], operators.first);
   // mmult rebuilds the pattern the product is initialised with.
   operators.patterns[1]->copy_from(*operators.patterns[0]);

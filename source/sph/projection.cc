@@ -52,20 +52,13 @@ ParticleOperators projection_operators(const ParticleSet& particles,
   for (unsigned int p = 1; p <= functions.size(); ++p)
     orders.push_back(p);
 
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    Eigen::MatrixXd psi(functions.size(), neighbourhood.size());
+  return assemble_rows(particles, kernel, [&](const Neighbourhood& nb) {
+    Eigen::MatrixXd psi(functions.size(), nb.size());
     for (unsigned int k = 0; k < functions.size(); ++k)
-      psi.row(k) = functions[k].values(neighbourhood).transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, orders, true);
-    add_row(first, neighbourhood, rows.row(0).transpose());
-    add_row(second, neighbourhood, rows.row(1).transpose());
-  }
-  return make_operators(first, second);
+      psi.row(k) = functions[k].values(nb).transpose();
+    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, orders, true);
+    return OperatorRows{rows.row(0).transpose(), rows.row(1).transpose()};
+  });
 }
 
 namespace
@@ -123,8 +116,9 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(Projection,
-                       "projection",
-                       "general projection method: Taylor expansion to order m = 2 or 3 projected "
-                       "on m chosen functions (one m x m solve per particle)")
+SPHFEM_REGISTER_METHOD_1D(
+    Projection,
+    "projection",
+    "general projection method: Taylor expansion to order m = 2 or 3 projected "
+    "on m chosen functions (one m x m solve per particle)")
 } // namespace sphfem

@@ -22,21 +22,20 @@ rkpm_operators(const ParticleSet& particles, const Kernel& kernel, const unsigne
     orders.push_back(k);
   }
 
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-  {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    Eigen::MatrixXd psi(basis.size(), neighbourhood.size());
+  const auto rows_of = [basis, orders](const Neighbourhood& nb) {
+    Eigen::MatrixXd psi(basis.size(), nb.size());
     for (unsigned int k = 0; k < basis.size(); ++k)
-      psi.row(k) = basis[k].values(neighbourhood).transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(neighbourhood, psi, orders, false);
-    add_row(first, neighbourhood, rows.row(1).transpose());
-    if (basis_degree >= 2)
-      add_row(second, neighbourhood, rows.row(2).transpose());
-  }
-  return basis_degree >= 2 ? make_operators(first, second) : make_iterated_operators(first);
+      psi.row(k) = basis[k].values(nb).transpose();
+    return solve_moment_system(nb, psi, orders, false);
+  };
+  if (basis_degree < 2)
+    return assemble_iterated(particles, kernel, [rows_of](const Neighbourhood& nb) {
+      return Eigen::VectorXd(rows_of(nb).row(1).transpose());
+    });
+  return assemble_rows(particles, kernel, [rows_of](const Neighbourhood& nb) {
+    const Eigen::MatrixXd rows = rows_of(nb);
+    return OperatorRows{rows.row(1).transpose(), rows.row(2).transpose()};
+  });
 }
 
 namespace
@@ -71,8 +70,8 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD(Rkpm,
-                       "rkpm",
-                       "reproducing kernel particle method with a linear or quadratic basis, "
-                       "derivatives by the derivative reproducing conditions")
+SPHFEM_REGISTER_METHOD_1D(Rkpm,
+                          "rkpm",
+                          "reproducing kernel particle method with a linear or quadratic basis, "
+                          "derivatives by the derivative reproducing conditions")
 } // namespace sphfem

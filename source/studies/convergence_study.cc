@@ -1,3 +1,4 @@
+#include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
@@ -13,37 +14,42 @@
 
 #include <cmath>
 #include <iomanip>
-#include <set>
 #include <sstream>
 
 namespace sphfem
 {
 namespace
 {
-std::pair<BoundaryKind, BoundaryKind> end_kinds(const std::string& case_name)
+/// One method and case, swept over the resolutions.
+template <int dim>
+struct ConvergenceRecord
 {
-  const auto kind = [](const std::string& name) {
-    return name == "dirichlet" ? BoundaryKind::dirichlet : BoundaryKind::neumann;
-  };
-  const auto dash = case_name.find('-');
-  return {kind(case_name.substr(0, dash)), kind(case_name.substr(dash + 1))};
-}
+  std::string label;
+  std::string case_name;
+  unsigned int polynomial_degree;
+  std::vector<unsigned int> resolutions;
+  std::vector<StaticSolution<dim>> solutions;
+};
 
 /// The `convergence` study (seed Figure 2): the static problem for a list of resolutions and
-/// end-condition cases, errors and observed rates per method.
-class ConvergenceStudy : public Study
+/// boundary-condition cases, errors and observed rates per method.
+template <int dim>
+class ConvergenceStudy : public Study<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_resolutions(prm, "10, 20, 40, 80, 160, 320, 640, 1280, 2560");
-    declare_entry(
-        prm, "Cases", "dirichlet-dirichlet, dirichlet-neumann",
-        dealii::Patterns::MultipleSelection(
-            "dirichlet-dirichlet|dirichlet-neumann|neumann-dirichlet"),
-        "End conditions, left-right. The load and the exact solution are those of 'Static "
-        "problem'; the end values come from its 'Exact solution' (dirichlet) and 'Exact "
-        "derivative' (neumann).");
+    declare_resolutions(prm,
+                        dim == 1 ? "10, 20, 40, 80, 160, 320, 640, 1280, 2560" : "4, 8, 16, 32");
+    declare_entry(prm, "Cases",
+                  dim == 1 ? "dirichlet-dirichlet, dirichlet-neumann" : "dirichlet, mixed",
+                  dealii::Patterns::MultipleSelection(StaticProblem<dim>::case_names()),
+                  dim == 1 ? "End conditions, left-right. The load and the exact solution are "
+                             "those of 'Static problem'; the end values come from its 'Exact "
+                             "solution' (dirichlet) and 'Exact derivative' (neumann)."
+                           : "dirichlet: u prescribed on the whole boundary; mixed: the "
+                             "conditions of 'Static problem/Boundary conditions'. The load, the "
+                             "exact solution and the data come from subsection Static problem.");
   }
 
   void parse_parameters(dealii::ParameterHandler& prm) override
@@ -52,97 +58,136 @@ public:
     cases = dealii::Utilities::split_string_list(prm.get("Cases"));
   }
 
-  StudyOutput run(const RunDescription& run, RunLog& log) const override
+  void check(const RunDescription<dim>& run) const override
   {
-    CsvTable table({"method", "case", "N", "h", "error_max", "error_l2", "rate_max", "rate_l2"});
-    std::vector<std::pair<std::string, dealii::ConvergenceTable>> convergence_tables;
-    std::ostringstream summary;
-    summary << "## Convergence of the static problem\n\n"
-            << "-EA u'' = " << run.static_problem.load
-            << " against u = " << run.static_problem.exact_solution
-            << ". Observed rates between the two finest resolutions. Data: "
-               "[convergence.csv](convergence.csv); "
-               "tables [convergence.txt](convergence.txt), [convergence.tex](convergence.tex).\n\n"
-            << "| method | case | finest N | max error | L2 error | rate (max) | rate (L2) |\n"
-            << "|---|---|---|---|---|---|---|\n";
+    for (const unsigned int n : resolutions)
+      run.domain.check_resolution(n, "Resolutions");
+    for (const auto& case_name : cases)
+      problem_of(run, case_name);
+  }
 
-    GnuplotScript plot =
-        log_log_error_plot("convergence", "Static problem: max nodal error against h", "max error");
-    ReferenceSlopes slopes;
-
+  StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
+  {
+    std::vector<ConvergenceRecord<dim>> records;
     log.begin("convergence", run.methods.size() * cases.size() * resolutions.size());
     for (const auto& configuration : run.methods)
       for (const auto& case_name : cases)
       {
-        const auto [left, right] = end_kinds(case_name);
-        const StaticProblem problem = [&, left = left, right = right] {
-          try
-          {
-            return run.static_problem.with_case(left, right, run.bar);
-          }
-          catch (const InputError& error)
-          {
-            throw InputError(run.parameter_file + ": case " + case_name + ": " + error.what());
-          }
-        }();
-        std::vector<double> h, error_max, error_l2;
-        std::vector<unsigned int> n_unknowns;
-        dealii::ConvergenceTable convergence;
+        const StaticProblem<dim> problem = problem_of(run, case_name);
+        ConvergenceRecord<dim> record{configuration.label,
+                                      case_name,
+                                      configuration.method->polynomial_degree(),
+                                      resolutions,
+                                      {}};
         for (const unsigned int n : resolutions)
         {
-          const StaticSolution solution = for_configuration(run, configuration, [&] {
+          record.solutions.push_back(for_configuration(run, configuration, [&] {
             const auto timing = log.stage("convergence/" + configuration.label + "/" + case_name);
-            return configuration.method->solve_static(run.bar, problem, n);
-          });
-          h.push_back(run.bar.length / n);
-          n_unknowns.push_back(solution.n_unknowns);
-          error_max.push_back(solution.error_max);
-          error_l2.push_back(solution.error_l2);
-          convergence.add_value("n", n);
-          convergence.add_value("N", solution.n_unknowns);
-          convergence.add_value("h", h.back());
-          convergence.add_value("max error", solution.error_max);
-          convergence.add_value("L2 error", solution.error_l2);
-
+            return solve_static(*configuration.method, run.domain, problem, n);
+          }));
           std::ostringstream line;
-          line << configuration.label << ", " << case_name << ", N = " << solution.n_unknowns
-               << ": max error " << std::setprecision(3) << solution.error_max;
+          line << configuration.label << ", " << case_name
+               << ", N = " << record.solutions.back().n_unknowns << ": max error "
+               << std::setprecision(3) << record.solutions.back().error_max;
           log.step_done(line.str());
         }
-        const auto rate_max = observed_rates(h, error_max), rate_l2 = observed_rates(h, error_l2);
-        for (std::size_t k = 0; k < h.size(); ++k)
-          table.new_row()
-              .add(configuration.label)
-              .add(case_name)
-              .add(n_unknowns[k])
-              .add(h[k])
-              .add(error_max[k])
-              .add(error_l2[k])
-              .add(rate_max[k])
-              .add(rate_l2[k]);
-
-        for (const std::string column : {"h", "max error", "L2 error"})
-          convergence.set_scientific(column, true);
-        convergence.evaluate_convergence_rates("max error", "n",
-                                               dealii::ConvergenceTable::reduction_rate_log2, 1);
-        convergence.evaluate_convergence_rates("L2 error", "n",
-                                               dealii::ConvergenceTable::reduction_rate_log2, 1);
-        convergence_tables.emplace_back(configuration.label + ", " + case_name, convergence);
-
-        summary << std::setprecision(3) << "| " << configuration.label << " | " << case_name
-                << " | " << resolutions.back() << " intervals | " << error_max.back() << " | "
-                << error_l2.back() << " | " << std::fixed << std::setprecision(2) << rate_max.back()
-                << " | " << rate_l2.back() << " |\n"
-                << std::defaultfloat;
-
-        plot.curve("convergence.csv",
-                   "4:(strcol(1) eq \"" + configuration.label + "\" && strcol(2) eq \"" +
-                       case_name + "\" ? $5 : 1/0)",
-                   "with linespoints linewidth 2", configuration.label + ", " + case_name);
-        if (configuration.method->polynomial_degree() > 0)
-          slopes.add(configuration.method->polynomial_degree() + 1.0);
-        slopes.anchor_at(h.front(), error_max.front());
+        records.push_back(std::move(record));
       }
+    return render(run, records);
+  }
+
+private:
+  StaticProblem<dim> problem_of(const RunDescription<dim>& run, const std::string& case_name) const
+  {
+    try
+    {
+      return run.static_problem.with_case(case_name, run.domain);
+    }
+    catch (const InputError& error)
+    {
+      throw InputError("case " + case_name + ": " + error.what());
+    }
+  }
+
+  StudyOutput render(const RunDescription<dim>& run,
+                     const std::vector<ConvergenceRecord<dim>>& records) const
+  {
+    CsvTable table({"method", "case", "N", "h", "error_max", "error_l2", "rate_max", "rate_l2",
+                    "error_h1", "rate_h1"});
+    std::vector<std::pair<std::string, dealii::ConvergenceTable>> convergence_tables;
+    std::ostringstream summary;
+    summary << "## Convergence of the static problem\n\n"
+            << (dim == 1 ? "-EA u'' = " : "-T lap u = ") << run.static_problem.load
+            << " against u = " << run.static_problem.exact_solution
+            << ". Observed rates between the two finest resolutions. Data: "
+               "[convergence.csv](convergence.csv); "
+               "tables [convergence.txt](convergence.txt), [convergence.tex](convergence.tex).\n\n"
+            << "| method | case | finest N | max error | L2 error | rate (max) | rate (L2) | rate "
+               "(H1) |\n"
+            << "|---|---|---|---|---|---|---|---|\n";
+
+    GnuplotScript plot =
+        log_log_error_plot("convergence", "Static problem: max nodal error against h", "max error");
+    ReferenceSlopes slopes;
+    for (const auto& record : records)
+    {
+      std::vector<double> h, error_max, error_l2, error_h1;
+      for (std::size_t k = 0; k < record.solutions.size(); ++k)
+      {
+        h.push_back(run.domain.spacing(record.resolutions[k]));
+        error_max.push_back(record.solutions[k].error_max);
+        error_l2.push_back(record.solutions[k].error_l2);
+        error_h1.push_back(record.solutions[k].error_h1);
+      }
+      const auto rate_max = observed_rates(h, error_max), rate_l2 = observed_rates(h, error_l2),
+                 rate_h1 = observed_rates(h, error_h1);
+      dealii::ConvergenceTable convergence;
+      for (std::size_t k = 0; k < h.size(); ++k)
+      {
+        table.new_row()
+            .add(record.label)
+            .add(record.case_name)
+            .add(record.solutions[k].n_unknowns)
+            .add(h[k])
+            .add(error_max[k])
+            .add(error_l2[k])
+            .add(rate_max[k])
+            .add(rate_l2[k])
+            .add(error_h1[k])
+            .add(rate_h1[k]);
+        convergence.add_value("n", record.resolutions[k]);
+        if (run.domain.resolution_is_refinement_level())
+          convergence.add_value("1/h", 1.0 / h[k]);
+        convergence.add_value("N", record.solutions[k].n_unknowns);
+        convergence.add_value("h", h[k]);
+        convergence.add_value("max error", error_max[k]);
+        convergence.add_value("L2 error", error_l2[k]);
+      }
+      for (const std::string column : {"h", "max error", "L2 error"})
+        convergence.set_scientific(column, true);
+      // The rates against the number of intervals, or for a refined ball against 1 / h.
+      for (const std::string column : {"max error", "L2 error"})
+        convergence.evaluate_convergence_rates(
+            column, run.domain.resolution_is_refinement_level() ? "1/h" : "n",
+            dealii::ConvergenceTable::reduction_rate_log2, 1);
+      convergence_tables.emplace_back(record.label + ", " + record.case_name, convergence);
+
+      summary << std::setprecision(3) << "| " << record.label << " | " << record.case_name << " | "
+              << record.resolutions.back()
+              << (run.domain.resolution_is_refinement_level() ? " refinements" : " intervals")
+              << " | " << error_max.back() << " | " << error_l2.back() << " | " << std::fixed
+              << std::setprecision(2) << rate_max.back() << " | " << rate_l2.back() << " | "
+              << rate_h1.back() << " |\n"
+              << std::defaultfloat;
+
+      plot.curve("convergence.csv",
+                 "\"h\":(strcol(\"method\") eq \"" + record.label + "\" && strcol(\"case\") eq \"" +
+                     record.case_name + "\" ? column(\"error_max\") : 1/0)",
+                 "with linespoints linewidth 2", record.label + ", " + record.case_name);
+      if (record.polynomial_degree > 0)
+        slopes.add(record.polynomial_degree + 1.0);
+      slopes.anchor_at(h.front(), error_max.front());
+    }
     slopes.draw(plot);
 
     StudyOutput output;
@@ -155,7 +200,6 @@ public:
     return output;
   }
 
-private:
   std::vector<unsigned int> resolutions;
   std::vector<std::string> cases;
 };
@@ -163,6 +207,6 @@ private:
 
 SPHFEM_REGISTER_STUDY(ConvergenceStudy,
                       "convergence",
-                      "the static problem for a list of resolutions and end conditions: errors "
-                      "and observed rates in convergence.csv, .txt and .tex")
+                      "the static problem for a list of resolutions and boundary conditions: "
+                      "errors and observed rates in convergence.csv, .txt and .tex")
 } // namespace sphfem

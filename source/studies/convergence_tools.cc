@@ -79,7 +79,8 @@ void ReferenceSlopes::draw(GnuplotScript& plot) const
     std::ostringstream expression, title;
     expression << std::setprecision(17) << anchor_error << " * (x / " << anchor_h << ")**" << slope;
     title << "slope " << slope;
-    plot.function(expression.str(), "with lines dashtype 3 linecolor rgb \"gray40\"", title.str());
+    plot.function(expression.str(), "with lines dashtype 2 linewidth 1.5 linecolor rgb \"#555555\"",
+                  title.str());
   }
 }
 

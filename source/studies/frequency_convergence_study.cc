@@ -1,3 +1,6 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/exact_spectrum.h>
+#include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
@@ -13,24 +16,37 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <set>
 #include <sstream>
 
 namespace sphfem
 {
 namespace
 {
+/// One configuration swept over the resolutions.
+struct FrequencyRecord
+{
+  std::string label;
+  unsigned int polynomial_degree;
+  std::vector<double> h;
+  std::vector<unsigned int> n_unknowns;
+  /// ratios[mode][resolution]: omega_h / omega of exact mode `mode + 1`.
+  std::vector<std::vector<double>> ratios;
+  /// How many of the lowest modes are within 1%, at each resolution.
+  std::vector<unsigned int> within;
+};
+
 /// The `frequency-convergence` study: omega_h / omega of the first modes (identified by their
-/// shapes) for a list of resolutions, with rates, and how many unknowns per wavelength a
-/// method needs for 1% frequency error.
-class FrequencyConvergenceStudy : public Study
+/// shapes, or in increasing order where no exact shapes are known) for a list of resolutions,
+/// with rates, and how many unknowns per wavelength a method needs for 1% frequency error.
+template <int dim>
+class FrequencyConvergenceStudy : public Study<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_resolutions(prm, "10, 20, 40, 80, 160, 320");
+    declare_resolutions(prm, dim == 1 ? "10, 20, 40, 80, 160, 320" : "4, 8, 16");
     declare_entry(prm, "Modes", "4", dealii::Patterns::Integer(1),
-                  "How many of the lowest exact modes to follow.");
+                  "How many of the lowest exact modes to follow (counted with multiplicity).");
   }
 
   void parse_parameters(dealii::ParameterHandler& prm) override
@@ -39,19 +55,86 @@ public:
     n_modes = prm.get_integer("Modes");
   }
 
-  StudyOutput run(const RunDescription& run, RunLog& log) const override
+  void check(const RunDescription<dim>& run) const override
   {
+    for (const unsigned int n : resolutions)
+      run.domain.check_resolution(n, "Resolutions");
+    const unsigned int known = run.domain.exact_spectrum().n_known_modes();
+    if (n_modes > known)
+      throw InputError("entry 'Modes' = " + std::to_string(n_modes) + ": only " +
+                       std::to_string(known) + " exact eigenvalues are known for this domain (" +
+                       run.domain.description() + ")");
+  }
+
+  StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
+  {
+    const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
+    std::vector<FrequencyRecord> records;
+    log.begin("frequency-convergence", run.methods.size() * resolutions.size());
+    for (const auto& configuration : run.methods)
+    {
+      FrequencyRecord record{configuration.label,
+                             configuration.method->polynomial_degree(),
+                             {},
+                             {},
+                             std::vector<std::vector<double>>(n_modes),
+                             {}};
+      for (const unsigned int n : resolutions)
+      {
+        const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
+          const auto timing = log.stage("frequency-convergence/" + configuration.label);
+          const DiscreteProblem<dim> problem = configuration.method->eigenproblem(run.domain, n);
+          return exact.has_shapes()
+                     ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
+                                                        compute_eigenpairs(problem, true),
+                                                        ModeMatching())
+                     : frequency_ratio_spectrum(exact, compute_all_eigenvalues(problem));
+        });
+        record.h.push_back(run.domain.spacing(n));
+        record.n_unknowns.push_back(spectrum.n_modes());
+        // Physical modes come first, by exact mode number.
+        unsigned int within = 0;
+        for (const auto& mode : spectrum.modes)
+          if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
+            ++within;
+        record.within.push_back(within);
+        for (unsigned int m = 1; m <= n_modes; ++m)
+        {
+          double ratio = std::numeric_limits<double>::quiet_NaN();
+          for (const auto& mode : spectrum.modes)
+            if (!mode.spurious && mode.n == m)
+              ratio = mode.omega_ratio;
+          record.ratios[m - 1].push_back(ratio);
+        }
+        std::ostringstream line;
+        line << configuration.label << ", " << record.n_unknowns.back() << " modes: " << within
+             << " lowest within 1%, mode 1 error " << std::setprecision(3)
+             << std::abs(record.ratios[0].back() - 1.0);
+        log.step_done(line.str());
+      }
+      records.push_back(std::move(record));
+    }
+    return render(run, records);
+  }
+
+private:
+  StudyOutput render(const RunDescription<dim>& run,
+                     const std::vector<FrequencyRecord>& records) const
+  {
+    const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
     CsvTable table({"method", "N", "h", "mode", "omega_ratio", "error", "rate"});
     CsvTable accuracy({"method", "N", "h", "modes_within_1pct", "unknowns_per_wavelength_1pct"});
     std::ostringstream summary;
     summary
         << "## Convergence of the frequencies\n\n"
-        << "Modes identified by their shapes (matched ordering); error = |omega_h / omega - 1|. "
+        << (exact.has_shapes() ? "Modes identified by their shapes (matched ordering)"
+                               : "Modes in increasing order (sorted ordering: no exact shapes "
+                                 "are known for this domain)")
+        << "; error = |omega_h / omega - 1|. "
            "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
-           "which every mode is within 1% of exact, over the mean spacing L / N of the N unknowns, "
-           "at "
-           "the finest resolution: what a method needs to resolve a wave to 1%. Data: "
-           "[frequency-convergence.csv](frequency-convergence.csv), "
+           "which every mode is within 1% of exact, over the mean spacing (V / N)^(1/d) of the N "
+           "unknowns, at the finest resolution: what a method needs to resolve a wave to 1%. "
+           "Data: [frequency-convergence.csv](frequency-convergence.csv), "
            "[frequency-accuracy.csv](frequency-accuracy.csv).\n\n"
         << "| method | finest N | error of mode 1 | rate of mode 1 | error of mode " << n_modes
         << " | rate of mode " << n_modes
@@ -62,76 +145,49 @@ public:
                                             "|omega_h / omega - 1|");
     ReferenceSlopes slopes;
 
-    log.begin("frequency-convergence", run.methods.size() * resolutions.size());
-    for (const auto& configuration : run.methods)
+    for (const FrequencyRecord& record : records)
     {
-      std::vector<double> h;
-      std::vector<unsigned int> n_unknowns;
-      std::vector<std::vector<double>> ratios(n_modes); // [mode][resolution]
+      const auto& h = record.h;
       double unknowns_per_wavelength = std::numeric_limits<double>::quiet_NaN();
-      for (const unsigned int n : resolutions)
+      for (std::size_t k = 0; k < h.size(); ++k)
       {
-        const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
-          const auto timing = log.stage("frequency-convergence/" + configuration.label);
-          const DiscreteProblem problem = configuration.method->eigenproblem(run.bar, n);
-          return matched_frequency_ratio_spectrum(
-              run.bar, problem.coordinates, compute_eigenpairs(problem, true), ModeMatching());
-        });
-        h.push_back(run.bar.length / n);
-        n_unknowns.push_back(spectrum.n_modes());
-        // Physical modes come first, by exact mode number.
-        unsigned int within = 0;
-        for (const auto& mode : spectrum.modes)
-          if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
-            ++within;
-        for (unsigned int m = 1; m <= n_modes; ++m)
-        {
-          double ratio = std::numeric_limits<double>::quiet_NaN();
-          for (const auto& mode : spectrum.modes)
-            if (!mode.spurious && mode.n == m)
-              ratio = mode.omega_ratio;
-          ratios[m - 1].push_back(ratio);
-        }
-        // Unknowns per wavelength: the wavelength 2 pi / k over the mean spacing L / N.
-        unknowns_per_wavelength = within > 0 ? 2 * M_PI / run.bar.exact_wavenumber(within) *
-                                                   n_unknowns.back() / run.bar.length
+        // Unknowns per wavelength: the wavelength 2 pi / k over the mean spacing (V / N)^(1/d).
+        const unsigned int within = record.within[k];
+        unknowns_per_wavelength = within > 0 ? 2 * M_PI / exact.wavenumber(within) *
+                                                   std::pow(record.n_unknowns[k], 1.0 / dim) /
+                                                   std::pow(run.domain.measure(), 1.0 / dim)
                                              : std::numeric_limits<double>::quiet_NaN();
         accuracy.new_row()
-            .add(configuration.label)
-            .add(n_unknowns.back())
-            .add(h.back())
+            .add(record.label)
+            .add(record.n_unknowns[k])
+            .add(h[k])
             .add(within)
             .add(unknowns_per_wavelength);
-        std::ostringstream line;
-        line << configuration.label << ", " << n_unknowns.back() << " modes: " << within
-             << " lowest within 1%, mode 1 error " << std::setprecision(3)
-             << std::abs(ratios[0].back() - 1.0);
-        log.step_done(line.str());
       }
 
       std::vector<std::vector<double>> rates;
       for (unsigned int m = 0; m < n_modes; ++m)
       {
         std::vector<double> error;
-        for (const double ratio : ratios[m])
+        for (const double ratio : record.ratios[m])
           error.push_back(std::abs(ratio - 1.0));
         rates.push_back(observed_rates(h, error));
         for (std::size_t k = 0; k < h.size(); ++k)
           table.new_row()
-              .add(configuration.label)
-              .add(n_unknowns[k])
+              .add(record.label)
+              .add(record.n_unknowns[k])
               .add(h[k])
               .add(m + 1)
-              .add(ratios[m][k])
+              .add(record.ratios[m][k])
               .add(error[k])
               .add(rates[m][k]);
         if (m == 0)
           slopes.anchor_at(h.front(), error.front());
       }
-      summary << std::setprecision(3) << "| " << configuration.label << " | " << n_unknowns.back()
-              << " | " << std::abs(ratios[0].back() - 1) << " | " << std::fixed
+      summary << std::setprecision(3) << "| " << record.label << " | " << record.n_unknowns.back()
+              << " | " << std::abs(record.ratios[0].back() - 1) << " | " << std::fixed
               << std::setprecision(2) << rates[0].back() << " | " << std::defaultfloat
-              << std::setprecision(3) << std::abs(ratios[n_modes - 1].back() - 1) << " | "
+              << std::setprecision(3) << std::abs(record.ratios[n_modes - 1].back() - 1) << " | "
               << std::fixed << std::setprecision(2) << rates[n_modes - 1].back() << " | "
               << std::setprecision(1) << unknowns_per_wavelength << " |\n"
               << std::defaultfloat;
@@ -139,15 +195,15 @@ public:
       for (const unsigned int m : {1u, n_modes})
       {
         plot.curve("frequency-convergence.csv",
-                   "3:(strcol(1) eq \"" + configuration.label + "\" && $4 == " + std::to_string(m) +
-                       " ? $6 : 1/0)",
+                   "\"h\":(strcol(\"method\") eq \"" + record.label + "\" && column(\"mode\") == " +
+                       std::to_string(m) + " ? column(\"error\") : 1/0)",
                    m == 1 ? "with linespoints linewidth 2" : "with linespoints dashtype 2",
-                   configuration.label + ", mode " + std::to_string(m));
+                   record.label + ", mode " + std::to_string(m));
         if (n_modes == 1)
           break;
       }
-      if (configuration.method->polynomial_degree() > 0)
-        slopes.add(2.0 * configuration.method->polynomial_degree());
+      if (record.polynomial_degree > 0)
+        slopes.add(2.0 * record.polynomial_degree);
     }
     slopes.draw(plot);
 
@@ -160,7 +216,6 @@ public:
     return output;
   }
 
-private:
   std::vector<unsigned int> resolutions;
   unsigned int n_modes = 4;
 };

@@ -1,3 +1,5 @@
+#include <sphfem/core/exact_spectrum.h>
+#include <sphfem/core/field_output.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
@@ -7,7 +9,9 @@
 #include <sphfem/output/gnuplot_script.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
+#include <sphfem/studies/mode_shape_output.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -15,6 +19,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace sphfem
@@ -28,11 +33,14 @@ struct SpectrumFigures
   unsigned int complex = 0;
   unsigned int negative_real = 0;
   unsigned int spurious = 0;
+  /// Fractions of the computed modes with a known exact frequency.
   double within_1_percent = 0.0;
   double within_10_percent = 0.0;
 
   /// Stability limit of the central-difference scheme, 2 / omega_max.
   double critical_time_step() const { return 2.0 / omega_max; }
+
+  SpectrumFigures() = default;
 
   /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise).
   SpectrumFigures(const FrequencyRatioSpectrum& spectrum,
@@ -40,43 +48,59 @@ struct SpectrumFigures
                   const double highest)
   {
     double largest = 0.0;
-    unsigned int accurate_1 = 0, accurate_10 = 0;
+    unsigned int accurate_1 = 0, accurate_10 = 0, known = 0;
     for (const SpectrumMode& mode : spectrum.modes)
     {
       largest = std::max(largest, std::abs(mode.lambda));
       complex += mode.lambda.imag() != 0.0;
       negative_real += mode.lambda.real() < 0.0;
       spurious += mode.spurious;
+      known += !std::isnan(mode.omega_ratio);
       const double error = std::abs(mode.omega_ratio - 1.0);
       accurate_1 += !mode.spurious && error <= 0.01;
       accurate_10 += !mode.spurious && error <= 0.1;
     }
     omega_max = wave_speed * std::sqrt(std::isnan(highest) ? largest : highest);
-    // Of the modes computed: all of them, or those a partial solve returned.
-    within_1_percent = double(accurate_1) / spectrum.n_modes();
-    within_10_percent = double(accurate_10) / spectrum.n_modes();
+    within_1_percent = double(accurate_1) / known;
+    within_10_percent = double(accurate_10) / known;
   }
 };
 
-/// The `spectrum` study: omega_h / omega_n of every mode of every method on the same bar,
+/// One configuration's spectrum, as the study computed it.
+struct SpectrumRecord
+{
+  std::string label;
+  std::string description;
+  FrequencyRatioSpectrum spectrum;
+  SpectrumFigures figures;
+  /// For a partial spectrum: how the highest eigenvalue was found.
+  std::optional<HighestEigenvalue> highest;
+  /// VTU files and the contact sheet of the first modes.
+  std::vector<ResultFile> mode_shape_files;
+};
+
+/// The `spectrum` study: omega_h / omega_n of every mode of every method on the same domain,
 /// written to spectrum.csv (the contract other tools read), with the figures of each
-/// spectrum in spectrum-summary.csv and a plot.
-class SpectrumStudy : public Study
+/// spectrum in spectrum-summary.csv, a plot, and the first mode shapes.
+template <int dim>
+class SpectrumStudy : public Study<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_entry(
         prm, "Mode ordering", "sorted", dealii::Patterns::Selection("sorted|matched"),
-        "sorted: mode n is the n-th eigenvalue in increasing Re(lambda) (the seed's reading); "
-        "matched: each computed mode is identified with an exact mode by the modal assurance "
-        "criterion (MAC) of its eigenvector against the exact shapes, so that spurious modes "
-        "are named as such instead of shifting every later mode. spectrum.csv then has two "
-        "more columns, mac and spurious.");
+        "sorted: mode n is the n-th eigenvalue in increasing Re(lambda) (the seed's reading), "
+        "compared with the n-th exact eigenvalue counted with its multiplicity; matched: each "
+        "computed mode is identified with an exact mode (in 2D and 3D a cluster of exact modes "
+        "of equal eigenvalue) by its eigenvector against the exact shapes, so that spurious "
+        "modes are named as such instead of shifting every later mode. spectrum.csv then has "
+        "two more columns, mac and spurious. Not where no exact shapes are known (the "
+        "L-shape).");
     declare_entry(
         prm, "Minimum MAC", "0.5", dealii::Patterns::Double(0.0, 1.0),
-        "matched ordering: a mode whose largest MAC against every exact shape is below this is "
-        "spurious.");
+        "matched ordering: a mode whose largest MAC (share in the span of a cluster's exact "
+        "shapes) is below this is spurious.");
     declare_entry(
         prm, "Spurious frequency ratio", "0.1", dealii::Patterns::Double(0.0, 1.0),
         "matched ordering: a mode below this fraction of its exact frequency (less than its "
@@ -86,7 +110,8 @@ public:
         prm, "Eigen solver", "auto", dealii::Patterns::Selection("dense|arpack|auto"),
         "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
         "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
-        "factorisation, and the highest one for dt_crit; auto: dense up to " +
+        "factorisation, and the highest one for dt_crit by ARPACK's Lanczos or Arnoldi "
+        "iteration in regular mode; auto: dense up to " +
             std::to_string(largest_dense_problem) + " unknowns, arpack above.");
     declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
                   "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
@@ -95,6 +120,10 @@ public:
         prm, "Target frequency", "0", dealii::Patterns::Double(0.0),
         "arpack: 0 for the lowest modes, or the angular frequency omega (rad/s) whose nearest "
         "modes are wanted; then the mode numbers come from the matched ordering.");
+    declare_entry(prm, "Mode shapes", "0", dealii::Patterns::Integer(0, 36),
+                  "How many of the first modes of every configuration to write: as VTU for "
+                  "ParaView (modes-<label>.vtu, or .pvtu with one piece per rank under MPI) and "
+                  "as a contact sheet modes-<label>.png (0: none).");
   }
 
   /// The largest problem `auto` solves densely.
@@ -108,6 +137,7 @@ public:
     solver = prm.get("Eigen solver");
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
+    n_mode_shapes = prm.get_integer("Mode shapes");
     if (target_frequency > 0.0 && !matched)
       throw InputError(
           "entry 'Target frequency' = " + prm.get("Target frequency") +
@@ -115,7 +145,151 @@ public:
           "known only from its shape");
   }
 
-  StudyOutput run(const RunDescription& run, RunLog& log) const override
+  void check(const RunDescription<dim>& run) const override
+  {
+    if (matched && !run.domain.exact_spectrum().has_shapes())
+      throw InputError("entry 'Mode ordering' = matched needs the exact mode shapes, and no "
+                       "closed form is known for this domain (" +
+                       run.domain.description() + "); use sorted");
+  }
+
+  StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
+  {
+    std::vector<SpectrumRecord> records;
+    log.begin("spectrum", run.methods.size());
+    for (const auto& configuration : run.methods)
+    {
+      records.push_back(
+          for_configuration(run, configuration, [&] { return compute(run, configuration, log); }));
+      log.step_done(progress_line(records.back()));
+      for (const auto& warning : warnings(records.back()))
+        log.warning(warning);
+    }
+    return render(run, records);
+  }
+
+private:
+  SpectrumRecord compute(const RunDescription<dim>& run,
+                         const MethodConfiguration<dim>& configuration,
+                         RunLog& log) const
+  {
+    const std::string stage = "spectrum/" + configuration.label;
+    const Domain<dim>& domain = run.domain;
+    const ExactSpectrum<dim>& exact = domain.exact_spectrum();
+    const DiscreteProblem<dim> problem = [&] {
+      const auto timing = log.stage(stage + "/assemble");
+      return configuration.method->eigenproblem(domain, configuration.method->resolution(domain));
+    }();
+    const auto timing = log.stage(stage + "/eigenvalues");
+    const bool partial =
+        solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
+    const bool with_vectors = matched || n_mode_shapes > 0;
+
+    SpectrumRecord record{
+        configuration.label, configuration.method->description(domain), {}, {}, std::nullopt, {}};
+    Eigenpairs pairs;
+    double highest = std::numeric_limits<double>::quiet_NaN();
+    if (!partial)
+    {
+      pairs = compute_eigenpairs(problem, with_vectors);
+      record.spectrum =
+          matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, matching)
+                  : frequency_ratio_spectrum(exact, pairs.values);
+    }
+    else
+    {
+      // Below every eigenvalue of a stable method for the lowest modes (a free body's rigid
+      // mode is then among them), at (omega / c)^2 for a target.
+      const double c = domain.wave_speed();
+      const double k1 = std::isnan(exact.wavenumber(1))
+                            ? dealii::numbers::PI / domain.characteristic_length()
+                            : exact.wavenumber(1);
+      const double shift =
+          target_frequency > 0.0 ? std::pow(target_frequency / c, 2) : -0.5 * k1 * k1;
+      const bool rigid = exact.has_rigid_mode();
+      const unsigned int total = problem.size() - (rigid ? 1 : 0);
+      const unsigned int wanted = std::min(n_wanted + (rigid ? 1 : 0), problem.size() - 3);
+      pairs = arpack_eigenpairs(problem, wanted, shift);
+      record.spectrum = matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
+                                                                   pairs, matching, total)
+                                : frequency_ratio_spectrum(exact, pairs.values, total);
+      record.highest = highest_eigenvalue(problem);
+      highest = std::abs(record.highest->value);
+    }
+    record.figures = SpectrumFigures(record.spectrum, domain.wave_speed(), highest);
+    if (n_mode_shapes > 0)
+      record.mode_shape_files = mode_shapes(configuration.label, problem, pairs, record.spectrum);
+    return record;
+  }
+
+  /// The first physical modes (in the matched ordering) or the lowest ones, each scaled to a
+  /// largest value of 1, as VTU and as a contact sheet.
+  std::vector<ResultFile> mode_shapes(const std::string& label,
+                                      const DiscreteProblem<dim>& problem,
+                                      const Eigenpairs& pairs,
+                                      const FrequencyRatioSpectrum& spectrum) const
+  {
+    std::vector<Field> fields;
+    for (std::size_t m = 0; m < spectrum.modes.size() && fields.size() < n_mode_shapes; ++m)
+    {
+      const SpectrumMode& mode = spectrum.modes[m];
+      if (mode.spurious)
+        continue;
+      const auto& vector = pairs.vectors[spectrum.eigenpair_of_mode[m]];
+      double largest = 0.0;
+      for (const auto& value : vector)
+        if (std::abs(value.real()) > std::abs(largest))
+          largest = value.real();
+      std::ostringstream name;
+      name << "mode_" << mode.n;
+      Field field{name.str(), {}};
+      for (const auto& value : vector)
+        field.values.push_back(largest != 0.0 ? value.real() / largest : 0.0);
+      fields.push_back(std::move(field));
+    }
+    std::vector<ResultFile> files;
+    if (problem.field_output)
+      files = problem.field_output->vtu("modes-" + label, fields);
+    const auto sheet = contact_sheet<dim>("modes-" + label, label + ": the first mode shapes",
+                                          problem.coordinates, fields);
+    files.insert(files.end(), sheet.begin(), sheet.end());
+    return files;
+  }
+
+  std::string progress_line(const SpectrumRecord& record) const
+  {
+    const FrequencyRatioSpectrum& spectrum = record.spectrum;
+    const unsigned int N = spectrum.total_modes;
+    std::ostringstream line;
+    line << record.label << " (" << record.description << "): ";
+    if (spectrum.n_modes() < N)
+      line << spectrum.n_modes() << " of ";
+    line << N << " modes, dt_crit " << std::setprecision(4) << record.figures.critical_time_step()
+         << ", " << record.figures.complex / 2 << " complex pairs, " << record.figures.negative_real
+         << " with Re(lambda) < 0";
+    if (matched)
+      line << ", " << record.figures.spurious << " spurious";
+    if (spectrum.has_rigid_mode)
+      line << "; rigid-body mode lambda = " << spectrum.rigid_mode_lambda.real() << " skipped";
+    return line.str();
+  }
+
+  std::vector<std::string> warnings(const SpectrumRecord& record) const
+  {
+    if (!record.highest || record.highest->converged)
+      return {};
+    std::ostringstream line;
+    line << record.label << ": the highest eigenvalue " << std::setprecision(10)
+         << std::abs(record.highest->value) << " is pinned down only to " << std::setprecision(3)
+         << record.highest->error_bound << " (relative "
+         << record.highest->error_bound / std::abs(record.highest->value)
+         << "); every eigenvalue is below " << std::setprecision(10) << record.highest->upper_bound
+         << ", so dt_crit >= " << 2.0 / (std::sqrt(record.highest->upper_bound)) << " L / c";
+    return {line.str()};
+  }
+
+  StudyOutput render(const RunDescription<dim>& run,
+                     const std::vector<SpectrumRecord>& records) const
   {
     std::vector<std::string> columns = {"method",      "n",         "N",        "n_over_N",
                                         "omega_ratio", "lambda_re", "lambda_im"};
@@ -124,6 +298,7 @@ public:
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
                             "negative_real", "spurious", "within_1pct", "within_10pct"});
+    const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
     std::ostringstream summary;
     summary
         << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
@@ -134,7 +309,14 @@ public:
            "within 1% and 10% of exact"
         << (matched ? ", spurious ones not counted"
                     : "; spurious modes are identified in the matched ordering only")
-        << ". Data: [spectrum.csv](spectrum.csv), [spectrum-summary.csv](spectrum-summary.csv).\n\n"
+        << ". Data: [spectrum.csv](spectrum.csv), "
+           "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
+    if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
+      summary << "No closed form is known for this domain: the exact eigenvalues are the "
+              << exact.n_known_modes()
+              << " reference values of the literature (omega_ratio is nan beyond them), and the "
+                 "ordering is sorted, since there are no exact shapes to match.\n\n";
+    summary
         << "| method | modes | omega_max | dt_crit | complex | Re(lambda) < 0 | spurious | within "
            "1% | within 10% |\n"
         << "|---|---|---|---|---|---|---|---|---|\n";
@@ -143,25 +325,16 @@ public:
     plot.set("set xlabel \"n / N\"").set("set ylabel \"omega_h / omega\"").set("set xrange [0:1]");
     plot.function("1", "with lines dashtype 2 linecolor rgb \"black\"", "exact");
 
-    log.begin("spectrum", run.methods.size());
-    for (const auto& configuration : run.methods)
+    StudyOutput output;
+    std::vector<std::string> notes;
+    for (const SpectrumRecord& record : records)
     {
-      const std::string stage = "spectrum/" + configuration.label;
-      const Solved solved = for_configuration(run, configuration, [&] {
-        const DiscreteProblem problem = [&] {
-          const auto timing = log.stage(stage + "/assemble");
-          return configuration.method->eigenproblem(run.bar, configuration.method->resolution());
-        }();
-        const auto timing = log.stage(stage + "/eigenvalues");
-        return solve(run, problem);
-      });
-      const FrequencyRatioSpectrum& spectrum = solved.spectrum;
-
+      const FrequencyRatioSpectrum& spectrum = record.spectrum;
       const unsigned int N = spectrum.total_modes;
       for (const SpectrumMode& mode : spectrum.modes)
       {
         table.new_row()
-            .add(configuration.label)
+            .add(record.label)
             .add(mode.n)
             .add(N)
             .add(double(mode.n) / N)
@@ -172,9 +345,9 @@ public:
           table.add(mode.mac).add(static_cast<unsigned int>(mode.spurious));
       }
 
-      const SpectrumFigures figures(spectrum, run.bar.wave_speed(), solved.highest);
+      const SpectrumFigures& figures = record.figures;
       figures_table.new_row()
-          .add(configuration.label)
+          .add(record.label)
           .add(N)
           .add(spectrum.n_modes())
           .add(figures.omega_max)
@@ -187,7 +360,7 @@ public:
         figures_table.add(std::string());
       figures_table.add(figures.within_1_percent).add(figures.within_10_percent);
 
-      summary << std::setprecision(4) << "| " << configuration.label << " | "
+      summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
                                          : std::string())
               << N << " | " << figures.omega_max << " | " << figures.critical_time_step() << " | "
@@ -195,70 +368,46 @@ public:
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
               << 100 * figures.within_10_percent << "% |\n";
+      if (record.highest)
+      {
+        std::ostringstream note;
+        note << record.label << ": highest eigenvalue " << std::setprecision(10)
+             << std::abs(record.highest->value) << " (ARPACK, regular mode), error bound "
+             << std::setprecision(3) << record.highest->error_bound << "; upper bound "
+             << std::setprecision(10) << record.highest->upper_bound
+             << (record.highest->converged ? ""
+                                           : ". Not pinned down to 1e-7: dt_crit is then "
+                                             "only as good as this bound");
+        notes.push_back(note.str());
+      }
 
-      plot.curve(
-          "spectrum.csv",
-          GnuplotScript::rows_of(configuration.label, "4", matched ? "($9 == 0 ? $5 : 1/0)" : "$5"),
-          "with lines linewidth 2", configuration.label);
+      plot.curve("spectrum.csv",
+                 GnuplotScript::rows_of(record.label, "n_over_N",
+                                        matched ? "(column(\"spurious\") == 0 ? "
+                                                  "column(\"omega_ratio\") : 1/0)"
+                                                : "column(\"omega_ratio\")"),
+                 "with lines linewidth 2", record.label);
 
-      std::ostringstream line;
-      line << configuration.label << " (" << configuration.method->description() << "): ";
-      if (spectrum.n_modes() < N)
-        line << spectrum.n_modes() << " of ";
-      line << N << " modes, dt_crit " << std::setprecision(4) << figures.critical_time_step()
-           << ", " << figures.complex / 2 << " complex pairs, " << figures.negative_real
-           << " with Re(lambda) < 0";
-      if (matched)
-        line << ", " << figures.spurious << " spurious";
-      if (spectrum.has_rigid_mode)
-        line << "; rigid-body mode lambda = " << spectrum.rigid_mode_lambda.real() << " skipped";
-      log.step_done(line.str());
+      for (const ResultFile& file : record.mode_shape_files)
+      {
+        output.files.push_back(file);
+        if (file.name.size() > 3 && file.name.compare(file.name.size() - 3, 3, ".gp") == 0)
+          output.plots.push_back(file.name.substr(0, file.name.size() - 3));
+      }
     }
+    for (const auto& note : notes)
+      summary << "\n" << note << ".\n";
+    if (!records.empty() && !records.front().mode_shape_files.empty())
+      summary << "\nThe first " << n_mode_shapes
+              << " mode shapes of every configuration: modes-<label>.vtu (ParaView) and the "
+                 "contact sheets below.\n";
 
-    StudyOutput output;
-    output.files = {{"spectrum.csv", table.str()},
-                    {"spectrum-summary.csv", figures_table.str()},
-                    {plot.file_name(), plot.str()}};
-    output.plots = {plot.name()};
+    output.files.insert(output.files.begin(), {{"spectrum.csv", table.str()},
+                                               {"spectrum-summary.csv", figures_table.str()},
+                                               {plot.file_name(), plot.str()}});
+    output.plots.insert(output.plots.begin(), plot.name());
     output.summary = summary.str();
     return output;
-  }
-
-private:
-  /// The modes of one configuration and, for a partial spectrum, its highest eigenvalue.
-  struct Solved
-  {
-    FrequencyRatioSpectrum spectrum;
-    double highest = std::numeric_limits<double>::quiet_NaN();
-  };
-
-  Solved solve(const RunDescription& run, const DiscreteProblem& problem) const
-  {
-    const bool partial =
-        solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
-    Solved solved;
-    if (!partial)
-    {
-      solved.spectrum =
-          matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
-                                                     compute_eigenpairs(problem, true), matching)
-                  : frequency_ratio_spectrum(run.bar, compute_all_eigenvalues(problem));
-      return solved;
-    }
-    // Below every eigenvalue of a stable method for the lowest modes (a free-free bar's rigid
-    // mode is then among them), at (omega / c)^2 for a target.
-    const double c = run.bar.wave_speed();
-    const double shift = target_frequency > 0.0 ? std::pow(target_frequency / c, 2)
-                                                : -0.5 * std::pow(run.bar.exact_wavenumber(1), 2);
-    const unsigned int total = problem.size() - (run.bar.has_rigid_mode() ? 1 : 0);
-    const unsigned int wanted =
-        std::min(n_wanted + (run.bar.has_rigid_mode() ? 1 : 0), problem.size() - 3);
-    const Eigenpairs pairs = arpack_eigenpairs(problem, wanted, shift);
-    solved.spectrum = matched ? matched_frequency_ratio_spectrum(run.bar, problem.coordinates,
-                                                                 pairs, matching, total)
-                              : frequency_ratio_spectrum(run.bar, pairs.values, total);
-    solved.highest = arpack_highest_eigenvalue(problem).real();
-    return solved;
   }
 
   bool matched = false;
@@ -266,6 +415,7 @@ private:
   std::string solver = "auto";
   unsigned int n_wanted = 20;
   double target_frequency = 0.0;
+  unsigned int n_mode_shapes = 0;
 };
 } // namespace
 

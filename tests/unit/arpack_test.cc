@@ -2,6 +2,7 @@
 
 #include <sphfem/core/method.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -19,13 +20,13 @@ namespace
 const double pi = std::acos(-1.0);
 
 /// The shift that asks for the lowest modes: below every eigenvalue of a stable method.
-double lowest_shift(const Bar& bar)
+double lowest_shift(const Domain<1>& bar)
 {
-  return -0.5 * std::pow(bar.exact_wavenumber(1), 2);
+  return -0.5 * std::pow(bar.exact_spectrum().wavenumber(1), 2);
 }
 
 /// ARPACK's `count` eigenvalues nearest `shift` against the dense solver's.
-void expect_agreement(const DiscreteProblem& problem,
+void expect_agreement(const DiscreteProblem<1>& problem,
                       const double shift,
                       const unsigned int count,
                       const std::string& name)
@@ -69,54 +70,60 @@ void expect_agreement(const DiscreteProblem& problem,
 
 TEST(Arpack, LowestModesOfFiniteElementsAgreeWithTheDenseSolver)
 {
-  const Bar bar;
+  const Domain<1> bar;
   for (unsigned int p = 1; p <= 3; ++p)
     for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
     {
       const auto problem =
-          FiniteElementBar(bar, testing::fe_settings(p, mass, 400 / p)).eigenproblem();
+          FiniteElementModel<1>(bar, testing::fe_settings(p, mass, 400 / p)).eigenproblem();
       expect_agreement(problem, lowest_shift(bar), 20, "FE_Q(" + std::to_string(p) + ")");
     }
 }
 
 TEST(Arpack, LowestModesOfEveryParticleKindAgreeWithTheDenseSolver)
 {
-  const Bar bar;
-  for (const auto& [name, kind] : MethodRegistry::entries())
+  const Domain<1> bar;
+  for (const auto& [name, kind] : MethodRegistry<1>::entries())
   {
     if (name == "fem")
       continue;
-    expect_agreement(create_method(name)->eigenproblem(bar, 400), lowest_shift(bar), 20, name);
+    expect_agreement(create_method<1>(name)->eigenproblem(bar, 400), lowest_shift(bar), 20, name);
   }
 }
 
 TEST(Arpack, HighestEigenvalueIsTheDenseSolversLargest)
 {
-  const Bar bar;
-  std::vector<std::pair<std::string, DiscreteProblem>> problems;
+  const Domain<1> bar;
+  std::vector<std::pair<std::string, DiscreteProblem<1>>> problems;
   for (unsigned int p = 1; p <= 3; ++p)
     for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
       problems.emplace_back(
           "FE_Q(" + std::to_string(p) + ")",
-          FiniteElementBar(bar, testing::fe_settings(p, mass, 400 / p)).eigenproblem());
-  for (const auto& [name, kind] : MethodRegistry::entries())
+          FiniteElementModel<1>(bar, testing::fe_settings(p, mass, 400 / p)).eigenproblem());
+  for (const auto& [name, kind] : MethodRegistry<1>::entries())
     if (name != "fem")
-      problems.emplace_back(name, create_method(name)->eigenproblem(bar, 400));
+      problems.emplace_back(name, create_method<1>(name)->eigenproblem(bar, 400));
   for (const auto& [name, problem] : problems)
   {
-    const auto dense = compute_all_eigenvalues(problem);
-    const double largest = dense.back().real();
+    double largest = 0.0;
+    for (const auto& lambda : compute_all_eigenvalues(problem))
+      largest = std::max(largest, std::abs(lambda));
     EXPECT_GE(eigenvalue_upper_bound(problem), largest) << name;
-    EXPECT_NEAR(arpack_highest_eigenvalue(problem).real(), largest, 1e-7 * largest) << name;
+    const HighestEigenvalue highest = highest_eigenvalue(problem);
+    EXPECT_TRUE(highest.converged) << name;
+    EXPECT_NEAR(std::abs(highest.value), largest, 1e-7 * largest) << name;
+    EXPECT_LE(std::abs(std::abs(highest.value) - largest),
+              std::max(highest.error_bound, 1e-13 * largest))
+        << name << ": the error bound holds";
   }
 }
 
 TEST(Arpack, HundredThousandLinearElementsRecoverTheClosedForm)
 {
-  const Bar bar;
+  const Domain<1> bar;
   const unsigned int n_elements = 100000;
   const auto problem =
-      FiniteElementBar(bar, testing::fe_settings(1, MassMatrix::consistent, n_elements))
+      FiniteElementModel<1>(bar, testing::fe_settings(1, MassMatrix::consistent, n_elements))
           .eigenproblem();
   const auto lowest = arpack_eigenpairs(problem, 20, lowest_shift(bar));
   ASSERT_EQ(lowest.values.size(), 20u);
@@ -134,7 +141,7 @@ TEST(Arpack, HundredThousandLinearElementsRecoverTheClosedForm)
         10 * std::numeric_limits<double>::epsilon() * lambda_max / closed_form(n);
     EXPECT_NEAR(lowest.values[n - 1].real() / closed_form(n), 1.0, round_off) << "mode " << n;
   }
-  EXPECT_NEAR(arpack_highest_eigenvalue(problem).real() / lambda_max, 1.0, 1e-8);
+  EXPECT_NEAR(std::abs(highest_eigenvalue(problem).value) / lambda_max, 1.0, 1e-8);
 }
 } // namespace
 } // namespace sphfem

@@ -13,9 +13,9 @@ namespace
 {
 /// A problem with a full n x n pattern and entries from `entry(i, j)`.
 template <typename Entry>
-DiscreteProblem dense_problem(const unsigned int n, const Entry& entry)
+DiscreteProblem<1> dense_problem(const unsigned int n, const Entry& entry)
 {
-  DiscreteProblem problem;
+  DiscreteProblem<1> problem;
   dealii::DynamicSparsityPattern dsp(n, n);
   for (unsigned int i = 0; i < n; ++i)
     for (unsigned int j = 0; j < n; ++j)
@@ -26,7 +26,7 @@ DiscreteProblem dense_problem(const unsigned int n, const Entry& entry)
   for (unsigned int i = 0; i < n; ++i)
     for (unsigned int j = 0; j < n; ++j)
       problem.A.set(i, j, entry(i, j));
-  problem.coordinates.assign(n, 0.0);
+  problem.coordinates.assign(n, dealii::Point<1>());
   return problem;
 }
 

@@ -14,18 +14,18 @@ using testing::observed_rate;
 
 const double pi = std::acos(-1.0);
 
-Bar bar_with(const EndCondition left, const EndCondition right)
+Domain<1> bar_with(const BoundaryCondition left, const BoundaryCondition right)
 {
-  Bar bar;
-  bar.length = 1.5;
-  bar.axial_stiffness = 3.0;
-  bar.linear_density = 0.75;
-  bar.left = left;
-  bar.right = right;
+  Domain<1> bar;
+  bar.edge_lengths[0] = 1.5;
+  bar.tension = 3.0;
+  bar.density = 0.75;
+  bar.conditions[0] = left;
+  bar.conditions[1] = right;
   return bar;
 }
 
-const Bar fixed_fixed = bar_with(EndCondition::fixed, EndCondition::fixed);
+const Domain<1> fixed_fixed = bar_with(BoundaryCondition::fixed, BoundaryCondition::fixed);
 
 // Formulas section 6, p = 1 on a uniform mesh, theta = n pi h_e / L.
 double linear_consistent_ratio(const double theta)
@@ -77,7 +77,7 @@ TEST(FemSpectrum, QuadraticElementsSatisfyTheirDispersionRelationOnBothBranches)
     const auto spectrum =
         fem_spectrum(fixed_fixed, fe_settings(2, MassMatrix::consistent, n_elements));
     ASSERT_EQ(spectrum.n_modes(), 2 * n_elements - 1);
-    const double h = fixed_fixed.length / n_elements;
+    const double h = fixed_fixed.edge_lengths[0] / n_elements;
     for (const auto& mode : spectrum.modes)
     {
       const double W2 = mode.lambda.real() * h * h;
@@ -151,30 +151,30 @@ TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers)
   // forms hold at theta = k_n h_e, with k_n the exact wavenumber of the end conditions.
   const unsigned int n_elements = 40;
   const double h = 1.5 / n_elements;
-  for (const Bar& bar : {bar_with(EndCondition::fixed, EndCondition::free),
-                         bar_with(EndCondition::free, EndCondition::fixed),
-                         bar_with(EndCondition::free, EndCondition::free)})
+  for (const Domain<1>& bar : {bar_with(BoundaryCondition::fixed, BoundaryCondition::free),
+                               bar_with(BoundaryCondition::free, BoundaryCondition::fixed),
+                               bar_with(BoundaryCondition::free, BoundaryCondition::free)})
     for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
     {
       const auto spectrum = fem_spectrum(bar, fe_settings(1, mass, n_elements));
       EXPECT_EQ(spectrum.has_rigid_mode, bar.has_rigid_mode());
       // Every node is an unknown but the fixed one; the rigid mode is not counted.
-      EXPECT_EQ(spectrum.n_modes(), n_elements) << bar.end_conditions();
+      EXPECT_EQ(spectrum.n_modes(), n_elements) << bar.boundary_description();
       for (const auto& mode : spectrum.modes)
       {
-        const double theta = bar.exact_wavenumber(mode.n) * h;
+        const double theta = bar.exact_spectrum().wavenumber(mode.n) * h;
         const double expected = mass == MassMatrix::consistent ? linear_consistent_ratio(theta)
                                                                : linear_lumped_ratio(theta);
         EXPECT_NEAR(mode.omega_ratio / expected, 1.0, 1e-10)
-            << bar.end_conditions() << ", mode " << mode.n;
+            << bar.boundary_description() << ", mode " << mode.n;
       }
     }
 }
 
 TEST(FemSpectrum, OneFreeEndRecoversExactFrequenciesAsMeshIsRefined)
 {
-  for (const Bar& bar : {bar_with(EndCondition::fixed, EndCondition::free),
-                         bar_with(EndCondition::free, EndCondition::fixed)})
+  for (const Domain<1>& bar : {bar_with(BoundaryCondition::fixed, BoundaryCondition::free),
+                               bar_with(BoundaryCondition::free, BoundaryCondition::fixed)})
   {
     std::vector<std::vector<double>> errors;
     for (const unsigned int n_elements : {16u, 32u, 64u})
@@ -186,16 +186,16 @@ TEST(FemSpectrum, OneFreeEndRecoversExactFrequenciesAsMeshIsRefined)
     }
     for (unsigned int n = 1; n <= 4; ++n)
     {
-      EXPECT_LT(errors.back()[n - 1], 1e-6) << bar.end_conditions() << ", mode " << n;
+      EXPECT_LT(errors.back()[n - 1], 1e-6) << bar.boundary_description() << ", mode " << n;
       EXPECT_NEAR(observed_rate(errors[1][n - 1], errors[2][n - 1], 32, 64), 4.0, 0.1)
-          << bar.end_conditions() << ", mode " << n;
+          << bar.boundary_description() << ", mode " << n;
     }
   }
 }
 
 TEST(FemSpectrum, FreeFreeSkipsItsRigidModeAndRecoversExactFrequencies)
 {
-  const Bar bar = bar_with(EndCondition::free, EndCondition::free);
+  const Domain<1> bar = bar_with(BoundaryCondition::free, BoundaryCondition::free);
   std::vector<std::vector<double>> errors;
   for (const unsigned int n_elements : {16u, 32u, 64u})
   {

@@ -15,37 +15,37 @@ namespace
 {
 const double pi = std::acos(-1.0);
 
-FrequencyRatioSpectrum matched(const Bar& bar, const DiscreteProblem& problem)
+FrequencyRatioSpectrum matched(const Domain<1>& bar, const DiscreteProblem<1>& problem)
 {
-  return matched_frequency_ratio_spectrum(bar, problem.coordinates,
+  return matched_frequency_ratio_spectrum(bar.exact_spectrum(), problem.coordinates,
                                           compute_eigenpairs(problem, true), ModeMatching());
 }
 
-TEST(ModeMatching, ExactShapesHaveTheEndConditions)
+TEST(ModeMatching, ExactShapesHaveTheBoundaryConditions)
 {
-  Bar bar;
-  bar.length = 2.0;
-  for (const auto [left, right] : {std::pair{EndCondition::fixed, EndCondition::fixed},
-                                   std::pair{EndCondition::fixed, EndCondition::free},
-                                   std::pair{EndCondition::free, EndCondition::fixed},
-                                   std::pair{EndCondition::free, EndCondition::free}})
+  Domain<1> bar;
+  bar.edge_lengths[0] = 2.0;
+  for (const auto [left, right] : {std::pair{BoundaryCondition::fixed, BoundaryCondition::fixed},
+                                   std::pair{BoundaryCondition::fixed, BoundaryCondition::free},
+                                   std::pair{BoundaryCondition::free, BoundaryCondition::fixed},
+                                   std::pair{BoundaryCondition::free, BoundaryCondition::free}})
   {
-    bar.left = left;
-    bar.right = right;
+    bar.conditions[0] = left;
+    bar.conditions[1] = right;
     for (unsigned int n = 1; n <= 4; ++n)
     {
       const double step = 1e-6;
-      const auto shape = [&](double x) { return exact_mode_shape(bar, n, x); };
+      const auto shape = [&](double x) { return testing::exact_shape(bar, n, x); };
       // u = 0 at a fixed end, u' = 0 at a free one; -u'' = k^2 u inside.
-      const auto check_end = [&](EndCondition condition, double x, double inward) {
-        if (condition == EndCondition::fixed)
+      const auto check_end = [&](BoundaryCondition condition, double x, double inward) {
+        if (condition == BoundaryCondition::fixed)
           EXPECT_NEAR(shape(x), 0.0, 1e-12);
         else
           EXPECT_NEAR((shape(x + inward * step) - shape(x)) / step, 0.0, 1e-4);
       };
       check_end(left, 0.0, 1.0);
       check_end(right, 2.0, -1.0);
-      const double x = 0.77, k = bar.exact_wavenumber(n), d = 1e-4;
+      const double x = 0.77, k = bar.exact_spectrum().wavenumber(n), d = 1e-4;
       EXPECT_NEAR(-(shape(x + d) - 2 * shape(x) + shape(x - d)) / (d * d), k * k * shape(x),
                   1e-5 * k * k);
     }
@@ -56,10 +56,12 @@ TEST(ModeMatching, QuadraticElementsNeedNoReordering)
 {
   // Both branches of FE_Q(2) are one-to-one with the exact modes: matching keeps the sorted
   // numbering and finds nothing spurious.
-  const Bar bar;
+  const Domain<1> bar;
   const auto problem =
-      FiniteElementBar(bar, testing::fe_settings(2, MassMatrix::consistent, 15)).eigenproblem();
-  const auto sorted = frequency_ratio_spectrum(bar, compute_all_eigenvalues(problem));
+      FiniteElementModel<1>(bar, testing::fe_settings(2, MassMatrix::consistent, 15))
+          .eigenproblem();
+  const auto sorted =
+      frequency_ratio_spectrum(bar.exact_spectrum(), compute_all_eigenvalues(problem));
   const auto by_shape = matched(bar, problem);
   ASSERT_EQ(by_shape.n_modes(), sorted.n_modes());
   for (unsigned int k = 0; k < sorted.n_modes(); ++k)
@@ -77,10 +79,11 @@ TEST(ModeMatching, QuadraticElementsNeedNoReordering)
 
 TEST(ModeMatching, FreeFreeRigidModeIsFoundByItsShape)
 {
-  Bar bar;
-  bar.left = bar.right = EndCondition::free;
+  Domain<1> bar;
+  bar.conditions = {BoundaryCondition::free, BoundaryCondition::free};
   const auto spectrum = matched(
-      bar, FiniteElementBar(bar, testing::fe_settings(1, MassMatrix::lumped, 20)).eigenproblem());
+      bar,
+      FiniteElementModel<1>(bar, testing::fe_settings(1, MassMatrix::lumped, 20)).eigenproblem());
   EXPECT_TRUE(spectrum.has_rigid_mode);
   EXPECT_LT(std::abs(spectrum.rigid_mode_lambda), 1e-9);
   EXPECT_EQ(spectrum.n_modes(), 20u);
@@ -94,11 +97,12 @@ TEST(ModeMatching, FreeFreeRigidModeIsFoundByItsShape)
 
 TEST(ModeMatching, ClassicalSphZeroEnergyModesAreSpuriousAndPhysicalModesKeepTheirNumbers)
 {
-  const auto method = create_method("sph-classical", {{"Number of particles", "41"}});
-  const Bar bar;
-  const DiscreteProblem problem = method->eigenproblem(bar, method->resolution());
+  const auto method = create_method<1>("sph-classical", {{"Number of particles", "41"}});
+  const Domain<1> bar;
+  const DiscreteProblem<1> problem = method->eigenproblem(bar, method->resolution(bar));
 
-  const auto sorted = frequency_ratio_spectrum(bar, compute_all_eigenvalues(problem));
+  const auto sorted =
+      frequency_ratio_spectrum(bar.exact_spectrum(), compute_all_eigenvalues(problem));
   // Sorted, the near-zero modes of D1 D1 come first and shift every physical mode.
   EXPECT_LT(sorted.modes[4].omega_ratio, 0.01);
 

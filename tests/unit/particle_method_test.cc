@@ -17,20 +17,20 @@ namespace
 {
 const double pi = std::acos(-1.0);
 
-Bar bar_with(const EndCondition left, const EndCondition right)
+Domain<1> bar_with(const BoundaryCondition left, const BoundaryCondition right)
 {
-  Bar bar;
-  bar.left = left;
-  bar.right = right;
+  Domain<1> bar;
+  bar.conditions[0] = left;
+  bar.conditions[1] = right;
   return bar;
 }
 
-StaticProblem seed_problem(const BoundaryKind right)
+StaticProblem<1> seed_problem(const BoundaryKind right)
 {
   // Formulas section 5: u = sin(pi x) / pi^2 with u(0) = 0 and u(1) = 0 or u'(1) = -1/pi.
-  StaticProblem problem;
+  StaticProblem<1> problem;
   if (right == BoundaryKind::neumann)
-    problem.right = {BoundaryKind::neumann, -1.0 / pi};
+    problem.boundary[1] = {BoundaryKind::neumann, -1.0 / pi};
   return problem;
 }
 
@@ -45,9 +45,10 @@ TEST_P(CorrectedStatic, NodalMaxErrorConvergesAtRateTwo)
     std::vector<double> errors;
     const std::vector<unsigned int> intervals = {20, 40, 80, 160};
     for (const unsigned int n : intervals)
-      errors.push_back(create_method("mfpm-corrected", {{"Construction", GetParam()}})
-                           ->solve_static(Bar(), seed_problem(right), n)
-                           .error_max);
+      errors.push_back(
+          solve_static(*create_method<1>("mfpm-corrected", {{"Construction", GetParam()}}),
+                       Domain<1>(), seed_problem(right), n)
+              .error_max);
     for (std::size_t k = 1; k < errors.size(); ++k)
       EXPECT_NEAR(std::log2(errors[k - 1] / errors[k]), 2.0, 0.15)
           << GetParam() << ", " << seed_problem(right).case_name() << ", " << intervals[k - 1]
@@ -62,52 +63,54 @@ INSTANTIATE_TEST_SUITE_P(,
                            return info.param == "third-order" ? "third_order" : "moment_corrected";
                          });
 
-TEST(ParticleSpectrum, EndConditionsFixTheNumberOfModes)
+TEST(ParticleSpectrum, BoundaryConditionsFixTheNumberOfModes)
 {
-  const auto method = create_method("mfpm-corrected", {{"Number of particles", "41"}});
-  const auto modes = [&](const Bar& bar) {
+  const auto method = create_method<1>("mfpm-corrected", {{"Number of particles", "41"}});
+  const auto modes = [&](const Domain<1>& bar) {
     return frequency_ratio_spectrum(
-        bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
+        bar.exact_spectrum(),
+        compute_all_eigenvalues(method->eigenproblem(bar, method->resolution(bar))));
   };
   // Each end particle leaves the unknowns: dropped at a fixed end, eliminated through its D1
   // row at a free one.
-  EXPECT_EQ(modes(bar_with(EndCondition::fixed, EndCondition::fixed)).n_modes(), 39u);
-  EXPECT_EQ(modes(bar_with(EndCondition::fixed, EndCondition::free)).n_modes(), 39u);
-  EXPECT_EQ(modes(bar_with(EndCondition::free, EndCondition::fixed)).n_modes(), 39u);
-  const auto free_free = modes(bar_with(EndCondition::free, EndCondition::free));
+  EXPECT_EQ(modes(bar_with(BoundaryCondition::fixed, BoundaryCondition::fixed)).n_modes(), 39u);
+  EXPECT_EQ(modes(bar_with(BoundaryCondition::fixed, BoundaryCondition::free)).n_modes(), 39u);
+  EXPECT_EQ(modes(bar_with(BoundaryCondition::free, BoundaryCondition::fixed)).n_modes(), 39u);
+  const auto free_free = modes(bar_with(BoundaryCondition::free, BoundaryCondition::free));
   EXPECT_EQ(free_free.n_modes(), 38u) << "39 unknowns, the rigid mode not counted";
   EXPECT_LT(std::abs(free_free.rigid_mode_lambda), 1e-8)
       << "difference form: constants cost nothing";
 }
 
-TEST(ParticleSpectrum, LowModesConvergeOnEveryEndCondition)
+TEST(ParticleSpectrum, LowModesConvergeOnEveryBoundaryCondition)
 {
-  for (const Bar& bar : {bar_with(EndCondition::fixed, EndCondition::fixed),
-                         bar_with(EndCondition::fixed, EndCondition::free),
-                         bar_with(EndCondition::free, EndCondition::free)})
+  for (const Domain<1>& bar : {bar_with(BoundaryCondition::fixed, BoundaryCondition::fixed),
+                               bar_with(BoundaryCondition::fixed, BoundaryCondition::free),
+                               bar_with(BoundaryCondition::free, BoundaryCondition::free)})
   {
     std::vector<double> errors;
     for (const unsigned int n : {41u, 81u, 161u})
     {
       const auto method =
-          create_method("mfpm-corrected", {{"Number of particles", std::to_string(n)}});
+          create_method<1>("mfpm-corrected", {{"Number of particles", std::to_string(n)}});
       const auto spectrum = frequency_ratio_spectrum(
-          bar, compute_all_eigenvalues(method->eigenproblem(bar, method->resolution())));
+          bar.exact_spectrum(),
+          compute_all_eigenvalues(method->eigenproblem(bar, method->resolution(bar))));
       errors.push_back(std::abs(spectrum.modes[1].omega_ratio - 1.0));
       EXPECT_EQ(spectrum.modes[1].lambda.imag(), 0.0);
     }
-    EXPECT_LT(errors.back(), 1e-3) << bar.end_conditions();
-    EXPECT_NEAR(std::log2(errors[1] / errors[2]), 2.0, 0.2) << bar.end_conditions();
+    EXPECT_LT(errors.back(), 1e-3) << bar.boundary_description();
+    EXPECT_NEAR(std::log2(errors[1] / errors[2]), 2.0, 0.2) << bar.boundary_description();
   }
 }
 
 TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
 {
-  const auto method = create_method(
+  const auto method = create_method<1>(
       "mfpm-corrected", {{"Number of particles", "41"}, {"Smoothing length ratio", "1.2"}});
   try
   {
-    method->eigenproblem(Bar(), method->resolution());
+    method->eigenproblem(Domain<1>(), method->resolution(Domain<1>()));
     FAIL() << "a singular moment matrix was solved";
   }
   catch (const InputError& error)
@@ -122,12 +125,12 @@ TEST(ParticleMethod, SingularMomentMatrixNamesTheParticleAndTheRatioThatWouldDo)
     for (const double ratio : {suggested - 0.05, suggested})
     {
       const auto retry =
-          create_method("mfpm-corrected", {{"Number of particles", "41"},
-                                           {"Smoothing length ratio", std::to_string(ratio)}});
+          create_method<1>("mfpm-corrected", {{"Number of particles", "41"},
+                                              {"Smoothing length ratio", std::to_string(ratio)}});
       if (ratio == suggested)
-        EXPECT_NO_THROW(retry->eigenproblem(Bar(), retry->resolution()));
+        EXPECT_NO_THROW(retry->eigenproblem(Domain<1>(), retry->resolution(Domain<1>())));
       else
-        EXPECT_THROW(retry->eigenproblem(Bar(), retry->resolution()), InputError);
+        EXPECT_THROW(retry->eigenproblem(Domain<1>(), retry->resolution(Domain<1>())), InputError);
     }
   }
 }

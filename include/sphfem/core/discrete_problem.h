@@ -1,29 +1,53 @@
 #pragma once
 
+#include <deal.II/base/point.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
 namespace sphfem
 {
-/// What every method hands the harness: the generalised eigenproblem A x = lambda B x with
-/// lambda = (omega / c)^2, on the free unknowns only (fixed ends already eliminated).
-/// FEM gives A = stiffness / EA and B = mass / rho_L; collocation methods give A = -D2 and
-/// leave B empty, meaning the identity.
-struct DiscreteProblem
+struct DistributedMatrixPair;
+template <int dim>
+class FieldOutput;
+
+/// The matrices of A x = lambda B x, or of A x = b, on the free unknowns only (fixed parts of
+/// the boundary already eliminated): what the solvers take, whatever the dimension.
+struct MatrixPair
 {
-  /// Owns the patterns A and B refer to; shared so that the problem can be moved.
+  /// Owns the patterns A and B refer to; shared so that the pair can be moved.
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
+  /// The whole matrices, on every rank; empty when `distributed` holds them instead.
   dealii::SparseMatrix<double> A;
+  /// Empty means the identity (collocation methods).
   dealii::SparseMatrix<double> B;
-  /// Position along the bar of each unknown, in the order of the rows of A.
-  std::vector<double> coordinates;
   /// A and B symmetric and B positive definite: the symmetric solvers apply.
   bool symmetric = false;
+  /// Under MPI, for a method that assembles in parallel: the same matrices with their rows
+  /// distributed over the ranks, each rank owning a contiguous block; null otherwise.
+  std::shared_ptr<const DistributedMatrixPair> distributed;
+  /// An upper bound of the largest eigenvalue the method knows from its construction (for
+  /// elements the largest eigenvalue of any element, Irons and Treharne); NaN if none.
+  double eigenvalue_bound = std::numeric_limits<double>::quiet_NaN();
 
-  unsigned int size() const { return coordinates.size(); }
-  bool has_identity_mass() const { return B.empty(); }
+  /// The number of unknowns.
+  unsigned int size() const;
+  bool has_identity_mass() const;
+};
+
+/// What every method hands the harness: the matrices with lambda = (omega / c)^2 (for
+/// elements A = K / T and B = M / rho; for collocation A = -D2 and B = identity), and where
+/// its unknowns are.
+template <int dim>
+struct DiscreteProblem : MatrixPair
+{
+  /// Position of each unknown, in the order of the rows of A, on every rank.
+  std::vector<dealii::Point<dim>> coordinates;
+  /// Writes fields given at the unknowns (mode shapes) for ParaView; null if the method has
+  /// no such output.
+  std::shared_ptr<const FieldOutput<dim>> field_output;
 };
 } // namespace sphfem

@@ -11,19 +11,34 @@ class Function;
 
 namespace sphfem
 {
-struct Bar;
+template <int dim>
+class Domain;
 
-/// `expression` as a function of x (deal.II's FunctionParser, muparser syntax) with the
-/// constants pi, L, EA and rho of `bar`. Throws InputError naming `entry` if it does not parse
-/// or is not finite at x = L/2.
-std::unique_ptr<dealii::Function<1, double>>
-parse_expression(const std::string& expression, const Bar& bar, const std::string& entry);
+/// `expression` as a function of x (and y, z in 2D and 3D), deal.II's FunctionParser in muparser
+/// syntax, with the constants of Domain::expression_constants(); `n_components` expressions
+/// separated by ';' for a vector (a gradient). Throws InputError naming `entry` if it does not
+/// parse or is not finite inside the domain.
+template <int dim>
+std::unique_ptr<dealii::Function<dim, double>> parse_expression(const std::string& expression,
+                                                                const Domain<dim>& domain,
+                                                                const std::string& entry,
+                                                                unsigned int n_components = 1);
 
-/// Throws InputError naming both entries unless `derivative` is the derivative of `f` (to a
-/// fourth-order central difference, at eleven points of the bar).
-void check_derivative(const dealii::Function<1, double>& f,
-                      const dealii::Function<1, double>& derivative,
-                      const Bar& bar,
-                      const std::string& f_entry,
-                      const std::string& derivative_entry);
+/// Throws InputError naming both entries unless `gradient` (dim components) is the gradient of
+/// `f` (to a fourth-order central difference, at Domain::sample_points()).
+template <int dim>
+void check_gradient(const dealii::Function<dim, double>& f,
+                    const dealii::Function<dim, double>& gradient,
+                    const Domain<dim>& domain,
+                    const std::string& f_entry,
+                    const std::string& gradient_entry);
+
+/// Throws InputError naming both entries unless `divergence` is the divergence of the vector
+/// field `field` (dim components), checked like check_gradient.
+template <int dim>
+void check_divergence(const dealii::Function<dim, double>& field,
+                      const dealii::Function<dim, double>& divergence,
+                      const Domain<dim>& domain,
+                      const std::string& field_entry,
+                      const std::string& divergence_entry);
 } // namespace sphfem

@@ -4,6 +4,10 @@
 #include <sphfem/core/registry.h>
 #include <sphfem/core/static_problem.h>
 
+#include <deal.II/lac/vector.h>
+
+#include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -18,66 +22,107 @@ class Function;
 
 namespace sphfem
 {
-struct Bar;
+template <int dim>
+class Domain;
 
-/// A method's first and second derivatives of a given function at its nodes or particles.
+/// A method's first derivatives (the gradient) and Laplacian of a given function at its nodes
+/// or particles.
+template <int dim>
 struct DerivativeSample
 {
-  std::vector<double> coordinates;
-  std::vector<double> first;
-  std::vector<double> second;
-  /// The point lies outside the layer the ends influence (for particles two supports, for
-  /// elements the end elements).
+  std::vector<dealii::Point<dim>> coordinates;
+  /// gradient[i][d]: the d-th component at point i.
+  std::vector<std::array<double, dim>> gradient;
+  std::vector<double> laplacian;
+  /// The point lies outside the layer the boundary influences (for particles two supports,
+  /// for elements the cells at the boundary).
   std::vector<bool> interior;
 };
 
-/// One way of discretising the bar: a finite element space, a particle operator, ...
+/// The static problem as a method poses it: A u = b on its unknowns (the matrix in
+/// `system.A`, the solver layer's business), and what turns the solution into nodal values
+/// and errors.
+template <int dim>
+struct StaticSystem
+{
+  MatrixPair system;
+  dealii::Vector<double> rhs;
+  std::function<StaticSolution<dim>(const dealii::Vector<double>& solution)> evaluate;
+};
+
+/// One way of discretising the domain: a finite element space, a particle operator, ...
 /// A method never knows which study calls it; every study talks to it through this interface.
 /// A kind is one class with a static declare_parameters(ParameterHandler&), in one file
-/// with one SPHFEM_REGISTER_METHOD line.
+/// with one registration line (SPHFEM_REGISTER_METHOD for every dimension).
+template <int dim>
 class Method
 {
 public:
   virtual ~Method() = default;
 
-  /// Reads this kind's entries; `prm` is inside the configuration's subsection.
-  virtual void parse_parameters(dealii::ParameterHandler& prm) = 0;
+  /// Reads this kind's entries; `prm` is inside the configuration's subsection. Kinds without
+  /// entries of their own need not override it.
+  virtual void parse_parameters(dealii::ParameterHandler& prm);
+
+  /// Checks the configuration against the domain before anything runs (a resolution the
+  /// domain cannot mesh, say); throws InputError.
+  virtual void check(const Domain<dim>& domain) const;
 
   /// One line for the terminal and the summary, e.g. "FE_Q(2), consistent mass, 100 elements".
-  virtual std::string description() const = 0;
+  virtual std::string description(const Domain<dim>& domain) const = 0;
 
-  /// The resolution the configuration asks for: the number of intervals of length h = L / n
-  /// (elements for FEM, spacings between particles). Studies that sweep resolutions pass
+  /// The resolution the configuration asks for on `domain` (Domain::spacing says what it
+  /// means: cells per edge, or refinements of a ball). Studies that sweep resolutions pass
   /// their own instead.
-  virtual unsigned int resolution() const = 0;
+  virtual unsigned int resolution(const Domain<dim>& domain) const = 0;
 
   /// The polynomial degree p of a finite element method (its frequencies converge at 2p), or
   /// 0 for a particle method; plots draw the matching reference slopes.
   virtual unsigned int polynomial_degree() const { return 0; }
 
-  /// A x = lambda B x on the free unknowns of `bar` at `intervals`, lambda = (omega / c)^2.
-  virtual DiscreteProblem eigenproblem(const Bar& bar, unsigned int intervals) const = 0;
+  /// A x = lambda B x on the free unknowns at resolution `n`, lambda = (omega / c)^2.
+  virtual DiscreteProblem<dim> eigenproblem(const Domain<dim>& domain, unsigned int n) const = 0;
 
-  /// Solves -EA u'' = f with the problem's end conditions and measures the error.
-  virtual StaticSolution
-  solve_static(const Bar& bar, const StaticProblem& problem, unsigned int intervals) const = 0;
+  /// The static problem -T lap u = f with the problem's boundary conditions, as a linear
+  /// system.
+  virtual StaticSystem<dim> static_system(const Domain<dim>& domain,
+                                          const StaticProblem<dim>& problem,
+                                          unsigned int n) const = 0;
 
-  /// The method's own approximations of f' and f'' (formulas section 3 for particles; for
-  /// elements the L2 projections of the derivatives of the L2 projection of f).
-  virtual DerivativeSample derivatives(const Bar& bar,
-                                       const dealii::Function<1, double>& f,
-                                       unsigned int intervals) const = 0;
+  /// The method's own approximations of the gradient and the Laplacian of f (formulas
+  /// section 3 for particles; for elements L2 projections).
+  virtual DerivativeSample<dim> derivatives(const Domain<dim>& domain,
+                                            const dealii::Function<dim, double>& f,
+                                            unsigned int n) const = 0;
 };
 
-using MethodRegistry = Registry<Method>;
-extern template class Registry<Method>;
+template <int dim>
+using MethodRegistry = Registry<Method<dim>>;
+extern template class Registry<Method<1>>;
+extern template class Registry<Method<2>>;
+extern template class Registry<Method<3>>;
+
+/// The static problem solved by `method` through the solver layer (a sparse direct solve).
+template <int dim>
+StaticSolution<dim> solve_static(const Method<dim>& method,
+                                 const Domain<dim>& domain,
+                                 const StaticProblem<dim>& problem,
+                                 unsigned int n);
 
 /// A method of the registered `kind` with its defaults and `entries` set, as its subsection of
 /// a parameter file would configure it (for programs and tests that build methods directly).
-std::unique_ptr<Method> create_method(const std::string& kind,
-                                      const std::map<std::string, std::string>& entries = {});
+template <int dim>
+std::unique_ptr<Method<dim>> create_method(const std::string& kind,
+                                           const std::map<std::string, std::string>& entries = {});
 } // namespace sphfem
 
-/// The one line that makes a method kind selectable by `set Kind = name`.
+/// The line that makes a method kind, a class template Plugin<dim>, selectable by
+/// `set Kind = name` in 1D, 2D and 3D.
 #define SPHFEM_REGISTER_METHOD(Plugin, name, description)                                          \
-  SPHFEM_REGISTER_PLUGIN(::sphfem::Method, Plugin, name, description)
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Method<1>, Plugin<1>, Plugin##_1d, name, description)        \
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Method<2>, Plugin<2>, Plugin##_2d, name, description)        \
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Method<3>, Plugin<3>, Plugin##_3d, name, description)
+
+/// The same for a kind that exists in 1D only, a class Plugin derived from Method<1>.
+#define SPHFEM_REGISTER_METHOD_1D(Plugin, name, description)                                       \
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Method<1>, Plugin, Plugin##_1d, name, description)

@@ -2,12 +2,18 @@
 
 namespace sphfem
 {
-/// Under `mpirun -np P`, every rank reads the parameter file and builds the same discrete
-/// problems; the sparse solvers then distribute their rows over the ranks, and only rank 0
-/// prints and writes.
+/// Under `mpirun -np P`, every rank reads the parameter file; in 2D and 3D the finite element
+/// meshes are distributed over the ranks (p4est) and assembled where their cells are owned,
+/// 1D problems are built whole on every rank; the sparse solvers distribute their rows over
+/// the ranks, and only rank 0 prints and writes. A process not started by an MPI launcher
+/// does not initialise MPI at all.
 namespace parallel
 {
-/// The number of MPI ranks of MPI_COMM_WORLD (1 for a serial run).
+/// Whether an MPI launcher (mpirun, mpiexec, srun with PMI) started this process: only then
+/// is MPI initialised.
+bool launched_by_mpi();
+
+/// The number of MPI ranks of MPI_COMM_WORLD (1 without MPI).
 unsigned int n_ranks();
 
 /// Whether this is rank 0, which prints and writes.

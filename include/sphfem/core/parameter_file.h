@@ -1,6 +1,8 @@
 #pragma once
 
+#include <set>
 #include <string>
+#include <vector>
 
 namespace dealii
 {
@@ -10,12 +12,21 @@ class ParameterHandler;
 namespace sphfem
 {
 /// Reads `filename` (.prm, or .json) into `prm`. With `skip_undefined`, entries and
-/// subsections that `prm` does not declare are ignored (the first passes of the two-pass
-/// reading of method configurations). Throws InputError with one line naming the file, the
-/// line or entry and what is allowed.
+/// subsections that `prm` does not declare are ignored (the first passes of the reading of
+/// method configurations); the top-level subsections `ignored_subsections` are ignored always.
+/// Throws InputError with one line naming the file, the line or entry and what is allowed.
 void read_parameter_file(dealii::ParameterHandler& prm,
                          const std::string& filename,
-                         bool skip_undefined);
+                         bool skip_undefined,
+                         const std::set<std::string>& ignored_subsections = {});
+
+/// The names of the subsections at the top level of a parameter file, in order.
+std::vector<std::string> top_level_subsections(const std::string& filename);
+
+/// For deal.II's message that a value matching its pattern cannot be converted (a double such
+/// as 1e-308, below the smallest normal one): one line naming the file, the line and the
+/// entry. Empty if `message` is not that message.
+std::string unconvertible_value_message(const std::string& message, const std::string& filename);
 
 /// The entries of `prm` as an annotated JSON tree (deal.II's ParameterHandler::JSON style).
 std::string declared_parameters_as_json(const dealii::ParameterHandler& prm);

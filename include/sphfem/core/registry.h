@@ -12,10 +12,10 @@ class ParameterHandler;
 
 namespace sphfem
 {
-/// The plugins implementing `Interface` (method kinds, studies), registered by name when the
-/// library is loaded, as ASPECT does: the list of names becomes the Patterns::Selection of
-/// the entry that chooses them, so that validation and documentation come for free.
-/// Instantiated once, in source/core/registry.cc.
+/// The plugins implementing `Interface` (method kinds, studies, per dimension), registered by
+/// name when the library is loaded, as ASPECT does: the list of names becomes the
+/// Patterns::Selection of the entry that chooses them, so that validation and documentation
+/// come for free. Instantiated once, in source/core/registry.cc.
 template <class Interface>
 class Registry
 {
@@ -54,8 +54,10 @@ struct Registration
 };
 } // namespace sphfem
 
-#define SPHFEM_REGISTER_PLUGIN(Interface, Plugin, name, description)                               \
+/// Registers Plugin (a class implementing Interface) under `name`; `tag` makes the
+/// registration object's name unique in its file.
+#define SPHFEM_REGISTER_PLUGIN_IN(Interface, Plugin, tag, name, description)                       \
   namespace                                                                                        \
   {                                                                                                \
-  const ::sphfem::Registration<Interface, Plugin> registration_of_##Plugin(name, description);     \
+  const ::sphfem::Registration<Interface, Plugin> registration_of_##tag(name, description);        \
   }

@@ -1,11 +1,10 @@
 #pragma once
 
-#include <sphfem/core/bar.h>
+#include <sphfem/core/domain.h>
+#include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/static_problem.h>
 #include <sphfem/core/study.h>
-
-#include <sphfem/core/input_error.h>
 
 #include <iosfwd>
 #include <memory>
@@ -15,54 +14,66 @@
 namespace sphfem
 {
 /// One labelled method configuration of a parameter file: `subsection Method <label>`.
+template <int dim>
 struct MethodConfiguration
 {
   std::string label;
   std::string kind;
-  std::unique_ptr<Method> method;
+  std::unique_ptr<Method<dim>> method;
 };
 
 /// One study of the `Study` list, with its entries from `subsection Study <name>`.
+template <int dim>
 struct StudyConfiguration
 {
   std::string name;
-  std::unique_ptr<Study> study;
+  std::unique_ptr<Study<dim>> study;
 };
 
-/// Everything a parameter file asks for, read and checked before anything runs.
+/// The `Dimension` a parameter file sets, 1 if it sets none; the first thing read, since
+/// every other entry is declared for one dimension. Throws InputError.
+unsigned int read_dimension(const std::string& filename);
+
+/// Everything a parameter file asks for in `dim` dimensions, read and checked before
+/// anything runs.
 ///
 /// Method configurations are read in three passes of the same file: the first reads the
 /// `Methods` list of labels, the second the `Kind` of each label, the third declares each
 /// configuration with its kind's entries and reads the whole file strictly, so that every
-/// misspelled entry or subsection is reported.
+/// misspelled entry or subsection is reported. A `subsection Method <label>` whose label is
+/// not in `Methods` is switched off: it is ignored, with a notice.
+template <int dim>
 struct RunDescription
 {
   std::string parameter_file;
   std::string output_directory;
   bool overwrite = false;
-  std::vector<StudyConfiguration> studies;
-  Bar bar;
-  StaticProblem static_problem;
-  std::vector<MethodConfiguration> methods;
+  std::vector<StudyConfiguration<dim>> studies;
+  Domain<dim> domain;
+  StaticProblem<dim> static_problem;
+  std::vector<MethodConfiguration<dim>> methods;
+  /// Labels of the method subsections that are not in `Methods`.
+  std::vector<std::string> ignored_labels;
   /// The parameters actually used, as print_parameters writes them (parameters.prm).
   std::string parameters_prm;
   /// The same in deal.II's JSON style.
   std::string parameters_json;
 
-  /// Throws InputError naming the file and the entry for anything wrong in it.
+  /// Throws InputError naming the file and the entry for anything wrong in it, including what
+  /// each study's and method's check() finds.
   static RunDescription from_file(const std::string& filename);
 
   /// Every parameter with its documentation, default and allowed values, with one method
-  /// configuration per registered kind (labelled by the kind's name). `json` selects
-  /// deal.II's JSON style instead of the prm style.
+  /// configuration per kind registered in `dim` dimensions (labelled by the kind's name).
+  /// `json` selects deal.II's JSON style instead of the prm style.
   static void print_template(std::ostream& out, bool json);
 };
 
 /// Runs `work` for one method configuration; an InputError it throws (a particle whose
 /// moment matrix cannot be solved, say) is passed on naming the file and the configuration.
-template <typename Work>
-auto for_configuration(const RunDescription& run,
-                       const MethodConfiguration& configuration,
+template <int dim, typename Work>
+auto for_configuration(const RunDescription<dim>& run,
+                       const MethodConfiguration<dim>& configuration,
                        Work&& work) -> decltype(work())
 {
   try

@@ -1,5 +1,9 @@
 #pragma once
 
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,58 +17,101 @@ class Function;
 
 namespace sphfem
 {
-struct Bar;
+template <int dim>
+class Domain;
+template <int dim>
+class FieldOutput;
 
-/// Which quantity is prescribed at one end of the static problem.
+/// Which quantity a part of the boundary prescribes in the static problem.
 enum class BoundaryKind
 {
-  dirichlet, ///< u = value
-  neumann    ///< u' = value (the strain, so that EA u' is the end force)
+  dirichlet, ///< u
+  neumann    ///< the normal derivative du/dn (T du/dn is the traction; in 1D u' is the strain)
 };
 
 struct BoundaryDatum
 {
   BoundaryKind kind = BoundaryKind::dirichlet;
+  /// 1D: the prescribed u or u'. In 2D and 3D the data come from the exact solution and its
+  /// gradient, and this is unused.
   double value = 0.0;
 };
 
-/// -EA u'' = f on [0, L] with a condition at each end, f and the exact solution given as
-/// expressions in x (seed eqs. 3.8-3.9 by default: f = sin(pi x), u = sin(pi x) / pi^2).
+/// -T lap u = f on the domain (-EA u'' = f on the bar), with a condition on each part of the
+/// boundary; f, the exact solution and its gradient given as expressions. 1D default: the
+/// seed's eqs. 3.8-3.9, f = sin(pi x), u = sin(pi x) / pi^2 (with EA = 1).
+template <int dim>
 struct StaticProblem
 {
-  std::string load = "sin(pi*x)";
-  std::string exact_solution = "sin(pi*x)/pi^2";
-  std::string exact_derivative = "cos(pi*x)/pi";
-  BoundaryDatum left;
-  BoundaryDatum right;
+  StaticProblem();
 
-  /// "dirichlet-dirichlet", "dirichlet-neumann", ...
+  std::string load;
+  std::string exact_solution;
+  /// u' in 1D; in 2D and 3D the gradient, its components separated by ';'.
+  std::string exact_gradient;
+  /// One per boundary part of the domain.
+  std::vector<BoundaryDatum> boundary;
+
+  /// "dirichlet-neumann" and the like in 1D (left-right); otherwise "dirichlet" if every part
+  /// is dirichlet, "mixed" if not.
   std::string case_name() const;
 
-  /// f(x) and u(x) as deal.II functions; the expressions may use x, pi, L, EA and rho.
-  std::unique_ptr<dealii::Function<1, double>> make_load(const Bar& bar) const;
-  std::unique_ptr<dealii::Function<1, double>> make_exact_solution(const Bar& bar) const;
-  std::unique_ptr<dealii::Function<1, double>> make_exact_derivative(const Bar& bar) const;
+  /// f, u and grad u as deal.II functions of the domain's expression constants.
+  std::unique_ptr<dealii::Function<dim, double>> make_load(const Domain<dim>& domain) const;
+  std::unique_ptr<dealii::Function<dim, double>>
+  make_exact_solution(const Domain<dim>& domain) const;
+  /// dim components.
+  std::unique_ptr<dealii::Function<dim, double>>
+  make_exact_gradient(const Domain<dim>& domain) const;
 
-  /// The same load and exact solution with other end conditions, their values taken from the
-  /// exact solution (dirichlet) or its derivative (neumann, which must then be the derivative
-  /// of the exact solution: InputError otherwise).
-  StaticProblem with_case(BoundaryKind left, BoundaryKind right, const Bar& bar) const;
+  /// The same problem with another case: 1D "dirichlet-dirichlet", "dirichlet-neumann",
+  /// "neumann-dirichlet", end values taken from the exact solution (dirichlet) or its
+  /// derivative (neumann, which must then be the derivative of the exact solution: InputError
+  /// otherwise); in 2D and 3D "dirichlet" (every part) or "mixed" (this problem's own
+  /// conditions).
+  StaticProblem with_case(const std::string& case_name, const Domain<dim>& domain) const;
+
+  /// The case names with_case() takes, "a|b|c".
+  static std::string case_names();
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Throws InputError for an expression that does not parse or a problem without a
-  /// Dirichlet end, whose solution is not unique.
-  static StaticProblem from_parameters(dealii::ParameterHandler& prm, const Bar& bar);
+  /// Dirichlet part, whose solution is not unique.
+  static StaticProblem from_parameters(dealii::ParameterHandler& prm, const Domain<dim>& domain);
 };
 
-/// A method's solution of a StaticProblem and its error against the exact solution.
+/// Errors of a discrete solution against the exact one, one definition of each norm.
+namespace error_norms
+{
+/// max_i |u_i - u(x_i)| over the nodes or particles.
+template <int dim>
+double nodal_max(const std::vector<dealii::Point<dim>>& points,
+                 const std::vector<double>& values,
+                 const dealii::Function<dim, double>& exact);
+
+/// sqrt(sum_i w_i (u_i - u(x_i))^2), the discrete L2 norm with weights (particle volumes).
+template <int dim>
+double weighted_l2(const std::vector<dealii::Point<dim>>& points,
+                   const std::vector<double>& values,
+                   const std::vector<double>& weights,
+                   const dealii::Function<dim, double>& exact);
+} // namespace error_norms
+
+/// A method's solution of a StaticProblem and its errors against the exact solution.
+template <int dim>
 struct StaticSolution
 {
-  std::vector<double> coordinates; ///< of the nodes or particles
-  std::vector<double> values;      ///< u at those points
-  unsigned int n_unknowns = 0;     ///< nodes or particles, boundary ones included
-  double spacing = 0.0;            ///< element length or particle spacing
-  double error_max = 0.0;          ///< max over the nodes or particles of |u_h - u|
-  double error_l2 = 0.0;           ///< L2 norm of u_h - u
+  std::vector<dealii::Point<dim>> coordinates; ///< of the nodes or particles
+  std::vector<double> values;                  ///< u at those points
+  unsigned int n_unknowns = 0;                 ///< nodes or particles, boundary ones included
+  double spacing = 0.0;                        ///< element length or particle spacing
+  double error_max = 0.0;                      ///< error_norms::nodal_max
+  /// The L2 norm of u_h - u: integrated over the elements, or error_norms::weighted_l2 with
+  /// the particle volumes.
+  double error_l2 = 0.0;
+  /// The H1 seminorm of u_h - u over the elements; NaN where a method has none.
+  double error_h1 = std::numeric_limits<double>::quiet_NaN();
+  /// Writes fields at `coordinates` (the solution, its error) for ParaView; null if none.
+  std::shared_ptr<const FieldOutput<dim>> field_output;
 };
 } // namespace sphfem

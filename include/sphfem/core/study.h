@@ -1,6 +1,7 @@
 #pragma once
 
 #include <sphfem/core/registry.h>
+#include <sphfem/core/result_file.h>
 
 #include <string>
 #include <vector>
@@ -12,17 +13,11 @@ class ParameterHandler;
 
 namespace sphfem
 {
+template <int dim>
 struct RunDescription;
 class RunLog;
 
-/// A file a study produces, held in memory until the whole run has succeeded.
-struct ResultFile
-{
-  std::string name;
-  std::string content;
-};
-
-/// What a study hands back: its files (tables and gnuplot scripts), which of them are
+/// What a study hands back: its files (tables, gnuplot scripts, VTU), which of them are
 /// scripts to render, and its section of summary.md.
 struct StudyOutput
 {
@@ -34,23 +29,37 @@ struct StudyOutput
 };
 
 /// What a user asks for with `set Study = ...`: runs every method configuration of the run
-/// on the bar and returns its tables. A study never asks which methods it holds.
-/// A study is one class with a static declare_parameters(ParameterHandler&) (its entries live
-/// in `subsection Study <name>`), in one file with one SPHFEM_REGISTER_STUDY line.
+/// on the domain and returns its tables. A study never asks which methods it holds, and names
+/// the dimension only where a plot names axes. A study is one class template with a static
+/// declare_parameters(ParameterHandler&) (its entries live in `subsection Study <name>`), in
+/// one file with one SPHFEM_REGISTER_STUDY line.
+template <int dim>
 class Study
 {
 public:
   virtual ~Study() = default;
 
-  virtual void parse_parameters(dealii::ParameterHandler& prm) = 0;
+  /// Studies without entries of their own need not override it.
+  virtual void parse_parameters(dealii::ParameterHandler& prm);
 
-  virtual StudyOutput run(const RunDescription& run, RunLog& log) const = 0;
+  /// Checks everything the study will need (expressions, resolutions the domain can mesh)
+  /// before any study runs, so that a mistake is reported before minutes of work; throws
+  /// InputError naming the entry.
+  virtual void check(const RunDescription<dim>& run) const;
+
+  virtual StudyOutput run(const RunDescription<dim>& run, RunLog& log) const = 0;
 };
 
-using StudyRegistry = Registry<Study>;
-extern template class Registry<Study>;
+template <int dim>
+using StudyRegistry = Registry<Study<dim>>;
+extern template class Registry<Study<1>>;
+extern template class Registry<Study<2>>;
+extern template class Registry<Study<3>>;
 } // namespace sphfem
 
-/// The one line that makes a study selectable by `set Study = name`.
+/// The line that makes a study, a class template Plugin<dim>, selectable by `set Study = name`
+/// in every dimension.
 #define SPHFEM_REGISTER_STUDY(Plugin, name, description)                                           \
-  SPHFEM_REGISTER_PLUGIN(::sphfem::Study, Plugin, name, description)
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Study<1>, Plugin<1>, Plugin##_1d, name, description)         \
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Study<2>, Plugin<2>, Plugin##_2d, name, description)         \
+  SPHFEM_REGISTER_PLUGIN_IN(::sphfem::Study<3>, Plugin<3>, Plugin##_3d, name, description)

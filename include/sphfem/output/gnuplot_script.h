@@ -29,7 +29,8 @@ public:
   std::string file_name() const { return script_name + ".gp"; }
   std::string str() const;
 
-  /// The `using` expression that keeps the rows of one method (first CSV column) of `y`.
+  /// The `using` expression that plots, for the rows of one method (CSV column "method"), the
+  /// column named `x` against the expression `y` (such as `column("omega_ratio")`).
   static std::string rows_of(const std::string& method, const std::string& x, const std::string& y);
 
 private:

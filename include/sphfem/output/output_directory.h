@@ -1,6 +1,6 @@
 #pragma once
 
-#include <sphfem/core/study.h>
+#include <sphfem/core/result_file.h>
 
 #include <functional>
 #include <string>
@@ -8,7 +8,6 @@
 
 namespace sphfem
 {
-struct RunDescription;
 class RunLog;
 
 /// Where a run's results go. The checks happen when it is constructed, before anything runs,
@@ -16,9 +15,13 @@ class RunLog;
 class OutputDirectory
 {
 public:
-  /// Throws InputError if the directory cannot be created or written, or if it holds the
-  /// results of a different parameter file and Overwrite is false.
-  explicit OutputDirectory(const RunDescription& run);
+  /// The directory `directory` for the results of `parameter_file`, whose parameters as used
+  /// are `parameters_prm`. Throws InputError if the directory cannot be created or written,
+  /// or if it holds the results of a different parameter file and `overwrite` is false.
+  OutputDirectory(const std::string& parameter_file,
+                  const std::string& directory,
+                  bool overwrite,
+                  const std::string& parameters_prm);
 
   /// Builds the files that describe the whole run (summary.md, run.json) from the names of
   /// every other file, once the plots are rendered.

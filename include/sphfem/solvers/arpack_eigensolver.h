@@ -6,7 +6,7 @@
 
 namespace sphfem
 {
-struct DiscreteProblem;
+struct MatrixPair;
 
 /// A pair whose normwise backward error ||A x - lambda B x|| / ((||A|| + |lambda| ||B||) ||x||)
 /// exceeds this is refused: ARPACK through deal.II checks its own error codes only in debug
@@ -17,19 +17,13 @@ constexpr double maximum_arpack_backward_error = 1e-10;
 /// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise) with A - shift B
 /// factorised by UMFPACK; sorted by increasing real part, eigenvectors included. `tolerance`
 /// is ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B. Throws when a pair's
-/// backward error exceeds `maximum_backward_error` (ARPACK did not converge).
-Eigenpairs arpack_eigenpairs(const DiscreteProblem& problem,
+/// backward error exceeds `maximum_backward_error` (ARPACK did not converge), ARPACK being
+/// allowed `maximum_restarts` restarts (0: max(1000, 10 n)).
+Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                              unsigned int n,
                              double shift,
                              double tolerance = 1e-12,
-                             double maximum_backward_error = maximum_arpack_backward_error);
+                             double maximum_backward_error = maximum_arpack_backward_error,
+                             unsigned int maximum_restarts = 0);
 
-/// The eigenvalue of largest real part, to about 1e-7 relative, by the same solver shifted just
-/// above an upper bound of the spectrum (for dt_crit).
-std::complex<double> arpack_highest_eigenvalue(const DiscreteProblem& problem);
-
-/// An upper bound of |lambda|: ||A||_inf for B = identity; ||A||_inf over Gershgorin's lower
-/// bound of the smallest eigenvalue of B when that is positive; otherwise twice a power
-/// iteration's estimate.
-double eigenvalue_upper_bound(const DiscreteProblem& problem);
 } // namespace sphfem

@@ -5,7 +5,7 @@
 
 namespace sphfem
 {
-struct DiscreteProblem;
+struct MatrixPair;
 
 /// Eigenvalues of A x = lambda B x sorted by increasing real part and, if asked for, the
 /// eigenvectors in the same order (column k belongs to values[k]).
@@ -19,8 +19,8 @@ struct Eigenpairs
 /// Every eigenpair from LAPACK through deal.II's wrappers: for a symmetric problem xSYEVR after
 /// diagonal scaling when B is diagonal (lumped mass), xSYGV otherwise; xGEEV (complex
 /// eigenvalues kept) for a non-symmetric one. A LAPACK failure is an error, not a warning.
-Eigenpairs compute_eigenpairs(const DiscreteProblem& problem, bool with_vectors);
+Eigenpairs compute_eigenpairs(const MatrixPair& problem, bool with_vectors);
 
 /// The eigenvalues alone.
-std::vector<std::complex<double>> compute_all_eigenvalues(const DiscreteProblem& problem);
+std::vector<std::complex<double>> compute_all_eigenvalues(const MatrixPair& problem);
 } // namespace sphfem

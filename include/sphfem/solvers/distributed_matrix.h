@@ -8,6 +8,8 @@
 
 namespace sphfem
 {
+struct MatrixPair;
+
 /// This rank's block of n rows, contiguous, in rank order (MPI_COMM_WORLD).
 dealii::IndexSet owned_rows(unsigned int n);
 
@@ -24,4 +26,8 @@ dealii::TrilinosWrappers::MPI::Vector distribute(const dealii::Vector<double>& s
 
 /// A distributed vector, whole, on every rank.
 dealii::Vector<double> gather(const dealii::TrilinosWrappers::MPI::Vector& distributed);
+
+/// The pair itself if its matrices are whole on every rank; otherwise the distributed
+/// matrices gathered whole on every rank (for the dense solvers, which take small problems).
+MatrixPair gathered(const MatrixPair& pair);
 } // namespace sphfem

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -75,14 +76,33 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
                                     const std::vector<unsigned int>& orders,
                                     bool difference_form);
 
-/// Writes `coefficients` (one per neighbour) as row `neighbourhood.particle` of `builder`.
-void add_row(SparseRowBuilder& builder,
-             const Neighbourhood& neighbourhood,
-             const Eigen::VectorXd& coefficients);
+/// `weights` (one per neighbour, the particle itself first) in difference form: the
+/// particle's own coefficient becomes minus the sum of the others, so that the row applied to
+/// A is sum_j w_j (A_j - A_i) and differentiates a constant exactly to zero.
+Eigen::VectorXd to_difference_form(Eigen::VectorXd weights);
 
-/// Builds the operators from row builders, owning their patterns.
-ParticleOperators make_operators(SparseRowBuilder& first, SparseRowBuilder& second);
+/// The rows of D1 and D2 of one particle, one coefficient per neighbour.
+struct OperatorRows
+{
+  Eigen::VectorXd first;
+  Eigen::VectorXd second;
+};
 
-/// second = first * first: the iterated second derivative of classical SPH (seed eq. 3.3).
-ParticleOperators make_iterated_operators(SparseRowBuilder& first);
+/// What distinguishes one particle kind from another: the rows of one particle from its
+/// neighbourhood.
+using RowsOfNeighbourhood = std::function<OperatorRows(const Neighbourhood&)>;
+
+/// The one loop over the particles that every kind shares: the neighbour search, the
+/// neighbourhood of each particle with its kernel values, `rows_of` it, and the sparse
+/// assembly of D1 and D2.
+ParticleOperators assemble_rows(const ParticleSet& particles,
+                                const Kernel& kernel,
+                                const RowsOfNeighbourhood& rows_of);
+
+/// The same with D1 alone from `first_row_of`, and D2 = D1 D1, the iterated second derivative
+/// of classical SPH (seed eq. 3.3).
+ParticleOperators
+assemble_iterated(const ParticleSet& particles,
+                  const Kernel& kernel,
+                  const std::function<Eigen::VectorXd(const Neighbourhood&)>& first_row_of);
 } // namespace sphfem

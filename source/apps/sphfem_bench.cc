@@ -7,8 +7,9 @@
 // same matrix, ARPACK's 20 lowest modes with its exponent, and a convergence sweep of every
 // method. --quick runs small sizes only (seconds), to check that the program works.
 
-#include <sphfem/core/bar.h>
 #include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/domain.h>
+#include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/static_problem.h>
 #include <sphfem/output/csv_table.h>
@@ -68,7 +69,7 @@ double fitted_exponent(const std::vector<double>& n, const std::vector<double>& 
 }
 
 /// The bare LAPACK call the harness makes for `problem`, on dense copies made beforehand.
-std::function<void()> bare_lapack(const DiscreteProblem& problem, const std::string& driver)
+std::function<void()> bare_lapack(const MatrixPair& problem, const std::string& driver)
 {
   const blas_int n = problem.size();
   const std::vector<double> a0 = dense_column_major(problem.A);
@@ -122,7 +123,6 @@ std::string machine()
 
 int main(int argc, char** argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
   bool quick = false;
   std::string output = "benchmarks.csv";
   for (int k = 1; k < argc; ++k)
@@ -141,27 +141,27 @@ int main(int argc, char** argv)
 
   CsvTable table({"benchmark", "method", "N", "seconds", "per_unit", "ratio"});
   std::cout << "sphfem-bench on " << machine() << "\n" << std::setprecision(4);
-  const Bar bar;
+  const Domain<1> bar;
+  const double length = bar.edge_lengths[0];
 
   // 1. Operator assembly per particle, every particle kind; the cost should grow like N.
   const std::vector<double> assembly_sizes =
       quick ? std::vector<double>{1e3, 1e4} : std::vector<double>{1e3, 1e4, 1e5, 1e6};
   std::cout << "\noperator assembly (D1 and D2), seconds per particle:\n";
-  for (const auto& [name, kind] : MethodRegistry::entries())
+  for (const auto& [name, kind] : MethodRegistry<1>::entries())
   {
     if (name == "fem")
       continue;
-    const auto method = create_method(name);
+    const auto method = create_method<1>(name);
     const auto& particles_method = dynamic_cast<const ParticleMethod&>(*method);
     std::vector<double> times;
     std::cout << "  " << std::setw(16) << std::left << name << std::right;
     for (const double n : assembly_sizes)
     {
-      const ParticleSet particles =
-          particles_method.particle_settings().make_particles(bar.length, n);
+      const ParticleSet particles = particles_method.particle_settings().make_particles(length, n);
       // Best of two at least: the first touch of fresh memory at N = 1e6 costs as much again.
       const double t =
-          seconds([&] { particles_method.operators(particles, bar.length); }, n >= 1e6 ? 2 : 3);
+          seconds([&] { particles_method.operators(particles, length); }, n >= 1e6 ? 2 : 3);
       times.push_back(t);
       table.new_row()
           .add("assembly")
@@ -188,18 +188,18 @@ int main(int argc, char** argv)
       quick ? std::vector<unsigned int>{200, 400}
             : std::vector<unsigned int>{500, 1000, 2000, 4000};
   std::cout << "\ndense spectrum, harness (assembly excluded) / bare LAPACK call:\n";
-  const std::vector<std::tuple<std::string, std::unique_ptr<Method>, std::string>> dense_cases =
+  const std::vector<std::tuple<std::string, std::unique_ptr<Method<1>>, std::string>> dense_cases =
       [] {
-        std::vector<std::tuple<std::string, std::unique_ptr<Method>, std::string>> cases;
-        cases.emplace_back("fem-p1", create_method("fem"), "dsygv");
-        cases.emplace_back("mfpm-corrected", create_method("mfpm-corrected"), "dgeev");
+        std::vector<std::tuple<std::string, std::unique_ptr<Method<1>>, std::string>> cases;
+        cases.emplace_back("fem-p1", create_method<1>("fem"), "dsygv");
+        cases.emplace_back("mfpm-corrected", create_method<1>("mfpm-corrected"), "dgeev");
         return cases;
       }();
   for (const auto& [label, method, driver] : dense_cases)
     for (const unsigned int n : dense_sizes)
     {
       // n + 1 intervals between fixed ends: n unknowns.
-      const DiscreteProblem problem = method->eigenproblem(bar, n + 1);
+      const DiscreteProblem<1> problem = method->eigenproblem(bar, n + 1);
       const unsigned int repeats = n >= 2000 ? 1 : 3;
       const double harness = seconds([&] { compute_all_eigenvalues(problem); }, repeats);
       const double bare = seconds(bare_lapack(problem, driver), repeats);
@@ -221,13 +221,16 @@ int main(int argc, char** argv)
   std::cout << "\nARPACK, 20 lowest modes (assembly excluded):\n";
   for (const std::string kind : {"fem", "mfpm-corrected"})
   {
-    const auto method = create_method(kind);
+    const auto method = create_method<1>(kind);
     std::vector<double> times;
     for (const double n : arpack_sizes)
     {
-      const DiscreteProblem problem = method->eigenproblem(bar, n);
+      const DiscreteProblem<1> problem = method->eigenproblem(bar, n);
       const double t = seconds(
-          [&] { arpack_eigenpairs(problem, 20, -0.5 * std::pow(bar.exact_wavenumber(1), 2)); }, 1);
+          [&] {
+            arpack_eigenpairs(problem, 20, -0.5 * std::pow(bar.exact_spectrum().wavenumber(1), 2));
+          },
+          1);
       times.push_back(t);
       table.new_row()
           .add("arpack lowest 20")
@@ -256,15 +259,15 @@ int main(int argc, char** argv)
   // 4. A convergence sweep of every method: both static cases, 16 to 65536 intervals.
   std::cout << "\nconvergence sweep, dirichlet-dirichlet and dirichlet-neumann, 16 .. "
             << (quick ? 256 : 65536) << " intervals:\n";
-  const StaticProblem seed;
-  for (const auto& [name, kind] : MethodRegistry::entries())
+  const StaticProblem<1> seed;
+  for (const auto& [name, kind] : MethodRegistry<1>::entries())
   {
-    const auto method = create_method(name);
+    const auto method = create_method<1>(name);
     const double t = seconds(
         [&] {
-          for (const auto right : {BoundaryKind::dirichlet, BoundaryKind::neumann})
+          for (const char* name : {"dirichlet-dirichlet", "dirichlet-neumann"})
             for (unsigned int n = 16; n <= (quick ? 256u : 65536u); n *= 2)
-              method->solve_static(bar, seed.with_case(BoundaryKind::dirichlet, right, bar), n);
+              solve_static(*method, bar, seed.with_case(name, bar), n);
         },
         1);
     table.new_row()

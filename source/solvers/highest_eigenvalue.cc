@@ -1,0 +1,383 @@
+#include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/distributed_matrix_pair.h>
+#include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/highest_eigenvalue.h>
+#include <sphfem/solvers/matrix_tools.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/arpack_solver.h>
+#include <deal.II/lac/parpack_solver.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/lac/vector.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <random>
+
+namespace sphfem
+{
+namespace
+{
+/// y = op(x) on this rank's block of the unknowns.
+using Operator = std::function<void(const double* x, double* y)>;
+
+/// The largest Ritz value of ARPACK's (or PARPACK's, with a communicator) implicitly restarted
+/// iteration in regular mode, with its Ritz estimate: for a symmetric operator the residual
+/// norm of the Ritz pair in the operator's inner product. Mode 2 (a B given) iterates on
+/// B^-1 A in the B inner product; `op` must then compute B^-1 A x and `mass` B x. Taken from
+/// ARPACK's work arrays when it stops, converged or not, so that an estimate exists either
+/// way.
+struct RitzValue
+{
+  std::complex<double> value;
+  double estimate;
+};
+
+RitzValue largest_ritz_value(const unsigned int n_local,
+                             const bool symmetric,
+                             const Operator& op,
+                             const Operator* mass,
+                             const Operator* apply_a,
+                             const MPI_Comm* communicator,
+                             const unsigned int n_total,
+                             const int restarts)
+{
+  int ido = 0, info = 1;
+  char bmat[2] = {mass ? 'G' : 'I', '\0'};
+  // The largest (algebraic) eigenvalue of a symmetric pair; the largest in modulus otherwise.
+  char which[3] = {symmetric ? 'L' : 'L', symmetric ? 'A' : 'M', '\0'};
+  int nev = 1;
+  // A cluster at the top of a non-symmetric spectrum needs a larger Krylov space.
+  const int ncv = std::min<int>(n_total - (symmetric ? 0 : 1), symmetric ? 24 : 60);
+  int ncv_arpack = ncv;
+  int n_local_int = n_local;
+  unsigned int n_local_unsigned = n_local;
+  unsigned int nev_unsigned = nev;
+  // ARPACK's criterion: the Ritz estimate below tol |value|.
+  double tol = (symmetric ? 1e-2 : 1.0) * HighestEigenvalue::relative_tolerance;
+  std::vector<double> resid(n_local), v(std::size_t(n_local) * ncv), workd(3 * n_local);
+  int lworkl = symmetric ? ncv * (ncv + 8) : 3 * ncv * ncv + 6 * ncv;
+  std::vector<double> workl(lworkl);
+  int iparam[11] = {}, ipntr[14] = {};
+  iparam[0] = 1; // exact shifts
+  iparam[2] = restarts;
+  iparam[6] = mass ? 2 : 1;
+
+  // A random start has a component along the highest mode, which a smooth one barely has.
+  std::mt19937 generator(communicator ? 1 + dealii::Utilities::MPI::this_mpi_process(*communicator)
+                                      : 1);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (double& value : resid)
+    value = uniform(generator);
+
+  MPI_Fint fortran_communicator = communicator ? MPI_Comm_c2f(*communicator) : 0;
+  std::vector<double> ax(n_local);
+  while (true)
+  {
+    if (communicator)
+    {
+      if (symmetric)
+        dealii::pdsaupd_(&fortran_communicator, &ido, bmat, &n_local_int, which, &nev, &tol,
+                         resid.data(), &ncv_arpack, v.data(), &n_local_int, iparam, ipntr,
+                         workd.data(), workl.data(), &lworkl, &info);
+      else
+        dealii::pdnaupd_(&fortran_communicator, &ido, bmat, &n_local_int, which, &nev, &tol,
+                         resid.data(), &ncv_arpack, v.data(), &n_local_int, iparam, ipntr,
+                         workd.data(), workl.data(), &lworkl, &info);
+    }
+    else if (symmetric)
+      dealii::dsaupd_(&ido, bmat, &n_local_unsigned, which, &nev_unsigned, &tol, resid.data(),
+                      &ncv_arpack, v.data(), &n_local_int, iparam, ipntr, workd.data(),
+                      workl.data(), &lworkl, &info);
+    else
+      dealii::dnaupd_(&ido, bmat, &n_local_unsigned, which, &nev_unsigned, &tol, resid.data(),
+                      &ncv_arpack, v.data(), &n_local_int, iparam, ipntr, workd.data(),
+                      workl.data(), &lworkl, &info);
+
+    double* x = workd.data() + ipntr[0] - 1;
+    double* y = workd.data() + ipntr[1] - 1;
+    if (ido == -1 || ido == 1)
+    {
+      op(x, y);
+      // Mode 2 wants A x back in x.
+      if (mass)
+      {
+        (*apply_a)(x, ax.data());
+        std::copy(ax.begin(), ax.end(), x);
+      }
+    }
+    else if (ido == 2)
+      (*mass)(x, y);
+    else
+      break;
+  }
+  AssertThrow(info >= 0, dealii::ExcMessage("ARPACK failed with info = " + std::to_string(info) +
+                                            " while looking for the highest eigenvalue"));
+
+  // The Ritz values of the last Hessenberg matrix and their estimates.
+  RitzValue best{0.0, std::numeric_limits<double>::infinity()};
+  const double* real = workl.data() + ipntr[5] - 1;
+  const double* imaginary = symmetric ? nullptr : workl.data() + ipntr[6] - 1;
+  const double* estimates = workl.data() + (symmetric ? ipntr[6] : ipntr[7]) - 1;
+  for (int k = 0; k < ncv; ++k)
+  {
+    const std::complex<double> value(real[k], imaginary ? imaginary[k] : 0.0);
+    const bool better =
+        symmetric ? value.real() > best.value.real() : std::abs(value) > std::abs(best.value);
+    if (better || k == 0)
+      best = {value, std::abs(estimates[k])};
+  }
+  return best;
+}
+
+/// (A - 0 B) pieces on whole serial matrices.
+void multiply(const dealii::SparseMatrix<double>& matrix, const double* x, double* y)
+{
+  const unsigned int n = matrix.m();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    double sum = 0.0;
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      sum += entry->value() * x[entry->column()];
+    y[i] = sum;
+  }
+}
+
+bool has_diagonal(const dealii::SparseMatrix<double>& matrix)
+{
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      if (entry->column() != i && entry->value() != 0.0)
+        return false;
+  return true;
+}
+
+RitzValue serial_highest(const MatrixPair& problem, const int restarts)
+{
+  const unsigned int n = problem.size();
+  if (!problem.symmetric)
+  {
+    AssertThrow(problem.has_identity_mass(),
+                dealii::ExcMessage("a non-symmetric problem with a mass matrix"));
+    const Operator op = [&](const double* x, double* y) { multiply(problem.A, x, y); };
+    return largest_ritz_value(n, false, op, nullptr, nullptr, nullptr, n, restarts);
+  }
+  if (problem.has_identity_mass() || has_diagonal(problem.B))
+  {
+    // D^-1/2 A D^-1/2 y = lambda y.
+    std::vector<double> scale(n, 1.0), scaled(n);
+    if (!problem.has_identity_mass())
+      for (unsigned int i = 0; i < n; ++i)
+        scale[i] = 1.0 / std::sqrt(problem.B.el(i, i));
+    const Operator op = [&](const double* x, double* y) {
+      for (unsigned int i = 0; i < n; ++i)
+        scaled[i] = scale[i] * x[i];
+      multiply(problem.A, scaled.data(), y);
+      for (unsigned int i = 0; i < n; ++i)
+        y[i] *= scale[i];
+    };
+    return largest_ritz_value(n, true, op, nullptr, nullptr, nullptr, n, restarts);
+  }
+  dealii::SparseDirectUMFPACK mass_inverse;
+  mass_inverse.initialize(problem.B);
+  dealii::Vector<double> in(n), out(n);
+  const Operator apply_a = [&](const double* x, double* y) { multiply(problem.A, x, y); };
+  const Operator mass = [&](const double* x, double* y) { multiply(problem.B, x, y); };
+  const Operator op = [&](const double* x, double* y) {
+    multiply(problem.A, x, in.data());
+    mass_inverse.vmult(out, in);
+    std::copy(out.begin(), out.end(), y);
+  };
+  return largest_ritz_value(n, true, op, &mass, &apply_a, nullptr, n, restarts);
+}
+
+RitzValue distributed_highest(const MatrixPair& problem, const int restarts)
+{
+  const DistributedMatrixPair& matrices = *problem.distributed;
+  const unsigned int n_local = matrices.owned.n_elements();
+  using Vector = dealii::TrilinosWrappers::MPI::Vector;
+  Vector in(matrices.owned, MPI_COMM_WORLD), out(matrices.owned, MPI_COMM_WORLD),
+      temporary(matrices.owned, MPI_COMM_WORLD);
+  const auto load = [&](const double* x, Vector& vector) {
+    std::copy(x, x + n_local, vector.begin());
+  };
+  const auto store = [&](const Vector& vector, double* y) {
+    std::copy(vector.begin(), vector.end(), y);
+  };
+  const Operator apply_a = [&](const double* x, double* y) {
+    load(x, in);
+    matrices.A.vmult(out, in);
+    store(out, y);
+  };
+  const MPI_Comm communicator = MPI_COMM_WORLD;
+  if (matrices.identity_mass)
+    return largest_ritz_value(n_local, problem.symmetric, apply_a, nullptr, nullptr, &communicator,
+                              problem.size(), restarts);
+  // B^-1 by MUMPS through Amesos.
+  dealii::SolverControl control;
+  dealii::TrilinosWrappers::SolverDirect mass_inverse(
+      control, dealii::TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
+  mass_inverse.initialize(matrices.B);
+  const Operator mass = [&](const double* x, double* y) {
+    load(x, in);
+    matrices.B.vmult(out, in);
+    store(out, y);
+  };
+  const Operator op = [&](const double* x, double* y) {
+    load(x, in);
+    matrices.A.vmult(temporary, in);
+    mass_inverse.solve(out, temporary);
+    store(out, y);
+  };
+  return largest_ritz_value(n_local, true, op, &mass, &apply_a, &communicator, problem.size(),
+                            restarts);
+}
+
+/// Gershgorin's bound of a whole or distributed matrix: the largest row sum of |a_ij|, and for
+/// B the smallest a_ii - sum_j |a_ij|.
+template <typename Matrix, typename Rows>
+std::pair<double, double> row_bounds(const Matrix& matrix, const Rows& rows)
+{
+  double largest = 0.0, smallest_margin = std::numeric_limits<double>::max();
+  for (const auto i : rows)
+  {
+    double diagonal = 0.0, sum = 0.0;
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+    {
+      sum += std::abs(entry->value());
+      if (entry->column() == i)
+        diagonal = entry->value();
+    }
+    largest = std::max(largest, sum);
+    smallest_margin = std::min(smallest_margin, 2 * diagonal - sum);
+  }
+  return {largest, smallest_margin};
+}
+} // namespace
+
+double eigenvalue_upper_bound(const MatrixPair& problem)
+{
+  double a_norm = 0.0, b_lower = 1.0;
+  if (problem.distributed)
+  {
+    const auto a = row_bounds(problem.distributed->A, problem.distributed->owned);
+    a_norm = dealii::Utilities::MPI::max(a.first, MPI_COMM_WORLD);
+    if (!problem.distributed->identity_mass)
+      b_lower = dealii::Utilities::MPI::min(
+          row_bounds(problem.distributed->B, problem.distributed->owned).second, MPI_COMM_WORLD);
+  }
+  else
+  {
+    std::vector<unsigned int> rows(problem.size());
+    for (unsigned int i = 0; i < rows.size(); ++i)
+      rows[i] = i;
+    a_norm = row_bounds(problem.A, rows).first;
+    if (!problem.has_identity_mass())
+      b_lower = row_bounds(problem.B, rows).second;
+  }
+  const double gershgorin =
+      b_lower > 0.0 ? a_norm / b_lower : std::numeric_limits<double>::infinity();
+  return std::isnan(problem.eigenvalue_bound) ? gershgorin
+                                              : std::min(gershgorin, problem.eigenvalue_bound);
+}
+
+namespace
+{
+/// The largest of the eigenvalues nearest a shift just above an upper bound: fast when the
+/// bound is nearly attained, as the largest element eigenvalue is on a uniform mesh, where the
+/// top of the spectrum is a cluster that a Lanczos iteration separates only slowly. Empty if
+/// ARPACK does not converge within a few restarts.
+std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double bound)
+{
+  try
+  {
+    const Eigenpairs top =
+        arpack_eigenpairs(problem, 2, (1.0 + 1e-9) * bound, 1e-10, 1e-8, /*restarts=*/30);
+    const std::complex<double> value = top.values.back();
+    // The residual of the pair, whose size bounds the distance to an eigenvalue.
+    dealii::Vector<double> x(problem.size()), ax(problem.size()), bx(problem.size());
+    for (unsigned int i = 0; i < x.size(); ++i)
+      x[i] = top.vectors.back()[i].real();
+    if (problem.distributed)
+      return RitzValue{value, std::numeric_limits<double>::infinity()};
+    problem.A.vmult(ax, x);
+    if (problem.has_identity_mass())
+      bx = x;
+    else
+      problem.B.vmult(bx, x);
+    ax.add(-value.real(), bx);
+    // ||r||_{B^-1} / ||x||_B <= ||r||_2 / (sqrt(lambda_min(B)) ||x||_B), lambda_min(B) from
+    // Gershgorin.
+    std::vector<unsigned int> rows(problem.size());
+    for (unsigned int i = 0; i < rows.size(); ++i)
+      rows[i] = i;
+    const double b_lower = problem.has_identity_mass() ? 1.0 : row_bounds(problem.B, rows).second;
+    const double estimate = b_lower > 0.0 ? ax.l2_norm() / std::sqrt(b_lower * (x * bx))
+                                          : std::numeric_limits<double>::infinity();
+    return RitzValue{value, estimate};
+  }
+  catch (const dealii::ExceptionBase&)
+  {
+    return std::nullopt;
+  }
+}
+
+bool needs_solves(const MatrixPair& problem)
+{
+  return !problem.has_identity_mass() && (problem.distributed || !has_diagonal(problem.B));
+}
+} // namespace
+
+HighestEigenvalue highest_eigenvalue(const MatrixPair& problem)
+{
+  HighestEigenvalue result;
+  result.upper_bound = eigenvalue_upper_bound(problem);
+  const auto error_of = [&](const RitzValue& ritz) {
+    // A Ritz value of a symmetric pair lies below the largest eigenvalue, and that below the
+    // upper bound.
+    return problem.symmetric
+               ? std::min(ritz.estimate, std::max(0.0, result.upper_bound - ritz.value.real()))
+               : ritz.estimate;
+  };
+  const auto take = [&](const RitzValue& ritz) {
+    const double error = error_of(ritz);
+    if (result.value == std::complex<double>() || error < result.error_bound)
+    {
+      result.value = ritz.value;
+      result.error_bound = error;
+    }
+    result.converged =
+        result.error_bound <= HighestEigenvalue::relative_tolerance * std::abs(result.value);
+    return result.converged;
+  };
+  const auto regular = [&](const int restarts) {
+    return problem.distributed ? distributed_highest(problem, restarts)
+                               : serial_highest(problem, restarts);
+  };
+  const bool bound_known = problem.symmetric && std::isfinite(result.upper_bound);
+
+  // Where every step of a Lanczos iteration needs a solve with B, the shift-invert attempt
+  // (one factorisation) comes first.
+  if (needs_solves(problem) && bound_known)
+  {
+    if (const auto ritz = above_the_bound(problem, result.upper_bound); ritz && take(*ritz))
+      return result;
+    take(regular(100));
+    return result;
+  }
+  if (take(regular(30)))
+    return result;
+  if (bound_known && result.upper_bound - result.value.real() <= 1e-3 * result.upper_bound)
+    if (const auto ritz = above_the_bound(problem, result.upper_bound); ritz && take(*ritz))
+      return result;
+  take(regular(1000));
+  return result;
+}
+} // namespace sphfem
