@@ -25,6 +25,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+# CHOLMOD (SuiteSparse, which deal.II's UMFPACK comes with) factorises the positive definite
+# shifted matrices of the lowest modes.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 # The git revision is refreshed at every build, not only at configure time, so that
 # run.json names the code that produced it. The script writes the source only when the
@@ -65,7 +69,9 @@ add_dependencies(sphfem-library sphfem-revision)
 set_target_properties(sphfem-library PROPERTIES OUTPUT_NAME sphfem)
 target_include_directories(sphfem-library PUBLIC "${CMAKE_SOURCE_DIR}/include")
 # deal_ii_setup_target uses the plain signature, so every call here does too.
-target_link_libraries(sphfem-library Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(sphfem-library PRIVATE "${CHOLMOD_INCLUDE_DIR}")
+target_link_libraries(sphfem-library Eigen3::Eigen nlohmann_json::nlohmann_json
+                      ${CHOLMOD_LIBRARY})
 target_compile_features(sphfem-library PUBLIC cxx_std_17)
 deal_ii_setup_target(sphfem-library)
 

@@ -7,11 +7,11 @@ project_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="$project_dir/build"
 
 # Debian packages the build and the tests need. libopenblas0 gives LAPACK its speed
-# through Debian's alternatives; nlohmann-json3-dev writes run.json; mpi-default-bin brings
-# mpirun for the MPI run test.
+# through Debian's alternatives; libsuitesparse-dev brings CHOLMOD; nlohmann-json3-dev writes
+# run.json; mpi-default-bin brings mpirun for the MPI run test.
 required_packages=(
   cmake g++ make ccache
-  libdeal.ii-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
+  libdeal.ii-dev libeigen3-dev libsuitesparse-dev nlohmann-json3-dev libgtest-dev
   libopenblas0 gnuplot-nox numdiff mpi-default-bin
 )
 

@@ -5,6 +5,7 @@
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/solvers/matrix_tools.h>
+#include <sphfem/solvers/shifted_inverse.h>
 
 #include <deal.II/lac/arpack_solver.h>
 #include <deal.II/lac/identity_matrix.h>
@@ -16,7 +17,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
@@ -24,27 +27,6 @@ namespace sphfem
 {
 namespace
 {
-/// A - shift B (B = identity when empty), on a pattern owned by `pattern`.
-void shifted_matrix(const MatrixPair& problem,
-                    const double shift,
-                    dealii::SparsityPattern& pattern,
-                    dealii::SparseMatrix<double>& result)
-{
-  const unsigned int n = problem.size();
-  SparseRowBuilder builder(n, n);
-  for (unsigned int i = 0; i < n; ++i)
-  {
-    for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
-      builder.add(i, entry->column(), entry->value());
-    if (problem.has_identity_mass())
-      builder.add(i, i, -shift);
-    else
-      for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
-        builder.add(i, entry->column(), -shift * entry->value());
-  }
-  builder.build(pattern, result);
-}
-
 /// y = A x or y = B x (`mass`) for whole vectors, the matrices whole or distributed.
 dealii::Vector<double>
 apply(const MatrixPair& problem, const bool mass, const dealii::Vector<double>& x)
@@ -101,9 +83,40 @@ double start_component(const unsigned int i)
   return 1.0 + 0.1 * std::sin(1.3 * i);
 }
 
-/// deal.II's ArpackSolver with UMFPACK; returns ARPACK's eigenvectors as it stores them.
+/// P (A - shift B)^-1 with P = I - V (B V)^T, which maps the eigenvectors V found already
+/// (B-orthonormal) to zero and keeps every other eigenpair: a second run then finds copies of a
+/// repeated eigenvalue that the first one missed.
+template <typename Inverse, typename VectorType>
+class DeflatedInverse
+{
+public:
+  DeflatedInverse(const Inverse& inverse,
+                  const std::vector<VectorType>& locked,
+                  const std::vector<VectorType>& locked_times_mass)
+    : inverse(inverse)
+    , locked(locked)
+    , locked_times_mass(locked_times_mass)
+  {
+  }
+
+  void vmult(VectorType& dst, const VectorType& src) const
+  {
+    inverse.vmult(dst, src);
+    for (std::size_t k = 0; k < locked.size(); ++k)
+      dst.add(-(locked_times_mass[k] * dst), locked[k]);
+  }
+
+private:
+  const Inverse& inverse;
+  const std::vector<VectorType>& locked;
+  const std::vector<VectorType>& locked_times_mass;
+};
+
+/// deal.II's ArpackSolver with the factorisation `inverse`, optionally deflated; returns
+/// ARPACK's eigenvectors as it stores them.
+template <typename Inverse>
 std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
-                                                  const dealii::SparseMatrix<double>& shifted,
+                                                  const Inverse& inverse,
                                                   const double shift,
                                                   const unsigned int n_wanted,
                                                   const unsigned int arnoldi_vectors,
@@ -111,8 +124,6 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
                                                   std::vector<std::complex<double>>& values)
 {
   const unsigned int n = problem.size();
-  dealii::SparseDirectUMFPACK inverse;
-  inverse.initialize(shifted);
   dealii::ArpackSolver::AdditionalData data(
       arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric);
   dealii::ArpackSolver solver(control, data);
@@ -149,103 +160,81 @@ private:
   mutable dealii::TrilinosWrappers::SolverDirect solver;
 };
 
-/// The same with the rows distributed over the ranks: Trilinos matrices, PArpackSolver and
-/// Amesos; the eigenvectors are gathered whole on every rank.
+/// The rows of A and B distributed over the ranks, as Trilinos matrices: those of a method
+/// that assembled in parallel, or the rows of matrices every rank holds whole.
+struct DistributedPair
+{
+  dealii::IndexSet owned;
+  dealii::TrilinosWrappers::SparseMatrix own_a, own_b;
+  const dealii::TrilinosWrappers::SparseMatrix* a = nullptr;
+  const dealii::TrilinosWrappers::SparseMatrix* b = nullptr;
+
+  explicit DistributedPair(const MatrixPair& problem)
+  {
+    if (problem.distributed)
+    {
+      owned = problem.distributed->owned;
+      a = &problem.distributed->A;
+      b = &problem.distributed->B;
+      return;
+    }
+    owned = owned_rows(problem.size());
+    distribute(problem.A, owned, own_a);
+    if (!problem.has_identity_mass())
+      distribute(problem.B, owned, own_b);
+    a = &own_a;
+    b = &own_b;
+  }
+};
+
+/// PArpackSolver with the factorisation `inverse` (optionally deflated), the eigenvectors
+/// gathered whole on every rank.
+template <typename Inverse>
 std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
+                                                    const DistributedPair& pair,
+                                                    const Inverse& inverse,
                                                     const double shift,
                                                     const unsigned int n_wanted,
                                                     const unsigned int arnoldi_vectors,
                                                     dealii::SolverControl& control,
                                                     std::vector<std::complex<double>>& values)
 {
-  const unsigned int n = problem.size();
-  // Matrices every rank holds whole have their rows distributed here; a method that
-  // assembled in parallel gave them distributed already.
-  dealii::IndexSet owned;
-  dealii::TrilinosWrappers::SparseMatrix own_a, own_b;
-  const dealii::TrilinosWrappers::SparseMatrix *a = &own_a, *b = &own_b;
-  if (problem.distributed)
-  {
-    owned = problem.distributed->owned;
-    a = &problem.distributed->A;
-    b = &problem.distributed->B;
-  }
-  else
-  {
-    owned = owned_rows(n);
-    distribute(problem.A, owned, own_a);
-    if (!problem.has_identity_mass())
-      distribute(problem.B, owned, own_b);
-  }
-  dealii::TrilinosWrappers::SparseMatrix a_shifted;
-  a_shifted.copy_from(*a);
-  if (problem.has_identity_mass())
-  {
-    for (const auto i : owned)
-      a_shifted.add(i, i, -shift);
-    a_shifted.compress(dealii::VectorOperation::add);
-  }
-  else
-    a_shifted.add(-shift, *b);
-  const DistributedInverse inverse(a_shifted);
-
   using Vector = dealii::TrilinosWrappers::MPI::Vector;
   typename dealii::PArpackSolver<Vector>::AdditionalData data(
       arnoldi_vectors, dealii::PArpackSolver<Vector>::largest_magnitude, problem.symmetric);
   dealii::PArpackSolver<Vector> solver(control, MPI_COMM_WORLD, data);
-  solver.reinit(owned);
+  solver.reinit(pair.owned);
   solver.set_shift(shift);
-  Vector start(owned, MPI_COMM_WORLD);
-  for (const auto i : owned)
+  Vector start(pair.owned, MPI_COMM_WORLD);
+  for (const auto i : pair.owned)
     start[i] = start_component(i);
   start.compress(dealii::VectorOperation::insert);
   solver.set_initial_vector(start);
-  std::vector<Vector> distributed(n_wanted + 1, Vector(owned, MPI_COMM_WORLD));
+  std::vector<Vector> distributed(n_wanted + 1, Vector(pair.owned, MPI_COMM_WORLD));
   if (problem.has_identity_mass())
-    solver.solve(*a, dealii::IdentityMatrix(n), inverse, values, distributed, n_wanted);
+    solver.solve(*pair.a, dealii::IdentityMatrix(problem.size()), inverse, values, distributed,
+                 n_wanted);
   else
-    solver.solve(*a, *b, inverse, values, distributed, n_wanted);
+    solver.solve(*pair.a, *pair.b, inverse, values, distributed, n_wanted);
   std::vector<dealii::Vector<double>> vectors;
   for (const auto& vector : distributed)
     vectors.push_back(gather(vector));
   return vectors;
 }
-} // namespace
 
-Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
-                             const unsigned int n_wanted,
-                             const double shift,
-                             const double tolerance,
-                             const double maximum_backward_error,
-                             const unsigned int maximum_restarts)
+/// ARPACK's eigenvalues and eigenvectors as it stores them: complex pairs keep the real and
+/// imaginary parts of their first eigenvector in two consecutive vectors, the second being the
+/// conjugate. Each pair is checked by its backward error.
+Eigenpairs unpack(const MatrixPair& problem,
+                  const std::vector<std::complex<double>>& values,
+                  const std::vector<dealii::Vector<double>>& vectors,
+                  const double shift,
+                  const double maximum_backward_error)
 {
   const unsigned int n = problem.size();
-  AssertThrow(n_wanted > 0 && n_wanted + 2 < n,
-              dealii::ExcMessage("ARPACK needs fewer wanted modes (" + std::to_string(n_wanted) +
-                                 ") than unknowns (" + std::to_string(n) +
-                                 ") minus two; use the dense solver"));
-
-  // ARPACK wants more than 2 n + 1 Arnoldi vectors; more of them converge faster.
-  const unsigned int arnoldi_vectors = std::min(n - 1, std::max(2 * n_wanted + 2, n_wanted + 40));
-  dealii::SolverControl control(
-      maximum_restarts > 0 ? maximum_restarts : std::max(1000u, 10 * n_wanted), tolerance);
-  std::vector<std::complex<double>> values(n_wanted);
-  std::vector<dealii::Vector<double>> vectors;
-  if (parallel::n_ranks() == 1)
-  {
-    dealii::SparsityPattern pattern;
-    dealii::SparseMatrix<double> shifted;
-    shifted_matrix(problem, shift, pattern, shifted);
-    vectors = serial_arpack(problem, shifted, shift, n_wanted, arnoldi_vectors, control, values);
-  }
-  else
-    vectors = parallel_arpack(problem, shift, n_wanted, arnoldi_vectors, control, values);
-
-  // Complex pairs store the real and imaginary parts of their first eigenvector in two
-  // consecutive vectors; the second is the conjugate.
-  Eigenpairs unsorted;
+  Eigenpairs pairs;
   const dealii::Vector<double> zero(n);
-  for (unsigned int k = 0, column = 0; k < n_wanted; ++k)
+  for (unsigned int k = 0, column = 0; k < values.size(); ++k)
   {
     const bool complex = values[k].imag() != 0.0;
     const bool conjugate_of_previous = complex && k > 0 && values[k] == std::conj(values[k - 1]);
@@ -270,20 +259,174 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     std::vector<std::complex<double>> vector(n);
     for (unsigned int i = 0; i < n; ++i)
       vector[i] = {re[i], im[i]};
-    unsorted.values.push_back(values[k]);
-    unsorted.vectors.push_back(std::move(vector));
+    pairs.values.push_back(values[k]);
+    pairs.vectors.push_back(std::move(vector));
+  }
+  return pairs;
+}
+
+/// The real eigenvectors of `pairs` made B-orthonormal (Gram-Schmidt in the B inner product),
+/// and B times each.
+void orthonormal_basis(const MatrixPair& problem,
+                       const Eigenpairs& pairs,
+                       std::vector<dealii::Vector<double>>& basis,
+                       std::vector<dealii::Vector<double>>& basis_times_mass)
+{
+  const unsigned int n = problem.size();
+  basis.clear();
+  basis_times_mass.clear();
+  for (const auto& vector : pairs.vectors)
+  {
+    dealii::Vector<double> v(n);
+    for (unsigned int i = 0; i < n; ++i)
+      v[i] = vector[i].real();
+    for (std::size_t k = 0; k < basis.size(); ++k)
+      v.add(-(basis_times_mass[k] * v), basis[k]);
+    dealii::Vector<double> bv = apply(problem, true, v);
+    const double norm = std::sqrt(v * bv);
+    if (!(norm > 0.0))
+      continue;
+    v /= norm;
+    bv /= norm;
+    basis.push_back(std::move(v));
+    basis_times_mass.push_back(std::move(bv));
+  }
+}
+} // namespace
+
+Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
+                             const unsigned int n_wanted,
+                             const double shift,
+                             const double tolerance,
+                             const double maximum_backward_error,
+                             const unsigned int maximum_restarts)
+{
+  const unsigned int n = problem.size();
+  AssertThrow(n_wanted > 0 && n_wanted + 2 < n,
+              dealii::ExcMessage("ARPACK needs fewer wanted modes (" + std::to_string(n_wanted) +
+                                 ") than unknowns (" + std::to_string(n) +
+                                 ") minus two; use the dense solver"));
+
+  // ARPACK wants more than 2 n + 1 Arnoldi vectors; more of them converge faster.
+  const auto arnoldi_vectors = [n](const unsigned int wanted) {
+    return std::min(n - 1, std::max(2 * wanted + 2, wanted + 40));
+  };
+  const auto control = [&](const unsigned int wanted) {
+    return dealii::SolverControl(
+        maximum_restarts > 0 ? maximum_restarts : std::max(1000u, 10 * wanted), tolerance);
+  };
+
+  // One factorisation of A - shift B serves every run: the first, and those deflated by the
+  // eigenvectors found (for symmetric problems, whose repeated eigenvalues a Lanczos
+  // iteration from one start vector may not resolve).
+  std::function<Eigenpairs(unsigned int, const Eigenpairs&)> run;
+  std::unique_ptr<ShiftedInverse> serial_inverse;
+  std::unique_ptr<DistributedPair> pair;
+  std::unique_ptr<dealii::TrilinosWrappers::SparseMatrix> shifted;
+  std::unique_ptr<DistributedInverse> distributed_inverse;
+  if (parallel::n_ranks() == 1)
+  {
+    serial_inverse = std::make_unique<ShiftedInverse>(problem, shift);
+    run = [&](const unsigned int wanted, const Eigenpairs& found) {
+      std::vector<std::complex<double>> values(wanted);
+      auto solver_control = control(wanted);
+      std::vector<dealii::Vector<double>> vectors;
+      if (found.values.empty())
+        vectors = serial_arpack(problem, *serial_inverse, shift, wanted, arnoldi_vectors(wanted),
+                                solver_control, values);
+      else
+      {
+        std::vector<dealii::Vector<double>> basis, basis_times_mass;
+        orthonormal_basis(problem, found, basis, basis_times_mass);
+        const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(
+            *serial_inverse, basis, basis_times_mass);
+        vectors = serial_arpack(problem, deflated, shift, wanted, arnoldi_vectors(wanted),
+                                solver_control, values);
+      }
+      return unpack(problem, values, vectors, shift, maximum_backward_error);
+    };
+  }
+  else
+  {
+    pair = std::make_unique<DistributedPair>(problem);
+    shifted = std::make_unique<dealii::TrilinosWrappers::SparseMatrix>();
+    shifted->copy_from(*pair->a);
+    if (problem.has_identity_mass())
+    {
+      for (const auto i : pair->owned)
+        shifted->add(i, i, -shift);
+      shifted->compress(dealii::VectorOperation::add);
+    }
+    else
+      shifted->add(-shift, *pair->b);
+    distributed_inverse = std::make_unique<DistributedInverse>(*shifted);
+    run = [&](const unsigned int wanted, const Eigenpairs& found) {
+      std::vector<std::complex<double>> values(wanted);
+      auto solver_control = control(wanted);
+      std::vector<dealii::Vector<double>> vectors;
+      if (found.values.empty())
+        vectors = parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted,
+                                  arnoldi_vectors(wanted), solver_control, values);
+      else
+      {
+        std::vector<dealii::Vector<double>> basis, basis_times_mass;
+        orthonormal_basis(problem, found, basis, basis_times_mass);
+        std::vector<dealii::TrilinosWrappers::MPI::Vector> locked, locked_times_mass;
+        for (std::size_t k = 0; k < basis.size(); ++k)
+        {
+          locked.push_back(distribute(basis[k], pair->owned));
+          locked_times_mass.push_back(distribute(basis_times_mass[k], pair->owned));
+        }
+        const DeflatedInverse<DistributedInverse, dealii::TrilinosWrappers::MPI::Vector> deflated(
+            *distributed_inverse, locked, locked_times_mass);
+        vectors = parallel_arpack(problem, *pair, deflated, shift, wanted, arnoldi_vectors(wanted),
+                                  solver_control, values);
+      }
+      return unpack(problem, values, vectors, shift, maximum_backward_error);
+    };
   }
 
-  std::vector<unsigned int> order(n_wanted);
+  Eigenpairs found = run(n_wanted, {});
+  const auto distance = [shift](const std::complex<double> lambda) {
+    return std::abs(lambda - shift);
+  };
+  if (problem.symmetric)
+    for (unsigned int round = 0; round < 3; ++round)
+    {
+      double farthest = 0.0;
+      for (const auto& lambda : found.values)
+        farthest = std::max(farthest, distance(lambda));
+      const unsigned int extra = std::min(std::max(4u, n_wanted / 4), n - 3 - n_wanted);
+      if (extra == 0 || found.values.size() + extra + 2 >= n)
+        break;
+      const Eigenpairs more = run(extra, found);
+      bool missed = false;
+      for (std::size_t k = 0; k < more.values.size(); ++k)
+        if (distance(more.values[k]) < farthest * (1 - 1e-12))
+        {
+          found.values.push_back(more.values[k]);
+          found.vectors.push_back(more.vectors[k]);
+          missed = true;
+        }
+      if (!missed)
+        break;
+    }
+
+  // The n_wanted nearest the shift, in increasing real part.
+  std::vector<unsigned int> order(found.values.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
-    return unsorted.values[a].real() < unsorted.values[b].real();
+    return distance(found.values[a]) < distance(found.values[b]);
+  });
+  order.resize(std::min<std::size_t>(order.size(), n_wanted));
+  std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+    return found.values[a].real() < found.values[b].real();
   });
   Eigenpairs pairs;
   for (const unsigned int k : order)
   {
-    pairs.values.push_back(unsorted.values[k]);
-    pairs.vectors.push_back(std::move(unsorted.vectors[k]));
+    pairs.values.push_back(found.values[k]);
+    pairs.vectors.push_back(std::move(found.vectors[k]));
   }
   return pairs;
 }

@@ -54,7 +54,7 @@ class ConsistencyStudy : public Study<dim>
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_resolutions(prm, dim == 1 ? "10, 20, 40, 80, 160, 320, 640" : "4, 8, 16, 32");
+    declare_resolutions(prm, dim == 1 ? "10, 20, 40, 80, 160, 320, 640" : "4, 8, 16, 32", dim);
     declare_entry(prm, "Function",
                   dim == 1   ? "sin(pi*x)"
                   : dim == 2 ? "sin(pi*x)*sin(pi*y)"

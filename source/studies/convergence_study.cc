@@ -39,8 +39,8 @@ class ConvergenceStudy : public Study<dim>
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_resolutions(prm,
-                        dim == 1 ? "10, 20, 40, 80, 160, 320, 640, 1280, 2560" : "4, 8, 16, 32");
+    declare_resolutions(
+        prm, dim == 1 ? "10, 20, 40, 80, 160, 320, 640, 1280, 2560" : "4, 8, 16, 32", dim);
     declare_entry(prm, "Cases",
                   dim == 1 ? "dirichlet-dirichlet, dirichlet-neumann" : "dirichlet, mixed",
                   dealii::Patterns::MultipleSelection(StaticProblem<dim>::case_names()),

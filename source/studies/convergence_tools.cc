@@ -14,12 +14,17 @@
 
 namespace sphfem
 {
-void declare_resolutions(dealii::ParameterHandler& prm, const std::string& default_value)
+void declare_resolutions(dealii::ParameterHandler& prm,
+                         const std::string& default_value,
+                         const unsigned int dim)
 {
   declare_entry(prm, "Resolutions", default_value,
-                dealii::Patterns::List(dealii::Patterns::Integer(2)),
-                "Increasing numbers of intervals n, h = L / n: elements for FEM (p n + 1 nodes), "
-                "spacings for particles (n + 1 particles).");
+                dealii::Patterns::List(dealii::Patterns::Integer(dim == 1 ? 2 : 0)),
+                dim == 1 ? "Increasing numbers of intervals n, h = L / n: elements for FEM (p n + "
+                           "1 nodes), spacings for particles (n + 1 particles)."
+                         : "Increasing resolutions: cells along each edge of a box or each side "
+                           "of the L-shape's square (h = L_1 / n, or 2a / n), or refinements of "
+                           "a ball (h = 2R / (3 2^n)).");
 }
 
 std::vector<unsigned int> parse_resolutions(dealii::ParameterHandler& prm)

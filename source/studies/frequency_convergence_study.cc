@@ -7,10 +7,12 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
+#include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/convergence_tools.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
@@ -33,6 +35,9 @@ struct FrequencyRecord
   std::vector<std::vector<double>> ratios;
   /// How many of the lowest modes are within 1%, at each resolution.
   std::vector<unsigned int> within;
+  /// Whether every mode identified was within 1% (only the lowest ones being identified):
+  /// `within` is then a lower bound.
+  std::vector<bool> at_least;
 };
 
 /// The `frequency-convergence` study: omega_h / omega of the first modes (identified by their
@@ -44,7 +49,7 @@ class FrequencyConvergenceStudy : public Study<dim>
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_resolutions(prm, dim == 1 ? "10, 20, 40, 80, 160, 320" : "4, 8, 16");
+    declare_resolutions(prm, dim == 1 ? "10, 20, 40, 80, 160, 320" : "4, 8, 16", dim);
     declare_entry(prm, "Modes", "4", dealii::Patterns::Integer(1),
                   "How many of the lowest exact modes to follow (counted with multiplicity).");
   }
@@ -84,20 +89,18 @@ public:
         const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
           const auto timing = log.stage("frequency-convergence/" + configuration.label);
           const DiscreteProblem<dim> problem = configuration.method->eigenproblem(run.domain, n);
-          return exact.has_shapes()
-                     ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
-                                                        compute_eigenpairs(problem, true),
-                                                        ModeMatching())
-                     : frequency_ratio_spectrum(exact, compute_all_eigenvalues(problem));
+          return spectrum_of(exact, run.domain, problem);
         });
         record.h.push_back(run.domain.spacing(n));
-        record.n_unknowns.push_back(spectrum.n_modes());
+        record.n_unknowns.push_back(spectrum.total_modes);
         // Physical modes come first, by exact mode number.
         unsigned int within = 0;
         for (const auto& mode : spectrum.modes)
           if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
             ++within;
         record.within.push_back(within);
+        record.at_least.push_back(spectrum.n_modes() < spectrum.total_modes &&
+                                  within == spectrum.n_modes());
         for (unsigned int m = 1; m <= n_modes; ++m)
         {
           double ratio = std::numeric_limits<double>::quiet_NaN();
@@ -118,6 +121,47 @@ public:
   }
 
 private:
+  /// The lowest modes of `problem` against the exact ones: every mode of a bar by the dense
+  /// solver, matched by shape as the bar's numbers have always been; in 2D and 3D the lowest
+  /// `identified_modes` (dense) or 3 `Modes` + 30 (ARPACK, above 2500 unknowns) modes, matched
+  /// by shape where exact shapes are known, in increasing order otherwise.
+  FrequencyRatioSpectrum spectrum_of(const ExactSpectrum<dim>& exact,
+                                     const Domain<dim>& domain,
+                                     const DiscreteProblem<dim>& problem) const
+  {
+    const bool rigid = exact.has_rigid_mode();
+    const unsigned int total = problem.size() - (rigid ? 1 : 0);
+    if (dim == 1)
+    {
+      Eigenpairs pairs = compute_eigenpairs(problem, true);
+      return matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, ModeMatching());
+    }
+    Eigenpairs pairs;
+    if (problem.size() > largest_dense_problem)
+    {
+      const double k1 = std::isnan(exact.wavenumber(1))
+                            ? dealii::numbers::PI / domain.characteristic_length()
+                            : exact.wavenumber(1);
+      pairs = arpack_eigenpairs(problem, std::min(3 * n_modes + 30, problem.size() - 3),
+                                -0.5 * k1 * k1);
+    }
+    else
+    {
+      pairs = compute_eigenpairs(problem, exact.has_shapes());
+      const unsigned int window = std::max(2 * n_modes, identified_modes) + (rigid ? 1 : 0);
+      if (pairs.values.size() > window)
+      {
+        pairs.values.resize(window);
+        if (!pairs.vectors.empty())
+          pairs.vectors.resize(window);
+      }
+    }
+    if (!exact.has_shapes())
+      return frequency_ratio_spectrum(exact, pairs.values, total);
+    return matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, ModeMatching(),
+                                            pairs.values.size() < problem.size() ? total : 0);
+  }
+
   StudyOutput render(const RunDescription<dim>& run,
                      const std::vector<FrequencyRecord>& records) const
   {
@@ -133,7 +177,9 @@ private:
         << "; error = |omega_h / omega - 1|. "
            "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
            "which every mode is within 1% of exact, over the mean spacing (V / N)^(1/d) of the N "
-           "unknowns, at the finest resolution: what a method needs to resolve a wave to 1%. "
+           "unknowns, at the finest resolution: what a method needs to resolve a wave to 1% (<= "
+           "where every mode identified was within 1%: above 2500 unknowns only the lowest "
+           "3 Modes + 30 are computed). "
            "Data: [frequency-convergence.csv](frequency-convergence.csv), "
            "[frequency-accuracy.csv](frequency-accuracy.csv).\n\n"
         << "| method | finest N | error of mode 1 | rate of mode 1 | error of mode " << n_modes
@@ -189,7 +235,8 @@ private:
               << std::setprecision(2) << rates[0].back() << " | " << std::defaultfloat
               << std::setprecision(3) << std::abs(record.ratios[n_modes - 1].back() - 1) << " | "
               << std::fixed << std::setprecision(2) << rates[n_modes - 1].back() << " | "
-              << std::setprecision(1) << unknowns_per_wavelength << " |\n"
+              << std::setprecision(1) << (record.at_least.back() ? "<= " : "")
+              << unknowns_per_wavelength << " |\n"
               << std::defaultfloat;
 
       for (const unsigned int m : {1u, n_modes})
@@ -215,6 +262,12 @@ private:
     output.summary = summary.str();
     return output;
   }
+
+  /// How many of the lowest modes are identified in 2D and 3D: enough for the accurate
+  /// modes of any resolution the dense solver takes.
+  static constexpr unsigned int identified_modes = 400;
+  /// As the spectrum study's `auto`.
+  static constexpr unsigned int largest_dense_problem = 2500;
 
   std::vector<unsigned int> resolutions;
   unsigned int n_modes = 4;

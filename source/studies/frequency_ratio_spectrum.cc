@@ -3,6 +3,7 @@
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/numbers.h>
 
 #include <Eigen/Dense>
 
@@ -18,6 +19,99 @@ namespace
 double omega_ratio(const std::complex<double> lambda, const double wavenumber)
 {
   return std::sqrt(lambda).real() / wavenumber;
+}
+
+/// The most exact modes a matching of a partial spectrum compares with, and of a whole one.
+constexpr unsigned int maximum_candidates = 4000;
+constexpr unsigned int maximum_dense_candidates = 20000;
+
+/// Scores this close are a tie, which the lower cluster wins: the sampled shape of a mode
+/// beyond what the unknowns resolve repeats that of a resolved one.
+constexpr double score_tie = 1e-6;
+
+/// Eigenvectors of one eigenvalue are any basis of its eigenspace, and in 2D and 3D a discrete
+/// eigenvalue can be shared by modes of different exact eigenvalues (lumped Q1 on a square:
+/// lambda_h(m) + lambda_h(n) is the same for many pairs (m, n)). Within every group of equal
+/// computed eigenvalues the basis is turned, greedily, towards the exact shapes (the columns of
+/// `psi`, orthonormal) that lie most in its span, so that each vector can be identified alone.
+void align_degenerate_modes(const std::vector<std::complex<double>>& values,
+                            const Eigen::MatrixXd& psi,
+                            const std::vector<double>& column_wavenumbers,
+                            Eigen::MatrixXcd& phi)
+{
+  double largest = 0.0;
+  for (const auto& value : values)
+    largest = std::max(largest, std::abs(value));
+  for (std::size_t first = 0; first < values.size();)
+  {
+    std::size_t end = first + 1;
+    while (end < values.size() && std::abs(values[end] - values[first]) <=
+                                      1e-9 * std::max(std::abs(values[first]), 1e-6 * largest))
+      ++end;
+    const Eigen::Index size = end - first;
+    if (size > 1)
+    {
+      // An orthonormal basis Q of the group's span, and Q^H psi.
+      Eigen::MatrixXcd q = phi.middleCols(first, size);
+      for (Eigen::Index j = 0; j < size; ++j)
+      {
+        for (Eigen::Index l = 0; l < j; ++l)
+          q.col(j) -= q.col(l).dot(q.col(j)) * q.col(l);
+        q.col(j).normalize();
+      }
+      // The exact shapes within a factor of four of the group's frequency, columns
+      // [first_column, end_column) (they come in increasing wavenumber, the rigid mode first).
+      const double k = std::sqrt(std::abs(values[first].real()));
+      Eigen::Index first_column = 0, end_column = psi.cols();
+      while (first_column < psi.cols() && column_wavenumbers[first_column] < 0.25 * k &&
+             column_wavenumbers[first_column] > 0.0)
+        ++first_column;
+      while (end_column > first_column && column_wavenumbers[end_column - 1] > 4.0 * k)
+        --end_column;
+      const auto window = psi.middleCols(first_column, end_column - first_column);
+      const Eigen::MatrixXd re = q.real().transpose() * window, im = q.imag().transpose() * window;
+      const Eigen::MatrixXcd h = re.cast<std::complex<double>>() -
+                                 std::complex<double>(0.0, 1.0) * im.cast<std::complex<double>>();
+      // Coefficients in Q of the new basis vectors, chosen one by one.
+      Eigen::MatrixXcd turn(size, 0);
+      while (turn.cols() < size)
+      {
+        Eigen::Index best = -1;
+        double best_norm = 1e-3;
+        Eigen::VectorXcd best_vector;
+        for (Eigen::Index column = 0; column < h.cols(); ++column)
+        {
+          Eigen::VectorXcd c = h.col(column);
+          if (turn.cols() > 0)
+            c -= turn * (turn.adjoint() * c);
+          if (c.squaredNorm() > best_norm)
+          {
+            best = column;
+            best_norm = c.squaredNorm();
+            best_vector = c;
+          }
+        }
+        if (best < 0)
+          break;
+        turn.conservativeResize(size, turn.cols() + 1);
+        turn.col(turn.cols() - 1) = best_vector.normalized();
+      }
+      // What no exact shape accounts for keeps the rest of the span.
+      for (Eigen::Index j = 0; turn.cols() < size && j < size; ++j)
+      {
+        Eigen::VectorXcd c = Eigen::VectorXcd::Unit(size, j);
+        if (turn.cols() > 0)
+          c -= turn * (turn.adjoint() * c);
+        if (c.norm() > 1e-6)
+        {
+          turn.conservativeResize(size, turn.cols() + 1);
+          turn.col(turn.cols() - 1) = c.normalized();
+        }
+      }
+      phi.middleCols(first, size) = q * turn;
+    }
+    first = end;
+  }
 }
 } // namespace
 
@@ -49,7 +143,7 @@ template <int dim>
 FrequencyRatioSpectrum
 matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                  const std::vector<dealii::Point<dim>>& coordinates,
-                                 const Eigenpairs& eigenpairs,
+                                 Eigenpairs& eigenpairs,
                                  const ModeMatching& matching,
                                  const unsigned int total_modes)
 {
@@ -89,15 +183,46 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                                              clusters.back().multiplicity -
                                                              clusters.front().first_mode;
     AssertThrow(
-        n_candidates <= 4000,
+        n_candidates <= maximum_candidates,
         dealii::ExcMessage(
             "matched ordering of a partial spectrum compares with at most 4000 exact modes; "
             "these frequencies need " +
             std::to_string(n_candidates) + ": use the dense solver"));
   }
-  else
+  else if (dim == 1)
+    // On a line the n lowest exact modes are those n unknowns resolve.
     clusters = exact.lowest(n_total);
+  else
+  {
+    // In 2D and 3D the modes the unknowns resolve are not the lowest ones by frequency (a 24 x
+    // 24 grid resolves mode (23, 23) but not (1, 30)): the candidates reach to the Nyquist
+    // wavenumber of the unknowns along a diagonal, sqrt(d) pi / (mean spacing), and the
+    // sampled shapes of modes beyond the grid, aliases of resolved ones, lose their ties to
+    // them (below).
+    double volume = 1.0;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      double low = std::numeric_limits<double>::max(), high = -low;
+      for (const auto& point : coordinates)
+      {
+        low = std::min(low, point[d]);
+        high = std::max(high, point[d]);
+      }
+      volume *= std::max(high - low, std::numeric_limits<double>::min());
+    }
+    const double nyquist =
+        1.1 * std::sqrt(double(dim)) * dealii::numbers::PI * std::pow(n_points / volume, 1.0 / dim);
+    clusters = exact.lowest(n_total);
+    for (const ExactCluster& cluster : exact.between(0.0, nyquist))
+      if (cluster.first_mode > clusters.back().first_mode)
+      {
+        if (cluster.first_mode + cluster.multiplicity > maximum_dense_candidates + 1)
+          break;
+        clusters.push_back(cluster);
+      }
+  }
 
+  const unsigned int first_cluster = with_rigid ? 1 : 0;
   // Unit columns: computed shapes phi_k, and the exact shapes of every cluster (the rigid
   // mode first), each cluster's made orthonormal (Gram-Schmidt; a single shape normalised).
   Eigen::MatrixXcd phi(n_points, n_computed);
@@ -117,22 +242,51 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
     first_column.push_back(n_columns);
     n_columns += block.cols();
   }
-  Eigen::MatrixXd psi(n_points, n_columns);
+  // A shape that the unknowns cannot tell from the cluster's others (sampled below their
+  // resolution) adds nothing to the span and is dropped, rather than normalised noise.
+  Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(n_points, n_columns);
   for (std::size_t b = 0; b < blocks.size(); ++b)
     for (Eigen::Index j = 0; j < blocks[b].cols(); ++j)
     {
       Eigen::VectorXd column = blocks[b].col(j);
+      const double norm = column.norm();
       for (Eigen::Index l = 0; l < j; ++l)
         column -= psi.col(first_column[b] + l).dot(column) * psi.col(first_column[b] + l);
-      psi.col(first_column[b] + j) = column / column.norm();
+      if (j == 0 || column.norm() > 1e-8 * norm)
+        psi.col(first_column[b] + j) = column / column.norm();
     }
-  const Eigen::MatrixXd mac_columns =
-      (phi.adjoint() * psi.cast<std::complex<double>>()).cwiseAbs2();
-  // score(k, b): the share of mode k in the span of block b.
+  if (dim > 1)
+  {
+    std::vector<double> column_wavenumbers;
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      column_wavenumbers.insert(column_wavenumbers.end(), blocks[b].cols(),
+                                b < first_cluster ? 0.0 : clusters[b - first_cluster].wavenumber);
+    align_degenerate_modes(eigenpairs.values, psi, column_wavenumbers, phi);
+    for (unsigned int k = 0; k < n_computed; ++k)
+      for (unsigned int i = 0; i < n_points; ++i)
+        eigenpairs.vectors[k][i] = phi(i, k);
+  }
+
+  // score(k, b): the share of mode k in the span of block b, computed a batch of columns at a
+  // time (in 1D all at once, the product the bar's numbers have always come from).
   Eigen::MatrixXd score(n_computed, blocks.size());
-  for (std::size_t b = 0; b < blocks.size(); ++b)
-    score.col(b) = mac_columns.middleCols(first_column[b], blocks[b].cols()).rowwise().sum();
-  const unsigned int first_cluster = with_rigid ? 1 : 0;
+  const Eigen::Index batch = dim == 1 ? std::max<Eigen::Index>(n_columns, 1) : 512;
+  for (std::size_t b = 0; b < blocks.size();)
+  {
+    std::size_t end = b + 1;
+    while (end < blocks.size() &&
+           first_column[end] + blocks[end].cols() - first_column[b] <= unsigned(batch))
+      ++end;
+    const Eigen::Index width = first_column[end - 1] + blocks[end - 1].cols() - first_column[b];
+    const Eigen::MatrixXd mac_columns =
+        (phi.adjoint() * psi.middleCols(first_column[b], width).cast<std::complex<double>>())
+            .cwiseAbs2();
+    for (std::size_t c = b; c < end; ++c)
+      score.col(c) = mac_columns.middleCols(first_column[c] - first_column[b], blocks[c].cols())
+                         .rowwise()
+                         .sum();
+    b = end;
+  }
 
   FrequencyRatioSpectrum spectrum;
   spectrum.matched = true;
@@ -144,6 +298,14 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
     Eigen::Index block;
     best_score[k] = score.row(k).maxCoeff(&block);
     best[k] = block;
+    if (dim > 1)
+      for (Eigen::Index b = 0; b < block; ++b)
+        if (score(k, b) >= best_score[k] - score_tie)
+        {
+          best[k] = b;
+          best_score[k] = score(k, b);
+          break;
+        }
   }
 
   // The rigid mode is the computed mode most like a constant.
@@ -223,7 +385,7 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
   template FrequencyRatioSpectrum frequency_ratio_spectrum(                                        \
       const ExactSpectrum<dim>&, const std::vector<std::complex<double>>&, unsigned int);          \
   template FrequencyRatioSpectrum matched_frequency_ratio_spectrum(                                \
-      const ExactSpectrum<dim>&, const std::vector<dealii::Point<dim>>&, const Eigenpairs&,        \
+      const ExactSpectrum<dim>&, const std::vector<dealii::Point<dim>>&, Eigenpairs&,              \
       const ModeMatching&, unsigned int);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)

@@ -209,7 +209,12 @@ private:
       const bool rigid = exact.has_rigid_mode();
       const unsigned int total = problem.size() - (rigid ? 1 : 0);
       const unsigned int wanted = std::min(n_wanted + (rigid ? 1 : 0), problem.size() - 3);
-      pairs = arpack_eigenpairs(problem, wanted, shift);
+      // Lanczos from one start vector resolves a repeated eigenvalue only through round-off,
+      // and in 3D may return fewer copies than its multiplicity (a 6-fold one of the cube):
+      // half again as many modes are computed and the wanted ones kept.
+      const unsigned int computed =
+          dim == 1 ? wanted : std::min(wanted + std::max(5u, wanted / 2), problem.size() - 3);
+      pairs = nearest(arpack_eigenpairs(problem, computed, shift), shift, wanted);
       record.spectrum = matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
                                                                    pairs, matching, total)
                                 : frequency_ratio_spectrum(exact, pairs.values, total);
@@ -220,6 +225,28 @@ private:
     if (n_mode_shapes > 0)
       record.mode_shape_files = mode_shapes(configuration.label, problem, pairs, record.spectrum);
     return record;
+  }
+
+  /// The `count` pairs nearest `shift`, in increasing real part.
+  static Eigenpairs nearest(const Eigenpairs& pairs, const double shift, const unsigned int count)
+  {
+    if (pairs.values.size() <= count)
+      return pairs;
+    std::vector<unsigned int> order(pairs.values.size());
+    for (unsigned int k = 0; k < order.size(); ++k)
+      order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+      return std::abs(pairs.values[a] - shift) < std::abs(pairs.values[b] - shift);
+    });
+    order.resize(count);
+    std::sort(order.begin(), order.end());
+    Eigenpairs kept;
+    for (const unsigned int k : order)
+    {
+      kept.values.push_back(pairs.values[k]);
+      kept.vectors.push_back(pairs.vectors[k]);
+    }
+    return kept;
   }
 
   /// The first physical modes (in the matched ordering) or the lowest ones, each scaled to a

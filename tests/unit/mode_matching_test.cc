@@ -17,8 +17,9 @@ const double pi = std::acos(-1.0);
 
 FrequencyRatioSpectrum matched(const Domain<1>& bar, const DiscreteProblem<1>& problem)
 {
-  return matched_frequency_ratio_spectrum(bar.exact_spectrum(), problem.coordinates,
-                                          compute_eigenpairs(problem, true), ModeMatching());
+  Eigenpairs pairs = compute_eigenpairs(problem, true);
+  return matched_frequency_ratio_spectrum(bar.exact_spectrum(), problem.coordinates, pairs,
+                                          ModeMatching());
 }
 
 TEST(ModeMatching, ExactShapesHaveTheBoundaryConditions)

@@ -14,9 +14,11 @@ class ConvergenceTable;
 
 namespace sphfem
 {
-/// Declares `Resolutions`: the numbers of intervals (elements, or particle spacings) a study
-/// sweeps, h = L / n.
-void declare_resolutions(dealii::ParameterHandler& prm, const std::string& default_value);
+/// Declares `Resolutions`: the resolutions a study sweeps in `dim` dimensions, numbers of
+/// intervals (elements, or particle spacings) h = L / n, or refinements of a ball.
+void declare_resolutions(dealii::ParameterHandler& prm,
+                         const std::string& default_value,
+                         unsigned int dim);
 
 /// Reads `Resolutions`; throws InputError unless they increase.
 std::vector<unsigned int> parse_resolutions(dealii::ParameterHandler& prm);

@@ -75,11 +75,14 @@ struct ModeMatching
 /// compared with the cluster they resemble most. For a partial spectrum (fewer eigenpairs than
 /// `total_modes`, the discretisation's number of modes) the candidates are the clusters from
 /// half to twice the frequencies found, at most 4000 modes. Needs exact.has_shapes().
+/// In 2D and 3D the eigenvectors of every group of equal eigenvalues are first turned, within
+/// their span, towards the exact shapes (a discrete eigenvalue may be shared by modes of
+/// different exact eigenvalues): `eigenpairs` comes back with those vectors.
 template <int dim>
 FrequencyRatioSpectrum
 matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                  const std::vector<dealii::Point<dim>>& coordinates,
-                                 const Eigenpairs& eigenpairs,
+                                 Eigenpairs& eigenpairs,
                                  const ModeMatching& matching,
                                  unsigned int total_modes = 0);
 } // namespace sphfem

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace dealii
+{
+template <typename number>
+class Vector;
+} // namespace dealii
+
+namespace sphfem
+{
+struct MatrixPair;
+
+/// (A - shift B)^-1 of a pair whose matrices are whole on this process, factorised once: by
+/// CHOLMOD's supernodal Cholesky when the pair is symmetric, the shift not positive (then
+/// A - shift B is positive definite for the positive semi-definite A of every method here)
+/// and the problem large (above 20000 unknowns; with a nested-dissection ordering Cholesky is
+/// then several times faster and smaller than an LU in 2D and 3D, ten times in 3D), by
+/// UMFPACK's LU otherwise or when Cholesky finds the matrix not positive definite after all.
+class ShiftedInverse
+{
+public:
+  ShiftedInverse(const MatrixPair& problem, double shift);
+  ~ShiftedInverse();
+
+  void vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const;
+
+  /// "CHOLMOD" or "UMFPACK".
+  std::string factorisation() const;
+
+private:
+  struct Implementation;
+  std::unique_ptr<Implementation> implementation;
+};
+} // namespace sphfem
