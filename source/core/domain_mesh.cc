@@ -36,11 +36,13 @@ void Domain<dim>::make_mesh(dealii::Triangulation<dim, dim>& triangulation,
   }
   case Shape::l_shape:
   {
-    // Remove n/2 cells from the positive end in x, the negative end in y, the positive end in
-    // z: the quadrant x > 0, y < 0 (octant x > 0, y < 0, z > 0).
+    // deal.II removes the cells counted from the upper end of a direction given a negative
+    // count and from the lower end given a positive one: -, +, - removes the quadrant x > 0,
+    // y < 0 (octant x > 0, y < 0, z > 0).
+    AssertThrow(dim > 1, dealii::ExcMessage("an L-shape has two or three dimensions"));
     const int half = n / 2;
-    std::vector<int> removed(dim, half);
-    removed[1] = -half;
+    std::vector<int> removed(dim, -half);
+    removed[dim > 1 ? 1 : 0] = half;
     dealii::Point<dim> lower, upper;
     for (unsigned int d = 0; d < dim; ++d)
     {

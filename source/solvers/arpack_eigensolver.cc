@@ -297,10 +297,9 @@ void orthonormal_basis(const MatrixPair& problem,
 Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                              const unsigned int n_wanted,
                              const double shift,
-                             const double tolerance,
-                             const double maximum_backward_error,
-                             const unsigned int maximum_restarts)
+                             const ArpackOptions& options)
 {
+  const double maximum_backward_error = options.maximum_backward_error;
   const unsigned int n = problem.size();
   AssertThrow(n_wanted > 0 && n_wanted + 2 < n,
               dealii::ExcMessage("ARPACK needs fewer wanted modes (" + std::to_string(n_wanted) +
@@ -308,12 +307,15 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                                  ") minus two; use the dense solver"));
 
   // ARPACK wants more than 2 n + 1 Arnoldi vectors; more of them converge faster.
-  const auto arnoldi_vectors = [n](const unsigned int wanted) {
-    return std::min(n - 1, std::max(2 * wanted + 2, wanted + 40));
+  const auto arnoldi_vectors = [&](const unsigned int wanted) {
+    return std::min(n - 1, options.arnoldi_vectors > 0
+                               ? std::max(options.arnoldi_vectors, 2 * wanted + 2)
+                               : std::max(2 * wanted + 2, wanted + 40));
   };
   const auto control = [&](const unsigned int wanted) {
-    return dealii::SolverControl(
-        maximum_restarts > 0 ? maximum_restarts : std::max(1000u, 10 * wanted), tolerance);
+    return dealii::SolverControl(options.maximum_restarts > 0 ? options.maximum_restarts
+                                                              : std::max(1000u, 10 * wanted),
+                                 options.tolerance);
   };
 
   // One factorisation of A - shift B serves every run: the first, and those deflated by the
@@ -390,7 +392,7 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   const auto distance = [shift](const std::complex<double> lambda) {
     return std::abs(lambda - shift);
   };
-  if (problem.symmetric)
+  if (problem.symmetric && options.resolve_multiplicities)
     for (unsigned int round = 0; round < 3; ++round)
     {
       double farthest = 0.0;

@@ -4,6 +4,7 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
+#include <sphfem/solvers/shifted_inverse.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/lac/arpack_solver.h>
@@ -185,8 +186,12 @@ RitzValue serial_highest(const MatrixPair& problem, const int restarts)
     };
     return largest_ritz_value(n, true, op, nullptr, nullptr, nullptr, n, restarts);
   }
-  dealii::SparseDirectUMFPACK mass_inverse;
-  mass_inverse.initialize(problem.B);
+  // B^-1 by a factorisation of B (symmetric positive definite: CHOLMOD when large).
+  MatrixPair mass_pair;
+  mass_pair.A.reinit(problem.B.get_sparsity_pattern());
+  mass_pair.A.copy_from(problem.B);
+  mass_pair.symmetric = true;
+  const ShiftedInverse mass_inverse(mass_pair, 0.0);
   dealii::Vector<double> in(n), out(n);
   const Operator apply_a = [&](const double* x, double* y) { multiply(problem.A, x, y); };
   const Operator mass = [&](const double* x, double* y) { multiply(problem.B, x, y); };
@@ -298,8 +303,14 @@ std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double
 {
   try
   {
-    const Eigenpairs top =
-        arpack_eigenpairs(problem, 2, (1.0 + 1e-9) * bound, 1e-10, 1e-8, /*restarts=*/30);
+    ArpackOptions options;
+    options.tolerance = 1e-10;
+    options.maximum_backward_error = 1e-8;
+    options.maximum_restarts = 15;
+    options.arnoldi_vectors = 20;
+    // The largest eigenvalue is wanted, not all copies of it.
+    options.resolve_multiplicities = false;
+    const Eigenpairs top = arpack_eigenpairs(problem, 2, (1.0 + 1e-9) * bound, options);
     const std::complex<double> value = top.values.back();
     // The residual of the pair, whose size bounds the distance to an eigenvalue.
     dealii::Vector<double> x(problem.size()), ax(problem.size()), bx(problem.size());
@@ -329,6 +340,17 @@ std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double
   }
 }
 
+/// The largest |i - j| of an entry: small for a bar's DoFs, numbered along it.
+unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix)
+{
+  unsigned int width = 0;
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      width = std::max<unsigned int>(width, i > entry->column() ? i - entry->column()
+                                                                : entry->column() - i);
+  return width;
+}
+
 bool needs_solves(const MatrixPair& problem)
 {
   return !problem.has_identity_mass() && (problem.distributed || !has_diagonal(problem.B));
@@ -346,12 +368,13 @@ HighestEigenvalue highest_eigenvalue(const MatrixPair& problem)
                ? std::min(ritz.estimate, std::max(0.0, result.upper_bound - ritz.value.real()))
                : ritz.estimate;
   };
-  const auto take = [&](const RitzValue& ritz) {
+  const auto take = [&](const RitzValue& ritz, const char* method) {
     const double error = error_of(ritz);
     if (result.value == std::complex<double>() || error < result.error_bound)
     {
       result.value = ritz.value;
       result.error_bound = error;
+      result.method = method;
     }
     result.converged =
         result.error_bound <= HighestEigenvalue::relative_tolerance * std::abs(result.value);
@@ -362,22 +385,39 @@ HighestEigenvalue highest_eigenvalue(const MatrixPair& problem)
                                : serial_highest(problem, restarts);
   };
   const bool bound_known = problem.symmetric && std::isfinite(result.upper_bound);
+  const char* const lanczos = problem.symmetric ? "ARPACK's Lanczos iteration, regular mode"
+                                                : "ARPACK's Arnoldi iteration, regular mode";
+  const char* const above = "ARPACK, shift-invert just above the upper bound";
 
-  // Where every step of a Lanczos iteration needs a solve with B, the shift-invert attempt
-  // (one factorisation) comes first.
+  // The budget: a few thousand operator applications at most, since dt_crit is a secondary
+  // quantity; what is not pinned down by then is reported with its bound. The shift-invert
+  // attempt needs an LU of an indefinite matrix, affordable on small or banded problems (a
+  // bar's) only: UMFPACK's fill on a 3D Q2 mesh of 2e5 DoFs takes minutes.
+  const unsigned int n = problem.size();
+  const unsigned int width = problem.distributed ? n : bandwidth(problem.A);
+  const bool banded = problem.distributed == nullptr && (n <= 20000 || width <= 64);
+  const bool affordable_lu =
+      banded || (problem.distributed == nullptr && n <= 300000 && double(width) * width <= 8.0 * n);
   if (needs_solves(problem) && bound_known)
   {
-    if (const auto ritz = above_the_bound(problem, result.upper_bound); ritz && take(*ritz))
-      return result;
-    take(regular(100));
+    // Every Lanczos step needs a solve with B: the shift-invert attempt (one factorisation)
+    // comes first where the matrix is banded (a bar's), the bound then being nearly attained
+    // at the scale of the spacing at the top.
+    if (banded)
+      if (const auto ritz = above_the_bound(problem, result.upper_bound);
+          ritz && take(*ritz, above))
+        return result;
+    take(regular(20), lanczos);
     return result;
   }
-  if (take(regular(30)))
+  if (take(regular(30), lanczos))
     return result;
-  if (bound_known && result.upper_bound - result.value.real() <= 1e-3 * result.upper_bound)
-    if (const auto ritz = above_the_bound(problem, result.upper_bound); ritz && take(*ritz))
+  // Shift-invert just above the bound where that is nearly attained.
+  if (bound_known && affordable_lu &&
+      result.upper_bound - result.value.real() <= 1e-3 * result.upper_bound)
+    if (const auto ritz = above_the_bound(problem, result.upper_bound); ritz && take(*ritz, above))
       return result;
-  take(regular(1000));
+  take(regular(300), lanczos);
   return result;
 }
 } // namespace sphfem

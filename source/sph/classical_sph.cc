@@ -1,4 +1,5 @@
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/classical_sph.h>
@@ -28,14 +29,21 @@ ParticleOperators classical_sph_operators(const ParticleSet& particles,
 
 namespace
 {
+const SelectionTable<ClassicalSecondDerivative>& second_derivative_names()
+{
+  static const SelectionTable<ClassicalSecondDerivative> names{
+      {"iterated", ClassicalSecondDerivative::iterated},
+      {"direct", ClassicalSecondDerivative::direct}};
+  return names;
+}
+
 class ClassicalSph : public ParticleMethod
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_particle_parameters(prm);
-    declare_entry(prm, "Second derivative", "iterated",
-                  dealii::Patterns::Selection("iterated|direct"),
+    declare_entry(prm, "Second derivative", "iterated", second_derivative_names().pattern(),
                   "iterated: D2 = D1 D1 (seed eq. 3.3), which has a zero-energy 2-dx mode; direct: "
                   "A''_i = sum_j (A_j - A_i) W''_ij V_j.");
   }
@@ -43,9 +51,7 @@ public:
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
-    second_derivative = prm.get("Second derivative") == "direct"
-                            ? ClassicalSecondDerivative::direct
-                            : ClassicalSecondDerivative::iterated;
+    second_derivative = second_derivative_names().value(prm.get("Second derivative"));
   }
   std::string operator_description() const override
   {

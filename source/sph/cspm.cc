@@ -1,4 +1,5 @@
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/cspm.h>
@@ -29,13 +30,21 @@ ParticleOperators cspm_operators(const ParticleSet& particles,
 
 namespace
 {
+const SelectionTable<CspmSecondDerivativeKernel>& kernel_names_of_second_derivative()
+{
+  static const SelectionTable<CspmSecondDerivativeKernel> names{
+      {"W", CspmSecondDerivativeKernel::W}, {"W''", CspmSecondDerivativeKernel::W_second}};
+  return names;
+}
+
 class Cspm : public ParticleMethod
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_particle_parameters(prm);
-    declare_entry(prm, "Second derivative kernel", "W", dealii::Patterns::Selection("W|W''"),
+    declare_entry(prm, "Second derivative kernel", "W",
+                  kernel_names_of_second_derivative().pattern(),
                   "The function the second derivative is projected on: W (seed eq. 3.5) or W'' "
                   "(Chen and Beraun's paper).");
   }
@@ -43,9 +52,8 @@ public:
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
-    second_derivative_kernel = prm.get("Second derivative kernel") == "W''"
-                                   ? CspmSecondDerivativeKernel::W_second
-                                   : CspmSecondDerivativeKernel::W;
+    second_derivative_kernel =
+        kernel_names_of_second_derivative().value(prm.get("Second derivative kernel"));
   }
   std::string operator_description() const override
   {

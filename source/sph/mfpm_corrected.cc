@@ -1,4 +1,5 @@
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/mfpm_corrected.h>
@@ -62,14 +63,21 @@ ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
 
 namespace
 {
+const SelectionTable<MfpmCorrection>& construction_names()
+{
+  static const SelectionTable<MfpmCorrection> names{
+      {"third-order", MfpmCorrection::third_order},
+      {"moment-corrected", MfpmCorrection::moment_corrected}};
+  return names;
+}
+
 class MfpmCorrected : public ParticleMethod
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_particle_parameters(prm);
-    declare_entry(prm, "Construction", "third-order",
-                  dealii::Patterns::Selection("third-order|moment-corrected"),
+    declare_entry(prm, "Construction", "third-order", construction_names().pattern(),
                   "third-order: m = 3 on {W, W', q^2 W'}; moment-corrected: m = 2 on {W (1 + a q "
                   "+ b q^2), W'} with a, b cancelling the odd moments m_1, m_3 at each particle "
                   "(minimum-norm where the two conditions coincide). Both are second order at "
@@ -80,8 +88,7 @@ public:
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
-    correction = prm.get("Construction") == "moment-corrected" ? MfpmCorrection::moment_corrected
-                                                               : MfpmCorrection::third_order;
+    correction = construction_names().value(prm.get("Construction"));
   }
   std::string operator_description() const override
   {

@@ -2,6 +2,7 @@
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
@@ -19,12 +20,25 @@
 
 namespace sphfem
 {
+namespace
+{
+const SelectionTable<ParticleDistribution>& distribution_names()
+{
+  static const SelectionTable<ParticleDistribution> names{
+      {"uniform", ParticleDistribution::uniform},
+      {"perturbed", ParticleDistribution::perturbed},
+      {"graded", ParticleDistribution::graded}};
+  return names;
+}
+} // namespace
+
 ParticleSet ParticleSettings::make_particles(const double length, const unsigned int n) const
 {
-  ParticleSet particles =
-      distribution == "perturbed" ? ParticleSet::perturbed(n, length, perturbation, random_seed)
-      : distribution == "graded"  ? ParticleSet::graded(n, length, grading_ratio)
-                                  : ParticleSet::uniform(n, length, half_end_volumes);
+  ParticleSet particles = distribution == ParticleDistribution::perturbed
+                              ? ParticleSet::perturbed(n, length, perturbation, random_seed)
+                          : distribution == ParticleDistribution::graded
+                              ? ParticleSet::graded(n, length, grading_ratio)
+                              : ParticleSet::uniform(n, length, half_end_volumes);
   particles.set_smoothing_lengths(smoothing_length_ratio);
   return particles;
 }
@@ -33,8 +47,7 @@ void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
 {
   declare_entry(prm, "Number of particles", "101", dealii::Patterns::Integer(3),
                 "Particles on the bar, both end particles included.");
-  declare_entry(prm, "Particle distribution", "uniform",
-                dealii::Patterns::Selection("uniform|perturbed|graded"),
+  declare_entry(prm, "Particle distribution", "uniform", distribution_names().pattern(),
                 "uniform: x_j = j L / (N - 1); perturbed: interior particles moved randomly by "
                 "up to 'Perturbation' of the spacing; graded: spacing growing geometrically from "
                 "left to right, the last spacing 'Grading ratio' times the first. Volumes from the "
@@ -58,7 +71,7 @@ void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
 void ParticleMethod::parse_parameters(dealii::ParameterHandler& prm)
 {
   settings.n_particles = prm.get_integer("Number of particles");
-  settings.distribution = prm.get("Particle distribution");
+  settings.distribution = distribution_names().value(prm.get("Particle distribution"));
   settings.half_end_volumes = prm.get_bool("Half end volumes");
   settings.perturbation = prm.get_double("Perturbation");
   settings.grading_ratio = prm.get_double("Grading ratio");
@@ -73,7 +86,7 @@ std::string ParticleMethod::description(const Domain<1>&) const
   std::ostringstream text;
   text << operator_description() << ", " << settings.kernel
        << ", h = " << settings.smoothing_length_ratio << " dx, " << settings.n_particles << " "
-       << settings.distribution << " particles";
+       << distribution_names().name(settings.distribution) << " particles";
   return text.str();
 }
 

@@ -1,4 +1,5 @@
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
@@ -40,13 +41,19 @@ rkpm_operators(const ParticleSet& particles, const Kernel& kernel, const unsigne
 
 namespace
 {
+const SelectionTable<unsigned int>& basis_names()
+{
+  static const SelectionTable<unsigned int> names{{"linear", 1}, {"quadratic", 2}};
+  return names;
+}
+
 class Rkpm : public ParticleMethod
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_particle_parameters(prm);
-    declare_entry(prm, "Basis", "quadratic", dealii::Patterns::Selection("linear|quadratic"),
+    declare_entry(prm, "Basis", "quadratic", basis_names().pattern(),
                   "Polynomials the corrected kernel reproduces: linear (D2 = D1 D1) or quadratic "
                   "(D2 from the kernel).");
   }
@@ -54,7 +61,7 @@ public:
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
-    basis_degree = prm.get("Basis") == "linear" ? 1 : 2;
+    basis_degree = basis_names().value(prm.get("Basis"));
   }
   std::string operator_description() const override
   {

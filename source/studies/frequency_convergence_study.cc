@@ -122,9 +122,9 @@ public:
 
 private:
   /// The lowest modes of `problem` against the exact ones: every mode of a bar by the dense
-  /// solver, matched by shape as the bar's numbers have always been; in 2D and 3D the lowest
-  /// `identified_modes` (dense) or 3 `Modes` + 30 (ARPACK, above 2500 unknowns) modes, matched
-  /// by shape where exact shapes are known, in increasing order otherwise.
+  /// solver, matched by shape as the bar's numbers have always been; in 2D and 3D every mode
+  /// up to 400 unknowns (dense), the lowest max(3 Modes + 30, 100) above (ARPACK), matched by
+  /// shape where exact shapes are known, in increasing order otherwise.
   FrequencyRatioSpectrum spectrum_of(const ExactSpectrum<dim>& exact,
                                      const Domain<dim>& domain,
                                      const DiscreteProblem<dim>& problem) const
@@ -142,8 +142,9 @@ private:
       const double k1 = std::isnan(exact.wavenumber(1))
                             ? dealii::numbers::PI / domain.characteristic_length()
                             : exact.wavenumber(1);
-      pairs = arpack_eigenpairs(problem, std::min(3 * n_modes + 30, problem.size() - 3),
-                                -0.5 * k1 * k1);
+      pairs = arpack_eigenpairs(
+          problem, std::min(std::max(3 * n_modes + 30, partial_modes), problem.size() - 3),
+          -0.5 * k1 * k1);
     }
     else
     {
@@ -178,8 +179,8 @@ private:
            "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
            "which every mode is within 1% of exact, over the mean spacing (V / N)^(1/d) of the N "
            "unknowns, at the finest resolution: what a method needs to resolve a wave to 1% (<= "
-           "where every mode identified was within 1%: above 2500 unknowns only the lowest "
-           "3 Modes + 30 are computed). "
+           "where every mode computed was within 1%: in 2D and 3D above 400 unknowns only the "
+           "lowest max(3 Modes + 30, 100) are). "
            "Data: [frequency-convergence.csv](frequency-convergence.csv), "
            "[frequency-accuracy.csv](frequency-accuracy.csv).\n\n"
         << "| method | finest N | error of mode 1 | rate of mode 1 | error of mode " << n_modes
@@ -263,11 +264,11 @@ private:
     return output;
   }
 
-  /// How many of the lowest modes are identified in 2D and 3D: enough for the accurate
-  /// modes of any resolution the dense solver takes.
+  /// How many of the lowest modes are identified in 2D and 3D: all of them up to
+  /// `largest_dense_problem` unknowns (dense), `partial_modes` above (ARPACK).
   static constexpr unsigned int identified_modes = 400;
-  /// As the spectrum study's `auto`.
-  static constexpr unsigned int largest_dense_problem = 2500;
+  static constexpr unsigned int largest_dense_problem = 400;
+  static constexpr unsigned int partial_modes = 100;
 
   std::vector<unsigned int> resolutions;
   unsigned int n_modes = 4;

@@ -213,7 +213,10 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
     const double nyquist =
         1.1 * std::sqrt(double(dim)) * dealii::numbers::PI * std::pow(n_points / volume, 1.0 / dim);
     clusters = exact.lowest(n_total);
-    for (const ExactCluster& cluster : exact.between(0.0, nyquist))
+    for (const ExactCluster& cluster :
+         std::isfinite(nyquist) && nyquist > clusters.back().wavenumber
+             ? exact.between(0.0, nyquist)
+             : std::vector<ExactCluster>())
       if (cluster.first_mode > clusters.back().first_mode)
       {
         if (cluster.first_mode + cluster.multiplicity > maximum_dense_candidates + 1)

@@ -76,7 +76,7 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
   const unsigned int panel_width = 320, panel_height = dim == 1 ? 220 : 300;
   // Square markers about as wide as the spacing of the points, so that they tile the panel.
   const double marker =
-      std::clamp(40.0 / std::sqrt(double(std::max<std::size_t>(drawn.size(), 1))), 0.15, 3.0);
+      std::clamp(55.0 / std::sqrt(double(std::max<std::size_t>(drawn.size(), 1))), 0.15, 4.0);
 
   std::ostringstream script;
   script << "# Written by sphfem; restyle freely, then run: gnuplot " << name << ".gp\n"

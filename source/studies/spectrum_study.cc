@@ -4,6 +4,7 @@
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
@@ -66,6 +67,29 @@ struct SpectrumFigures
   }
 };
 
+/// Which modes a spectrum is computed for.
+enum class EigenSolver
+{
+  dense,
+  arpack,
+  automatic
+};
+
+const SelectionTable<EigenSolver>& eigen_solver_names()
+{
+  static const SelectionTable<EigenSolver> names{{"dense", EigenSolver::dense},
+                                                 {"arpack", EigenSolver::arpack},
+                                                 {"auto", EigenSolver::automatic}};
+  return names;
+}
+
+/// Whether modes are matched to exact shapes.
+const SelectionTable<bool>& ordering_names()
+{
+  static const SelectionTable<bool> names{{"sorted", false}, {"matched", true}};
+  return names;
+}
+
 /// One configuration's spectrum, as the study computed it.
 struct SpectrumRecord
 {
@@ -89,7 +113,7 @@ public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
     declare_entry(
-        prm, "Mode ordering", "sorted", dealii::Patterns::Selection("sorted|matched"),
+        prm, "Mode ordering", "sorted", ordering_names().pattern(),
         "sorted: mode n is the n-th eigenvalue in increasing Re(lambda) (the seed's reading), "
         "compared with the n-th exact eigenvalue counted with its multiplicity; matched: each "
         "computed mode is identified with an exact mode (in 2D and 3D a cluster of exact modes "
@@ -107,7 +131,7 @@ public:
         "square of the exact strain energy), or with Re(lambda) < 0, is a spurious "
         "zero-energy mode.");
     declare_entry(
-        prm, "Eigen solver", "auto", dealii::Patterns::Selection("dense|arpack|auto"),
+        prm, "Eigen solver", "auto", eigen_solver_names().pattern(),
         "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
         "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
         "factorisation, and the highest one for dt_crit by ARPACK's Lanczos or Arnoldi "
@@ -131,10 +155,10 @@ public:
 
   void parse_parameters(dealii::ParameterHandler& prm) override
   {
-    matched = prm.get("Mode ordering") == "matched";
+    matched = ordering_names().value(prm.get("Mode ordering"));
     matching.minimum_mac = prm.get_double("Minimum MAC");
     matching.spurious_frequency_ratio = prm.get_double("Spurious frequency ratio");
-    solver = prm.get("Eigen solver");
+    solver = eigen_solver_names().value(prm.get("Eigen solver"));
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
     n_mode_shapes = prm.get_integer("Mode shapes");
@@ -181,8 +205,8 @@ private:
       return configuration.method->eigenproblem(domain, configuration.method->resolution(domain));
     }();
     const auto timing = log.stage(stage + "/eigenvalues");
-    const bool partial =
-        solver == "arpack" || (solver == "auto" && problem.size() > largest_dense_problem);
+    const bool partial = solver == EigenSolver::arpack || (solver == EigenSolver::automatic &&
+                                                           problem.size() > largest_dense_problem);
     const bool with_vectors = matched || n_mode_shapes > 0;
 
     SpectrumRecord record{
@@ -399,9 +423,9 @@ private:
       {
         std::ostringstream note;
         note << record.label << ": highest eigenvalue " << std::setprecision(10)
-             << std::abs(record.highest->value) << " (ARPACK, regular mode), error bound "
-             << std::setprecision(3) << record.highest->error_bound << "; upper bound "
-             << std::setprecision(10) << record.highest->upper_bound
+             << std::abs(record.highest->value) << " (" << record.highest->method
+             << "), error bound " << std::setprecision(3) << record.highest->error_bound
+             << "; upper bound " << std::setprecision(10) << record.highest->upper_bound
              << (record.highest->converged ? ""
                                            : ". Not pinned down to 1e-7: dt_crit is then "
                                              "only as good as this bound");
@@ -439,7 +463,7 @@ private:
 
   bool matched = false;
   ModeMatching matching;
-  std::string solver = "auto";
+  EigenSolver solver = EigenSolver::automatic;
   unsigned int n_wanted = 20;
   double target_frequency = 0.0;
   unsigned int n_mode_shapes = 0;

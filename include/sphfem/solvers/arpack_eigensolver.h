@@ -13,17 +13,33 @@ struct MatrixPair;
 /// builds, so every pair is checked here.
 constexpr double maximum_arpack_backward_error = 1e-10;
 
+/// How arpack_eigenpairs() works.
+struct ArpackOptions
+{
+  /// ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B.
+  double tolerance = 1e-12;
+  /// A pair with a larger backward error is refused (ARPACK did not converge).
+  double maximum_backward_error = maximum_arpack_backward_error;
+  /// ARPACK's restarts; 0: max(1000, 10 n).
+  unsigned int maximum_restarts = 0;
+  /// Arnoldi vectors; 0: max(2 n + 2, n + 40).
+  unsigned int arnoldi_vectors = 0;
+  /// For a symmetric problem, rerun deflated by the eigenvectors found until no repeated
+  /// eigenvalue is missed.
+  bool resolve_multiplicities = true;
+};
+
 /// The `n` eigenpairs of A x = lambda B x nearest `shift`, by ARPACK in shift-invert mode
-/// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise) with A - shift B
-/// factorised by UMFPACK; sorted by increasing real part, eigenvectors included. `tolerance`
-/// is ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B. Throws when a pair's
-/// backward error exceeds `maximum_backward_error` (ARPACK did not converge), ARPACK being
-/// allowed `maximum_restarts` restarts (0: max(1000, 10 n)).
+/// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise; PArpackSolver
+/// under MPI) with A - shift B factorised once (ShiftedInverse; Amesos' MUMPS under MPI); sorted
+/// by increasing real part, eigenvectors included. A Lanczos iteration from one start vector
+/// resolves a repeated eigenvalue only through round-off and may return fewer copies than its
+/// multiplicity (the cube's six-fold ones): for a symmetric problem the run is repeated with the
+/// eigenvectors found projected out of the operator (B-orthogonally), until it finds none nearer
+/// the shift than those it has. Throws when a pair's backward error exceeds the maximum.
 Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                              unsigned int n,
                              double shift,
-                             double tolerance = 1e-12,
-                             double maximum_backward_error = maximum_arpack_backward_error,
-                             unsigned int maximum_restarts = 0);
+                             const ArpackOptions& options = {});
 
 } // namespace sphfem

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <complex>
+#include <string>
 
 namespace sphfem
 {
@@ -22,6 +23,8 @@ struct HighestEigenvalue
   double upper_bound = 0.0;
   /// Whether error_bound is within `relative_tolerance` of |value|.
   bool converged = false;
+  /// How `value` was found, for the summary.
+  std::string method;
 
   /// What a run asks of it: 1e-7 relative.
   static constexpr double relative_tolerance = 1e-7;

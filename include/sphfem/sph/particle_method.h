@@ -17,10 +17,17 @@ class Kernel;
 struct ParticleSet;
 
 /// How the particles are laid out on the bar.
+enum class ParticleDistribution
+{
+  uniform,
+  perturbed,
+  graded
+};
+
 struct ParticleSettings
 {
   unsigned int n_particles = 101;
-  std::string distribution = "uniform"; ///< uniform | perturbed | graded
+  ParticleDistribution distribution = ParticleDistribution::uniform;
   bool half_end_volumes = false;
   double perturbation = 0.3;
   double grading_ratio = 4.0;
