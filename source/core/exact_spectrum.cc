@@ -487,6 +487,25 @@ double ExactSpectrum<dim>::wavenumber(const unsigned int n) const
 }
 
 template <int dim>
+std::vector<bool> ExactSpectrum<dim>::resolved_by(const ExactCluster& cluster,
+                                                  const std::array<unsigned int, dim>& counts) const
+{
+  const Implementation& spectrum = *implementation;
+  spectrum.ensure_clusters(cluster.index + 1);
+  std::vector<bool> resolved;
+  for (std::size_t g = spectrum.cluster_begin[cluster.index];
+       g < spectrum.cluster_begin[cluster.index + 1]; ++g)
+  {
+    bool within = true;
+    if (spectrum.kind == Kind::box)
+      for (unsigned int d = 0; d < dim; ++d)
+        within = within && spectrum.groups[g].indices[d] - spectrum.first_index(d) + 1 <= counts[d];
+    resolved.insert(resolved.end(), spectrum.groups[g].multiplicity, within);
+  }
+  return resolved;
+}
+
+template <int dim>
 Eigen::MatrixXd ExactSpectrum<dim>::shapes(const ExactCluster& cluster,
                                            const std::vector<dealii::Point<dim>>& points) const
 {

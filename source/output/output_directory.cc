@@ -130,15 +130,20 @@ void OutputDirectory::write(const std::vector<ResultFile>& files,
       log.warning("gnuplot not found: the plots are not rendered; their scripts and data are in " +
                   directory);
     else
+    {
+      std::vector<std::string> scripts;
       for (const auto& script : plots)
+        scripts.push_back(script + ".gp");
+      const std::vector<std::string> problems = render_plots(staging.string(), scripts);
+      for (std::size_t k = 0; k < plots.size(); ++k)
       {
-        const std::string problem = render_plot(staging.string(), script + ".gp");
-        if (!problem.empty())
-          log.warning("gnuplot could not render " + script + ".gp: " + problem);
+        if (!problems[k].empty())
+          log.warning("gnuplot could not render " + scripts[k] + ": " + problems[k]);
         for (const char* extension : {".svg", ".png"})
-          if (fs::exists(staging / (script + extension)))
-            names.push_back(script + extension);
+          if (fs::exists(staging / (plots[k] + extension)))
+            names.push_back(plots[k] + extension);
       }
+    }
     for (const auto& file : finalize(names))
     {
       write_file(file);

@@ -2,15 +2,30 @@
 #include <sphfem/output/plot_renderer.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <thread>
 
 namespace sphfem
 {
 bool gnuplot_available()
 {
-  return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+  // Looked up in PATH here rather than by a shell, which costs a process.
+  const char* path = std::getenv("PATH");
+  std::string directories = path ? path : "";
+  for (std::size_t begin = 0; begin <= directories.size();)
+  {
+    const std::size_t end = std::min(directories.find(':', begin), directories.size());
+    const std::string candidate =
+        (end > begin ? directories.substr(begin, end - begin) : std::string(".")) + "/gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0)
+      return true;
+    begin = end + 1;
+  }
+  return false;
 }
 
 std::string render_plot(const std::string& directory, const std::string& script)
@@ -28,5 +43,25 @@ std::string render_plot(const std::string& directory, const std::string& script)
   if (status == 0)
     return "";
   return first_line.empty() ? "gnuplot exited with status " + std::to_string(status) : first_line;
+}
+
+std::vector<std::string> render_plots(const std::string& directory,
+                                      const std::vector<std::string>& scripts)
+{
+  std::vector<std::string> problems(scripts.size());
+  std::atomic<std::size_t> next(0);
+  const auto render = [&] {
+    for (std::size_t k = next++; k < scripts.size(); k = next++)
+      problems[k] = render_plot(directory, scripts[k]);
+  };
+  const unsigned int workers =
+      std::min<std::size_t>(scripts.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (unsigned int w = 1; w < workers; ++w)
+    threads.emplace_back(render);
+  render();
+  for (auto& thread : threads)
+    thread.join();
+  return problems;
 }
 } // namespace sphfem

@@ -83,6 +83,7 @@ public:
                              {},
                              {},
                              std::vector<std::vector<double>>(n_modes),
+                             {},
                              {}};
       for (const unsigned int n : resolutions)
       {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 
 namespace sphfem
@@ -155,8 +156,10 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
       total_modes > 0 ? total_modes : (exact.has_rigid_mode() ? n_computed - 1 : n_computed);
 
   // The candidate clusters: all of them, or for a partial spectrum those from half to twice
-  // the wavenumbers found, with a margin of a few clusters on either side.
+  // the wavenumbers found, with a margin of a few clusters on either side; `resolved` says
+  // which modes of a candidate the unknowns resolve, where not all.
   std::vector<ExactCluster> clusters;
+  std::map<std::size_t, std::vector<bool>> resolved;
   bool with_rigid = exact.has_rigid_mode();
   if (n_computed < n_total)
   {
@@ -212,17 +215,33 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
     }
     const double nyquist =
         1.1 * std::sqrt(double(dim)) * dealii::numbers::PI * std::pow(n_points / volume, 1.0 / dim);
-    clusters = exact.lowest(n_total);
-    for (const ExactCluster& cluster :
-         std::isfinite(nyquist) && nyquist > clusters.back().wavenumber
-             ? exact.between(0.0, nyquist)
-             : std::vector<ExactCluster>())
-      if (cluster.first_mode > clusters.back().first_mode)
-      {
-        if (cluster.first_mode + cluster.multiplicity > maximum_dense_candidates + 1)
-          break;
-        clusters.push_back(cluster);
-      }
+    // On a box with its unknowns on grid lines, a mode of higher 1D mode number along a
+    // direction than the unknowns have distinct coordinates there is an alias of a lower one,
+    // not a candidate.
+    std::array<unsigned int, dim> counts;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      std::vector<double> values;
+      for (const auto& point : coordinates)
+        values.push_back(point[d]);
+      std::sort(values.begin(), values.end());
+      const double extent = values.empty() ? 0.0 : values.back() - values.front();
+      counts[d] = values.empty() ? 0 : 1;
+      for (std::size_t i = 1; i < values.size(); ++i)
+        counts[d] += values[i] - values[i - 1] > 1e-10 * extent;
+    }
+    const double lowest = exact.lowest(n_total).back().wavenumber;
+    const double k_cut = std::isfinite(nyquist) ? std::max(nyquist, lowest) : lowest;
+    for (const ExactCluster& cluster : exact.between(0.0, k_cut))
+    {
+      if (cluster.first_mode + cluster.multiplicity > maximum_dense_candidates + 1)
+        break;
+      const std::vector<bool> mask = exact.resolved_by(cluster, counts);
+      if (std::find(mask.begin(), mask.end(), true) == mask.end())
+        continue;
+      clusters.push_back(cluster);
+      resolved[clusters.size() - 1] = mask;
+    }
   }
 
   const unsigned int first_cluster = with_rigid ? 1 : 0;
@@ -236,8 +255,25 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
   std::vector<Eigen::MatrixXd> blocks;
   if (with_rigid)
     blocks.push_back(exact.rigid_mode_shape(coordinates));
-  for (const ExactCluster& cluster : clusters)
-    blocks.push_back(exact.shapes(cluster, coordinates));
+  // How many computed modes each block can take: its modes the unknowns resolve.
+  std::vector<unsigned int> capacity(with_rigid ? 1 : 0, 1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+  {
+    const Eigen::MatrixXd shapes = exact.shapes(clusters[c], coordinates);
+    const auto mask = resolved.find(c);
+    if (mask == resolved.end())
+    {
+      blocks.push_back(shapes);
+      capacity.push_back(clusters[c].multiplicity);
+      continue;
+    }
+    Eigen::MatrixXd kept(shapes.rows(), std::count(mask->second.begin(), mask->second.end(), true));
+    for (Eigen::Index j = 0, column = 0; j < shapes.cols(); ++j)
+      if (mask->second[j])
+        kept.col(column++) = shapes.col(j);
+    capacity.push_back(kept.cols());
+    blocks.push_back(std::move(kept));
+  }
   unsigned int n_columns = 0;
   std::vector<unsigned int> first_column;
   for (const auto& block : blocks)
@@ -353,8 +389,8 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                       score(k, b), false};
     const bool zero_energy =
         lambda.real() < 0.0 || mode.omega_ratio < matching.spurious_frequency_ratio;
-    if (best[k] < first_cluster || taken[b] == cluster.multiplicity ||
-        mode.mac < matching.minimum_mac || zero_energy)
+    if (best[k] < first_cluster || taken[b] == capacity[b] || mode.mac < matching.minimum_mac ||
+        zero_energy)
     {
       mode.spurious = true;
       spurious.push_back({mode, k, b});

@@ -146,7 +146,74 @@ INSTANTIATE_TEST_SUITE_P(
                  "input.json",
                  R"({"Methods": "fem-p1", "Method fem-p1": {"Kind": "fem", "Degre": 1}})",
                  {"unknown entry or subsection 'Method fem-p1/Degre'", "'Degree'"}},
-        BadInput{"JsonSyntax", "input.json", R"({"Methods": "fem-p1", )", {"not valid JSON"}}),
+        BadInput{"JsonSyntax", "input.json", R"({"Methods": "fem-p1", )", {"not valid JSON"}},
+        BadInput{"DoubleBelowTheSmallestNormal",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bar\n  set Length = 1e-308\nend\n",
+                 {"input.prm:8:", "'Bar/Length' = '1e-308'", "[Double > 0]"}},
+        BadInput{"UnrepresentableDoubleInADealIIPattern",
+                 "input.prm",
+                 valid_header + "subsection Method fem-p1\n  set Kind = fem\n  set Node "
+                                "perturbation = 1e-320\nend\n",
+                 {"input.prm:5:", "'Method fem-p1/Node perturbation' = '1e-320'",
+                  "cannot be represented"}},
+        BadInput{"DimensionOutOfRange",
+                 "input.prm",
+                 "set Dimension = 4\n" + valid_header + valid_method,
+                 {"input.prm:1:", "'Dimension' = '4'", "[Integer range 1...3"}},
+        BadInput{"ParticleKindInTwoDimensions",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header +
+                     "subsection Method fem-p1\n  set Kind = mfpm\nend\n",
+                 {"'Method fem-p1/Kind' = 'mfpm' is not a method kind in 2D", "exists in 1D only",
+                  "allowed: fem"}},
+        BadInput{"LShapeInOneDimension",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Domain\n  set Shape = L-shape\nend\n",
+                 {"'Domain/Shape' = 'L-shape'", "[Selection box ]"}},
+        BadInput{"BoxEntryForABall",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header + valid_method +
+                     "subsection Domain\n  set Shape = ball\n  set Edge lengths = 2, 1\nend\n",
+                 {"'Domain/Edge lengths' = '2, 1' applies to a box only"}},
+        BadInput{"UnknownBoundaryPart",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header + valid_method +
+                     "subsection Domain\n  set Boundary = left: free, front: free\nend\n",
+                 {"'Domain/Boundary'", "no part 'front'", "left, right, bottom, top"}},
+        BadInput{"BarAndDomainBoth",
+                 "input.prm",
+                 valid_header + valid_method + "subsection Bar\n  set Length = 2\nend\n" +
+                     "subsection Domain\n  set Edge lengths = 3\nend\n",
+                 {"'Bar/Length'", "'Domain/Edge lengths'", "either in subsection 'Bar'"}},
+        BadInput{
+            "OddCellsOnAnLShape",
+            "input.prm",
+            "set Dimension = 2\n" + valid_header +
+                "subsection Method fem-p1\n  set Kind = fem\n  set Number of elements = 7\nend\n"
+                "subsection Domain\n  set Shape = L-shape\nend\n",
+            {"subsection 'Method fem-p1'", "'Number of elements' = 7",
+             "an L-shape needs an even number of cells"}},
+        BadInput{"AllNeumannInTwoDimensions",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header + valid_method +
+                     "subsection Static problem\n  set Boundary conditions = neumann\nend\n",
+                 {"'Static problem/Boundary conditions'", "not unique", "dirichlet"}},
+        BadInput{"GradientThatIsNotTheGradient",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header + valid_method +
+                     "subsection Static problem\n  set Boundary conditions = right: neumann\n"
+                     "  set Exact gradient = 0; 0\nend\n",
+                 {"'Static problem/Exact gradient' is not the gradient of 'Static problem/Exact "
+                  "solution'"}},
+        BadInput{
+            "MatchedOrderingWithoutExactShapes",
+            "input.prm",
+            "set Dimension = 2\n" + valid_header +
+                "subsection Method fem-p1\n  set Kind = fem\n  set Number of elements = 4\nend\n"
+                "subsection Domain\n  set Shape = L-shape\nend\n"
+                "subsection Study spectrum\n  set Mode ordering = matched\nend\n",
+            {"'Mode ordering' = matched needs the exact mode shapes", "use sorted"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 } // namespace
 } // namespace sphfem::testing

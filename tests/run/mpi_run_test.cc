@@ -100,5 +100,26 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialResults)
       [](const Csv&, std::size_t) { return 1e-10; },
       [](const Csv& csv, std::size_t row) { return csv.rows[row].at("method") != "classical"; });
 }
+TEST_F(MpiRun, TwoRanksGiveTheSerialEigenvaluesOfTheCube)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // membrane-cube.prm as it is: under mpirun its meshes are distributed over the ranks.
+  const std::string file = (source_dir / "parameter-files/membrane-cube.prm").string();
+  ASSERT_EQ(sphfem("-q '" + file + "'").exit_code, 0);
+  fs::rename(work / "output/membrane-cube", work / "serial");
+  const std::string command = "cd '" + work.string() +
+                              "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                              "mpirun -np 2 --oversubscribe '" SPHFEM_EXECUTABLE "' -q '" +
+                              file + "' > mpi.txt 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(work / "mpi.txt");
+  const fs::path parallel = work / "output/membrane-cube";
+  // The same modes, numbered by shape, to 1e-9; MAC values to the same round-off.
+  expect_same_csv(work / "serial/spectrum.csv", parallel / "spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t) { return 1e-12; });
+  // One VTU piece per rank and the record that joins them.
+  for (const std::string file_name : {"modes-q1-0.vtu", "modes-q1-1.vtu", "modes-q1.pvtu"})
+    EXPECT_TRUE(fs::exists(parallel / file_name)) << file_name;
+}
 } // namespace
 } // namespace sphfem::testing

@@ -113,7 +113,9 @@ TEST(Arpack, HighestEigenvalueIsTheDenseSolversLargest)
     // A symmetric pair's estimate is pinned down; a non-symmetric operator's residual can stay
     // above 1e-7 (a cluster at the top, non-normality) while the value is accurate.
     if (problem.symmetric)
+    {
       EXPECT_TRUE(highest.converged) << name;
+    }
     EXPECT_NEAR(std::abs(highest.value), largest, 1e-7 * largest) << name;
     EXPECT_LE(std::abs(std::abs(highest.value) - largest),
               std::max(highest.error_bound, 1e-13 * largest))

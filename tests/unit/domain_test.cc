@@ -161,7 +161,7 @@ TEST(Domain, MeshesCoverTheShape)
 
   // A box gets cells of about equal length along every edge.
   Domain<2> rectangle;
-  rectangle.edge_lengths = {1.0, 2.5};
+  rectangle.edge_lengths = {{1.0, 2.5}};
   dealii::Triangulation<2> grid;
   rectangle.make_mesh(grid, 4);
   EXPECT_EQ(grid.n_active_cells(), 4u * 10u);

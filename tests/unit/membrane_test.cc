@@ -24,10 +24,10 @@ constexpr Condition fixed = Condition::fixed;
 constexpr Condition free = Condition::free;
 
 template <int dim>
-Domain<dim> box(const std::array<double, dim>& lengths, const std::vector<Condition>& faces)
+Domain<dim> box(const std::vector<double>& lengths, const std::vector<Condition>& faces)
 {
   Domain<dim> domain;
-  domain.edge_lengths = lengths;
+  std::copy(lengths.begin(), lengths.end(), domain.edge_lengths.begin());
   domain.conditions = faces;
   return domain;
 }

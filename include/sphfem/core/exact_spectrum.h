@@ -93,6 +93,14 @@ public:
   Eigen::MatrixXd shapes(const ExactCluster& cluster,
                          const std::vector<dealii::Point<dim>>& points) const;
 
+  /// Which modes of the cluster (in the order of the columns of shapes()) a tensor grid with
+  /// counts[i] unknowns along direction i resolves: for a box, those whose 1D mode number along
+  /// every direction i (from 1; a free-free direction's constant is the first) is at most
+  /// counts[i]; the grid samples a higher one as an alias of a lower one. Every mode of other
+  /// shapes.
+  std::vector<bool> resolved_by(const ExactCluster& cluster,
+                                const std::array<unsigned int, dim>& counts) const;
+
   /// The constant shape of the rigid-body mode at `points` (a column of ones).
   Eigen::MatrixXd rigid_mode_shape(const std::vector<dealii::Point<dim>>& points) const;
 
