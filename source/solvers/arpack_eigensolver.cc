@@ -321,7 +321,10 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   // One factorisation of A - shift B serves every run: the first, and those deflated by the
   // eigenvectors found (for symmetric problems, whose repeated eigenvalues a Lanczos
   // iteration from one start vector may not resolve).
-  std::function<Eigenpairs(unsigned int, const Eigenpairs&)> run;
+  // `probe`: a cheap run that only tells whether the deflated operator has an eigenvalue
+  // nearer the shift than those found (a few Arnoldi vectors, a loose tolerance).
+  std::function<Eigenpairs(unsigned int, const Eigenpairs&, bool)> run;
+  const auto probe_control = [&]() { return dealii::SolverControl(20, 1e-8); };
   std::unique_ptr<ShiftedInverse> serial_inverse;
   std::unique_ptr<DistributedPair> pair;
   std::unique_ptr<dealii::TrilinosWrappers::SparseMatrix> shifted;
@@ -329,12 +332,13 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   if (parallel::n_ranks() == 1)
   {
     serial_inverse = std::make_unique<ShiftedInverse>(problem, shift);
-    run = [&](const unsigned int wanted, const Eigenpairs& found) {
+    run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
       std::vector<std::complex<double>> values(wanted);
-      auto solver_control = control(wanted);
+      auto solver_control = probe ? probe_control() : control(wanted);
+      const unsigned int vectors_used = probe ? std::min(n - 1, 16u) : arnoldi_vectors(wanted);
       std::vector<dealii::Vector<double>> vectors;
       if (found.values.empty())
-        vectors = serial_arpack(problem, *serial_inverse, shift, wanted, arnoldi_vectors(wanted),
+        vectors = serial_arpack(problem, *serial_inverse, shift, wanted, vectors_used,
                                 solver_control, values);
       else
       {
@@ -342,10 +346,10 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
         orthonormal_basis(problem, found, basis, basis_times_mass);
         const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(
             *serial_inverse, basis, basis_times_mass);
-        vectors = serial_arpack(problem, deflated, shift, wanted, arnoldi_vectors(wanted),
-                                solver_control, values);
+        vectors =
+            serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control, values);
       }
-      return unpack(problem, values, vectors, shift, maximum_backward_error);
+      return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
     };
   }
   else
@@ -362,13 +366,14 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     else
       shifted->add(-shift, *pair->b);
     distributed_inverse = std::make_unique<DistributedInverse>(*shifted);
-    run = [&](const unsigned int wanted, const Eigenpairs& found) {
+    run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
       std::vector<std::complex<double>> values(wanted);
-      auto solver_control = control(wanted);
+      auto solver_control = probe ? probe_control() : control(wanted);
+      const unsigned int vectors_used = probe ? std::min(n - 1, 16u) : arnoldi_vectors(wanted);
       std::vector<dealii::Vector<double>> vectors;
       if (found.values.empty())
-        vectors = parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted,
-                                  arnoldi_vectors(wanted), solver_control, values);
+        vectors = parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted, vectors_used,
+                                  solver_control, values);
       else
       {
         std::vector<dealii::Vector<double>> basis, basis_times_mass;
@@ -381,17 +386,20 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
         }
         const DeflatedInverse<DistributedInverse, dealii::TrilinosWrappers::MPI::Vector> deflated(
             *distributed_inverse, locked, locked_times_mass);
-        vectors = parallel_arpack(problem, *pair, deflated, shift, wanted, arnoldi_vectors(wanted),
+        vectors = parallel_arpack(problem, *pair, deflated, shift, wanted, vectors_used,
                                   solver_control, values);
       }
-      return unpack(problem, values, vectors, shift, maximum_backward_error);
+      return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
     };
   }
 
-  Eigenpairs found = run(n_wanted, {});
+  Eigenpairs found = run(n_wanted, {}, false);
   const auto distance = [shift](const std::complex<double> lambda) {
     return std::abs(lambda - shift);
   };
+  // A probe of the operator deflated by what was found: if its eigenvalue nearest the shift is
+  // nearer than the farthest found, copies of a repeated eigenvalue were missed, and a full
+  // deflated run collects them.
   if (problem.symmetric && options.resolve_multiplicities)
     for (unsigned int round = 0; round < 3; ++round)
     {
@@ -399,9 +407,20 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
       for (const auto& lambda : found.values)
         farthest = std::max(farthest, distance(lambda));
       const unsigned int extra = std::min(std::max(4u, n_wanted / 4), n - 3 - n_wanted);
-      if (extra == 0 || found.values.size() + extra + 2 >= n)
+      if (extra == 0 || found.values.size() + extra + 18 >= n)
         break;
-      const Eigenpairs more = run(extra, found);
+      Eigenpairs probe;
+      try
+      {
+        probe = run(1, found, true);
+      }
+      catch (const dealii::ExceptionBase&)
+      {
+        // The probe did not converge in its few steps: take the full run's word.
+      }
+      if (!probe.values.empty() && !(distance(probe.values.front()) < farthest * (1 - 1e-9)))
+        break;
+      const Eigenpairs more = run(extra, found, false);
       bool missed = false;
       for (std::size_t k = 0; k < more.values.size(); ++k)
         if (distance(more.values[k]) < farthest * (1 - 1e-12))

@@ -340,17 +340,6 @@ std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double
   }
 }
 
-/// The largest |i - j| of an entry: small for a bar's DoFs, numbered along it.
-unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix)
-{
-  unsigned int width = 0;
-  for (unsigned int i = 0; i < matrix.m(); ++i)
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      width = std::max<unsigned int>(width, i > entry->column() ? i - entry->column()
-                                                                : entry->column() - i);
-  return width;
-}
-
 bool needs_solves(const MatrixPair& problem)
 {
   return !problem.has_identity_mass() && (problem.distributed || !has_diagonal(problem.B));

@@ -31,4 +31,14 @@ double infinity_norm(const dealii::SparseMatrix<double>& matrix)
   }
   return norm;
 }
+
+unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix)
+{
+  unsigned int width = 0;
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      width = std::max<unsigned int>(width, i > entry->column() ? i - entry->column()
+                                                                : entry->column() - i);
+  return width;
+}
 } // namespace sphfem

@@ -1,5 +1,6 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/solvers/shifted_inverse.h>
 
 #include <deal.II/lac/sparse_direct.h>
@@ -8,6 +9,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -17,9 +19,9 @@ namespace
 {
 using EigenMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
-/// Below this many unknowns both factorisations take milliseconds, and UMFPACK gives the
+/// A banded matrix (a bar's) is factorised in O(n b^2) by either, and UMFPACK gives the
 /// results sphfem has always given.
-constexpr unsigned int smallest_for_cholesky = 20000;
+constexpr unsigned int widest_band_for_lu = 64;
 
 /// The lower triangle of A - shift B, which CHOLMOD reads.
 EigenMatrix lower_triangle(const MatrixPair& problem, const double shift)
@@ -77,7 +79,7 @@ struct ShiftedInverse::Implementation
 ShiftedInverse::ShiftedInverse(const MatrixPair& problem, const double shift)
   : implementation(std::make_unique<Implementation>())
 {
-  if (problem.symmetric && shift <= 0.0 && problem.size() > smallest_for_cholesky)
+  if (problem.symmetric && shift <= 0.0 && bandwidth(problem.A) > widest_band_for_lu)
   {
     auto& cholesky = implementation->cholesky.emplace();
     cholesky.compute(lower_triangle(problem, shift));

@@ -26,7 +26,7 @@ TEST(ModeMatching, ExactShapesHaveTheBoundaryConditions)
 {
   Domain<1> bar;
   bar.edge_lengths[0] = 2.0;
-  for (const auto [left, right] : {std::pair{BoundaryCondition::fixed, BoundaryCondition::fixed},
+  for (const auto& [left, right] : {std::pair{BoundaryCondition::fixed, BoundaryCondition::fixed},
                                    std::pair{BoundaryCondition::fixed, BoundaryCondition::free},
                                    std::pair{BoundaryCondition::free, BoundaryCondition::fixed},
                                    std::pair{BoundaryCondition::free, BoundaryCondition::free}})
@@ -74,7 +74,9 @@ TEST(ModeMatching, QuadraticElementsNeedNoReordering)
     // Well-resolved modes are sampled sines; near the ends of the branches the vertex and
     // midpoint values depart from them.
     if (by_shape.modes[k].n <= 7)
+    {
       EXPECT_GT(by_shape.modes[k].mac, 0.99) << "mode " << k + 1;
+    }
   }
 }
 

@@ -16,4 +16,7 @@ std::vector<double> dense_column_major(const dealii::SparseMatrix<double>& matri
 /// The largest row sum of |entries| (the infinity norm); 1 for an empty matrix, which stands
 /// for the identity.
 double infinity_norm(const dealii::SparseMatrix<double>& matrix);
+
+/// The largest |i - j| of an entry: small for a bar's DoFs, numbered along it.
+unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix);
 } // namespace sphfem

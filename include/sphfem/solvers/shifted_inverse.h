@@ -16,9 +16,10 @@ struct MatrixPair;
 /// (A - shift B)^-1 of a pair whose matrices are whole on this process, factorised once: by
 /// CHOLMOD's supernodal Cholesky when the pair is symmetric, the shift not positive (then
 /// A - shift B is positive definite for the positive semi-definite A of every method here)
-/// and the problem large (above 20000 unknowns; with a nested-dissection ordering Cholesky is
-/// then several times faster and smaller than an LU in 2D and 3D, ten times in 3D), by
-/// UMFPACK's LU otherwise or when Cholesky finds the matrix not positive definite after all.
+/// and the matrix not banded (a 2D or 3D mesh's: with a nested-dissection ordering Cholesky is
+/// several times faster and smaller than an LU there, ten times in 3D), by UMFPACK's LU
+/// otherwise (a bar's banded matrix, a non-symmetric operator, a shift inside the spectrum) or
+/// when Cholesky finds the matrix not positive definite after all.
 class ShiftedInverse
 {
 public:
