@@ -81,7 +81,8 @@ deal_ii_setup_target(sphfem)
 
 # Benchmarks print ratios against the libraries underneath, measured in the same process.
 add_executable(sphfem-bench source/apps/sphfem_bench.cc)
-target_link_libraries(sphfem-bench sphfem-library)
+target_include_directories(sphfem-bench PRIVATE "${CHOLMOD_INCLUDE_DIR}")
+target_link_libraries(sphfem-bench sphfem-library ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(sphfem-bench)
 
 enable_testing()

@@ -4,28 +4,50 @@
 //
 // prints a table and writes benchmarks.csv (or FILE): operator assembly per particle for every
 // particle kind with its fitted exponent, the dense spectrum against the bare LAPACK call on the
-// same matrix, ARPACK's 20 lowest modes with its exponent, and a convergence sweep of every
-// method. --quick runs small sizes only (seconds), to check that the program works.
+// same matrix, ARPACK's 20 lowest modes with its exponent, a convergence sweep of every method;
+// in 2D and 3D the assembly of K and M against deal.II's MatrixCreator, the 20 lowest modes
+// against the bare factorisation and ARPACK calls on the same matrices, the highest eigenvalue
+// of 1e5 DoFs, and the start-up of a whole sphfem process against the loading of its libraries.
+// --quick runs small sizes only (seconds), to check that the program works.
 
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/static_problem.h>
+#include <sphfem/fem/finite_element_model.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/run_record.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/arpack_solver.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/lapack_templates.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/matrix_creator.h>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Sparse>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -119,6 +141,102 @@ std::string machine()
   return model + ", " + std::to_string(std::thread::hardware_concurrency()) +
          " hardware threads; " + blas;
 }
+
+/// deal.II's own assembly of K and M on the mesh `model` would have: the DoFs, the sparsity
+/// pattern and MatrixCreator's two calls, with the same Gauss rule.
+template <int dim>
+double matrix_creator_seconds(const Domain<dim>& domain, const FiniteElementSettings& settings)
+{
+  dealii::Triangulation<dim> triangulation;
+  domain.make_mesh(triangulation, settings.resolution);
+  const dealii::FE_Q<dim> fe(settings.degree);
+  return seconds(
+      [&] {
+        dealii::DoFHandler<dim> dof_handler(triangulation);
+        dof_handler.distribute_dofs(fe);
+        dealii::DynamicSparsityPattern dsp(dof_handler.n_dofs());
+        dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp);
+        dealii::SparsityPattern pattern;
+        pattern.copy_from(dsp);
+        dealii::SparseMatrix<double> stiffness(pattern), mass(pattern);
+        const dealii::QGauss<dim> quadrature(settings.degree + 1);
+        dealii::MatrixCreator::create_laplace_matrix(dof_handler, quadrature, stiffness);
+        dealii::MatrixCreator::create_mass_matrix(dof_handler, quadrature, mass);
+      },
+      1);
+}
+
+/// The bare calls behind the 20 lowest modes: CHOLMOD's Cholesky of A - shift B and deal.II's
+/// ArpackSolver, with the harness's shift, Arnoldi vectors and tolerance, nothing else.
+double bare_arpack_seconds(const MatrixPair& problem, const double shift, const unsigned int n)
+{
+  return seconds(
+      [&] {
+        using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+        const unsigned int size = problem.size();
+        std::vector<Eigen::Triplet<double, int>> entries;
+        for (unsigned int i = 0; i < size; ++i)
+        {
+          for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
+            if (entry->column() <= i)
+              entries.emplace_back(i, entry->column(), entry->value());
+          for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
+            if (entry->column() <= i)
+              entries.emplace_back(i, entry->column(), -shift * entry->value());
+        }
+        Matrix shifted(size, size);
+        shifted.setFromTriplets(entries.begin(), entries.end());
+        Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> cholesky(shifted);
+        struct Inverse
+        {
+          Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower>& cholesky;
+          void vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const
+          {
+            Eigen::Map<Eigen::VectorXd>(dst.begin(), dst.size()) =
+                cholesky.solve(Eigen::Map<const Eigen::VectorXd>(src.begin(), src.size()));
+          }
+        } inverse{cholesky};
+        dealii::SolverControl control(1000, 1e-12);
+        dealii::ArpackSolver solver(control, dealii::ArpackSolver::AdditionalData(
+                                                 std::max(2 * n + 2, n + 40),
+                                                 dealii::ArpackSolver::largest_magnitude, true));
+        solver.set_shift(shift);
+        std::vector<std::complex<double>> values(n);
+        std::vector<dealii::Vector<double>> vectors(n + 1, dealii::Vector<double>(size));
+        dealii::Vector<double> start(size);
+        for (unsigned int i = 0; i < size; ++i)
+          start[i] = 1.0 + 0.1 * std::sin(1.3 * i);
+        solver.set_initial_vector(start);
+        solver.solve(problem.A, problem.B, inverse, values, vectors, n);
+      },
+      1);
+}
+
+/// Wall seconds of this program run again with `arguments` (a whole process, start-up
+/// included), the fastest of `repeats`.
+double process_seconds(const std::string& program,
+                       const std::vector<std::string>& arguments,
+                       const unsigned int repeats = 5)
+{
+  return seconds(
+      [&] {
+        const pid_t pid = fork();
+        if (pid == 0)
+        {
+          std::vector<char*> argv = {const_cast<char*>(program.c_str())};
+          for (const auto& argument : arguments)
+            argv.push_back(const_cast<char*>(argument.c_str()));
+          argv.push_back(nullptr);
+          if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+            _exit(97);
+          execv(program.c_str(), argv.data());
+          _exit(98);
+        }
+        int status = 0;
+        waitpid(pid, &status, 0);
+      },
+      repeats);
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -130,6 +248,9 @@ int main(int argc, char** argv)
     const std::string argument = argv[k];
     if (argument == "--quick")
       quick = true;
+    else if (argument == "--exit")
+      // The floor of the start-up measurement: the libraries loaded, nothing done.
+      return 0;
     else if (argument == "--output" && k + 1 < argc)
       output = argv[++k];
     else
@@ -278,6 +399,150 @@ int main(int argc, char** argv)
         .add(std::nan(""))
         .add(std::nan(""));
     std::cout << "  " << std::setw(16) << std::left << name << std::right << " " << t << " s\n";
+  }
+
+  // 5. Assembly of K and M in 2D and 3D: sphfem's (one pass, fixed DoFs eliminated, with the
+  // element bound and the coordinates) against deal.II's MatrixCreator on the same mesh.
+  std::cout << "\nassembly of K and M, sphfem / deal.II MatrixCreator (same mesh and rule):\n";
+  const auto assembly_case = [&](const std::string& label, auto domain, const unsigned int p,
+                                 const unsigned int cells) {
+    FiniteElementSettings settings;
+    settings.degree = p;
+    settings.resolution = cells;
+    using Model = FiniteElementModel<decltype(domain)::dimension>;
+    const Model model(domain, settings);
+    const double ours = seconds([&] { model.eigenproblem(); }, 1);
+    const double reference = matrix_creator_seconds(domain, settings);
+    table.new_row()
+        .add("assembly K and M")
+        .add(label)
+        .add(static_cast<unsigned int>(model.n_dofs()))
+        .add(ours)
+        .add(reference)
+        .add(ours / reference);
+    std::cout << "  " << std::setw(16) << std::left << label << std::right
+              << " DoFs=" << model.n_dofs() << ": " << ours << " s, MatrixCreator " << reference
+              << " s, ratio " << ours / reference << "\n";
+  };
+  assembly_case("2D FE_Q(1)", Domain<2>(), 1, quick ? 100 : 1000);
+  assembly_case("3D FE_Q(2)", Domain<3>(), 2, quick ? 8 : 29);
+
+  // 6. The 20 lowest modes in 2D and 3D, the harness (arpack_eigenpairs: factorisation,
+  // ARPACK, the backward-error checks and the probe for missed copies of repeated
+  // eigenvalues) against the bare factorisation and ARPACK calls.
+  std::cout << "\n20 lowest modes, harness / bare CHOLMOD + ArpackSolver (assembly excluded):\n";
+  const auto lowest_case = [&](const std::string& label, auto domain, const unsigned int p,
+                               const std::vector<unsigned int>& sizes) {
+    std::vector<double> dofs, times;
+    for (const unsigned int cells : sizes)
+    {
+      FiniteElementSettings settings;
+      settings.degree = p;
+      settings.resolution = cells;
+      using Model = FiniteElementModel<decltype(domain)::dimension>;
+      const auto problem = Model(domain, settings).eigenproblem();
+      const double k1 = domain.exact_spectrum().wavenumber(1), shift = -0.5 * k1 * k1;
+      const double harness = seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1);
+      const double bare = bare_arpack_seconds(problem, shift, 20);
+      dofs.push_back(problem.size());
+      times.push_back(harness);
+      table.new_row()
+          .add("arpack lowest 20")
+          .add(label)
+          .add(problem.size())
+          .add(harness)
+          .add(bare)
+          .add(harness / bare);
+      std::cout << "  " << std::setw(16) << std::left << label << std::right
+                << " DoFs=" << problem.size() << ": " << harness << " s, bare " << bare
+                << " s, ratio " << harness / bare << "\n";
+    }
+    if (dofs.size() > 1)
+    {
+      const double exponent = fitted_exponent(dofs, times);
+      table.new_row()
+          .add("arpack exponent")
+          .add(label)
+          .add(0u)
+          .add(std::nan(""))
+          .add(std::nan(""))
+          .add(exponent);
+      std::cout << "  " << label << " exponent " << exponent << "\n";
+    }
+  };
+  lowest_case("2D FE_Q(1)", Domain<2>(), 1,
+              quick ? std::vector<unsigned int>{100} : std::vector<unsigned int>{250, 500, 1000});
+  lowest_case("3D FE_Q(2)", Domain<3>(), 2,
+              quick ? std::vector<unsigned int>{8} : std::vector<unsigned int>{12, 20, 29});
+
+  // 7. The highest eigenvalue (dt_crit) of 1e5 DoFs: the time, and whether it was pinned down.
+  std::cout << "\nhighest eigenvalue of 1e5 DoFs (assembly excluded):\n";
+  const auto highest_case = [&](const std::string& label, const auto& problem) {
+    HighestEigenvalue highest;
+    const double t = seconds([&] { highest = highest_eigenvalue(problem); }, 1);
+    const double relative = highest.error_bound / std::abs(highest.value);
+    table.new_row()
+        .add("highest eigenvalue")
+        .add(label)
+        .add(problem.size())
+        .add(t)
+        .add(relative)
+        .add(highest.converged ? 1.0 : 0.0);
+    std::cout << "  " << std::setw(24) << std::left << label << std::right << " " << t
+              << " s, relative error bound " << relative
+              << (highest.converged ? "" : " (not pinned down to 1e-7: reported with its bound)")
+              << "\n";
+  };
+  const unsigned int target = quick ? 10000 : 100000;
+  for (unsigned int p = 1; p <= 4; ++p)
+    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+    {
+      FiniteElementSettings settings;
+      settings.degree = p;
+      settings.mass_matrix = mass;
+      settings.resolution = target / p;
+      highest_case("1D FE_Q(" + std::to_string(p) + ") " + mass_matrix_names().name(mass),
+                   FiniteElementModel<1>(bar, settings).eigenproblem());
+    }
+  for (unsigned int p = 1; p <= 2; ++p)
+    for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+    {
+      FiniteElementSettings settings;
+      settings.degree = p;
+      settings.mass_matrix = mass;
+      settings.resolution = static_cast<unsigned int>(std::sqrt(double(target))) / p;
+      highest_case("2D FE_Q(" + std::to_string(p) + ") " + mass_matrix_names().name(mass),
+                   FiniteElementModel<2>(Domain<2>(), settings).eigenproblem());
+    }
+
+  // 8. Start-up: whole sphfem processes against this program loading the same libraries and
+  // exiting at once.
+  {
+    char self[4096] = {};
+    const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
+    const std::string bench = length > 0 ? std::string(self, length) : argv[0];
+    const std::string sphfem = bench.substr(0, bench.rfind('/') + 1) + "sphfem";
+    char directory[] = "/tmp/sphfem-bench-XXXXXX";
+    if (mkdtemp(directory) != nullptr)
+    {
+      const std::string tiny = std::string(directory) + "/tiny.prm";
+      std::ofstream(tiny) << "set Output directory = " << directory << "/output\n"
+                          << "set Overwrite = true\nset Methods = fem\n"
+                          << "subsection Method fem\n  set Kind = fem\n"
+                          << "  set Number of elements = 10\nend\n";
+      const double floor = process_seconds(bench, {"--exit"});
+      std::cout << "\nstart-up, whole processes / loading the libraries (" << floor << " s):\n";
+      for (const auto& [label, arguments] :
+           std::vector<std::pair<std::string, std::vector<std::string>>>{
+               {"sphfem --version", {"--version"}}, {"a tiny run", {"-q", tiny}}})
+      {
+        const double t = process_seconds(sphfem, arguments);
+        table.new_row().add("start-up").add(label).add(0u).add(t).add(floor).add(t / floor);
+        std::cout << "  " << std::setw(16) << std::left << label << std::right << " " << t
+                  << " s, ratio " << t / floor << "\n";
+      }
+      std::filesystem::remove_all(directory);
+    }
   }
 
   std::ofstream(output) << table.str();

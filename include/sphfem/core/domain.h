@@ -44,6 +44,8 @@ template <int dim>
 class Domain
 {
 public:
+  static constexpr int dimension = dim;
+
   Shape shape = Shape::box;
   /// Box edge lengths L_i.
   std::array<double, dim> edge_lengths;
