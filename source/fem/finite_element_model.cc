@@ -111,55 +111,92 @@ double element_eigenvalue_bound(const dealii::FullMatrix<double>& K,
   return solver.eigenvalues().maxCoeff();
 }
 
-/// Element bounds by cell shape: on a uniform mesh every cell is a translate of every other,
-/// and the small eigenproblem is solved once.
-class ElementBoundCache
+/// What a cell contributes, by cell shape: on a uniform mesh every cell is a translate of
+/// every other, so that the element bound (a small eigenproblem) is solved once, and in 2D and
+/// 3D the cell matrices themselves are formed once. (A bar forms every cell's matrices, which
+/// keeps its results bitwise those it has always had; a curved cell is never reused, and of a
+/// perturbed mesh only the bounds are kept.)
+class CellCache
 {
 public:
-  template <typename Cell>
-  double bound(const Cell& cell,
-               const dealii::FullMatrix<double>& K,
-               const dealii::FullMatrix<double>& M,
-               const bool diagonal_mass,
-               const bool curved)
+  struct Entry
   {
-    if (curved)
-      return element_eigenvalue_bound(K, M, diagonal_mass);
+    dealii::FullMatrix<double> stiffness, mass;
+    double bound;
+  };
+
+  /// The cell's vertices relative to its first one, to 1e-12 of its diameter, and its size.
+  template <typename Cell>
+  static std::vector<long long> shape_of(const Cell& cell)
+  {
     std::vector<long long> key;
     const double scale = 1e12 / cell->diameter();
     for (unsigned int v = 1; v < cell->n_vertices(); ++v)
       for (unsigned int d = 0; d < Cell::AccessorType::dimension; ++d)
         key.push_back(std::llround((cell->vertex(v)[d] - cell->vertex(0)[d]) * scale));
     key.push_back(std::llround(std::log(cell->diameter()) * 1e12));
-    const auto found = known.find(key);
-    if (found != known.end())
-      return found->second;
-    return known[key] = element_eigenvalue_bound(K, M, diagonal_mass);
+    return key;
+  }
+
+  /// The entry of a cell of this shape, or null.
+  const Entry* find(const std::vector<long long>& shape) const
+  {
+    const auto found = known.find(shape);
+    return found == known.end() ? nullptr : &found->second;
+  }
+
+  const Entry& insert(const std::vector<long long>& shape, Entry entry)
+  {
+    return known[shape] = std::move(entry);
   }
 
 private:
-  std::map<std::vector<long long>, double> known;
+  std::map<std::vector<long long>, Entry> known;
 };
 
-/// Adds the cell matrices into matrices on the free DoFs, serial or distributed.
+/// The free DoFs of a cell in increasing number, with their places in the cell: matrices and
+/// sparsity patterns take a row's entries fastest in that order.
+struct SortedFreeDofs
+{
+  std::vector<dealii::types::global_dof_index> numbers;
+  std::vector<unsigned int> local;
+
+  void reinit(const std::vector<dealii::types::global_dof_index>& free)
+  {
+    local.clear();
+    for (unsigned int i = 0; i < free.size(); ++i)
+      if (free[i] != eliminated_dof)
+        local.push_back(i);
+    std::sort(local.begin(), local.end(),
+              [&](const unsigned int a, const unsigned int b) { return free[a] < free[b]; });
+    numbers.clear();
+    for (const unsigned int i : local)
+      numbers.push_back(free[i]);
+  }
+};
+
+/// Adds the cell matrices into matrices on the free DoFs, serial or distributed, a row at a
+/// time (each entry receives the same sum as entry by entry).
 template <typename Matrix>
 void add_cell_matrix(Matrix& matrix,
-                     const std::vector<dealii::types::global_dof_index>& free,
+                     const SortedFreeDofs& dofs,
                      const dealii::FullMatrix<double>& cell_matrix,
-                     const bool diagonal_only)
+                     const bool diagonal_only,
+                     std::vector<double>& row_values)
 {
-  for (unsigned int i = 0; i < free.size(); ++i)
+  const std::size_t n = dofs.numbers.size();
+  row_values.resize(n);
+  for (std::size_t a = 0; a < n; ++a)
   {
-    if (free[i] == eliminated_dof)
-      continue;
+    const unsigned int i = dofs.local[a];
     if (diagonal_only)
     {
-      matrix.add(free[i], free[i], cell_matrix(i, i));
+      matrix.add(dofs.numbers[a], dofs.numbers[a], cell_matrix(i, i));
       continue;
     }
-    for (unsigned int j = 0; j < free.size(); ++j)
-      if (free[j] != eliminated_dof)
-        matrix.add(free[i], free[j], cell_matrix(i, j));
+    for (std::size_t b = 0; b < n; ++b)
+      row_values[b] = cell_matrix(i, dofs.local[b]);
+    matrix.add(dofs.numbers[a], n, dofs.numbers.data(), row_values.data(), false, true);
   }
 }
 } // namespace
@@ -352,29 +389,93 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem() const
   dealii::FEValues<dim> mass_values(*fem.mapping, fem.fe, fem.mass_quadrature(),
                                     dealii::update_values | dealii::update_JxW_values);
   dealii::FullMatrix<double> cell_stiffness(dofs_per_cell), cell_mass(dofs_per_cell);
-  // The same sums, in the same order, as deal.II's MatrixCreator forms them.
+  // The same sums, in the same order, as deal.II's MatrixCreator forms them: every entry adds
+  // its quadrature points' terms in increasing q, starting from zero. The shape functions'
+  // gradients and values are copied into contiguous arrays first, the inner loops' data.
+  const unsigned int n_stiffness_points = stiffness_values.n_quadrature_points;
+  const unsigned int n_mass_points = mass_values.n_quadrature_points;
+  std::vector<double> gradients(n_stiffness_points * dofs_per_cell * dim),
+      values(n_mass_points * dofs_per_cell), stiffness_sums(dofs_per_cell * dofs_per_cell),
+      mass_sums(dofs_per_cell * dofs_per_cell);
   const auto cell_matrices = [&](const auto& cell) {
     stiffness_values.reinit(cell);
     mass_values.reinit(cell);
     const auto& stiffness_JxW = stiffness_values.get_JxW_values();
     const auto& mass_JxW = mass_values.get_JxW_values();
+    for (unsigned int q = 0; q < n_stiffness_points; ++q)
+      for (unsigned int i = 0; i < dofs_per_cell; ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          gradients[(q * dofs_per_cell + i) * dim + d] = stiffness_values.shape_grad(i, q)[d];
+    for (unsigned int q = 0; q < n_mass_points; ++q)
+      for (unsigned int i = 0; i < dofs_per_cell; ++i)
+        values[q * dofs_per_cell + i] = mass_values.shape_value(i, q);
+    std::fill(stiffness_sums.begin(), stiffness_sums.end(), 0.0);
+    std::fill(mass_sums.begin(), mass_sums.end(), 0.0);
+    for (unsigned int q = 0; q < n_stiffness_points; ++q)
+    {
+      const double* const point_gradients = &gradients[q * dofs_per_cell * dim];
+      for (unsigned int i = 0; i < dofs_per_cell; ++i)
+      {
+        const double* const grad_i = point_gradients + i * dim;
+        double* const row = &stiffness_sums[i * dofs_per_cell];
+        for (unsigned int j = i; j < dofs_per_cell; ++j)
+        {
+          const double* const grad_j = point_gradients + j * dim;
+          double product = grad_i[0] * grad_j[0];
+          for (unsigned int d = 1; d < dim; ++d)
+            product += grad_i[d] * grad_j[d];
+          row[j] += product * stiffness_JxW[q];
+        }
+      }
+    }
+    for (unsigned int q = 0; q < n_mass_points; ++q)
+    {
+      const double* const point_values = &values[q * dofs_per_cell];
+      for (unsigned int i = 0; i < dofs_per_cell; ++i)
+      {
+        double* const row = &mass_sums[i * dofs_per_cell];
+        for (unsigned int j = i; j < dofs_per_cell; ++j)
+          row[j] += point_values[i] * point_values[j] * mass_JxW[q];
+      }
+    }
     for (unsigned int i = 0; i < dofs_per_cell; ++i)
       for (unsigned int j = i; j < dofs_per_cell; ++j)
       {
-        double k = 0, m = 0;
-        for (unsigned int q = 0; q < stiffness_JxW.size(); ++q)
-          k += (stiffness_values.shape_grad(i, q) * stiffness_values.shape_grad(j, q)) *
-               stiffness_JxW[q];
-        for (unsigned int q = 0; q < mass_JxW.size(); ++q)
-          m += mass_values.shape_value(i, q) * mass_values.shape_value(j, q) * mass_JxW[q];
-        cell_stiffness(i, j) = cell_stiffness(j, i) = k;
-        cell_mass(i, j) = cell_mass(j, i) = m;
+        cell_stiffness(i, j) = cell_stiffness(j, i) = stiffness_sums[i * dofs_per_cell + j];
+        cell_mass(i, j) = cell_mass(j, i) = mass_sums[i * dofs_per_cell + j];
       }
   };
+  SortedFreeDofs sorted;
+  std::vector<double> row_values;
 
-  ElementBoundCache bounds;
+  CellCache cache;
   double element_bound = 0.0;
   const bool curved = fem.domain.shape == Shape::ball;
+  // A perturbed mesh has as many shapes as cells: only their bounds are kept.
+  const bool reuse_matrices = dim > 1 && !curved && fem.settings.node_perturbation == 0.0;
+  // The cell's stiffness and mass matrices and its element bound.
+  const auto contribution = [&](const auto& cell) -> const CellCache::Entry* {
+    if (curved)
+    {
+      cell_matrices(cell);
+      element_bound =
+          std::max(element_bound, element_eigenvalue_bound(cell_stiffness, cell_mass, diagonal));
+      return nullptr;
+    }
+    const auto shape = CellCache::shape_of(cell);
+    const CellCache::Entry* known = cache.find(shape);
+    if (known == nullptr)
+    {
+      cell_matrices(cell);
+      known = &cache.insert(shape, {reuse_matrices ? cell_stiffness : dealii::FullMatrix<double>(),
+                                    reuse_matrices ? cell_mass : dealii::FullMatrix<double>(),
+                                    element_eigenvalue_bound(cell_stiffness, cell_mass, diagonal)});
+    }
+    else if (!reuse_matrices)
+      cell_matrices(cell);
+    element_bound = std::max(element_bound, known->bound);
+    return reuse_matrices ? known : nullptr;
+  };
   // K and M for T = rho = 1 have the eigenvalues lambda = (omega / c)^2: the material enters
   // only through c.
   DiscreteProblem<dim> problem;
@@ -386,28 +487,32 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem() const
     for (const auto& cell : fem.dof_handler.active_cell_iterators())
     {
       free_numbers(cell);
-      for (const auto i : free)
-        if (i != eliminated_dof)
-          for (const auto j : free)
-            if (j != eliminated_dof)
-              dsp.add(i, j);
+      sorted.reinit(free);
+      for (const auto i : sorted.numbers)
+        dsp.add_entries(i, sorted.numbers.begin(), sorted.numbers.end(), true);
     }
     for (dealii::types::global_dof_index i = 0; i < elimination.n_free; ++i)
       diagonal_dsp.add(i, i);
-    problem.patterns = {std::make_shared<dealii::SparsityPattern>(),
-                        std::make_shared<dealii::SparsityPattern>()};
+    // K and a consistent M share one pattern.
+    problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
     problem.patterns[0]->copy_from(dsp);
-    problem.patterns[1]->copy_from(diagonal ? diagonal_dsp : dsp);
+    if (diagonal)
+    {
+      problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+      problem.patterns[1]->copy_from(diagonal_dsp);
+    }
+    else
+      problem.patterns.push_back(problem.patterns[0]);
     problem.A.reinit(*problem.patterns[0]);
     problem.B.reinit(*problem.patterns[1]);
     for (const auto& cell : fem.dof_handler.active_cell_iterators())
     {
       free_numbers(cell);
-      cell_matrices(cell);
-      add_cell_matrix(problem.A, free, cell_stiffness, false);
-      add_cell_matrix(problem.B, free, cell_mass, diagonal);
-      element_bound =
-          std::max(element_bound, bounds.bound(cell, cell_stiffness, cell_mass, diagonal, curved));
+      sorted.reinit(free);
+      const CellCache::Entry* const known = contribution(cell);
+      add_cell_matrix(problem.A, sorted, known ? known->stiffness : cell_stiffness, false,
+                      row_values);
+      add_cell_matrix(problem.B, sorted, known ? known->mass : cell_mass, diagonal, row_values);
     }
   }
   else
@@ -439,11 +544,11 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem() const
       if (cell->is_locally_owned())
       {
         free_numbers(cell);
-        cell_matrices(cell);
-        add_cell_matrix(matrices->A, free, cell_stiffness, false);
-        add_cell_matrix(matrices->B, free, cell_mass, diagonal);
-        element_bound = std::max(element_bound,
-                                 bounds.bound(cell, cell_stiffness, cell_mass, diagonal, curved));
+        sorted.reinit(free);
+        const CellCache::Entry* const known = contribution(cell);
+        add_cell_matrix(matrices->A, sorted, known ? known->stiffness : cell_stiffness, false,
+                        row_values);
+        add_cell_matrix(matrices->B, sorted, known ? known->mass : cell_mass, diagonal, row_values);
       }
     matrices->A.compress(dealii::VectorOperation::add);
     matrices->B.compress(dealii::VectorOperation::add);
