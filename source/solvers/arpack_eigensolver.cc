@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -27,6 +28,11 @@ namespace sphfem
 {
 namespace
 {
+/// The probe for missed copies of a repeated eigenvalue: Arnoldi vectors and the tolerance on
+/// its one Ritz value, enough from a scrambled start (at most 20 restarts).
+constexpr unsigned int probe_vectors = 12;
+constexpr double probe_tolerance = 1e-5;
+
 /// y = A x or y = B x (`mass`) for whole vectors, the matrices whole or distributed.
 dealii::Vector<double>
 apply(const MatrixPair& problem, const bool mass, const dealii::Vector<double>& x)
@@ -83,6 +89,19 @@ double start_component(const unsigned int i)
   return 1.0 + 0.1 * std::sin(1.3 * i);
 }
 
+/// A pseudo-random component in [-1, 1) of unknown i (splitmix64 of i), the same on every
+/// rank. The probe for missed copies starts from it: the smooth start above is nearly
+/// orthogonal to every mode that is odd about the middle of a box (the cube's (1, 1, 4)), so
+/// that a short iteration from it converges to a farther eigenvalue and misses the nearer one.
+double scrambled_component(const unsigned int i)
+{
+  std::uint64_t z = i + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return double(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
 /// P (A - shift B)^-1 with P = I - V (B V)^T, which maps the eigenvectors V found already
 /// (B-orthonormal) to zero and keeps every other eigenpair: a second run then finds copies of a
 /// repeated eigenvalue that the first one missed.
@@ -121,7 +140,8 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
                                                   const unsigned int n_wanted,
                                                   const unsigned int arnoldi_vectors,
                                                   dealii::SolverControl& control,
-                                                  std::vector<std::complex<double>>& values)
+                                                  std::vector<std::complex<double>>& values,
+                                                  const bool scrambled_start)
 {
   const unsigned int n = problem.size();
   dealii::ArpackSolver::AdditionalData data(
@@ -131,7 +151,7 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
   std::vector<dealii::Vector<double>> vectors(n_wanted + 1, dealii::Vector<double>(n));
   dealii::Vector<double> start(n);
   for (unsigned int i = 0; i < n; ++i)
-    start[i] = start_component(i);
+    start[i] = scrambled_start ? scrambled_component(i) : start_component(i);
   solver.set_initial_vector(start);
   if (problem.has_identity_mass())
     solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
@@ -197,7 +217,8 @@ std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
                                                     const unsigned int n_wanted,
                                                     const unsigned int arnoldi_vectors,
                                                     dealii::SolverControl& control,
-                                                    std::vector<std::complex<double>>& values)
+                                                    std::vector<std::complex<double>>& values,
+                                                    const bool scrambled_start)
 {
   using Vector = dealii::TrilinosWrappers::MPI::Vector;
   typename dealii::PArpackSolver<Vector>::AdditionalData data(
@@ -207,7 +228,7 @@ std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
   solver.set_shift(shift);
   Vector start(pair.owned, MPI_COMM_WORLD);
   for (const auto i : pair.owned)
-    start[i] = start_component(i);
+    start[i] = scrambled_start ? scrambled_component(i) : start_component(i);
   start.compress(dealii::VectorOperation::insert);
   solver.set_initial_vector(start);
   std::vector<Vector> distributed(n_wanted + 1, Vector(pair.owned, MPI_COMM_WORLD));
@@ -322,9 +343,10 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   // eigenvectors found (for symmetric problems, whose repeated eigenvalues a Lanczos
   // iteration from one start vector may not resolve).
   // `probe`: a cheap run that only tells whether the deflated operator has an eigenvalue
-  // nearer the shift than those found (a few Arnoldi vectors, a loose tolerance).
+  // nearer the shift than those found (a few Arnoldi vectors, a loose tolerance). Deflated
+  // runs start from a scrambled vector, which has a component along every mode.
   std::function<Eigenpairs(unsigned int, const Eigenpairs&, bool)> run;
-  const auto probe_control = [&]() { return dealii::SolverControl(20, 1e-8); };
+  const auto probe_control = [&]() { return dealii::SolverControl(20, probe_tolerance); };
   std::unique_ptr<ShiftedInverse> serial_inverse;
   std::unique_ptr<DistributedPair> pair;
   std::unique_ptr<dealii::TrilinosWrappers::SparseMatrix> shifted;
@@ -335,19 +357,20 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
       std::vector<std::complex<double>> values(wanted);
       auto solver_control = probe ? probe_control() : control(wanted);
-      const unsigned int vectors_used = probe ? std::min(n - 1, 16u) : arnoldi_vectors(wanted);
+      const unsigned int vectors_used =
+          probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
       std::vector<dealii::Vector<double>> vectors;
       if (found.values.empty())
         vectors = serial_arpack(problem, *serial_inverse, shift, wanted, vectors_used,
-                                solver_control, values);
+                                solver_control, values, !found.values.empty());
       else
       {
         std::vector<dealii::Vector<double>> basis, basis_times_mass;
         orthonormal_basis(problem, found, basis, basis_times_mass);
         const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(
             *serial_inverse, basis, basis_times_mass);
-        vectors =
-            serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control, values);
+        vectors = serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control,
+                                values, !found.values.empty());
       }
       return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
     };
@@ -369,11 +392,12 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
       std::vector<std::complex<double>> values(wanted);
       auto solver_control = probe ? probe_control() : control(wanted);
-      const unsigned int vectors_used = probe ? std::min(n - 1, 16u) : arnoldi_vectors(wanted);
+      const unsigned int vectors_used =
+          probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
       std::vector<dealii::Vector<double>> vectors;
       if (found.values.empty())
         vectors = parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted, vectors_used,
-                                  solver_control, values);
+                                  solver_control, values, !found.values.empty());
       else
       {
         std::vector<dealii::Vector<double>> basis, basis_times_mass;
@@ -387,7 +411,7 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
         const DeflatedInverse<DistributedInverse, dealii::TrilinosWrappers::MPI::Vector> deflated(
             *distributed_inverse, locked, locked_times_mass);
         vectors = parallel_arpack(problem, *pair, deflated, shift, wanted, vectors_used,
-                                  solver_control, values);
+                                  solver_control, values, !found.values.empty());
       }
       return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
     };
@@ -418,6 +442,10 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
       {
         // The probe did not converge in its few steps: take the full run's word.
       }
+      // A Ritz value of the shifted inverse lies below the eigenvalue it approximates, so the
+      // probe's distance is at least the true one: below the farthest found, a nearer
+      // eigenvalue was certainly missed. (A copy of the farthest eigenvalue itself is not
+      // missed: the n nearest are found either way.)
       if (!probe.values.empty() && !(distance(probe.values.front()) < farthest * (1 - 1e-9)))
         break;
       const Eigenpairs more = run(extra, found, false);
