@@ -42,11 +42,13 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -163,7 +165,7 @@ double matrix_creator_seconds(const Domain<dim>& domain, const FiniteElementSett
         dealii::MatrixCreator::create_laplace_matrix(dof_handler, quadrature, stiffness);
         dealii::MatrixCreator::create_mass_matrix(dof_handler, quadrature, mass);
       },
-      1);
+      3);
 }
 
 /// The bare calls behind the 20 lowest modes: CHOLMOD's Cholesky of A - shift B and deal.II's
@@ -220,6 +222,9 @@ double process_seconds(const std::string& program,
 {
   return seconds(
       [&] {
+        // What this process has buffered must not be written again by the child.
+        std::cout.flush();
+        std::fflush(nullptr);
         const pid_t pid = fork();
         if (pid == 0)
         {
@@ -227,7 +232,8 @@ double process_seconds(const std::string& program,
           for (const auto& argument : arguments)
             argv.push_back(const_cast<char*>(argument.c_str()));
           argv.push_back(nullptr);
-          if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+          const int null = open("/dev/null", O_WRONLY);
+          if (null < 0 || dup2(null, 1) < 0 || dup2(null, 2) < 0)
             _exit(97);
           execv(program.c_str(), argv.data());
           _exit(98);
@@ -241,6 +247,8 @@ double process_seconds(const std::string& program,
 
 int main(int argc, char** argv)
 {
+  // Each line as soon as it is measured, also into a pipe or a file.
+  std::cout << std::unitbuf;
   bool quick = false;
   std::string output = "benchmarks.csv";
   for (int k = 1; k < argc; ++k)
@@ -411,7 +419,8 @@ int main(int argc, char** argv)
     settings.resolution = cells;
     using Model = FiniteElementModel<decltype(domain)::dimension>;
     const Model model(domain, settings);
-    const double ours = seconds([&] { model.eigenproblem(); }, 1);
+    // The best of three each: the first call of a process pays for touching fresh memory.
+    const double ours = seconds([&] { model.eigenproblem(); }, 3);
     const double reference = matrix_creator_seconds(domain, settings);
     table.new_row()
         .add("assembly K and M")
@@ -427,9 +436,9 @@ int main(int argc, char** argv)
   assembly_case("2D FE_Q(1)", Domain<2>(), 1, quick ? 100 : 1000);
   assembly_case("3D FE_Q(2)", Domain<3>(), 2, quick ? 8 : 29);
 
-  // 6. The 20 lowest modes in 2D and 3D, the harness (arpack_eigenpairs: factorisation,
-  // ARPACK, the backward-error checks and the probe for missed copies of repeated
-  // eigenvalues) against the bare factorisation and ARPACK calls.
+  // 6. The 20 lowest modes in 2D and 3D: the bare factorisation and ARPACK calls, the harness
+  // (arpack_eigenpairs: factorisation, ARPACK, the backward-error checks) without and with its
+  // probe for missed copies of repeated eigenvalues, which the bare call does not make.
   std::cout << "\n20 lowest modes, harness / bare CHOLMOD + ArpackSolver (assembly excluded):\n";
   const auto lowest_case = [&](const std::string& label, auto domain, const unsigned int p,
                                const std::vector<unsigned int>& sizes) {
@@ -442,8 +451,19 @@ int main(int argc, char** argv)
       using Model = FiniteElementModel<decltype(domain)::dimension>;
       const auto problem = Model(domain, settings).eigenproblem();
       const double k1 = domain.exact_spectrum().wavenumber(1), shift = -0.5 * k1 * k1;
-      const double harness = seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1);
-      const double bare = bare_arpack_seconds(problem, shift, 20);
+      ArpackOptions without_probe;
+      without_probe.resolve_multiplicities = false;
+      // Interleaved, and the best of two where a run takes seconds, so that none of them pays
+      // alone for the first touch of its memory or a slow moment of the machine.
+      double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
+      for (unsigned int round = 0; round < (bare_arpack_seconds(problem, shift, 20) < 10 ? 2 : 1);
+           ++round)
+      {
+        bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
+        layer = std::min(layer,
+                         seconds([&] { arpack_eigenpairs(problem, 20, shift, without_probe); }, 1));
+        harness = std::min(harness, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
+      }
       dofs.push_back(problem.size());
       times.push_back(harness);
       table.new_row()
@@ -453,9 +473,17 @@ int main(int argc, char** argv)
           .add(harness)
           .add(bare)
           .add(harness / bare);
+      table.new_row()
+          .add("arpack lowest 20 without probe")
+          .add(label)
+          .add(problem.size())
+          .add(layer)
+          .add(bare)
+          .add(layer / bare);
       std::cout << "  " << std::setw(16) << std::left << label << std::right
-                << " DoFs=" << problem.size() << ": " << harness << " s, bare " << bare
-                << " s, ratio " << harness / bare << "\n";
+                << " DoFs=" << problem.size() << ": bare " << bare << " s; harness " << harness
+                << " s, ratio " << harness / bare << "; without the probe for missed copies "
+                << layer << " s, ratio " << layer / bare << "\n";
     }
     if (dofs.size() > 1)
     {
