@@ -80,15 +80,32 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
 
   std::ostringstream script;
   script << "# Written by sphfem; restyle freely, then run: gnuplot " << name << ".gp\n"
-         << "set datafile separator comma\n"
-         << "set grid\n";
+         << "set datafile separator comma\n";
   if (dim > 1)
+  {
+    // The frame half a spacing outside the points, so that the markers of the boundary
+    // points lie inside it.
+    double low[2] = {0.0, 0.0}, high[2] = {0.0, 0.0};
+    for (unsigned int d = 0; d < 2; ++d)
+      if (!drawn.empty())
+      {
+        low[d] = high[d] = points[drawn[0]][d];
+        for (const unsigned int i : drawn)
+        {
+          low[d] = std::min(low[d], points[i][d]);
+          high[d] = std::max(high[d], points[i][d]);
+        }
+      }
+    const double margin = 0.5 * std::max(high[0] - low[0], high[1] - low[1]) /
+                          std::max(1.0, std::sqrt(double(drawn.size())) - 1.0);
     script << "set size ratio -1\n"
+           << "set xrange [" << low[0] - margin << ":" << high[0] + margin << "]\n"
+           << "set yrange [" << low[1] - margin << ":" << high[1] + margin << "]\n"
            << "set palette defined (-1 \"#2166ac\", 0 \"#f7f7f7\", 1 \"#b2182b\")\n"
-           << "set cbrange [-1:1]\nunset colorbox\nunset key\n"
-           << "set format x \"\"\nset format y \"\"\n";
+           << "set cbrange [-1:1]\nunset colorbox\nunset key\nunset tics\n";
+  }
   else
-    script << "unset key\nset yrange [-1.1:1.1]\n";
+    script << "set grid\nunset key\nset yrange [-1.1:1.1]\n";
   const auto draw = [&](std::ostream& out, const std::string& terminal) {
     out << "\n"
         << terminal << "\nset output '" << name
@@ -97,7 +114,8 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
         << "\" noenhanced\n";
     for (const Field& field : fields)
     {
-      out << "set title \"" << field.name << "\" noenhanced\n";
+      out << "set title \"" << (field.caption.empty() ? field.name : field.caption)
+          << "\" noenhanced\n";
       if (dim == 1)
         out << "plot '" << name << ".csv' using \"x\":\"" << field.name
             << "\" with lines linewidth 2\n";

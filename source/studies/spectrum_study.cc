@@ -293,7 +293,10 @@ private:
           largest = value.real();
       std::ostringstream name;
       name << "mode_" << mode.n;
-      Field field{name.str(), {}};
+      std::ostringstream caption;
+      caption << "mode " << mode.n << ", omega_h / omega = " << std::fixed << std::setprecision(4)
+              << mode.omega_ratio;
+      Field field{name.str(), {}, caption.str()};
       for (const auto& value : vector)
         field.values.push_back(largest != 0.0 ? value.real() / largest : 0.0);
       fields.push_back(std::move(field));

@@ -10,6 +10,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <iomanip>
 #include <sstream>
 
 namespace sphfem
@@ -104,6 +105,10 @@ public:
           if (largest > 0.0)
             for (double& value : field.values)
               value /= largest;
+          std::ostringstream caption;
+          caption << (field.name == "u" ? "u_h" : "u_h - u") << " / " << std::setprecision(3)
+                  << largest;
+          field.caption = caption.str();
           field.name += "_scaled";
         }
         for (const auto& file :

@@ -12,6 +12,8 @@ struct Field
 {
   std::string name;
   std::vector<double> values;
+  /// The title of its panel in a picture, if other than the name.
+  std::string caption = {};
 };
 
 /// Writes fields given at the unknowns of a discrete problem as VTU for ParaView: what the
