@@ -100,8 +100,11 @@ public:
           if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
             ++within;
         record.within.push_back(within);
-        record.at_least.push_back(spectrum.n_modes() < spectrum.total_modes &&
-                                  within == spectrum.n_modes());
+        // Every mode compared was within 1%: the lowest ones of a partial spectrum, or all the
+        // reference values of a domain without a closed form (the L-shape's five).
+        record.at_least.push_back(
+            (spectrum.n_modes() < spectrum.total_modes && within == spectrum.n_modes()) ||
+            within >= exact.n_known_modes());
         for (unsigned int m = 1; m <= n_modes; ++m)
         {
           double ratio = std::numeric_limits<double>::quiet_NaN();
@@ -180,7 +183,7 @@ private:
            "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
            "which every mode is within 1% of exact, over the mean spacing (V / N)^(1/d) of the N "
            "unknowns, at the finest resolution: what a method needs to resolve a wave to 1% (<= "
-           "where every mode computed was within 1%: in 2D and 3D above 400 unknowns only the "
+           "where every mode compared was within 1%: in 2D and 3D above 400 unknowns only the "
            "lowest max(3 Modes + 30, 100) are). "
            "Data: [frequency-convergence.csv](frequency-convergence.csv), "
            "[frequency-accuracy.csv](frequency-accuracy.csv).\n\n"

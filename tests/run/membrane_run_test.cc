@@ -1,5 +1,6 @@
 #include "run_helpers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <set>
@@ -111,8 +112,11 @@ TEST_F(MembraneRun, LShapeFirstEigenvalueConvergesAtFourThirdsTheThirdAtTwiceThe
   const Csv spectrum = read_csv(output / "spectrum.csv");
   for (const std::size_t row : rows_of(spectrum, "q1"))
     EXPECT_EQ(std::isnan(spectrum.number(row, "omega_ratio")), spectrum.number(row, "n") > 5);
-  EXPECT_NE(read_text(output / "summary.md").find("No closed form is known for this domain"),
-            std::string::npos);
+  const std::string summary = read_text(output / "summary.md");
+  EXPECT_NE(summary.find("No closed form is known for this domain"), std::string::npos);
+  // Every one of the five reference modes is within 1% on the finest meshes, so the unknowns
+  // per wavelength a method needs is only bounded from above.
+  EXPECT_NE(summary.find("| <= "), std::string::npos);
 }
 
 TEST_F(MembraneRun, DiscMatchesTheBesselZeros)
@@ -175,6 +179,40 @@ TEST_F(MembraneRun, ConfigurationNotInMethodsIsIgnoredWithANotice)
   EXPECT_NE(read_text(work / "results/summary.md").find("configuration 'q2' is not in Methods"),
             std::string::npos);
   EXPECT_EQ(read_csv(work / "results/spectrum.csv").rows.size(), 9u);
+}
+
+TEST_F(MembraneRun, StaticSolutionsAndTheirErrorsAreWrittenForParaViewAndAsPictures)
+{
+  write_text(work / "solutions.prm",
+             "set Dimension = 2\nset Output directory = results\nset Study = static\n"
+             "set Methods = q2\nsubsection Study static\n  set Write solutions = true\nend\n"
+             "subsection Method q2\n  set Kind = fem\n  set Degree = 2\n"
+             "  set Number of elements = 6\nend\n");
+  const RunResult result = sphfem("-q solutions.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string vtu = read_text(work / "results/static-q2.vtu");
+  EXPECT_NE(vtu.find("Name=\"u\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"error\""), std::string::npos);
+  if (gnuplot_installed())
+    EXPECT_TRUE(fs::exists(work / "results/static-q2.png"));
+  // The pictures' data: u_h and u_h - u at the 13 x 13 nodes, each scaled to a largest
+  // magnitude of 1. The default problem is u = sin(pi x) sin(pi y), whose largest value 1 is
+  // at the centre node, so u_h / max |u_h| is u to within the nodal error; the error vanishes
+  // on the boundary, where u_h interpolates the Dirichlet data.
+  const Csv nodes = read_csv(work / "results/static-q2.csv");
+  ASSERT_EQ(nodes.rows.size(), 169u);
+  const double max_error = read_csv(work / "results/static.csv").number(0, "error_max");
+  double largest_error = 0.0;
+  for (std::size_t row = 0; row < nodes.rows.size(); ++row)
+  {
+    const double x = nodes.number(row, "x"), y = nodes.number(row, "y");
+    EXPECT_NEAR(nodes.number(row, "u_scaled"), std::sin(pi * x) * std::sin(pi * y),
+                2.0 * max_error);
+    largest_error = std::max(largest_error, std::abs(nodes.number(row, "error_scaled")));
+    if (x == 0.0 || y == 0.0 || x == 1.0 || y == 1.0)
+      EXPECT_EQ(nodes.number(row, "error_scaled"), 0.0) << x << ", " << y;
+  }
+  EXPECT_DOUBLE_EQ(largest_error, 1.0);
 }
 
 TEST_F(MembraneRun, PrintedParametersOfEveryDimensionRunAsTheyAre)
