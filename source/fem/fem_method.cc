@@ -18,15 +18,13 @@ public:
   {
     declare_entry(prm, "Degree", "1", dealii::Patterns::Integer(1, 8),
                   "Polynomial degree p of FE_Q(p) (nodes at the Gauss-Lobatto points).");
-    // In 1D spectral-element lumping gives the matrices of `lumped` (K is exact either way),
-    // so the bar offers the two that differ.
     declare_entry(
-        prm, "Mass matrix", "consistent",
-        dim == 1 ? dealii::Patterns::Selection("consistent|lumped") : mass_matrix_names().pattern(),
+        prm, "Mass matrix", "consistent", mass_matrix_names().pattern(),
         dim == 1 ? "consistent: exact Gauss quadrature (frequencies above exact); lumped: "
                    "Gauss-Lobatto quadrature at the nodes, a diagonal mass matrix (frequencies "
-                   "below exact). (The spectral-element choice of 2D and 3D, Gauss-Lobatto "
-                   "quadrature for the stiffness too, gives the lumped matrices in 1D.)"
+                   "below exact); spectral-element: Gauss-Lobatto quadrature for the stiffness "
+                   "too, which in 1D integrates it exactly, so that it gives the lumped "
+                   "matrices (the choices differ in 2D and 3D)."
                  : "consistent: Gauss quadrature for stiffness and mass (frequencies above "
                    "exact); lumped: Gauss-Lobatto quadrature at the nodes for the mass only, a "
                    "diagonal mass matrix, stiffness by Gauss (the usual engineering lumping); "

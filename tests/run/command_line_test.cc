@@ -60,7 +60,8 @@ TEST_F(CommandLine, PrintedParametersDocumentEveryEntryAndRunAsTheyAre)
   // Documentation, defaults and allowed values are there too.
   EXPECT_NE(printed.out.find("# Polynomial degree p of FE_Q(p)"), std::string::npos);
   EXPECT_NE(printed.out.find("# Allowed: An integer n such that 1 <= n <= 8."), std::string::npos);
-  EXPECT_NE(printed.out.find("# Allowed: Any one of consistent, lumped."), std::string::npos);
+  EXPECT_NE(printed.out.find("# Allowed: Any one of consistent, lumped, spectral-element."),
+            std::string::npos);
 
   // The listing is itself a parameter file.
   write_text(work / "template.prm", printed.out);

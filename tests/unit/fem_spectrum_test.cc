@@ -145,6 +145,23 @@ TEST(FemSpectrum, LowModeConvergesAtRateTwoPFromTheRightSide)
     }
 }
 
+TEST(FemSpectrum, SpectralElementQuadratureGivesTheLumpedSpectrumInOneDimension)
+{
+  // Gauss-Lobatto quadrature with p + 1 points integrates the 1D stiffness (degree 2p - 2)
+  // exactly, so the stiffness of `spectral-element` is that of `lumped` (formulas section 8).
+  for (unsigned int p = 1; p <= 8; ++p)
+  {
+    const auto lumped = fem_spectrum(fixed_fixed, fe_settings(p, MassMatrix::lumped, 12));
+    const auto spectral =
+        fem_spectrum(fixed_fixed, fe_settings(p, MassMatrix::spectral_element, 12));
+    ASSERT_EQ(spectral.n_modes(), lumped.n_modes());
+    for (unsigned int k = 0; k < lumped.n_modes(); ++k)
+      EXPECT_NEAR(spectral.modes[k].lambda.real(), lumped.modes[k].lambda.real(),
+                  1e-11 * lumped.modes[k].lambda.real())
+          << "p = " << p << ", mode " << k + 1;
+  }
+}
+
 TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers)
 {
   // A free end is a mirror: the bar is half of a longer fixed-fixed bar, so the p = 1 closed
