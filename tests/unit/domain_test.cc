@@ -46,7 +46,7 @@ TEST(Bar, FixedFixedWavenumbersAreMultiplesOfPiOverLength)
 TEST(Bar, OneFreeEndGivesOddMultiplesOfHalfPiOverLength)
 {
   for (const auto& [left, right] : {std::pair{BoundaryCondition::fixed, BoundaryCondition::free},
-                                   std::pair{BoundaryCondition::free, BoundaryCondition::fixed}})
+                                    std::pair{BoundaryCondition::free, BoundaryCondition::fixed}})
   {
     const Domain<1> bar = bar_with(left, right);
     for (unsigned int n = 1; n < 6; ++n)

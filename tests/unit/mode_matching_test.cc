@@ -27,9 +27,9 @@ TEST(ModeMatching, ExactShapesHaveTheBoundaryConditions)
   Domain<1> bar;
   bar.edge_lengths[0] = 2.0;
   for (const auto& [left, right] : {std::pair{BoundaryCondition::fixed, BoundaryCondition::fixed},
-                                   std::pair{BoundaryCondition::fixed, BoundaryCondition::free},
-                                   std::pair{BoundaryCondition::free, BoundaryCondition::fixed},
-                                   std::pair{BoundaryCondition::free, BoundaryCondition::free}})
+                                    std::pair{BoundaryCondition::fixed, BoundaryCondition::free},
+                                    std::pair{BoundaryCondition::free, BoundaryCondition::fixed},
+                                    std::pair{BoundaryCondition::free, BoundaryCondition::free}})
   {
     bar.conditions[0] = left;
     bar.conditions[1] = right;
