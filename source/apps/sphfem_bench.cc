@@ -24,6 +24,7 @@
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/sph/particle_method.h>
+#include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>

@@ -1,5 +1,4 @@
 #include <sphfem/core/method.h>
-#include <sphfem/solvers/sparse_direct_solver.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
@@ -14,16 +13,6 @@ void Method<dim>::parse_parameters(dealii::ParameterHandler&)
 template <int dim>
 void Method<dim>::check(const Domain<dim>&) const
 {
-}
-
-template <int dim>
-StaticSolution<dim> solve_static(const Method<dim>& method,
-                                 const Domain<dim>& domain,
-                                 const StaticProblem<dim>& problem,
-                                 const unsigned int n)
-{
-  const StaticSystem<dim> system = method.static_system(domain, problem, n);
-  return system.evaluate(solve_sparse_direct(system.system, system.rhs));
 }
 
 template <int dim>
@@ -44,8 +33,6 @@ std::unique_ptr<Method<dim>> create_method(const std::string& kind,
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template class Method<dim>;                                                                      \
-  template StaticSolution<dim> solve_static(const Method<dim>&, const Domain<dim>&,                \
-                                            const StaticProblem<dim>&, unsigned int);              \
   template std::unique_ptr<Method<dim>> create_method(const std::string&,                          \
                                                       const std::map<std::string, std::string>&);
 SPHFEM_INSTANTIATE(1)

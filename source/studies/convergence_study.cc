@@ -7,6 +7,7 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
 #include <sphfem/studies/convergence_tools.h>
+#include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/convergence_table.h>
 #include <deal.II/base/parameter_handler.h>

@@ -6,6 +6,7 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/studies/mode_shape_output.h>
+#include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>

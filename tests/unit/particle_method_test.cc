@@ -3,6 +3,7 @@
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
 #include <sphfem/sph/particle_method.h>
+#include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/parameter_handler.h>
 

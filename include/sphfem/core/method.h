@@ -102,13 +102,6 @@ extern template class Registry<Method<1>>;
 extern template class Registry<Method<2>>;
 extern template class Registry<Method<3>>;
 
-/// The static problem solved by `method` through the solver layer (a sparse direct solve).
-template <int dim>
-StaticSolution<dim> solve_static(const Method<dim>& method,
-                                 const Domain<dim>& domain,
-                                 const StaticProblem<dim>& problem,
-                                 unsigned int n);
-
 /// A method of the registered `kind` with its defaults and `entries` set, as its subsection of
 /// a parameter file would configure it (for programs and tests that build methods directly).
 template <int dim>
