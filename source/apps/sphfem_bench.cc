@@ -543,6 +543,15 @@ int main(int argc, char** argv)
       highest_case("2D FE_Q(" + std::to_string(p) + ") " + mass_matrix_names().name(mass),
                    FiniteElementModel<2>(Domain<2>(), settings).eigenproblem());
     }
+  for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+  {
+    FiniteElementSettings settings;
+    settings.degree = 2;
+    settings.mass_matrix = mass;
+    settings.resolution = static_cast<unsigned int>(std::cbrt(double(target))) / 2;
+    highest_case("3D FE_Q(2) " + mass_matrix_names().name(mass),
+                 FiniteElementModel<3>(Domain<3>(), settings).eigenproblem());
+  }
 
   // 8. Start-up: whole sphfem processes against this program loading the same libraries and
   // exiting at once.

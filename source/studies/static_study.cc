@@ -107,8 +107,8 @@ public:
             for (double& value : field.values)
               value /= largest;
           std::ostringstream caption;
-          caption << (field.name == "u" ? "u_h" : "u_h - u") << " / " << std::setprecision(3)
-                  << largest;
+          caption << (field.name == "u" ? "u_h" : "u_h - u") << " (largest magnitude "
+                  << std::setprecision(3) << largest << ")";
           field.caption = caption.str();
           field.name += "_scaled";
         }
