@@ -342,11 +342,13 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   // One factorisation of A - shift B serves every run: the first, and those deflated by the
   // eigenvectors found (for symmetric problems, whose repeated eigenvalues a Lanczos
   // iteration from one start vector may not resolve).
-  // `probe`: a cheap run that only tells whether the deflated operator has an eigenvalue
-  // nearer the shift than those found (a few Arnoldi vectors, a loose tolerance). Deflated
-  // runs start from a scrambled vector, which has a component along every mode.
-  std::function<Eigenpairs(unsigned int, const Eigenpairs&, bool)> run;
-  const auto probe_control = [&]() { return dealii::SolverControl(20, probe_tolerance); };
+  // `solve`: ARPACK on the factorisation, deflated by `basis` (B-orthonormal, with B times it)
+  // unless that is empty; a deflated run starts from the scrambled vector, which has a
+  // component along every mode.
+  using Basis = std::vector<dealii::Vector<double>>;
+  std::function<Basis(unsigned int, unsigned int, dealii::SolverControl&,
+                      std::vector<std::complex<double>>&, const Basis&, const Basis&)>
+      solve;
   std::unique_ptr<ShiftedInverse> serial_inverse;
   std::unique_ptr<DistributedPair> pair;
   std::unique_ptr<dealii::TrilinosWrappers::SparseMatrix> shifted;
@@ -354,25 +356,16 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   if (parallel::n_ranks() == 1)
   {
     serial_inverse = std::make_unique<ShiftedInverse>(problem, shift);
-    run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
-      std::vector<std::complex<double>> values(wanted);
-      auto solver_control = probe ? probe_control() : control(wanted);
-      const unsigned int vectors_used =
-          probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
-      std::vector<dealii::Vector<double>> vectors;
-      if (found.values.empty())
-        vectors = serial_arpack(problem, *serial_inverse, shift, wanted, vectors_used,
-                                solver_control, values, !found.values.empty());
-      else
-      {
-        std::vector<dealii::Vector<double>> basis, basis_times_mass;
-        orthonormal_basis(problem, found, basis, basis_times_mass);
-        const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(
-            *serial_inverse, basis, basis_times_mass);
-        vectors = serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control,
-                                values, !found.values.empty());
-      }
-      return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
+    solve = [&](const unsigned int wanted, const unsigned int vectors_used,
+                dealii::SolverControl& solver_control, std::vector<std::complex<double>>& values,
+                const Basis& basis, const Basis& basis_times_mass) {
+      if (basis.empty())
+        return serial_arpack(problem, *serial_inverse, shift, wanted, vectors_used, solver_control,
+                             values, false);
+      const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(*serial_inverse, basis,
+                                                                             basis_times_mass);
+      return serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control, values,
+                           true);
     };
   }
   else
@@ -389,33 +382,40 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     else
       shifted->add(-shift, *pair->b);
     distributed_inverse = std::make_unique<DistributedInverse>(*shifted);
-    run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
-      std::vector<std::complex<double>> values(wanted);
-      auto solver_control = probe ? probe_control() : control(wanted);
-      const unsigned int vectors_used =
-          probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
-      std::vector<dealii::Vector<double>> vectors;
-      if (found.values.empty())
-        vectors = parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted, vectors_used,
-                                  solver_control, values, !found.values.empty());
-      else
+    solve = [&](const unsigned int wanted, const unsigned int vectors_used,
+                dealii::SolverControl& solver_control, std::vector<std::complex<double>>& values,
+                const Basis& basis, const Basis& basis_times_mass) {
+      if (basis.empty())
+        return parallel_arpack(problem, *pair, *distributed_inverse, shift, wanted, vectors_used,
+                               solver_control, values, false);
+      std::vector<dealii::TrilinosWrappers::MPI::Vector> locked, locked_times_mass;
+      for (std::size_t k = 0; k < basis.size(); ++k)
       {
-        std::vector<dealii::Vector<double>> basis, basis_times_mass;
-        orthonormal_basis(problem, found, basis, basis_times_mass);
-        std::vector<dealii::TrilinosWrappers::MPI::Vector> locked, locked_times_mass;
-        for (std::size_t k = 0; k < basis.size(); ++k)
-        {
-          locked.push_back(distribute(basis[k], pair->owned));
-          locked_times_mass.push_back(distribute(basis_times_mass[k], pair->owned));
-        }
-        const DeflatedInverse<DistributedInverse, dealii::TrilinosWrappers::MPI::Vector> deflated(
-            *distributed_inverse, locked, locked_times_mass);
-        vectors = parallel_arpack(problem, *pair, deflated, shift, wanted, vectors_used,
-                                  solver_control, values, !found.values.empty());
+        locked.push_back(distribute(basis[k], pair->owned));
+        locked_times_mass.push_back(distribute(basis_times_mass[k], pair->owned));
       }
-      return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
+      const DeflatedInverse<DistributedInverse, dealii::TrilinosWrappers::MPI::Vector> deflated(
+          *distributed_inverse, locked, locked_times_mass);
+      return parallel_arpack(problem, *pair, deflated, shift, wanted, vectors_used, solver_control,
+                             values, true);
     };
   }
+
+  // `probe`: a cheap run that only tells whether the deflated operator has an eigenvalue
+  // nearer the shift than those found (a few Arnoldi vectors, a loose tolerance).
+  const auto run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
+    std::vector<std::complex<double>> values(wanted);
+    dealii::SolverControl solver_control =
+        probe ? dealii::SolverControl(20, probe_tolerance) : control(wanted);
+    const unsigned int vectors_used =
+        probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
+    Basis basis, basis_times_mass;
+    if (!found.values.empty())
+      orthonormal_basis(problem, found, basis, basis_times_mass);
+    const Basis vectors =
+        solve(wanted, vectors_used, solver_control, values, basis, basis_times_mass);
+    return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
+  };
 
   Eigenpairs found = run(n_wanted, {}, false);
   const auto distance = [shift](const std::complex<double> lambda) {
