@@ -457,8 +457,7 @@ int main(int argc, char** argv)
       // Interleaved, and the best of two where a run takes seconds, so that none of them pays
       // alone for the first touch of its memory or a slow moment of the machine.
       double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
-      for (unsigned int round = 0; round < (bare_arpack_seconds(problem, shift, 20) < 10 ? 2 : 1);
-           ++round)
+      for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
       {
         bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
         layer = std::min(layer,
