@@ -283,15 +283,16 @@ int main(int argc, char** argv)
     if (name == "fem")
       continue;
     const auto method = create_method<1>(name);
-    const auto& particles_method = dynamic_cast<const ParticleMethod&>(*method);
+    const auto& particles_method = dynamic_cast<const ParticleMethod<1>&>(*method);
     std::vector<double> times;
     std::cout << "  " << std::setw(16) << std::left << name << std::right;
     for (const double n : assembly_sizes)
     {
-      const ParticleSet particles = particles_method.particle_settings().make_particles(length, n);
+      const ParticleSet<1> particles =
+          particles_method.particle_settings().make_particles<1>({length}, n);
       // Best of two at least: the first touch of fresh memory at N = 1e6 costs as much again.
       const double t =
-          seconds([&] { particles_method.operators(particles, length); }, n >= 1e6 ? 2 : 3);
+          seconds([&] { particles_method.operators(particles, bar); }, n >= 1e6 ? 2 : 3);
       times.push_back(t);
       table.new_row()
           .add("assembly")

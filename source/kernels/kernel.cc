@@ -2,38 +2,62 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
 
 namespace sphfem
 {
+double Kernel::volume_scale(const double h) const
+{
+  return dimension == 1 ? h : dimension == 2 ? h * h : h * h * h;
+}
+
 double Kernel::value(const double r, const double h) const
 {
   const double q = r / h;
-  return q < support_factor() ? normalisation() / h * shape(q) : 0.0;
+  return q < support_factor() ? normalisation() / volume_scale(h) * shape(q) : 0.0;
 }
 
 double Kernel::first_derivative(const double r, const double h) const
 {
   const double q = r / h;
-  return q < support_factor() ? normalisation() / (h * h) * shape_first_derivative(q) : 0.0;
+  return q < support_factor() ? normalisation() / (volume_scale(h) * h) * shape_first_derivative(q)
+                              : 0.0;
 }
 
 double Kernel::second_derivative(const double r, const double h) const
 {
   const double q = r / h;
-  return q < support_factor() ? normalisation() / (h * h * h) * shape_second_derivative(q) : 0.0;
+  return q < support_factor()
+             ? normalisation() / (volume_scale(h) * h * h) * shape_second_derivative(q)
+             : 0.0;
 }
 
 namespace
 {
+const double pi = std::acos(-1.0);
+
+/// sigma_1, sigma_2 or sigma_3.
+double by_dimension(const unsigned int dimension,
+                    const double sigma_1,
+                    const double sigma_2,
+                    const double sigma_3)
+{
+  return dimension == 1 ? sigma_1 : dimension == 2 ? sigma_2 : sigma_3;
+}
+
 /// Monaghan's cubic B-spline, support 2h.
 class CubicSplineKernel : public Kernel
 {
 public:
+  using Kernel::Kernel;
   double support_factor() const override { return 2.0; }
-  double normalisation() const override { return 2.0 / 3.0; }
+  double normalisation() const override
+  {
+    return by_dimension(dimension, 2.0 / 3.0, 10.0 / (7.0 * pi), 1.0 / pi);
+  }
   std::string name() const override { return "cubic-spline"; }
 
 protected:
@@ -55,8 +79,12 @@ protected:
 class QuinticSplineKernel : public Kernel
 {
 public:
+  using Kernel::Kernel;
   double support_factor() const override { return 3.0; }
-  double normalisation() const override { return 1.0 / 120.0; }
+  double normalisation() const override
+  {
+    return by_dimension(dimension, 1.0 / 120.0, 7.0 / (478.0 * pi), 1.0 / (120.0 * pi));
+  }
   std::string name() const override { return "quintic-spline"; }
 
 protected:
@@ -78,12 +106,18 @@ private:
   }
 };
 
-/// Wendland's functions in their 1D forms, f(q) = (1 - q/2)^k P(q) on q < 2.
+/// Wendland's functions f(q) = (1 - q/2)^k P(q) on q < 2 (the 1D forms in 1D, the 2D/3D forms
+/// otherwise: a different k and P).
 class WendlandKernel : public Kernel
 {
 public:
-  WendlandKernel(std::string name, const unsigned int k, std::vector<double> p, const double sigma)
-    : kernel_name(std::move(name))
+  WendlandKernel(const unsigned int dimension,
+                 std::string name,
+                 const unsigned int k,
+                 std::vector<double> p,
+                 const double sigma)
+    : Kernel(dimension)
+    , kernel_name(std::move(name))
     , k(k)
     , p(std::move(p))
     , sigma(sigma)
@@ -135,8 +169,12 @@ private:
 class GaussianKernel : public Kernel
 {
 public:
+  using Kernel::Kernel;
   double support_factor() const override { return 3.0; }
-  double normalisation() const override { return 1.0 / std::sqrt(std::acos(-1.0)); }
+  double normalisation() const override
+  {
+    return by_dimension(dimension, 1.0 / std::sqrt(pi), 1.0 / pi, 1.0 / (pi * std::sqrt(pi)));
+  }
   std::string name() const override { return "gaussian"; }
 
 protected:
@@ -151,27 +189,43 @@ protected:
   }
 };
 
-const std::map<std::string, std::function<std::unique_ptr<Kernel>()>>& kernel_factories()
+using KernelFactory = std::function<std::unique_ptr<Kernel>(unsigned int dimension)>;
+
+/// The Wendland function of smoothness C^(2s): its 1D form in 1D, its 2D/3D form otherwise.
+KernelFactory wendland(const std::string& name,
+                       const std::pair<unsigned int, std::vector<double>>& form_1d,
+                       const double sigma_1d,
+                       const std::pair<unsigned int, std::vector<double>>& form_3d,
+                       const double sigma_2,
+                       const double sigma_3)
 {
-  static const std::map<std::string, std::function<std::unique_ptr<Kernel>()>> factories = {
-      {"cubic-spline", [] { return std::make_unique<CubicSplineKernel>(); }},
-      {"quintic-spline", [] { return std::make_unique<QuinticSplineKernel>(); }},
-      {"wendland-c2",
-       [] {
-         return std::make_unique<WendlandKernel>("wendland-c2", 3, std::vector<double>{1.0, 1.5},
-                                                 5.0 / 8.0);
-       }},
+  return [=](const unsigned int dimension) {
+    const auto& form = dimension == 1 ? form_1d : form_3d;
+    const double sigma = by_dimension(dimension, sigma_1d, sigma_2, sigma_3);
+    return std::make_unique<WendlandKernel>(dimension, name, form.first, form.second, sigma);
+  };
+}
+
+template <class KernelClass>
+KernelFactory plain()
+{
+  return [](const unsigned int dimension) { return std::make_unique<KernelClass>(dimension); };
+}
+
+const std::map<std::string, KernelFactory>& kernel_factories()
+{
+  static const std::map<std::string, KernelFactory> factories = {
+      {"cubic-spline", plain<CubicSplineKernel>()},
+      {"quintic-spline", plain<QuinticSplineKernel>()},
+      {"wendland-c2", wendland("wendland-c2", {3, {1.0, 1.5}}, 5.0 / 8.0, {4, {1.0, 2.0}},
+                               7.0 / (4.0 * pi), 21.0 / (16.0 * pi))},
       {"wendland-c4",
-       [] {
-         return std::make_unique<WendlandKernel>("wendland-c4", 5,
-                                                 std::vector<double>{1.0, 2.5, 2.0}, 3.0 / 4.0);
-       }},
+       wendland("wendland-c4", {5, {1.0, 2.5, 2.0}}, 3.0 / 4.0, {6, {1.0, 3.0, 35.0 / 12.0}},
+                9.0 / (4.0 * pi), 495.0 / (256.0 * pi))},
       {"wendland-c6",
-       [] {
-         return std::make_unique<WendlandKernel>(
-             "wendland-c6", 7, std::vector<double>{1.0, 3.5, 19.0 / 4.0, 21.0 / 8.0}, 55.0 / 64.0);
-       }},
-      {"gaussian", [] { return std::make_unique<GaussianKernel>(); }}};
+       wendland("wendland-c6", {7, {1.0, 3.5, 19.0 / 4.0, 21.0 / 8.0}}, 55.0 / 64.0,
+                {8, {1.0, 4.0, 25.0 / 4.0, 4.0}}, 39.0 / (14.0 * pi), 1365.0 / (512.0 * pi))},
+      {"gaussian", plain<GaussianKernel>()}};
   return factories;
 }
 } // namespace
@@ -182,11 +236,13 @@ std::string kernel_names()
   return "cubic-spline|quintic-spline|wendland-c2|wendland-c4|wendland-c6|gaussian";
 }
 
-std::unique_ptr<Kernel> create_kernel(const std::string& name)
+std::unique_ptr<Kernel> create_kernel(const std::string& name, const unsigned int dimension)
 {
   const auto factory = kernel_factories().find(name);
   AssertThrow(factory != kernel_factories().end(),
               dealii::ExcMessage("no kernel named '" + name + "'"));
-  return factory->second();
+  AssertThrow(dimension >= 1 && dimension <= 3,
+              dealii::ExcMessage("kernels exist in 1, 2 and 3 dimensions"));
+  return factory->second(dimension);
 }
 } // namespace sphfem

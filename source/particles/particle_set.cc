@@ -1,3 +1,4 @@
+#include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
 
 #include <deal.II/base/exceptions.h>
@@ -11,63 +12,140 @@ namespace sphfem
 namespace
 {
 /// Volumes from the midpoints between neighbours (a half cell at each end).
-std::vector<double> midpoint_volumes(const std::vector<double>& x)
+std::vector<double> midpoint_volumes(const std::vector<dealii::Point<1>>& x)
 {
   std::vector<double> volume(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
   {
-    const double left = i == 0 ? x[0] : 0.5 * (x[i - 1] + x[i]);
-    const double right = i + 1 == x.size() ? x.back() : 0.5 * (x[i] + x[i + 1]);
+    const double left = i == 0 ? x[0][0] : 0.5 * (x[i - 1][0] + x[i][0]);
+    const double right = i + 1 == x.size() ? x.back()[0] : 0.5 * (x[i][0] + x[i + 1][0]);
     volume[i] = right - left;
   }
   return volume;
 }
+
+/// The two end faces of a bar of n particles.
+std::vector<unsigned int> end_faces(const unsigned int n)
+{
+  std::vector<unsigned int> faces(n, 0);
+  faces.front() = 1u << 0;
+  faces.back() = 1u << 1;
+  return faces;
+}
 } // namespace
 
-double ParticleSet::local_spacing(const unsigned int i) const
+template <int dim>
+dealii::Tensor<1, dim> ParticleSet<dim>::outward_normal(const unsigned int i) const
 {
-  if (i == 0)
-    return position[1] - position[0];
-  if (i + 1 == size())
-    return position[i] - position[i - 1];
-  return 0.5 * (position[i + 1] - position[i - 1]);
+  dealii::Tensor<1, dim> normal;
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    if (faces[i] & (1u << face))
+      normal[face / 2] += face % 2 == 0 ? -1.0 : 1.0;
+  const double norm = normal.norm();
+  return norm > 0.0 ? normal / norm : normal;
 }
 
-ParticleSet
-ParticleSet::uniform(const unsigned int n, const double length, const bool half_end_volumes)
+template <int dim>
+double ParticleSet<dim>::local_spacing(const unsigned int i) const
+{
+  if constexpr (dim == 1)
+  {
+    if (i == 0)
+      return position[1][0] - position[0][0];
+    if (i + 1 == size())
+      return position[i][0] - position[i - 1][0];
+    return 0.5 * (position[i + 1][0] - position[i - 1][0]);
+  }
+  (void)i;
+  return *std::max_element(spacing.begin(), spacing.end());
+}
+
+template <int dim>
+ParticleSet<dim> ParticleSet<dim>::lattice(const std::array<double, dim>& edge_lengths,
+                                           const unsigned int n,
+                                           const bool half_boundary_volumes)
 {
   AssertThrow(n >= 2, dealii::ExcMessage("a particle set needs at least two particles"));
+  std::array<unsigned int, dim> count;
   ParticleSet particles;
-  const double dx = length / (n - 1);
-  for (unsigned int j = 0; j < n; ++j)
-    particles.position.push_back(j * dx);
-  particles.position.back() = length;
-  particles.volume.assign(n, dx);
-  if (half_end_volumes)
-    particles.volume.front() = particles.volume.back() = 0.5 * dx;
+  double cell_volume = 1.0;
+  unsigned int total = 1;
+  for (unsigned int k = 0; k < dim; ++k)
+  {
+    count[k] =
+        k == 0 ? n : std::max(2l, std::lround((n - 1) * edge_lengths[k] / edge_lengths[0]) + 1);
+    particles.spacing[k] = edge_lengths[k] / (count[k] - 1);
+    cell_volume *= particles.spacing[k];
+    total *= count[k];
+  }
+  for (unsigned int index = 0; index < total; ++index)
+  {
+    dealii::Point<dim> x;
+    unsigned int faces = 0, rest = index;
+    double volume = cell_volume;
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      const unsigned int i = rest % count[k];
+      rest /= count[k];
+      // The last particle sits on the face exactly.
+      x[k] = i + 1 == count[k] ? edge_lengths[k] : i * particles.spacing[k];
+      if (i == 0 || i + 1 == count[k])
+      {
+        faces |= 1u << (2 * k + (i == 0 ? 0 : 1));
+        if (half_boundary_volumes)
+          volume *= 0.5;
+      }
+    }
+    particles.position.push_back(x);
+    particles.volume.push_back(volume);
+    particles.faces.push_back(faces);
+  }
   return particles;
 }
 
-ParticleSet ParticleSet::perturbed(const unsigned int n,
-                                   const double length,
-                                   const double fraction,
-                                   const unsigned int seed)
+template <int dim>
+ParticleSet<dim> ParticleSet<dim>::perturbed(const std::array<double, dim>& edge_lengths,
+                                             const unsigned int n,
+                                             const double fraction,
+                                             const unsigned int seed)
 {
-  ParticleSet particles = uniform(n, length, false);
-  const double dx = length / (n - 1);
+  ParticleSet particles = lattice(edge_lengths, n, false);
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> shift(-fraction, fraction);
-  for (unsigned int j = 1; j + 1 < n; ++j)
-    particles.position[j] += shift(generator) * dx;
-  particles.volume = midpoint_volumes(particles.position);
+  for (unsigned int i = 0; i < particles.size(); ++i)
+    if (!particles.on_boundary(i))
+      for (unsigned int k = 0; k < dim; ++k)
+        particles.position[i][k] += shift(generator) * particles.spacing[k];
+  if constexpr (dim == 1)
+    particles.volume = midpoint_volumes(particles.position);
   return particles;
 }
 
-ParticleSet
-ParticleSet::graded(const unsigned int n, const double length, const double last_over_first)
+template <int dim>
+void ParticleSet<dim>::set_smoothing_lengths(const double ratio)
+{
+  smoothing_length.resize(size());
+  for (unsigned int i = 0; i < size(); ++i)
+    smoothing_length[i] = ratio * local_spacing(i);
+}
+
+namespace bar_particles
+{
+ParticleSet<1> uniform(const unsigned int n, const double length, const bool half_end_volumes)
+{
+  return ParticleSet<1>::lattice({length}, n, half_end_volumes);
+}
+
+ParticleSet<1>
+perturbed(const unsigned int n, const double length, const double fraction, const unsigned int seed)
+{
+  return ParticleSet<1>::perturbed({length}, n, fraction, seed);
+}
+
+ParticleSet<1> graded(const unsigned int n, const double length, const double last_over_first)
 {
   AssertThrow(n >= 2, dealii::ExcMessage("a particle set needs at least two particles"));
-  ParticleSet particles;
+  ParticleSet<1> particles;
   // Spacings dx_0 ratio^k, k = 0 .. n-2, adding up to the length; the ratio is such that the
   // last spacing is last_over_first times the first, whatever n, so that refining keeps the
   // shape of the distribution.
@@ -76,37 +154,109 @@ ParticleSet::graded(const unsigned int n, const double length, const double last
   for (unsigned int k = 0; k + 1 < n; ++k)
     total += std::pow(ratio, k);
   double x = 0.0;
-  particles.position.push_back(0.0);
+  particles.position.emplace_back(0.0);
   for (unsigned int k = 0; k + 1 < n; ++k)
   {
     x += length * std::pow(ratio, k) / total;
-    particles.position.push_back(x);
+    particles.position.emplace_back(x);
   }
-  particles.position.back() = length;
+  particles.position.back()[0] = length;
   particles.volume = midpoint_volumes(particles.position);
+  particles.faces = end_faces(n);
+  particles.spacing = {length / (n - 1)};
   return particles;
 }
+} // namespace bar_particles
 
-void ParticleSet::set_smoothing_lengths(const double ratio)
-{
-  smoothing_length.resize(size());
-  for (unsigned int i = 0; i < size(); ++i)
-    smoothing_length[i] = ratio * local_spacing(i);
-}
-
-NeighbourList::NeighbourList(const ParticleSet& particles, const double support_factor)
+template <int dim>
+NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const double support_factor)
   : neighbours(particles.size())
 {
-  const auto& x = particles.position;
-  for (unsigned int i = 0; i < particles.size(); ++i)
+  const unsigned int n = particles.size();
+  if constexpr (dim == 1)
+  {
+    std::vector<double> x(n);
+    for (unsigned int i = 0; i < n; ++i)
+      x[i] = particles.position[i][0];
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      const double radius = support_factor * particles.smoothing_length[i];
+      const auto first = std::upper_bound(x.begin(), x.end(), x[i] - radius);
+      const auto last = std::lower_bound(x.begin(), x.end(), x[i] + radius);
+      neighbours[i].push_back(i);
+      for (auto j = first; j != last; ++j)
+        if (static_cast<unsigned int>(j - x.begin()) != i)
+          neighbours[i].push_back(j - x.begin());
+    }
+    return;
+  }
+
+  // Cells as wide as the largest support: every neighbour of a particle is in its cell or in
+  // one of the 3^d - 1 around it.
+  double width = 0.0;
+  dealii::Point<dim> lower = particles.position[0], upper = particles.position[0];
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    width = std::max(width, support_factor * particles.smoothing_length[i]);
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      lower[k] = std::min(lower[k], particles.position[i][k]);
+      upper[k] = std::max(upper[k], particles.position[i][k]);
+    }
+  }
+  std::array<int, dim> cells;
+  for (unsigned int k = 0; k < dim; ++k)
+    cells[k] = std::max(1, static_cast<int>((upper[k] - lower[k]) / width) + 1);
+  const auto cell_of = [&](const dealii::Point<dim>& x) {
+    std::array<int, dim> c;
+    for (unsigned int k = 0; k < dim; ++k)
+      c[k] = std::min(cells[k] - 1, static_cast<int>((x[k] - lower[k]) / width));
+    return c;
+  };
+  const auto flat = [&](const std::array<int, dim>& c) {
+    int index = 0;
+    for (int k = dim - 1; k >= 0; --k)
+      index = index * cells[k] + c[k];
+    return index;
+  };
+  int n_cells = 1;
+  for (unsigned int k = 0; k < dim; ++k)
+    n_cells *= cells[k];
+  std::vector<std::vector<unsigned int>> members(n_cells);
+  for (unsigned int i = 0; i < n; ++i)
+    members[flat(cell_of(particles.position[i]))].push_back(i);
+
+  int n_offsets = 1;
+  for (unsigned int k = 0; k < dim; ++k)
+    n_offsets *= 3;
+  for (unsigned int i = 0; i < n; ++i)
   {
     const double radius = support_factor * particles.smoothing_length[i];
-    const auto first = std::upper_bound(x.begin(), x.end(), x[i] - radius);
-    const auto last = std::lower_bound(x.begin(), x.end(), x[i] + radius);
-    neighbours[i].push_back(i);
-    for (auto j = first; j != last; ++j)
-      if (static_cast<unsigned int>(j - x.begin()) != i)
-        neighbours[i].push_back(j - x.begin());
+    const std::array<int, dim> home = cell_of(particles.position[i]);
+    std::vector<unsigned int>& list = neighbours[i];
+    for (int offset = 0; offset < n_offsets; ++offset)
+    {
+      std::array<int, dim> c;
+      bool inside = true;
+      for (int k = 0, rest = offset; k < dim; ++k, rest /= 3)
+      {
+        c[k] = home[k] + rest % 3 - 1;
+        inside = inside && c[k] >= 0 && c[k] < cells[k];
+      }
+      if (inside)
+        for (const unsigned int j : members[flat(c)])
+          if (j != i && particles.position[i].distance(particles.position[j]) < radius)
+            list.push_back(j);
+    }
+    std::sort(list.begin(), list.end());
+    list.insert(list.begin(), i);
   }
 }
+
+template struct ParticleSet<1>;
+template struct ParticleSet<2>;
+template struct ParticleSet<3>;
+template class NeighbourList<1>;
+template class NeighbourList<2>;
+template class NeighbourList<3>;
 } // namespace sphfem

@@ -6,31 +6,39 @@
 
 namespace sphfem
 {
-ParticleOperators brookshaw_operators(const ParticleSet& particles, const Kernel& kernel)
+template <int dim>
+ParticleOperators<dim> brookshaw_operators(const ParticleSet<dim>& particles, const Kernel& kernel)
 {
-  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
-    Eigen::VectorXd second(nb.size());
-    second[0] = 0.0;
+  return assemble_rows<dim>(particles, kernel, [](const Neighbourhood<dim>& nb) {
+    // r . grad W / |r|^2 = W'(|r|) / |r|, in every dimension.
+    Eigen::VectorXd laplacian(nb.size());
+    laplacian[0] = 0.0;
     for (unsigned int j = 1; j < nb.size(); ++j)
-      second[j] = -2.0 * nb.first_derivative[j] / nb.r[j] * nb.volume[j];
-    return OperatorRows{classical_first_derivative_row(nb), to_difference_form(second)};
+      laplacian[j] = -2.0 * nb.radial_first[j] / nb.distance[j] * nb.volume[j];
+    return OperatorRows<dim>{classical_gradient_rows(nb), to_difference_form(laplacian)};
   });
 }
 
 namespace
 {
-class BrookshawSph : public ParticleMethod
+template <int dim>
+class BrookshawSph : public ParticleMethod<dim>
 {
 protected:
   std::string operator_description() const override { return "Brookshaw SPH"; }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
     return brookshaw_operators(particles, kernel);
   }
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(BrookshawSph,
-                          "sph-brookshaw",
-                          "classical SPH D1 with the Brookshaw / Morris Laplacian for D2")
+template ParticleOperators<1> brookshaw_operators(const ParticleSet<1>&, const Kernel&);
+template ParticleOperators<2> brookshaw_operators(const ParticleSet<2>&, const Kernel&);
+template ParticleOperators<3> brookshaw_operators(const ParticleSet<3>&, const Kernel&);
+
+SPHFEM_REGISTER_METHOD(BrookshawSph,
+                       "sph-brookshaw",
+                       "classical SPH gradient with the Brookshaw / Morris Laplacian")
 } // namespace sphfem

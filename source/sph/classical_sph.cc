@@ -9,21 +9,29 @@
 
 namespace sphfem
 {
-Eigen::VectorXd classical_first_derivative_row(const Neighbourhood& neighbourhood)
+template <int dim>
+Eigen::Matrix<double, dim, Eigen::Dynamic>
+classical_gradient_rows(const Neighbourhood<dim>& neighbourhood)
 {
-  // The gradient of W_ij with respect to x_i is -W'_ij.
-  return to_difference_form((-neighbourhood.first_derivative).cwiseProduct(neighbourhood.volume));
+  // The gradient of W_ij with respect to x_i is -grad W_ij.
+  Eigen::Matrix<double, dim, Eigen::Dynamic> rows(dim, neighbourhood.size());
+  for (unsigned int k = 0; k < dim; ++k)
+    rows.row(k) =
+        to_difference_form((-neighbourhood.gradient.col(k)).cwiseProduct(neighbourhood.volume))
+            .transpose();
+  return rows;
 }
 
-ParticleOperators classical_sph_operators(const ParticleSet& particles,
-                                          const Kernel& kernel,
-                                          const ClassicalSecondDerivative second_derivative)
+template <int dim>
+ParticleOperators<dim> classical_sph_operators(const ParticleSet<dim>& particles,
+                                               const Kernel& kernel,
+                                               const ClassicalSecondDerivative second_derivative)
 {
   if (second_derivative == ClassicalSecondDerivative::iterated)
-    return assemble_iterated(particles, kernel, classical_first_derivative_row);
-  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
-    return OperatorRows{classical_first_derivative_row(nb),
-                        to_difference_form(nb.second_derivative.cwiseProduct(nb.volume))};
+    return assemble_iterated<dim>(particles, kernel, classical_gradient_rows<dim>);
+  return assemble_rows<dim>(particles, kernel, [](const Neighbourhood<dim>& nb) {
+    return OperatorRows<dim>{classical_gradient_rows(nb),
+                             to_difference_form(nb.kernel_laplacian().cwiseProduct(nb.volume))};
   });
 }
 
@@ -37,15 +45,17 @@ const SelectionTable<ClassicalSecondDerivative>& second_derivative_names()
   return names;
 }
 
-class ClassicalSph : public ParticleMethod
+template <int dim>
+class ClassicalSph : public ParticleMethod<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_particle_parameters(prm);
+    ParticleMethod<dim>::declare_particle_parameters(prm);
     declare_entry(prm, "Second derivative", "iterated", second_derivative_names().pattern(),
-                  "iterated: D2 = D1 D1 (seed eq. 3.3), which has a zero-energy 2-dx mode; direct: "
-                  "A''_i = sum_j (A_j - A_i) W''_ij V_j.");
+                  "iterated: the Laplacian is the divergence of the gradient operator, D1 D1 in "
+                  "1D (seed eq. 3.3), which has a zero-energy 2-dx mode; direct: lap A_i = "
+                  "sum_j (A_j - A_i) lap W_ij V_j (W'' in 1D).");
   }
 
 protected:
@@ -55,11 +65,12 @@ protected:
   }
   std::string operator_description() const override
   {
-    return second_derivative == ClassicalSecondDerivative::direct
-               ? "classical SPH (direct W'')"
-               : "classical SPH (iterated D1 D1)";
+    if (second_derivative == ClassicalSecondDerivative::direct)
+      return dim == 1 ? "classical SPH (direct W'')" : "classical SPH (direct lap W)";
+    return dim == 1 ? "classical SPH (iterated D1 D1)" : "classical SPH (iterated div grad)";
   }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
     return classical_sph_operators(particles, kernel, second_derivative);
   }
@@ -69,9 +80,18 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(
-    ClassicalSph,
-    "sph-classical",
-    "classical SPH, difference-form D1 (seed eq. 3.2) and D2 = D1 D1 (eq. 3.3) "
-    "or the direct W'' form")
+template Eigen::Matrix<double, 1, Eigen::Dynamic> classical_gradient_rows(const Neighbourhood<1>&);
+template Eigen::Matrix<double, 2, Eigen::Dynamic> classical_gradient_rows(const Neighbourhood<2>&);
+template Eigen::Matrix<double, 3, Eigen::Dynamic> classical_gradient_rows(const Neighbourhood<3>&);
+template ParticleOperators<1>
+classical_sph_operators(const ParticleSet<1>&, const Kernel&, ClassicalSecondDerivative);
+template ParticleOperators<2>
+classical_sph_operators(const ParticleSet<2>&, const Kernel&, ClassicalSecondDerivative);
+template ParticleOperators<3>
+classical_sph_operators(const ParticleSet<3>&, const Kernel&, ClassicalSecondDerivative);
+
+SPHFEM_REGISTER_METHOD(ClassicalSph,
+                       "sph-classical",
+                       "classical SPH, difference-form gradient (seed eq. 3.2) and the Laplacian "
+                       "as its divergence (eq. 3.3) or the direct lap W form")
 } // namespace sphfem

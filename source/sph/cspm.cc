@@ -9,23 +9,41 @@
 
 namespace sphfem
 {
-ParticleOperators cspm_operators(const ParticleSet& particles,
-                                 const Kernel& kernel,
-                                 const CspmSecondDerivativeKernel second_derivative_kernel)
+template <int dim>
+ParticleOperators<dim> cspm_operators(const ParticleSet<dim>& particles,
+                                      const Kernel& kernel,
+                                      const CspmSecondDerivativeKernel second_derivative_kernel)
 {
-  return assemble_rows(particles, kernel, [second_derivative_kernel](const Neighbourhood& nb) {
-    const Eigen::VectorXd& K =
-        second_derivative_kernel == CspmSecondDerivativeKernel::W ? nb.value : nb.second_derivative;
-    const Eigen::ArrayXd gradient_weight = nb.first_derivative.array() * nb.volume.array();
-    const Eigen::ArrayXd weight = K.array() * nb.volume.array();
+  return assemble_rows<dim>(
+      particles, kernel, [second_derivative_kernel](const Neighbourhood<dim>& nb) {
+        const Eigen::VectorXd K = second_derivative_kernel == CspmSecondDerivativeKernel::W
+                                      ? nb.value
+                                      : nb.kernel_laplacian();
+        const Eigen::Matrix<double, Eigen::Dynamic, dim> gradient_weight =
+            nb.volume.asDiagonal() * nb.gradient;
+        Eigen::Matrix<double, dim, Eigen::Dynamic> gradient(dim, nb.size());
+        if constexpr (dim == 1)
+          gradient.row(0) =
+              gradient_weight.col(0).transpose() / (nb.r.array() * gradient_weight.array()).sum();
+        else
+        {
+          // sum_j (A_j - A_i) grad W_j V_j = (sum_j grad W_j V_j r_j^T) grad A_i + O(h^2).
+          const Eigen::Matrix<double, dim, dim> moments = gradient_weight.transpose() * nb.r;
+          gradient = moments.inverse() * gradient_weight.transpose();
+        }
+        for (unsigned int k = 0; k < dim; ++k)
+          gradient.row(k) = to_difference_form(gradient.row(k).transpose()).transpose();
 
-    const Eigen::VectorXd d1 =
-        to_difference_form(gradient_weight / (nb.r.array() * gradient_weight).sum());
-    const Eigen::VectorXd difference = to_difference_form(weight);
-    const double first_moment = (nb.r.array() * weight).sum();
-    const double second_moment = (nb.r.array().square() * weight).sum();
-    return OperatorRows{d1, (difference - first_moment * d1) / (0.5 * second_moment)};
-  });
+        const Eigen::ArrayXd weight = K.array() * nb.volume.array();
+        Eigen::VectorXd laplacian = to_difference_form(weight);
+        for (unsigned int k = 0; k < dim; ++k)
+        {
+          const double first_moment = (nb.r.col(k).array() * weight).sum();
+          laplacian -= first_moment * gradient.row(k).transpose();
+        }
+        const double second_moment = (nb.distance.array().square() * weight).sum() / dim;
+        return OperatorRows<dim>{gradient, laplacian / (0.5 * second_moment)};
+      });
 }
 
 namespace
@@ -37,16 +55,17 @@ const SelectionTable<CspmSecondDerivativeKernel>& kernel_names_of_second_derivat
   return names;
 }
 
-class Cspm : public ParticleMethod
+template <int dim>
+class Cspm : public ParticleMethod<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_particle_parameters(prm);
+    ParticleMethod<dim>::declare_particle_parameters(prm);
     declare_entry(prm, "Second derivative kernel", "W",
                   kernel_names_of_second_derivative().pattern(),
                   "The function the second derivative is projected on: W (seed eq. 3.5) or W'' "
-                  "(Chen and Beraun's paper).");
+                  "(Chen and Beraun's paper; lap W in 2D and 3D).");
   }
 
 protected:
@@ -59,7 +78,8 @@ protected:
   {
     return second_derivative_kernel == CspmSecondDerivativeKernel::W ? "CSPM (W)" : "CSPM (W'')";
   }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
     return cspm_operators(particles, kernel, second_derivative_kernel);
   }
@@ -69,9 +89,16 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(
-    Cspm,
-    "cspm",
-    "corrected SPH of Chen and Beraun (seed eqs. 3.4-3.5), first order at the "
-    "boundary")
+template ParticleOperators<1>
+cspm_operators(const ParticleSet<1>&, const Kernel&, CspmSecondDerivativeKernel);
+template ParticleOperators<2>
+cspm_operators(const ParticleSet<2>&, const Kernel&, CspmSecondDerivativeKernel);
+template ParticleOperators<3>
+cspm_operators(const ParticleSet<3>&, const Kernel&, CspmSecondDerivativeKernel);
+
+SPHFEM_REGISTER_METHOD(Cspm,
+                       "cspm",
+                       "corrected SPH: Chen and Beraun's first derivative (the Bonet-Lok gradient "
+                       "in 2D and 3D) and the kernel-normalised Laplacian (seed eqs. 3.4-3.5), "
+                       "first order at the boundary")
 } // namespace sphfem

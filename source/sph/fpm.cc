@@ -5,31 +5,46 @@
 
 namespace sphfem
 {
-ParticleOperators fpm_operators(const ParticleSet& particles, const Kernel& kernel)
+template <int dim>
+ParticleOperators<dim> fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel)
 {
-  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
-    Eigen::MatrixXd psi(3, nb.size());
-    psi << nb.value.transpose(), nb.first_derivative.transpose(), nb.second_derivative.transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, {0, 1, 2}, false);
-    return OperatorRows{rows.row(1).transpose(), rows.row(2).transpose()};
+  std::vector<MultiIndex<dim>> unknowns{MultiIndex<dim>{}};
+  for (unsigned int order = 1; order <= 2; ++order)
+    for (const auto& alpha : multi_indices_of_order<dim>(order))
+      unknowns.push_back(alpha);
+
+  return assemble_rows<dim>(particles, kernel, [unknowns](const Neighbourhood<dim>& nb) {
+    Eigen::MatrixXd psi(unknowns.size(), nb.size());
+    psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
+    const Eigen::MatrixXd rows = solve_moment_system<dim>(nb, psi, unknowns, false);
+    Eigen::VectorXd laplacian = rows.row(1 + dim).transpose();
+    for (unsigned int k = 1; k < dim; ++k)
+      laplacian += rows.row(1 + dim + k).transpose();
+    return OperatorRows<dim>{rows.middleRows(1, dim), laplacian};
   });
 }
 
 namespace
 {
-class Fpm : public ParticleMethod
+template <int dim>
+class Fpm : public ParticleMethod<dim>
 {
 protected:
   std::string operator_description() const override { return "FPM"; }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
     return fpm_operators(particles, kernel);
   }
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(Fpm,
-                          "fpm",
-                          "finite particle method of Liu, Xie and Liu: (A, A', A'') from a 3 x 3 "
-                          "projection on (W, W', W'')")
+template ParticleOperators<1> fpm_operators(const ParticleSet<1>&, const Kernel&);
+template ParticleOperators<2> fpm_operators(const ParticleSet<2>&, const Kernel&);
+template ParticleOperators<3> fpm_operators(const ParticleSet<3>&, const Kernel&);
+
+SPHFEM_REGISTER_METHOD(Fpm,
+                       "fpm",
+                       "finite particle method of Liu, Xie and Liu: (A, grad A, hess A) from a "
+                       "projection on (W, grad W, hess W)")
 } // namespace sphfem

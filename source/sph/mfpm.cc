@@ -5,21 +5,51 @@ namespace sphfem
 {
 namespace
 {
-/// The seed's proposal as printed (eqs. 3.6-3.7): m = 2, projection on {W, W'}. Second
-/// order at interior particles, first order at the boundary (formulas section 3).
-class Mfpm : public ParticleMethod
+/// The seed's proposal (eqs. 3.6-3.7): m = 2, the first derivatives projected on W' and the
+/// second on W. In d dimensions W' becomes grad W (d odd functions for the d first
+/// derivatives), and W, which sees only the trace of the Hessian, is joined by W times the
+/// traceless quadratic harmonics of q = r / h (q_1^2 - q_2^2, ..., q_k q_l), one for each
+/// remaining second derivative: the set that reduces to {W, W'} in 1D and whose even part
+/// keeps the seed's kernel W as the projection of the Laplacian (formulas section 9).
+template <int dim>
+OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb)
+{
+  Eigen::MatrixXd psi(dim + n_symmetric(dim), nb.size());
+  psi.row(0) = nb.value.transpose();
+  psi.middleRows(1, dim) = nb.gradient.transpose();
+  const Eigen::Matrix<double, Eigen::Dynamic, dim> q = nb.r / nb.h;
+  unsigned int row = 1 + dim;
+  for (unsigned int k = 0; k + 1 < dim; ++k)
+    psi.row(row++) =
+        ((q.col(k).array().square() - q.col(k + 1).array().square()) * nb.value.array())
+            .matrix()
+            .transpose();
+  for (unsigned int k = 0; k < dim; ++k)
+    for (unsigned int l = k + 1; l < dim; ++l)
+      psi.row(row++) =
+          (q.col(k).array() * q.col(l).array() * nb.value.array()).matrix().transpose();
+  return projection_rows<dim>(nb, psi, 2);
+}
+
+template <int dim>
+class Mfpm : public ParticleMethod<dim>
 {
 protected:
-  std::string operator_description() const override { return "MFPM {W, W'}"; }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  std::string operator_description() const override
   {
-    return projection_operators(particles, kernel, {{0, 0}, {0, 1}});
+    return dim == 1 ? "MFPM {W, W'}" : "MFPM {W, grad W, traceless q q W}";
+  }
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
+  {
+    return assemble_rows<dim>(particles, kernel, mfpm_rows<dim>);
   }
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(Mfpm,
-                          "mfpm",
-                          "the seed's projection of the second-order Taylor expansion on {W, W'} "
-                          "(eqs. 3.6-3.7)")
+SPHFEM_REGISTER_METHOD(Mfpm,
+                       "mfpm",
+                       "the seed's projection of the second-order Taylor expansion on {W, W'} "
+                       "(eqs. 3.6-3.7); in 2D and 3D {W, grad W, W times the traceless quadratic "
+                       "harmonics}")
 } // namespace sphfem

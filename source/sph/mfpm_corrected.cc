@@ -14,9 +14,9 @@ namespace
 {
 /// W (1 + a q + b q^2) with m_1 = m_3 = 0 at the particle; by symmetry a = b = 0 where the
 /// neighbourhood is symmetric.
-Eigen::VectorXd moment_corrected_kernel(const Neighbourhood& nb)
+Eigen::VectorXd moment_corrected_kernel(const Neighbourhood<1>& nb)
 {
-  const Eigen::ArrayXd q = nb.r.array() / nb.h;
+  const Eigen::ArrayXd q = nb.r.col(0).array() / nb.h;
   const Eigen::ArrayXd q_abs = q.abs();
   const Eigen::ArrayXd wv = nb.value.array() * nb.volume.array();
 
@@ -45,19 +45,18 @@ Eigen::VectorXd moment_corrected_kernel(const Neighbourhood& nb)
 }
 } // namespace
 
-ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
-                                           const Kernel& kernel,
-                                           const MfpmCorrection correction)
+ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
+                                              const Kernel& kernel,
+                                              const MfpmCorrection correction)
 {
   if (correction == MfpmCorrection::third_order)
-    return projection_operators(particles, kernel, {{0, 0}, {0, 1}, {2, 1}});
+    return projection_operators<1>(particles, kernel, {{0, 0}, {0, 1}, {2, 1}}, 3);
 
-  return assemble_rows(particles, kernel, [](const Neighbourhood& nb) {
+  return assemble_rows<1>(particles, kernel, [](const Neighbourhood<1>& nb) {
     Eigen::MatrixXd psi(2, nb.size());
     psi.row(0) = moment_corrected_kernel(nb).transpose();
-    psi.row(1) = nb.first_derivative.transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, {1, 2}, true);
-    return OperatorRows{rows.row(0).transpose(), rows.row(1).transpose()};
+    psi.row(1) = nb.gradient.transpose();
+    return projection_rows<1>(nb, psi, 2);
   });
 }
 
@@ -71,7 +70,8 @@ const SelectionTable<MfpmCorrection>& construction_names()
   return names;
 }
 
-class MfpmCorrected : public ParticleMethod
+/// On the bar only: its construction in 2D and 3D is open (formulas section 9).
+class MfpmCorrected : public ParticleMethod<1>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
@@ -95,7 +95,8 @@ protected:
     return correction == MfpmCorrection::third_order ? "MFPM corrected, m = 3 {W, W', q^2 W'}"
                                                      : "MFPM corrected, {W (1 + a q + b q^2), W'}";
   }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<1> assemble(const ParticleSet<1>& particles,
+                                const Kernel& kernel) const override
   {
     return mfpm_corrected_operators(particles, kernel, correction);
   }

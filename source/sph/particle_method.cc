@@ -14,6 +14,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -32,29 +33,46 @@ const SelectionTable<ParticleDistribution>& distribution_names()
 }
 } // namespace
 
-ParticleSet ParticleSettings::make_particles(const double length, const unsigned int n) const
+template <int dim>
+ParticleSet<dim> ParticleSettings::make_particles(const std::array<double, dim>& edge_lengths,
+                                                  const unsigned int n) const
 {
-  ParticleSet particles = distribution == ParticleDistribution::perturbed
-                              ? ParticleSet::perturbed(n, length, perturbation, random_seed)
-                          : distribution == ParticleDistribution::graded
-                              ? ParticleSet::graded(n, length, grading_ratio)
-                              : ParticleSet::uniform(n, length, half_end_volumes);
+  ParticleSet<dim> particles;
+  if (distribution == ParticleDistribution::perturbed)
+    particles = ParticleSet<dim>::perturbed(edge_lengths, n, perturbation, random_seed);
+  else if (distribution == ParticleDistribution::graded)
+  {
+    if constexpr (dim == 1)
+      particles = bar_particles::graded(n, edge_lengths[0], grading_ratio);
+    else
+      throw InputError("entry 'Particle distribution': graded particles exist on the bar only");
+  }
+  else
+    particles = ParticleSet<dim>::lattice(edge_lengths, n, half_end_volumes);
   particles.set_smoothing_lengths(smoothing_length_ratio);
   return particles;
 }
 
-void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
+template <int dim>
+void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& prm)
 {
-  declare_entry(prm, "Number of particles", "101", dealii::Patterns::Integer(3),
-                "Particles on the bar, both end particles included.");
+  declare_entry(prm, "Number of particles",
+                dim == 1   ? "101"
+                : dim == 2 ? "21"
+                           : "11",
+                dealii::Patterns::Integer(3),
+                "Particles along the bar, or along the first edge of a box, both boundary "
+                "particles included; the other edges of a box get as many as keep the spacing.");
   declare_entry(prm, "Particle distribution", "uniform", distribution_names().pattern(),
-                "uniform: x_j = j L / (N - 1); perturbed: interior particles moved randomly by "
-                "up to 'Perturbation' of the spacing; graded: spacing growing geometrically from "
-                "left to right, the last spacing 'Grading ratio' times the first. Volumes from the "
-                "midpoints between neighbours, except for "
-                "uniform particles, which all get L / (N - 1) unless 'Half end volumes' is set.");
+                "uniform: the lattice x = (i, j, k) dx (x_j = j L / (N - 1) on the bar); "
+                "perturbed: interior particles moved randomly by up to 'Perturbation' of the "
+                "spacing in each direction; graded (bar only): spacing growing geometrically from "
+                "left to right, the last spacing 'Grading ratio' times the first. On the bar "
+                "perturbed and graded particles have the volumes of the midpoints between "
+                "neighbours; otherwise every volume is dx^d unless 'Half end volumes' is set.");
   declare_entry(prm, "Half end volumes", "false", dealii::Patterns::Bool(),
-                "uniform particles: give the two end particles half a volume.");
+                "uniform particles: halve a boundary particle's volume once for each face it "
+                "lies on (the trapezoidal weights; the two end particles of the bar).");
   declare_entry(prm, "Perturbation", "0.3", dealii::Patterns::Double(0.0, 0.45),
                 "perturbed particles: the largest move, as a fraction of the spacing.");
   declare_entry(prm, "Grading ratio", "4", PositiveDouble(),
@@ -63,12 +81,14 @@ void ParticleMethod::declare_particle_parameters(dealii::ParameterHandler& prm)
   declare_entry(prm, "Random seed", "1", dealii::Patterns::Integer(0),
                 "perturbed particles: seed of the random moves, so that a set is reproducible.");
   declare_entry(prm, "Kernel", "cubic-spline", dealii::Patterns::Selection(kernel_names()),
-                "Smoothing kernel W (formulas section 2).");
+                "Smoothing kernel W (formulas section 2), normalised in the domain's dimension.");
   declare_entry(prm, "Smoothing length ratio", "2", PositiveDouble(),
-                "h / dx: each particle's smoothing length is this times its local spacing.");
+                "h / dx: each particle's smoothing length is this times its local spacing (the "
+                "lattice spacing in 2D and 3D).");
 }
 
-void ParticleMethod::parse_parameters(dealii::ParameterHandler& prm)
+template <int dim>
+void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
 {
   settings.n_particles = prm.get_integer("Number of particles");
   settings.distribution = distribution_names().value(prm.get("Particle distribution"));
@@ -81,18 +101,46 @@ void ParticleMethod::parse_parameters(dealii::ParameterHandler& prm)
   parse_operator_parameters(prm);
 }
 
-std::string ParticleMethod::description(const Domain<1>&) const
+template <int dim>
+void ParticleMethod<dim>::check(const Domain<dim>& domain) const
+{
+  if (dim > 1 && domain.shape != Shape::box)
+    throw InputError("particle kinds run on boxes in 2D and 3D so far; this Domain is not a box "
+                     "(particle sets on the L-shape and the ball are not built yet)");
+  if (dim > 1 && settings.distribution == ParticleDistribution::graded)
+    throw InputError("entry 'Particle distribution': graded particles exist on the bar only");
+}
+
+template <int dim>
+std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
 {
   std::ostringstream text;
   text << operator_description() << ", " << settings.kernel
-       << ", h = " << settings.smoothing_length_ratio << " dx, " << settings.n_particles << " "
-       << distribution_names().name(settings.distribution) << " particles";
+       << ", h = " << settings.smoothing_length_ratio << " dx, ";
+  if (dim == 1)
+    text << settings.n_particles;
+  else
+  {
+    const ParticleSet<dim> set = particles(domain, settings.n_particles - 1);
+    for (unsigned int k = 0; k < dim; ++k)
+      text << (k == 0 ? "" : " x ") << std::lround(domain.edge_lengths[k] / set.spacing[k]) + 1;
+  }
+  text << " " << distribution_names().name(settings.distribution) << " particles";
   return text.str();
 }
 
-ParticleOperators ParticleMethod::operators(const ParticleSet& particles, const double length) const
+template <int dim>
+ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
+                                                const unsigned int intervals) const
 {
-  const auto kernel = create_kernel(settings.kernel);
+  return settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+}
+
+template <int dim>
+ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
+                                                      const Domain<dim>& domain) const
+{
+  const auto kernel = create_kernel(settings.kernel, dim);
   try
   {
     return assemble(particles, *kernel);
@@ -100,6 +148,8 @@ ParticleOperators ParticleMethod::operators(const ParticleSet& particles, const 
   catch (const SingularMomentMatrix& singular)
   {
     // Find the smallest ratio, in steps of 0.05, with which every particle can be solved.
+    const unsigned int n_first_edge =
+        std::lround(domain.edge_lengths[0] / particles.spacing[0]) + 1;
     ParticleSettings larger = settings;
     std::ostringstream advice;
     for (unsigned int step = 1; step <= 200; ++step)
@@ -107,7 +157,7 @@ ParticleOperators ParticleMethod::operators(const ParticleSet& particles, const 
       larger.smoothing_length_ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
       try
       {
-        assemble(larger.make_particles(length, particles.size()), *kernel);
+        assemble(larger.make_particles<dim>(domain.edge_lengths, n_first_edge), *kernel);
         advice << "; a 'Smoothing length ratio' of " << larger.smoothing_length_ratio
                << " would do";
         break;
@@ -129,78 +179,106 @@ ParticleOperators ParticleMethod::operators(const ParticleSet& particles, const 
 
 namespace
 {
-/// Indices 0..n-1 split into the unknowns that stay, and the free-end particles that are
-/// eliminated through their D1 rows; fixed-end particles belong to neither.
-struct EndElimination
+/// The row n . G of boundary particle i as (column, value) pairs: in 1D the gradient row itself
+/// (u' = 0 and -u' = 0 are one condition, and the bar's Neumann data are u'), otherwise with
+/// the outward normal.
+template <int dim>
+std::vector<std::pair<unsigned int, double>> normal_derivative_row(
+    const ParticleOperators<dim>& ops, const ParticleSet<dim>& particles, const unsigned int i)
 {
-  std::vector<unsigned int> kept;
-  std::vector<unsigned int> eliminated;
+  dealii::Tensor<1, dim> direction;
+  if (dim == 1)
+    direction[0] = 1.0;
+  else
+    direction = particles.outward_normal(i);
+  std::vector<std::pair<unsigned int, double>> row;
+  for (unsigned int k = 0; k < dim; ++k)
+    if (direction[k] != 0.0)
+      for (auto entry = ops.gradient[k].begin(i); entry != ops.gradient[k].end(i); ++entry)
+        row.emplace_back(entry->column(), direction[k] * entry->value());
+  return row;
+}
 
-  EndElimination(const unsigned int n, const Domain<1>& domain)
-  {
-    for (unsigned int i = 0; i < n; ++i)
-    {
-      const bool is_end = i == 0 || i + 1 == n;
-      const BoundaryCondition condition = domain.condition(i == 0 ? 0 : 1);
-      if (!is_end)
-        kept.push_back(i);
-      else if (condition == BoundaryCondition::free)
-        eliminated.push_back(i);
-    }
-  }
-};
-
-dealii::Point<1> at(const double x)
+/// Whether a boundary particle lies on a part of the boundary for which `is_held` holds.
+template <int dim, typename Predicate>
+bool on_part_where(const ParticleSet<dim>& particles, const unsigned int i, Predicate is_held)
 {
-  return dealii::Point<1>(x);
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    if ((particles.faces[i] & (1u << face)) && is_held(face))
+      return true;
+  return false;
 }
 } // namespace
 
-DiscreteProblem<1> ParticleMethod::eigenproblem(const Domain<1>& domain,
-                                                const unsigned int intervals) const
+template <int dim>
+DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain,
+                                                       const unsigned int intervals) const
 {
-  const double length = domain.edge_lengths[0];
-  const ParticleSet particles = settings.make_particles(length, intervals + 1);
-  const ParticleOperators ops = operators(particles, length);
-  const EndElimination ends(particles.size(), domain);
-  const unsigned int n_kept = ends.kept.size(), n_eliminated = ends.eliminated.size();
+  const ParticleSet<dim> set = particles(domain, intervals);
+  const ParticleOperators<dim> ops = operators(set, domain);
 
-  std::vector<int> kept_index(particles.size(), -1), eliminated_index(particles.size(), -1);
+  // Interior particles stay; a particle on a fixed face drops out; one on free faces only is
+  // eliminated through its row n . G u = 0.
+  std::vector<unsigned int> kept, eliminated;
+  for (unsigned int i = 0; i < set.size(); ++i)
+    if (!set.on_boundary(i))
+      kept.push_back(i);
+    else if (!on_part_where(set, i, [&](const unsigned int face) {
+               return domain.condition(face) == BoundaryCondition::fixed;
+             }))
+      eliminated.push_back(i);
+  const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
+
+  std::vector<int> kept_index(set.size(), -1), eliminated_index(set.size(), -1);
   for (unsigned int k = 0; k < n_kept; ++k)
-    kept_index[ends.kept[k]] = k;
+    kept_index[kept[k]] = k;
   for (unsigned int b = 0; b < n_eliminated; ++b)
-    eliminated_index[ends.eliminated[b]] = b;
+    eliminated_index[eliminated[b]] = b;
 
-  // u_B = -D1_BB^{-1} D1_BK u_K from the free ends' D1 rows (u'_b = 0).
-  dealii::FullMatrix<double> d1_bb(n_eliminated, n_eliminated), elimination(n_eliminated, n_kept);
+  // u_B = -G_BB^{-1} G_BK u_K, on the kept particles the boundary rows reach.
+  std::vector<std::vector<std::pair<unsigned int, double>>> rows(n_eliminated);
+  std::vector<unsigned int> reached;
   for (unsigned int b = 0; b < n_eliminated; ++b)
-    for (auto entry = ops.first.begin(ends.eliminated[b]);
-         entry != ops.first.end(ends.eliminated[b]); ++entry)
+  {
+    rows[b] = normal_derivative_row(ops, set, eliminated[b]);
+    for (const auto& [column, value] : rows[b])
+      if (kept_index[column] >= 0)
+        reached.push_back(kept_index[column]);
+  }
+  std::sort(reached.begin(), reached.end());
+  reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+  std::vector<int> reached_index(n_kept, -1);
+  for (unsigned int t = 0; t < reached.size(); ++t)
+    reached_index[reached[t]] = t;
+
+  dealii::FullMatrix<double> g_bb(n_eliminated, n_eliminated),
+      elimination(n_eliminated, reached.size());
+  for (unsigned int b = 0; b < n_eliminated; ++b)
+    for (const auto& [column, value] : rows[b])
     {
-      if (eliminated_index[entry->column()] >= 0)
-        d1_bb(b, eliminated_index[entry->column()]) += entry->value();
-      else if (kept_index[entry->column()] >= 0)
-        elimination(b, kept_index[entry->column()]) -= entry->value();
+      if (eliminated_index[column] >= 0)
+        g_bb(b, eliminated_index[column]) += value;
+      else if (kept_index[column] >= 0)
+        elimination(b, reached_index[kept_index[column]]) -= value;
     }
   if (n_eliminated > 0)
   {
-    d1_bb.gauss_jordan();
-    dealii::FullMatrix<double> product(n_eliminated, n_kept);
-    d1_bb.mmult(product, elimination);
+    g_bb.gauss_jordan();
+    dealii::FullMatrix<double> product(n_eliminated, reached.size());
+    g_bb.mmult(product, elimination);
     elimination = product;
   }
 
   std::vector<std::vector<std::pair<unsigned int, double>>> elimination_rows(n_eliminated);
   for (unsigned int b = 0; b < n_eliminated; ++b)
-    for (unsigned int l = 0; l < n_kept; ++l)
-      if (elimination(b, l) != 0.0)
-        elimination_rows[b].emplace_back(l, elimination(b, l));
+    for (unsigned int t = 0; t < reached.size(); ++t)
+      if (elimination(b, t) != 0.0)
+        elimination_rows[b].emplace_back(reached[t], elimination(b, t));
 
-  // A = -(D2_KK + D2_KB elimination).
+  // A = -(L_KK + L_KB elimination).
   SparseRowBuilder a(n_kept, n_kept);
   for (unsigned int k = 0; k < n_kept; ++k)
-    for (auto entry = ops.second.begin(ends.kept[k]); entry != ops.second.end(ends.kept[k]);
-         ++entry)
+    for (auto entry = ops.laplacian.begin(kept[k]); entry != ops.laplacian.end(kept[k]); ++entry)
     {
       const unsigned int column = entry->column();
       if (kept_index[column] >= 0)
@@ -210,96 +288,125 @@ DiscreteProblem<1> ParticleMethod::eigenproblem(const Domain<1>& domain,
           a.add(k, l, -entry->value() * value);
     }
 
-  DiscreteProblem<1> problem;
+  DiscreteProblem<dim> problem;
   problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
   a.build(*problem.patterns[0], problem.A);
-  for (const unsigned int i : ends.kept)
-    problem.coordinates.push_back(at(particles.position[i]));
+  for (const unsigned int i : kept)
+    problem.coordinates.push_back(set.position[i]);
   problem.symmetric = false;
   return problem;
 }
 
-StaticSystem<1> ParticleMethod::static_system(const Domain<1>& domain,
-                                              const StaticProblem<1>& problem,
-                                              const unsigned int intervals) const
+template <int dim>
+StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
+                                                     const StaticProblem<dim>& problem,
+                                                     const unsigned int intervals) const
 {
-  const double length = domain.edge_lengths[0];
-  const ParticleSet particles = settings.make_particles(length, intervals + 1);
-  const ParticleOperators ops = operators(particles, length);
+  const ParticleSet<dim> set = particles(domain, intervals);
+  const ParticleOperators<dim> ops = operators(set, domain);
   const auto load = problem.make_load(domain);
-  const unsigned int n = particles.size();
+  const auto exact = problem.make_exact_solution(domain);
+  const auto exact_gradient = problem.make_exact_gradient(domain);
+  const unsigned int n = set.size();
 
   SparseRowBuilder system(n, n);
-  StaticSystem<1> result;
+  StaticSystem<dim> result;
   result.rhs.reinit(n);
-  const auto copy_row = [&](const dealii::SparseMatrix<double>& matrix, const unsigned int i,
-                            const double factor) {
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      system.add(i, entry->column(), factor * entry->value());
-  };
   for (unsigned int i = 0; i < n; ++i)
   {
-    const bool is_end = i == 0 || i + 1 == n;
-    if (!is_end)
+    if (!set.on_boundary(i))
     {
-      copy_row(ops.second, i, domain.tension);
-      result.rhs[i] = -load->value(at(particles.position[i]));
+      for (auto entry = ops.laplacian.begin(i); entry != ops.laplacian.end(i); ++entry)
+        system.add(i, entry->column(), domain.tension * entry->value());
+      result.rhs[i] = -load->value(set.position[i]);
       continue;
     }
-    const BoundaryDatum& datum = problem.boundary[i == 0 ? 0 : 1];
-    if (datum.kind == BoundaryKind::dirichlet)
+    const bool dirichlet = on_part_where(set, i, [&](const unsigned int face) {
+      return problem.boundary[face].kind == BoundaryKind::dirichlet;
+    });
+    if (dirichlet)
       system.add(i, i, 1.0);
     else
-      copy_row(ops.first, i, 1.0);
-    result.rhs[i] = datum.value;
+      for (const auto& [column, value] : normal_derivative_row(ops, set, i))
+        system.add(i, column, value);
+    if constexpr (dim == 1)
+      result.rhs[i] = problem.boundary[set.faces[i] & 1u ? 0 : 1].value;
+    else if (dirichlet)
+      result.rhs[i] = exact->value(set.position[i]);
+    else
+    {
+      const dealii::Tensor<1, dim> normal = set.outward_normal(i);
+      for (unsigned int k = 0; k < dim; ++k)
+        result.rhs[i] += normal[k] * exact_gradient->value(set.position[i], k);
+    }
   }
   result.system.patterns = {std::make_shared<dealii::SparsityPattern>()};
   system.build(*result.system.patterns[0], result.system.A);
 
-  // The nodal values against the exact solution; the L2 norm with the particle volumes.
-  result.evaluate = [particles, problem, domain](const dealii::Vector<double>& solution) {
+  // The values at the particles against the exact solution; the L2 norm with the volumes.
+  result.evaluate = [set, problem, domain](const dealii::Vector<double>& solution) {
     const auto exact = problem.make_exact_solution(domain);
-    StaticSolution<1> evaluated;
-    for (const double x : particles.position)
-      evaluated.coordinates.push_back(at(x));
+    StaticSolution<dim> evaluated;
+    evaluated.coordinates = set.position;
     evaluated.values.assign(solution.begin(), solution.end());
-    evaluated.n_unknowns = particles.size();
-    evaluated.spacing = domain.edge_lengths[0] / (particles.size() - 1);
+    evaluated.n_unknowns = set.size();
+    evaluated.spacing = set.spacing[0];
     evaluated.error_max = error_norms::nodal_max(evaluated.coordinates, evaluated.values, *exact);
     evaluated.error_l2 =
-        error_norms::weighted_l2(evaluated.coordinates, evaluated.values, particles.volume, *exact);
+        error_norms::weighted_l2(evaluated.coordinates, evaluated.values, set.volume, *exact);
     return evaluated;
   };
   return result;
 }
 
-DerivativeSample<1> ParticleMethod::derivatives(const Domain<1>& domain,
-                                                const dealii::Function<1, double>& f,
-                                                const unsigned int intervals) const
+template <int dim>
+DerivativeSample<dim> ParticleMethod<dim>::derivatives(const Domain<dim>& domain,
+                                                       const dealii::Function<dim, double>& f,
+                                                       const unsigned int intervals) const
 {
-  const double length = domain.edge_lengths[0];
-  const ParticleSet particles = settings.make_particles(length, intervals + 1);
-  const ParticleOperators ops = operators(particles, length);
-  dealii::Vector<double> values(particles.size()), first(particles.size()),
-      second(particles.size());
-  for (unsigned int j = 0; j < particles.size(); ++j)
-    values[j] = f.value(at(particles.position[j]));
-  ops.first.vmult(first, values);
-  ops.second.vmult(second, values);
-
-  // Interior: two supports from either end, clear of every stencil an end particle is in,
-  // also for an iterated D1 D1.
-  const double support = create_kernel(settings.kernel)->support_factor();
-  DerivativeSample<1> sample;
-  for (unsigned int j = 0; j < particles.size(); ++j)
+  const ParticleSet<dim> set = particles(domain, intervals);
+  const ParticleOperators<dim> ops = operators(set, domain);
+  const unsigned int n = set.size();
+  dealii::Vector<double> values(n), laplacian(n);
+  std::array<dealii::Vector<double>, dim> gradient;
+  for (unsigned int j = 0; j < n; ++j)
+    values[j] = f.value(set.position[j]);
+  for (unsigned int k = 0; k < dim; ++k)
   {
-    sample.coordinates.push_back(at(particles.position[j]));
-    sample.gradient.push_back({{first[j]}});
-    sample.laplacian.push_back(second[j]);
-    const double layer = 2 * support * particles.smoothing_length[j];
-    const double x = particles.position[j];
-    sample.interior.push_back(x >= layer && x <= length - layer);
+    gradient[k].reinit(n);
+    ops.gradient[k].vmult(gradient[k], values);
+  }
+  ops.laplacian.vmult(laplacian, values);
+
+  // Interior: two supports from every face, clear of every stencil a boundary particle is
+  // in, also for an iterated Laplacian.
+  const double support = create_kernel(settings.kernel, dim)->support_factor();
+  DerivativeSample<dim> sample;
+  for (unsigned int j = 0; j < n; ++j)
+  {
+    sample.coordinates.push_back(set.position[j]);
+    std::array<double, dim> g;
+    for (unsigned int k = 0; k < dim; ++k)
+      g[k] = gradient[k][j];
+    sample.gradient.push_back(g);
+    sample.laplacian.push_back(laplacian[j]);
+    const double layer = 2 * support * set.smoothing_length[j];
+    bool interior = true;
+    for (unsigned int k = 0; k < dim; ++k)
+      interior = interior && set.position[j][k] >= layer &&
+                 set.position[j][k] <= domain.edge_lengths[k] - layer;
+    sample.interior.push_back(interior);
   }
   return sample;
 }
+
+template ParticleSet<1> ParticleSettings::make_particles<1>(const std::array<double, 1>&,
+                                                            unsigned int) const;
+template ParticleSet<2> ParticleSettings::make_particles<2>(const std::array<double, 2>&,
+                                                            unsigned int) const;
+template ParticleSet<3> ParticleSettings::make_particles<3>(const std::array<double, 3>&,
+                                                            unsigned int) const;
+template class ParticleMethod<1>;
+template class ParticleMethod<2>;
+template class ParticleMethod<3>;
 } // namespace sphfem

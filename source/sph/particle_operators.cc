@@ -1,4 +1,5 @@
 #include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_operators.h>
 
@@ -9,50 +10,145 @@
 
 namespace sphfem
 {
-Neighbourhood::Neighbourhood(const unsigned int i,
-                             const ParticleSet& particles,
-                             const NeighbourList& neighbours,
-                             const Kernel& kernel)
+template <int dim>
+std::vector<MultiIndex<dim>> multi_indices_of_order(const unsigned int order)
+{
+  std::vector<MultiIndex<dim>> indices;
+  if (order == 2)
+  {
+    // The diagonal, then the pairs k < l, as n_symmetric() orders them.
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      MultiIndex<dim> alpha{};
+      alpha[k] = 2;
+      indices.push_back(alpha);
+    }
+    for (unsigned int k = 0; k < dim; ++k)
+      for (unsigned int l = k + 1; l < dim; ++l)
+      {
+        MultiIndex<dim> alpha{};
+        alpha[k] = alpha[l] = 1;
+        indices.push_back(alpha);
+      }
+    return indices;
+  }
+  // Every alpha with |alpha| = order, the power of x_1 decreasing first.
+  MultiIndex<dim> alpha{};
+  const std::function<void(unsigned int, unsigned int)> fill = [&](const unsigned int k,
+                                                                   const unsigned int left) {
+    if (k + 1 == dim)
+    {
+      alpha[k] = left;
+      indices.push_back(alpha);
+      return;
+    }
+    for (int power = left; power >= 0; --power)
+    {
+      alpha[k] = power;
+      fill(k + 1, left - power);
+    }
+  };
+  fill(0, order);
+  return indices;
+}
+
+template <int dim>
+Neighbourhood<dim>::Neighbourhood(const unsigned int i,
+                                  const ParticleSet<dim>& particles,
+                                  const NeighbourList<dim>& neighbours,
+                                  const Kernel& kernel)
   : particle(i)
   , position(particles.position[i])
   , h(particles.smoothing_length[i])
   , index(neighbours.of(i))
 {
   const unsigned int n = index.size();
-  r.resize(n);
+  r.resize(n, dim);
+  gradient.resize(n, dim);
+  hessian.resize(n, n_symmetric(dim));
+  distance.resize(n);
   volume.resize(n);
   value.resize(n);
-  first_derivative.resize(n);
-  second_derivative.resize(n);
+  radial_first.resize(n);
+  radial_second.resize(n);
   for (unsigned int j = 0; j < n; ++j)
   {
-    r[j] = particles.position[index[j]] - position;
+    const dealii::Tensor<1, dim> offset = particles.position[index[j]] - position;
+    for (unsigned int k = 0; k < dim; ++k)
+      r(j, k) = offset[k];
+    distance[j] = dim == 1 ? std::abs(offset[0]) : offset.norm();
     volume[j] = particles.volume[index[j]];
-    const double distance = std::abs(r[j]);
-    value[j] = kernel.value(distance, h);
-    first_derivative[j] = (r[j] < 0 ? -1.0 : 1.0) * kernel.first_derivative(distance, h);
-    second_derivative[j] = kernel.second_derivative(distance, h);
+    value[j] = kernel.value(distance[j], h);
+    radial_first[j] = kernel.first_derivative(distance[j], h);
+    radial_second[j] = kernel.second_derivative(distance[j], h);
+    if constexpr (dim == 1)
+    {
+      gradient(j, 0) = (offset[0] < 0 ? -1.0 : 1.0) * radial_first[j];
+      hessian(j, 0) = radial_second[j];
+      continue;
+    }
+    // grad W = W' e, hess W = W'' e e^T + (W' / |r|) (I - e e^T), e = r / |r|; at r = 0 the
+    // limits 0 and W''(0) I.
+    const bool at_centre = distance[j] == 0.0;
+    const double tangential = at_centre ? radial_second[j] : radial_first[j] / distance[j];
+    dealii::Tensor<1, dim> e;
+    if (!at_centre)
+      e = offset / distance[j];
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      gradient(j, k) = radial_first[j] * e[k];
+      hessian(j, k) = radial_second[j] * e[k] * e[k] + tangential * (1.0 - e[k] * e[k]);
+    }
+    unsigned int column = dim;
+    for (unsigned int k = 0; k < dim; ++k)
+      for (unsigned int l = k + 1; l < dim; ++l)
+        hessian(j, column++) = (radial_second[j] - tangential) * e[k] * e[l];
   }
+}
+
+template <int dim>
+Eigen::VectorXd Neighbourhood<dim>::kernel_laplacian() const
+{
+  return hessian.leftCols(dim).rowwise().sum();
 }
 
 namespace
 {
 std::string singular_message(const unsigned int particle,
-                             const double position,
+                             const std::vector<double>& position,
                              const unsigned int n_neighbours,
                              const double rcond)
 {
   std::ostringstream message;
-  message << "particle " << particle << " at x = " << position << " with " << n_neighbours
+  message << "particle " << particle << " at ";
+  if (position.size() == 1)
+    message << "x = " << position[0];
+  else
+  {
+    message << "(";
+    for (std::size_t k = 0; k < position.size(); ++k)
+      message << (k == 0 ? "" : ", ") << position[k];
+    message << ")";
+  }
+  message << " with " << n_neighbours
           << " neighbours: moment matrix singular or ill-conditioned (estimated reciprocal "
              "condition number "
           << rcond << " < " << minimum_reciprocal_condition << ")";
   return message.str();
 }
+
+template <int dim>
+std::vector<double> coordinates(const dealii::Point<dim>& x)
+{
+  std::vector<double> result(dim);
+  for (unsigned int k = 0; k < dim; ++k)
+    result[k] = x[k];
+  return result;
+}
 } // namespace
 
 SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
-                                           const double position,
+                                           const std::vector<double>& position,
                                            const unsigned int n_neighbours,
                                            const double reciprocal_condition)
   : std::runtime_error(singular_message(particle, position, n_neighbours, reciprocal_condition))
@@ -63,24 +159,33 @@ SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
 {
 }
 
-Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
+template <int dim>
+Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
                                     const Eigen::MatrixXd& psi,
-                                    const std::vector<unsigned int>& orders,
+                                    const std::vector<MultiIndex<dim>>& unknowns,
                                     const bool difference_form)
 {
-  const unsigned int m = orders.size();
+  const unsigned int m = unknowns.size();
   const unsigned int n = neighbourhood.size();
   Assert(psi.rows() == m && psi.cols() == n, dealii::ExcDimensionMismatch(psi.rows(), m));
 
-  // The unknowns are scaled to h^p A^(p), so that the moments are those of q = r / h.
-  const Eigen::VectorXd q = neighbourhood.r / neighbourhood.h;
+  // The unknowns are scaled to h^|alpha| D^alpha A, so that the moments are those of
+  // q = r / h.
+  const Eigen::Matrix<double, Eigen::Dynamic, dim> q = neighbourhood.r / neighbourhood.h;
   Eigen::MatrixXd moments(m, m);
+  std::vector<unsigned int> order(m);
   for (unsigned int p = 0; p < m; ++p)
   {
     double factorial = 1.0;
-    for (unsigned int f = 2; f <= orders[p]; ++f)
-      factorial *= f;
-    const Eigen::VectorXd taylor = q.array().pow(orders[p]) / factorial;
+    Eigen::ArrayXd monomial = Eigen::ArrayXd::Ones(n);
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      for (unsigned int f = 2; f <= unknowns[p][k]; ++f)
+        factorial *= f;
+      monomial *= q.col(k).array().pow(unknowns[p][k]);
+      order[p] += unknowns[p][k];
+    }
+    const Eigen::VectorXd taylor = monomial / factorial;
     moments.col(p) = psi * (taylor.array() * neighbourhood.volume.array()).matrix();
   }
   Eigen::MatrixXd weights = psi * neighbourhood.volume.asDiagonal();
@@ -97,12 +202,13 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(moments);
   const double rcond = lu.rcond();
   if (!(rcond >= minimum_reciprocal_condition))
-    throw SingularMomentMatrix(neighbourhood.particle, neighbourhood.position, n - 1, rcond);
+    throw SingularMomentMatrix(neighbourhood.particle, coordinates(neighbourhood.position), n - 1,
+                               rcond);
 
   Eigen::MatrixXd coefficients = lu.solve(weights);
   for (unsigned int p = 0; p < m; ++p)
   {
-    coefficients.row(p) /= std::pow(neighbourhood.h, orders[p]);
+    coefficients.row(p) /= std::pow(neighbourhood.h, order[p]);
     if (difference_form)
     {
       // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i). (Summed along the row of
@@ -125,61 +231,100 @@ Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
 
 namespace
 {
+template <int dim, typename Row>
 void add_row(SparseRowBuilder& builder,
-             const Neighbourhood& neighbourhood,
-             const Eigen::VectorXd& coefficients)
+             const Neighbourhood<dim>& neighbourhood,
+             const Row& coefficients)
 {
   for (unsigned int j = 0; j < neighbourhood.size(); ++j)
     builder.add(neighbourhood.particle, neighbourhood.index[j], coefficients[j]);
 }
 
-ParticleOperators with_patterns()
+template <int dim>
+ParticleOperators<dim> with_patterns()
 {
-  ParticleOperators operators;
-  operators.patterns = {std::make_shared<dealii::SparsityPattern>(),
-                        std::make_shared<dealii::SparsityPattern>()};
+  ParticleOperators<dim> operators;
+  for (unsigned int k = 0; k <= dim; ++k)
+    operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
   return operators;
 }
 } // namespace
 
-ParticleOperators assemble_rows(const ParticleSet& particles,
-                                const Kernel& kernel,
-                                const RowsOfNeighbourhood& rows_of)
+template <int dim>
+ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
+                                     const Kernel& kernel,
+                                     const RowsOfNeighbourhood<dim>& rows_of)
 {
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size()),
-      second(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
+  const NeighbourList<dim> neighbours(particles, kernel.support_factor());
+  const unsigned int n = particles.size();
+  std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
+  SparseRowBuilder laplacian(n, n);
+  for (unsigned int i = 0; i < n; ++i)
   {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    const OperatorRows rows = rows_of(neighbourhood);
-    add_row(first, neighbourhood, rows.first);
-    add_row(second, neighbourhood, rows.second);
+    const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
+    const OperatorRows<dim> rows = rows_of(neighbourhood);
+    for (unsigned int k = 0; k < dim; ++k)
+      add_row(gradient[k], neighbourhood, rows.gradient.row(k));
+    add_row(laplacian, neighbourhood, rows.laplacian);
   }
-  ParticleOperators operators = with_patterns();
-  first.build(*operators.patterns[0], operators.first);
-  second.build(*operators.patterns[1], operators.second);
+  ParticleOperators<dim> operators = with_patterns<dim>();
+  for (unsigned int k = 0; k < dim; ++k)
+    gradient[k].build(*operators.patterns[k], operators.gradient[k]);
+  laplacian.build(*operators.patterns[dim], operators.laplacian);
   return operators;
 }
 
-ParticleOperators
-assemble_iterated(const ParticleSet& particles,
-                  const Kernel& kernel,
-                  const std::function<Eigen::VectorXd(const Neighbourhood&)>& first_row_of)
+template <int dim>
+ParticleOperators<dim> assemble_iterated(
+    const ParticleSet<dim>& particles,
+    const Kernel& kernel,
+    const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(const Neighbourhood<dim>&)>&
+        gradient_rows_of)
 {
-  const NeighbourList neighbours(particles, kernel.support_factor());
-  SparseRowBuilder first(particles.size(), particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
+  const NeighbourList<dim> neighbours(particles, kernel.support_factor());
+  const unsigned int n = particles.size();
+  std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
+  for (unsigned int i = 0; i < n; ++i)
   {
-    const Neighbourhood neighbourhood(i, particles, neighbours, kernel);
-    add_row(first, neighbourhood, first_row_of(neighbourhood));
+    const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
+    const Eigen::Matrix<double, dim, Eigen::Dynamic> rows = gradient_rows_of(neighbourhood);
+    for (unsigned int k = 0; k < dim; ++k)
+      add_row(gradient[k], neighbourhood, rows.row(k));
   }
-  ParticleOperators operators = with_patterns();
-  first.build(*operators.patterns[0], operators.first);
-  // mmult rebuilds the pattern the product is initialised with.
-  operators.patterns[1]->copy_from(*operators.patterns[0]);
-  operators.second.reinit(*operators.patterns[1]);
-  operators.first.mmult(operators.second, operators.first);
+  ParticleOperators<dim> operators = with_patterns<dim>();
+  for (unsigned int k = 0; k < dim; ++k)
+    gradient[k].build(*operators.patterns[k], operators.gradient[k]);
+  // mmult rebuilds the pattern the product is initialised with; every G_k has the same
+  // pattern, so every product has the one of the first.
+  operators.patterns[dim]->copy_from(*operators.patterns[0]);
+  operators.laplacian.reinit(*operators.patterns[dim]);
+  operators.gradient[0].mmult(operators.laplacian, operators.gradient[0]);
+  if (dim > 1)
+  {
+    dealii::SparseMatrix<double> product(*operators.patterns[dim]);
+    for (unsigned int k = 1; k < dim; ++k)
+    {
+      operators.gradient[k].mmult(product, operators.gradient[k], dealii::Vector<double>(), false);
+      operators.laplacian.add(1.0, product);
+    }
+  }
   return operators;
 }
+
+#define SPHFEM_INSTANTIATE(dim)                                                                    \
+  template std::vector<MultiIndex<dim>> multi_indices_of_order<dim>(unsigned int);                 \
+  template struct Neighbourhood<dim>;                                                              \
+  template Eigen::MatrixXd solve_moment_system<dim>(const Neighbourhood<dim>&,                     \
+                                                    const Eigen::MatrixXd&,                        \
+                                                    const std::vector<MultiIndex<dim>>&, bool);    \
+  template ParticleOperators<dim> assemble_rows<dim>(const ParticleSet<dim>&, const Kernel&,       \
+                                                     const RowsOfNeighbourhood<dim>&);             \
+  template ParticleOperators<dim> assemble_iterated<dim>(                                          \
+      const ParticleSet<dim>&, const Kernel&,                                                      \
+      const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(                              \
+          const Neighbourhood<dim>&)>&);
+SPHFEM_INSTANTIATE(1)
+SPHFEM_INSTANTIATE(2)
+SPHFEM_INSTANTIATE(3)
+#undef SPHFEM_INSTANTIATE
 } // namespace sphfem

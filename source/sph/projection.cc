@@ -12,13 +12,39 @@
 
 namespace sphfem
 {
-Eigen::VectorXd ProjectionFunction::values(const Neighbourhood& neighbourhood) const
+unsigned int ProjectionFunction::count(const int dim) const
 {
-  const Eigen::VectorXd& kernel = derivative == 0   ? neighbourhood.value
-                                  : derivative == 1 ? neighbourhood.first_derivative
-                                                    : neighbourhood.second_derivative;
-  const Eigen::ArrayXd q = neighbourhood.r.array() / neighbourhood.h;
-  return (signed_power ? q : q.abs()).pow(power) * kernel.array();
+  if (signed_power)
+    return multi_index_count(dim, power);
+  return derivative == 0 ? 1 : derivative == 1 ? dim : n_symmetric(dim);
+}
+
+template <int dim>
+Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>& neighbourhood) const
+{
+  const unsigned int n = neighbourhood.size();
+  Eigen::MatrixXd result(count(dim), n);
+  if (signed_power)
+  {
+    // Every monomial (r/h)^alpha, |alpha| = power, times W.
+    const Eigen::Matrix<double, Eigen::Dynamic, dim> q = neighbourhood.r / neighbourhood.h;
+    const auto alphas = multi_indices_of_order<dim>(power);
+    for (unsigned int a = 0; a < alphas.size(); ++a)
+    {
+      Eigen::ArrayXd monomial = Eigen::ArrayXd::Ones(n);
+      for (unsigned int k = 0; k < dim; ++k)
+        monomial *= q.col(k).array().pow(alphas[a][k]);
+      result.row(a) = (monomial * neighbourhood.value.array()).matrix().transpose();
+    }
+    return result;
+  }
+  const Eigen::ArrayXd factor = (neighbourhood.distance.array() / neighbourhood.h).pow(power);
+  const Eigen::MatrixXd kernel = derivative == 0   ? Eigen::MatrixXd(neighbourhood.value)
+                                 : derivative == 1 ? Eigen::MatrixXd(neighbourhood.gradient)
+                                                   : neighbourhood.hessian;
+  for (unsigned int c = 0; c < kernel.cols(); ++c)
+    result.row(c) = (factor * kernel.col(c).array()).matrix().transpose();
+  return result;
 }
 
 std::string ProjectionFunction::name() const
@@ -32,93 +58,147 @@ std::string ProjectionFunction::name() const
 
 ProjectionFunction ProjectionFunction::parse(const std::string& text)
 {
-  static const std::regex grammar(R"(\s*(q(\^([0-9]))?\s*\*?\s*)?W('{0,2})\s*)");
+  static const std::regex grammar(R"(\s*(([qr])(\^([0-9]))?\s*\*?\s*)?W('{0,2})\s*)");
   std::smatch match;
-  if (!std::regex_match(text, match, grammar))
+  if (!std::regex_match(text, match, grammar) || (match[2] == "r" && match[5].length() > 0))
     throw InputError("'" + text +
                      "' is not a projection function; allowed: W, W', W'' times an "
-                     "optional power of q = |r|/h, e.g. 'q W', 'q^2 W''");
+                     "optional power of q = |r|/h, e.g. 'q W', 'q^2 W'', or r^n W, every "
+                     "monomial (r/h)^alpha of degree n times W");
   ProjectionFunction function;
-  function.power = match[1].matched ? (match[3].matched ? std::stoi(match[3]) : 1) : 0;
-  function.derivative = match[4].length();
+  function.power = match[1].matched ? (match[4].matched ? std::stoi(match[4]) : 1) : 0;
+  function.derivative = match[5].length();
+  function.signed_power = match[2] == "r";
   return function;
 }
 
-ParticleOperators projection_operators(const ParticleSet& particles,
-                                       const Kernel& kernel,
-                                       const std::vector<ProjectionFunction>& functions)
+template <int dim>
+std::vector<MultiIndex<dim>> taylor_unknowns(const unsigned int order)
 {
-  std::vector<unsigned int> orders;
-  for (unsigned int p = 1; p <= functions.size(); ++p)
-    orders.push_back(p);
+  std::vector<MultiIndex<dim>> unknowns;
+  for (unsigned int p = 1; p <= order; ++p)
+    for (const auto& alpha : multi_indices_of_order<dim>(p))
+      unknowns.push_back(alpha);
+  return unknowns;
+}
 
-  return assemble_rows(particles, kernel, [&](const Neighbourhood& nb) {
-    Eigen::MatrixXd psi(functions.size(), nb.size());
-    for (unsigned int k = 0; k < functions.size(); ++k)
-      psi.row(k) = functions[k].values(nb).transpose();
-    const Eigen::MatrixXd rows = solve_moment_system(nb, psi, orders, true);
-    return OperatorRows{rows.row(0).transpose(), rows.row(1).transpose()};
+template <int dim>
+OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
+                                  const Eigen::MatrixXd& psi,
+                                  const unsigned int taylor_order)
+{
+  const Eigen::MatrixXd rows =
+      solve_moment_system<dim>(nb, psi, taylor_unknowns<dim>(taylor_order), true);
+  // The first derivatives, then the diagonal of the Hessian.
+  Eigen::VectorXd laplacian = rows.row(dim).transpose();
+  for (unsigned int k = 1; k < dim; ++k)
+    laplacian += rows.row(dim + k).transpose();
+  return OperatorRows<dim>{rows.topRows(dim), laplacian};
+}
+
+template <int dim>
+ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
+                                            const Kernel& kernel,
+                                            const std::vector<ProjectionFunction>& functions,
+                                            const unsigned int taylor_order)
+{
+  return assemble_rows<dim>(particles, kernel, [&](const Neighbourhood<dim>& nb) {
+    unsigned int n_functions = 0;
+    for (const auto& function : functions)
+      n_functions += function.count(dim);
+    Eigen::MatrixXd psi(n_functions, nb.size());
+    unsigned int row = 0;
+    for (const auto& function : functions)
+    {
+      const unsigned int count = function.count(dim);
+      psi.middleRows(row, count) = function.values(nb);
+      row += count;
+    }
+    return projection_rows<dim>(nb, psi, taylor_order);
   });
 }
 
 namespace
 {
-/// The `projection` kind: any Taylor order m = 2 or 3 and any m projection functions.
-class Projection : public ParticleMethod
+/// The `projection` kind: any Taylor order m = 2 or 3 and as many projection functions as the
+/// expansion has unknowns.
+template <int dim>
+class Projection : public ParticleMethod<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_particle_parameters(prm);
+    ParticleMethod<dim>::declare_particle_parameters(prm);
     declare_entry(prm, "Taylor order", "2", dealii::Patterns::Integer(2, 3),
-                  "Order m of the Taylor expansion of A_j - A_i; as many projection functions "
-                  "as m are needed.");
-    declare_entry(prm, "Projection functions", "W, W'",
+                  "Order m of the Taylor expansion of A_j - A_i; the projection functions must "
+                  "count as many as its unknowns: m in 1D; 5 (m = 2) or 9 (m = 3) in 2D; 9 or 19 "
+                  "in 3D.");
+    declare_entry(prm, "Projection functions", dim == 1 ? "W, W'" : "W', W''",
                   dealii::Patterns::List(dealii::Patterns::Anything()),
                   "Comma-separated projection functions: W, W' or W'' times an optional power "
-                  "of q = |r|/h, e.g. 'W, W', q^2 W''. Interior particles need at least one odd "
-                  "function (one with W').");
+                  "of q = |r|/h, e.g. 'W, W', q^2 W''; in 2D and 3D W' stands for the d "
+                  "components of grad W and W'' for the d(d+1)/2 of hess W; 'r^n W' is every "
+                  "monomial (r/h)^alpha of degree n times W. Interior particles need as many odd "
+                  "functions (W', r^n W with n odd) as odd unknowns.");
   }
 
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
     functions.clear();
+    unsigned int n_functions = 0;
     for (const auto& name : dealii::Utilities::split_string_list(prm.get("Projection functions")))
       try
       {
         functions.push_back(ProjectionFunction::parse(name));
+        n_functions += functions.back().count(dim);
       }
       catch (const InputError& error)
       {
         throw InputError("entry 'Projection functions': " + std::string(error.what()));
       }
-    const unsigned int order = prm.get_integer("Taylor order");
-    if (functions.size() != order)
-      throw InputError("entry 'Projection functions' lists " + std::to_string(functions.size()) +
-                       " functions but 'Taylor order' is " + std::to_string(order) +
-                       "; give exactly as many functions as the order");
+    order = prm.get_integer("Taylor order");
+    const unsigned int n_unknowns = taylor_unknowns<dim>(order).size();
+    if (n_functions != n_unknowns)
+      throw InputError("entry 'Projection functions' gives " + std::to_string(n_functions) +
+                       " functions in " + std::to_string(dim) + "D but 'Taylor order' " +
+                       std::to_string(order) + " has " + std::to_string(n_unknowns) +
+                       " unknowns there; give exactly as many functions as unknowns");
   }
   std::string operator_description() const override
   {
     std::string names;
     for (const auto& function : functions)
       names += (names.empty() ? "" : ", ") + function.name();
-    return "projection m = " + std::to_string(functions.size()) + " on {" + names + "}";
+    return "projection m = " + std::to_string(order) + " on {" + names + "}";
   }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
-    return projection_operators(particles, kernel, functions);
+    return projection_operators(particles, kernel, functions, order);
   }
 
 private:
   std::vector<ProjectionFunction> functions;
+  unsigned int order = 2;
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(
-    Projection,
-    "projection",
-    "general projection method: Taylor expansion to order m = 2 or 3 projected "
-    "on m chosen functions (one m x m solve per particle)")
+#define SPHFEM_INSTANTIATE(dim)                                                                    \
+  template Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>&) const;            \
+  template std::vector<MultiIndex<dim>> taylor_unknowns<dim>(unsigned int);                        \
+  template OperatorRows<dim> projection_rows(const Neighbourhood<dim>&, const Eigen::MatrixXd&,    \
+                                             unsigned int);                                        \
+  template ParticleOperators<dim> projection_operators(const ParticleSet<dim>&, const Kernel&,     \
+                                                       const std::vector<ProjectionFunction>&,     \
+                                                       unsigned int);
+SPHFEM_INSTANTIATE(1)
+SPHFEM_INSTANTIATE(2)
+SPHFEM_INSTANTIATE(3)
+#undef SPHFEM_INSTANTIATE
+
+SPHFEM_REGISTER_METHOD(Projection,
+                       "projection",
+                       "general projection method: Taylor expansion to order m = 2 or 3 projected "
+                       "on as many chosen functions as it has unknowns (one solve per particle)")
 } // namespace sphfem

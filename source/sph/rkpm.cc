@@ -10,32 +10,42 @@
 
 namespace sphfem
 {
-ParticleOperators
-rkpm_operators(const ParticleSet& particles, const Kernel& kernel, const unsigned int basis_degree)
+template <int dim>
+ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
+                                      const Kernel& kernel,
+                                      const unsigned int basis_degree)
 {
-  // Projecting the Taylor expansion (orders 0..n) on (r/h)^k W, k = 0..n, is the same
+  // Projecting the Taylor expansion (orders 0..n) on (r/h)^alpha W, |alpha| <= n, is the same
   // system as M^{-1} H W V with the factorials moved into the unknowns.
   std::vector<ProjectionFunction> basis;
-  std::vector<unsigned int> orders;
+  std::vector<MultiIndex<dim>> unknowns;
   for (unsigned int k = 0; k <= basis_degree; ++k)
   {
     basis.push_back({k, 0, true});
-    orders.push_back(k);
+    for (const auto& alpha : multi_indices_of_order<dim>(k))
+      unknowns.push_back(alpha);
   }
-
-  const auto rows_of = [basis, orders](const Neighbourhood& nb) {
-    Eigen::MatrixXd psi(basis.size(), nb.size());
-    for (unsigned int k = 0; k < basis.size(); ++k)
-      psi.row(k) = basis[k].values(nb).transpose();
-    return solve_moment_system(nb, psi, orders, false);
+  const auto rows_of = [basis, unknowns](const Neighbourhood<dim>& nb) {
+    Eigen::MatrixXd psi(unknowns.size(), nb.size());
+    unsigned int row = 0;
+    for (const auto& function : basis)
+    {
+      const unsigned int count = function.count(dim);
+      psi.middleRows(row, count) = function.values(nb);
+      row += count;
+    }
+    return solve_moment_system<dim>(nb, psi, unknowns, false);
   };
   if (basis_degree < 2)
-    return assemble_iterated(particles, kernel, [rows_of](const Neighbourhood& nb) {
-      return Eigen::VectorXd(rows_of(nb).row(1).transpose());
+    return assemble_iterated<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
+      return Eigen::Matrix<double, dim, Eigen::Dynamic>(rows_of(nb).middleRows(1, dim));
     });
-  return assemble_rows(particles, kernel, [rows_of](const Neighbourhood& nb) {
+  return assemble_rows<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
     const Eigen::MatrixXd rows = rows_of(nb);
-    return OperatorRows{rows.row(1).transpose(), rows.row(2).transpose()};
+    Eigen::VectorXd laplacian = rows.row(1 + dim).transpose();
+    for (unsigned int k = 1; k < dim; ++k)
+      laplacian += rows.row(1 + dim + k).transpose();
+    return OperatorRows<dim>{rows.middleRows(1, dim), laplacian};
   });
 }
 
@@ -47,15 +57,16 @@ const SelectionTable<unsigned int>& basis_names()
   return names;
 }
 
-class Rkpm : public ParticleMethod
+template <int dim>
+class Rkpm : public ParticleMethod<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_particle_parameters(prm);
+    ParticleMethod<dim>::declare_particle_parameters(prm);
     declare_entry(prm, "Basis", "quadratic", basis_names().pattern(),
-                  "Polynomials the corrected kernel reproduces: linear (D2 = D1 D1) or quadratic "
-                  "(D2 from the kernel).");
+                  "Polynomials the corrected kernel reproduces: linear (the Laplacian is the "
+                  "divergence of the gradient) or quadratic (the Laplacian from the kernel).");
   }
 
 protected:
@@ -67,7 +78,8 @@ protected:
   {
     return basis_degree == 1 ? "RKPM (linear basis)" : "RKPM (quadratic basis)";
   }
-  ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
     return rkpm_operators(particles, kernel, basis_degree);
   }
@@ -77,8 +89,12 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(Rkpm,
-                          "rkpm",
-                          "reproducing kernel particle method with a linear or quadratic basis, "
-                          "derivatives by the derivative reproducing conditions")
+template ParticleOperators<1> rkpm_operators(const ParticleSet<1>&, const Kernel&, unsigned int);
+template ParticleOperators<2> rkpm_operators(const ParticleSet<2>&, const Kernel&, unsigned int);
+template ParticleOperators<3> rkpm_operators(const ParticleSet<3>&, const Kernel&, unsigned int);
+
+SPHFEM_REGISTER_METHOD(Rkpm,
+                       "rkpm",
+                       "reproducing kernel particle method with a linear or quadratic basis, "
+                       "derivatives by the derivative reproducing conditions")
 } // namespace sphfem

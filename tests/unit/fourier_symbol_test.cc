@@ -15,7 +15,7 @@ using namespace sphfem::testing;
 struct SymbolCase
 {
   std::string name;
-  std::function<ParticleOperators(const ParticleSet&, const Kernel&)> build;
+  std::function<ParticleOperators<1>(const ParticleSet<1>&, const Kernel&)> build;
   /// lambda(theta) = -(symbol of D2), with W evaluated at the chain's smoothing length.
   std::function<double(const Kernel&, double h, double theta)> lambda;
 };
@@ -38,7 +38,7 @@ double projection_lambda(const Kernel& W, const double h, const double theta)
 
 const std::vector<SymbolCase> symbol_cases = {
     {"classical_iterated",
-     [](const ParticleSet& p, const Kernel& k) {
+     [](const ParticleSet<1>& p, const Kernel& k) {
        return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated);
      },
      [](const Kernel& W, double h, double theta) {
@@ -50,7 +50,7 @@ const std::vector<SymbolCase> symbol_cases = {
                        2);
      }},
     {"classical_direct",
-     [](const ParticleSet& p, const Kernel& k) {
+     [](const ParticleSet<1>& p, const Kernel& k) {
        return classical_sph_operators(p, k, ClassicalSecondDerivative::direct);
      },
      [](const Kernel& W, double h, double theta) {
@@ -58,7 +58,8 @@ const std::vector<SymbolCase> symbol_cases = {
                 return W.second_derivative(j, h) * (1 - std::cos(j * theta));
               });
      }},
-    {"brookshaw", [](const ParticleSet& p, const Kernel& k) { return brookshaw_operators(p, k); },
+    {"brookshaw",
+     [](const ParticleSet<1>& p, const Kernel& k) { return brookshaw_operators(p, k); },
      [](const Kernel& W, double h, double theta) {
        return 4 * lattice_sum(W, h, [&](double j) {
                 return (1 - std::cos(j * theta)) * std::abs(W.first_derivative(j, h)) / j;
@@ -68,7 +69,7 @@ const std::vector<SymbolCase> symbol_cases = {
     {"mfpm_corrected_a", corrected_a_case.build, projection_lambda},
     {"mfpm_corrected_b", corrected_b_case.build, projection_lambda},
     {"cspm",
-     [](const ParticleSet& p, const Kernel& k) {
+     [](const ParticleSet<1>& p, const Kernel& k) {
        return cspm_operators(p, k, CspmSecondDerivativeKernel::W);
      },
      projection_lambda}};
@@ -89,9 +90,9 @@ TEST_P(FourierSymbol, InteriorRowsMatchClosedForm)
   const auto& [symbol, kernel_name, h] = GetParam();
   const auto kernel = create_kernel(kernel_name);
   const unsigned int n = 201;
-  ParticleSet particles = ParticleSet::uniform(n, n - 1.0, false);
+  ParticleSet<1> particles = bar_particles::uniform(n, n - 1.0, false);
   particles.set_smoothing_lengths(h);
-  const ParticleOperators ops = symbol.build(particles, *kernel);
+  const ParticleOperators<1> ops = symbol.build(particles, *kernel);
   // Rows whose stencil (twice the support for D1 D1) stays clear of the ends.
   const unsigned int margin = 2 * std::ceil(kernel->support_factor() * h) + 1;
 
@@ -99,11 +100,13 @@ TEST_P(FourierSymbol, InteriorRowsMatchClosedForm)
   for (const double theta : {0.3, 1.1, 2.0, 2.7, M_PI})
   {
     const double lambda = symbol.lambda(*kernel, h, theta);
-    const auto of_cos = apply(ops.second, particles, [&](double x) { return std::cos(theta * x); });
-    const auto of_sin = apply(ops.second, particles, [&](double x) { return std::sin(theta * x); });
+    const auto of_cos =
+        apply(ops.laplacian, particles, [&](double x) { return std::cos(theta * x); });
+    const auto of_sin =
+        apply(ops.laplacian, particles, [&](double x) { return std::sin(theta * x); });
     for (unsigned int i = margin; i + margin < n; ++i)
     {
-      const double x = particles.position[i];
+      const double x = particles.position[i][0];
       EXPECT_NEAR(of_cos[i], -lambda * std::cos(theta * x), 1e-12 * lambda_max)
           << symbol.name << ", theta = " << theta << ", particle " << i;
       EXPECT_NEAR(of_sin[i], -lambda * std::sin(theta * x), 1e-12 * lambda_max)

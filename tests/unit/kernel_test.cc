@@ -83,6 +83,53 @@ TEST_P(KernelTest, ScalesWithTheSmoothingLength)
     EXPECT_NEAR(kernel->value(q * h, h), kernel->value(q, 1.0) / h, 1e-14 / h);
 }
 
+/// The integral of a d-dimensional kernel, radially: int_0^R W(r) |S^(d-1)| r^(d-1) dr.
+double radial_integral_of(const Kernel& kernel, const double h)
+{
+  const double pi = std::acos(-1.0);
+  const double sphere = kernel.dimension == 2 ? 2 * pi : 4 * pi;
+  const dealii::QGauss<1> gauss(20);
+  const unsigned int pieces = std::lround(2 * kernel.support_factor());
+  double integral = 0.0;
+  for (unsigned int piece = 0; piece < pieces; ++piece)
+    for (unsigned int k = 0; k < gauss.size(); ++k)
+    {
+      const double r = (piece + gauss.point(k)[0]) * 0.5 * h;
+      integral += gauss.weight(k) * 0.5 * h * sphere * std::pow(r, kernel.dimension - 1) *
+                  kernel.value(r, h);
+    }
+  return integral;
+}
+
+TEST_P(KernelTest, HasUnitIntegralInTwoAndThreeDimensions)
+{
+  for (const unsigned int dimension : {2u, 3u})
+  {
+    const auto kernel_d = create_kernel(GetParam(), dimension);
+    const double expected =
+        GetParam() == "gaussian"
+            ? (dimension == 2 ? std::exp(-9.0)
+                              : std::erfc(3.0) + 6.0 / std::sqrt(std::acos(-1.0)) * std::exp(-9.0))
+            : 0.0;
+    EXPECT_NEAR(radial_integral_of(*kernel_d, h), 1.0 - expected, 1e-12) << dimension << "D";
+    // h^d scaling, and the 2D/3D Wendland forms still have W'(0) = 0.
+    EXPECT_NEAR(kernel_d->value(0.3 * h, h), kernel_d->value(0.3, 1.0) / std::pow(h, dimension),
+                1e-13 * kernel_d->value(0.3, 1.0) / std::pow(h, dimension));
+    EXPECT_EQ(kernel_d->first_derivative(0.0, h), 0.0);
+    const double step = 1e-5 * h;
+    const double r = 0.77 * h;
+    const double scale = kernel_d->value(0.0, h) / h;
+    EXPECT_NEAR(kernel_d->first_derivative(r, h),
+                (kernel_d->value(r + step, h) - kernel_d->value(r - step, h)) / (2 * step),
+                1e-7 * scale);
+    EXPECT_NEAR(
+        kernel_d->second_derivative(r, h),
+        (kernel_d->first_derivative(r + step, h) - kernel_d->first_derivative(r - step, h)) /
+            (2 * step),
+        1e-7 * scale / h);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(,
                          KernelTest,
                          ::testing::ValuesIn(dealii::Utilities::split_string_list(kernel_names(),

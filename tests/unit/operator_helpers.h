@@ -21,23 +21,23 @@ namespace sphfem::testing
 struct OperatorCase
 {
   std::string name;
-  std::function<ParticleOperators(const ParticleSet&, const Kernel&)> build;
+  std::function<ParticleOperators<1>(const ParticleSet<1>&, const Kernel&)> build;
   unsigned int exact_degree_second; ///< highest polynomial degree D2 differentiates exactly
 };
 
 inline const OperatorCase mfpm_case{"mfpm",
-                                    [](const ParticleSet& p, const Kernel& k) {
-                                      return projection_operators(p, k, {{0, 0}, {0, 1}});
+                                    [](const ParticleSet<1>& p, const Kernel& k) {
+                                      return projection_operators<1>(p, k, {{0, 0}, {0, 1}}, 2);
                                     },
                                     2};
 inline const OperatorCase corrected_a_case{"mfpm_corrected_a",
-                                           [](const ParticleSet& p, const Kernel& k) {
+                                           [](const ParticleSet<1>& p, const Kernel& k) {
                                              return mfpm_corrected_operators(
                                                  p, k, MfpmCorrection::moment_corrected);
                                            },
                                            2};
 inline const OperatorCase corrected_b_case{"mfpm_corrected_b",
-                                           [](const ParticleSet& p, const Kernel& k) {
+                                           [](const ParticleSet<1>& p, const Kernel& k) {
                                              return mfpm_corrected_operators(
                                                  p, k, MfpmCorrection::third_order);
                                            },
@@ -45,17 +45,17 @@ inline const OperatorCase corrected_b_case{"mfpm_corrected_b",
 
 /// `matrix` applied to f at the particles.
 inline std::vector<double> apply(const dealii::SparseMatrix<double>& matrix,
-                                 const ParticleSet& particles,
+                                 const ParticleSet<1>& particles,
                                  const std::function<double(double)>& f)
 {
   dealii::Vector<double> values(particles.size()), result(particles.size());
   for (unsigned int j = 0; j < particles.size(); ++j)
-    values[j] = f(particles.position[j]);
+    values[j] = f(particles.position[j][0]);
   matrix.vmult(result, values);
   return {result.begin(), result.end()};
 }
 
-inline ParticleSet particles_with_ratio(ParticleSet particles, const double ratio)
+inline ParticleSet<1> particles_with_ratio(ParticleSet<1> particles, const double ratio)
 {
   particles.set_smoothing_lengths(ratio);
   return particles;

@@ -29,7 +29,7 @@ std::ostream& operator<<(std::ostream& out, const OrderCase& order)
 
 const OrderCase order_cases[] = {
     {{"sph_classical_iterated",
-      [](const ParticleSet& p, const Kernel& k) {
+      [](const ParticleSet<1>& p, const Kernel& k) {
         return classical_sph_operators(p, k, ClassicalSecondDerivative::iterated);
       },
       0},
@@ -37,7 +37,7 @@ const OrderCase order_cases[] = {
      -1,
      2},
     {{"sph_classical_direct",
-      [](const ParticleSet& p, const Kernel& k) {
+      [](const ParticleSet<1>& p, const Kernel& k) {
         return classical_sph_operators(p, k, ClassicalSecondDerivative::direct);
       },
       0},
@@ -45,12 +45,12 @@ const OrderCase order_cases[] = {
      -1,
      2},
     {{"sph_brookshaw",
-      [](const ParticleSet& p, const Kernel& k) { return brookshaw_operators(p, k); }, 0},
+      [](const ParticleSet<1>& p, const Kernel& k) { return brookshaw_operators(p, k); }, 0},
      0,
      -1,
      2},
     {{"cspm_W",
-      [](const ParticleSet& p, const Kernel& k) {
+      [](const ParticleSet<1>& p, const Kernel& k) {
         return cspm_operators(p, k, CspmSecondDerivativeKernel::W);
       },
       0},
@@ -58,24 +58,24 @@ const OrderCase order_cases[] = {
      1,
      2},
     {{"cspm_W_second",
-      [](const ParticleSet& p, const Kernel& k) {
+      [](const ParticleSet<1>& p, const Kernel& k) {
         return cspm_operators(p, k, CspmSecondDerivativeKernel::W_second);
       },
       0},
      2,
      1,
      2},
-    {{"fpm", [](const ParticleSet& p, const Kernel& k) { return fpm_operators(p, k); }, 0},
+    {{"fpm", [](const ParticleSet<1>& p, const Kernel& k) { return fpm_operators(p, k); }, 0},
      2,
      1,
      2},
-    {{"rkpm_linear", [](const ParticleSet& p, const Kernel& k) { return rkpm_operators(p, k, 1); },
-      0},
+    {{"rkpm_linear",
+      [](const ParticleSet<1>& p, const Kernel& k) { return rkpm_operators(p, k, 1); }, 0},
      2,
      1,
      2},
     {{"rkpm_quadratic",
-      [](const ParticleSet& p, const Kernel& k) { return rkpm_operators(p, k, 2); }, 0},
+      [](const ParticleSet<1>& p, const Kernel& k) { return rkpm_operators(p, k, 2); }, 0},
      2,
      1,
      2},
@@ -88,18 +88,18 @@ struct Errors
   double first_all = 0, second_all = 0, second_interior = 0;
 };
 
-Errors errors_of(const OperatorCase& kind, const ParticleSet& particles)
+Errors errors_of(const OperatorCase& kind, const ParticleSet<1>& particles)
 {
   const auto kernel = create_kernel("cubic-spline");
-  const ParticleOperators ops = kind.build(particles, *kernel);
+  const ParticleOperators<1> ops = kind.build(particles, *kernel);
   const auto f = [](double x) { return std::sin(pi * x); };
-  const auto d1 = apply(ops.first, particles, f);
-  const auto d2 = apply(ops.second, particles, f);
+  const auto d1 = apply(ops.gradient[0], particles, f);
+  const auto d2 = apply(ops.laplacian, particles, f);
   Errors errors;
   const double dx = 1.0 / (particles.size() - 1);
   for (unsigned int i = 0; i < particles.size(); ++i)
   {
-    const double x = particles.position[i];
+    const double x = particles.position[i][0];
     const double second = std::abs(d2[i] + pi * pi * std::sin(pi * x));
     errors.first_all = std::max(errors.first_all, std::abs(d1[i] - pi * std::cos(pi * x)));
     errors.second_all = std::max(errors.second_all, second);
@@ -119,8 +119,8 @@ TEST_P(OperatorOrder, OnUniformParticles)
   std::vector<Errors> errors;
   const std::vector<unsigned int> intervals = {40, 80, 160, 320};
   for (const unsigned int n : intervals)
-    errors.push_back(
-        errors_of(order.kind, particles_with_ratio(ParticleSet::uniform(n + 1, 1.0, false), 2.0)));
+    errors.push_back(errors_of(
+        order.kind, particles_with_ratio(bar_particles::uniform(n + 1, 1.0, false), 2.0)));
   for (std::size_t k = 1; k < errors.size(); ++k)
   {
     const auto rate = [&](double Errors::*member) {
@@ -148,7 +148,7 @@ TEST(PerturbedOperatorOrder, ThirdOrderCorrectionStaysSecondOrderOnPerturbedPart
   for (const unsigned int n : intervals)
     errors.push_back(
         errors_of(corrected_b_case,
-                  particles_with_ratio(ParticleSet::perturbed(n + 1, 1.0, 0.2, 3), 2.0))
+                  particles_with_ratio(bar_particles::perturbed(n + 1, 1.0, 0.2, 3), 2.0))
             .second_all);
   for (std::size_t k = 1; k < errors.size(); ++k)
     EXPECT_NEAR(std::log2(errors[k - 1] / errors[k]), 2.0, 0.15)

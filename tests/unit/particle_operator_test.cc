@@ -17,18 +17,18 @@ const std::vector<OperatorCase> reproducing_cases = {
     corrected_a_case,
     corrected_b_case,
     {"projection_W_dW_qdW",
-     [](const ParticleSet& p, const Kernel& k) {
-       return projection_operators(p, k, {{0, 0}, {0, 1}, {1, 1}});
+     [](const ParticleSet<1>& p, const Kernel& k) {
+       return projection_operators<1>(p, k, {{0, 0}, {0, 1}, {1, 1}}, 3);
      },
      3},
-    {"fpm", [](const ParticleSet& p, const Kernel& k) { return fpm_operators(p, k); }, 2},
+    {"fpm", [](const ParticleSet<1>& p, const Kernel& k) { return fpm_operators(p, k); }, 2},
     {"rkpm_quadratic",
-     [](const ParticleSet& p, const Kernel& k) { return rkpm_operators(p, k, 2); }, 2}};
+     [](const ParticleSet<1>& p, const Kernel& k) { return rkpm_operators(p, k, 2); }, 2}};
 
-std::vector<ParticleSet> test_particle_sets(const double ratio)
+std::vector<ParticleSet<1>> test_particle_sets(const double ratio)
 {
-  return {particles_with_ratio(ParticleSet::uniform(41, 1.0, false), ratio),
-          particles_with_ratio(ParticleSet::perturbed(41, 1.0, 0.3, 5), ratio)};
+  return {particles_with_ratio(bar_particles::uniform(41, 1.0, false), ratio),
+          particles_with_ratio(bar_particles::perturbed(41, 1.0, 0.3, 5), ratio)};
 }
 
 class Reproduction : public ::testing::TestWithParam<OperatorCase>
@@ -39,19 +39,19 @@ TEST_P(Reproduction, DifferentiatesPolynomialsExactlyAtEveryParticle)
 {
   const OperatorCase& operator_case = GetParam();
   const auto kernel = create_kernel("cubic-spline");
-  for (const ParticleSet& particles : test_particle_sets(2.0))
+  for (const ParticleSet<1>& particles : test_particle_sets(2.0))
   {
-    const ParticleOperators ops = operator_case.build(particles, *kernel);
+    const ParticleOperators<1> ops = operator_case.build(particles, *kernel);
     const double dx = 1.0 / 40;
-    const auto constant = apply(ops.first, particles, [](double) { return 1.0; });
-    const auto linear = apply(ops.first, particles, [](double x) { return x; });
-    const auto second_of_constant = apply(ops.second, particles, [](double) { return 3.0; });
+    const auto constant = apply(ops.gradient[0], particles, [](double) { return 1.0; });
+    const auto linear = apply(ops.gradient[0], particles, [](double x) { return x; });
+    const auto second_of_constant = apply(ops.laplacian, particles, [](double) { return 3.0; });
     const unsigned int n = operator_case.exact_degree_second;
     const auto second_of_power =
-        apply(ops.second, particles, [n](double x) { return std::pow(x, n); });
+        apply(ops.laplacian, particles, [n](double x) { return std::pow(x, n); });
     for (unsigned int i = 0; i < particles.size(); ++i)
     {
-      const double x = particles.position[i];
+      const double x = particles.position[i][0];
       // Round-off scales with the size of the coefficients, 1/dx for D1 and 1/dx^2 for D2.
       EXPECT_NEAR(constant[i], 0.0, 1e-12 / dx) << operator_case.name << ", particle " << i;
       EXPECT_NEAR(linear[i], 1.0, 1e-12 / dx) << operator_case.name << ", particle " << i;
@@ -73,13 +73,13 @@ TEST(Cspm, DifferentiatesLinearFunctionsExactlyAtEveryParticle)
   const auto kernel = create_kernel("cubic-spline");
   for (const auto second_kernel :
        {CspmSecondDerivativeKernel::W, CspmSecondDerivativeKernel::W_second})
-    for (const ParticleSet& particles : test_particle_sets(1.3))
+    for (const ParticleSet<1>& particles : test_particle_sets(1.3))
     {
-      const ParticleOperators ops = cspm_operators(particles, *kernel, second_kernel);
-      const auto constant = apply(ops.first, particles, [](double) { return 1.0; });
-      const auto linear = apply(ops.first, particles, [](double x) { return 2.0 * x - 1.0; });
+      const ParticleOperators<1> ops = cspm_operators(particles, *kernel, second_kernel);
+      const auto constant = apply(ops.gradient[0], particles, [](double) { return 1.0; });
+      const auto linear = apply(ops.gradient[0], particles, [](double x) { return 2.0 * x - 1.0; });
       const auto second_of_linear =
-          apply(ops.second, particles, [](double x) { return 2.0 * x - 1.0; });
+          apply(ops.laplacian, particles, [](double x) { return 2.0 * x - 1.0; });
       for (unsigned int i = 0; i < particles.size(); ++i)
       {
         EXPECT_NEAR(constant[i], 0.0, 1e-10);
@@ -96,30 +96,30 @@ double second_derivative_error(const OperatorCase& operator_case,
                                const Selected& selected)
 {
   const auto kernel = create_kernel("cubic-spline");
-  const ParticleSet particles = particles_with_ratio(ParticleSet::uniform(n, 1.0, false), 2.0);
-  const auto d2 = apply(operator_case.build(particles, *kernel).second, particles,
+  const ParticleSet<1> particles = particles_with_ratio(bar_particles::uniform(n, 1.0, false), 2.0);
+  const auto d2 = apply(operator_case.build(particles, *kernel).laplacian, particles,
                         [](double x) { return std::sin(pi * x); });
   double error = 0.0;
   for (unsigned int i = 0; i < n; ++i)
     if (selected(particles, i))
-      error = std::max(error, std::abs(d2[i] + pi * pi * std::sin(pi * particles.position[i])));
+      error = std::max(error, std::abs(d2[i] + pi * pi * std::sin(pi * particles.position[i][0])));
   return error;
 }
 
-bool all(const ParticleSet&, unsigned int)
+bool all(const ParticleSet<1>&, unsigned int)
 {
   return true;
 }
 
 /// Particles whose support (2h = 4 dx) does not reach past an end.
-bool interior(const ParticleSet& particles, const unsigned int i)
+bool interior(const ParticleSet<1>& particles, const unsigned int i)
 {
   return i >= 4 && i + 4 < particles.size();
 }
 
 std::vector<double> rates(const OperatorCase& operator_case,
                           const std::vector<unsigned int>& intervals,
-                          bool (*selected)(const ParticleSet&, unsigned int))
+                          bool (*selected)(const ParticleSet<1>&, unsigned int))
 {
   std::vector<double> errors, result;
   for (const unsigned int n : intervals)
@@ -155,17 +155,18 @@ TEST(MomentSystem, SingularWithOnlyOneOddProjectionFunction)
 {
   // {W, W', W''} with m = 3: at an interior particle A' and A''' both rest on W' alone.
   const auto kernel = create_kernel("cubic-spline");
-  const ParticleSet particles = particles_with_ratio(ParticleSet::uniform(41, 1.0, false), 2.0);
+  const ParticleSet<1> particles =
+      particles_with_ratio(bar_particles::uniform(41, 1.0, false), 2.0);
   try
   {
-    projection_operators(particles, *kernel, {{0, 0}, {0, 1}, {0, 2}});
+    projection_operators<1>(particles, *kernel, {{0, 0}, {0, 1}, {0, 2}}, 3);
     FAIL() << "a singular moment matrix was solved";
   }
   catch (const SingularMomentMatrix& singular)
   {
     EXPECT_LT(singular.reciprocal_condition, minimum_reciprocal_condition);
     EXPECT_GT(singular.particle, 0u) << "the end particles are one-sided and regular";
-    EXPECT_DOUBLE_EQ(singular.position, particles.position[singular.particle]);
+    EXPECT_DOUBLE_EQ(singular.position[0], particles.position[singular.particle][0]);
     EXPECT_EQ(singular.n_neighbours, 6u) << "three neighbours on each side at h = 2 dx";
   }
 }

@@ -1,52 +1,71 @@
 #pragma once
 
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <array>
 #include <string>
 #include <vector>
 
 namespace sphfem
 {
-/// Particles on [0, L], sorted, the first and the last on the ends, each with its volume and
-/// its smoothing length.
+/// Particles in a box [0, L_1] x ... x [0, L_d] (the bar [0, L] in 1D), each with its
+/// volume, its smoothing length and the faces of the box it lies on. Boundary parts (faces)
+/// are numbered as the box's: 2k and 2k + 1 the faces x_k = 0 and x_k = L_k.
+template <int dim>
 struct ParticleSet
 {
-  std::vector<double> position;
+  std::vector<dealii::Point<dim>> position;
   std::vector<double> volume;
   std::vector<double> smoothing_length;
+  /// Bit f is set when the particle lies on face f; 0 for an interior particle.
+  std::vector<unsigned int> faces;
+  /// The lattice spacing along each edge (the nominal one of a perturbed set).
+  std::array<double, dim> spacing;
 
   unsigned int size() const { return position.size(); }
+  bool on_boundary(unsigned int i) const { return faces[i] != 0; }
 
-  /// How far particle i is from its neighbours: half the distance between its two
-  /// neighbours, or the distance to its only one at an end.
+  /// The outward unit normal of a boundary particle: that of its face, or at an edge or a
+  /// corner the normalised sum of the normals of the faces it lies on.
+  dealii::Tensor<1, dim> outward_normal(unsigned int i) const;
+
+  /// How far particle i is from its neighbours. 1D: half the distance between its two
+  /// neighbours, or the distance to its only one at an end; otherwise the largest lattice
+  /// spacing.
   double local_spacing(unsigned int i) const;
 
-  /// N particles x_j = j L / (N - 1), volumes L / (N - 1), or half that at the two ends.
-  static ParticleSet uniform(unsigned int n, double length, bool half_end_volumes);
+  /// A lattice of n_k particles along edge k, n_1 = n and n_k = round((n - 1) L_k / L_1) + 1,
+  /// x = (i_1 L_1 / (n_1 - 1), ...), the first index running fastest; every volume
+  /// dx_1 ... dx_d, or with `half_boundary_volumes` halved once per face the particle lies on
+  /// (the trapezoidal weights). In 1D: x_j = j L / (N - 1).
+  static ParticleSet
+  lattice(const std::array<double, dim>& edge_lengths, unsigned int n, bool half_boundary_volumes);
 
-  /// Uniform positions with every interior particle moved by a uniformly random fraction, at
-  /// most `fraction`, of the spacing (fixed `seed`); volumes from the midpoints.
-  static ParticleSet perturbed(unsigned int n, double length, double fraction, unsigned int seed);
-
-  /// Spacing growing geometrically from left to right, the last spacing `last_over_first`
-  /// times the first (the same family at every n); volumes from the midpoints.
-  static ParticleSet graded(unsigned int n, double length, double last_over_first);
+  /// The lattice with every coordinate of every interior particle moved by a uniformly random
+  /// fraction, at most `fraction`, of the spacing (fixed `seed`). Volumes from the midpoints in
+  /// 1D, the lattice's otherwise.
+  static ParticleSet perturbed(const std::array<double, dim>& edge_lengths,
+                               unsigned int n,
+                               double fraction,
+                               unsigned int seed);
 
   /// Sets every smoothing length to `ratio` times the particle's local spacing.
   void set_smoothing_lengths(double ratio);
 };
 
-/// The neighbours of every particle within its support, found in O(N log N) by binary
-/// search in the sorted positions (a 2D/3D set would use a cell list behind the same
-/// interface). Particle i is its own first neighbour.
-class NeighbourList
+/// The bar's particle sets, ParticleSet<1> on [0, L].
+namespace bar_particles
 {
-public:
-  /// Neighbours j of i with |x_j - x_i| < support_factor * h_i.
-  NeighbourList(const ParticleSet& particles, double support_factor);
+/// N particles x_j = j L / (N - 1), volumes L / (N - 1), or half that at the two ends.
+ParticleSet<1> uniform(unsigned int n, double length, bool half_end_volumes);
 
-  /// Indices of the neighbours of particle i (itself included).
-  const std::vector<unsigned int>& of(unsigned int i) const { return neighbours[i]; }
+/// Uniform positions with every interior particle moved by a uniformly random fraction, at
+/// most `fraction`, of the spacing (fixed `seed`); volumes from the midpoints.
+ParticleSet<1> perturbed(unsigned int n, double length, double fraction, unsigned int seed);
 
-private:
-  std::vector<std::vector<unsigned int>> neighbours;
-};
+/// Spacing growing geometrically from left to right, the last spacing `last_over_first`
+/// times the first (the same family at every n); volumes from the midpoints.
+ParticleSet<1> graded(unsigned int n, double length, double last_over_first);
+} // namespace bar_particles
 } // namespace sphfem

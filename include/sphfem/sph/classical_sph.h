@@ -4,21 +4,21 @@
 
 namespace sphfem
 {
-class Kernel;
-struct ParticleSet;
-
 enum class ClassicalSecondDerivative
 {
-  iterated, ///< D2 = D1 D1 (seed eq. 3.3)
-  direct    ///< A''_i = sum_j (A_j - A_i) W''_ij V_j
+  iterated, ///< lap = div grad, sum_k G_k G_k (seed eq. 3.3 in 1D)
+  direct    ///< lap A_i = sum_j (A_j - A_i) lap W_ij V_j
 };
 
-/// Row of the classical first derivative (seed eq. 3.2 in difference form, with the sign
-/// that differentiates A = x to +1): A'_i = -sum_j (A_j - A_i) W'_ij V_j.
-Eigen::VectorXd classical_first_derivative_row(const Neighbourhood& neighbourhood);
+/// Rows of the classical gradient (seed eq. 3.2 in difference form, with the sign that
+/// differentiates A = x_k to +1): grad A_i = -sum_j (A_j - A_i) grad W_ij V_j.
+template <int dim>
+Eigen::Matrix<double, dim, Eigen::Dynamic>
+classical_gradient_rows(const Neighbourhood<dim>& neighbourhood);
 
-/// Classical SPH: D1 of seed eq. 3.2 and an iterated or direct D2.
-ParticleOperators classical_sph_operators(const ParticleSet& particles,
-                                          const Kernel& kernel,
-                                          ClassicalSecondDerivative second_derivative);
+/// Classical SPH: the gradient of seed eq. 3.2 and an iterated or direct Laplacian.
+template <int dim>
+ParticleOperators<dim> classical_sph_operators(const ParticleSet<dim>& particles,
+                                               const Kernel& kernel,
+                                               ClassicalSecondDerivative second_derivative);
 } // namespace sphfem

@@ -4,11 +4,9 @@
 
 namespace sphfem
 {
-class Kernel;
-struct ParticleSet;
-
 /// Finite particle method of Liu, Xie and Liu (2005) in its original form: the unknowns
-/// (A_i, A'_i, A''_i) of the second-order Taylor expansion of A_j, projected on
-/// (W, W', W''), one 3 x 3 solve per particle.
-ParticleOperators fpm_operators(const ParticleSet& particles, const Kernel& kernel);
+/// (A_i, grad A_i, hess A_i) of the second-order Taylor expansion of A_j, projected on
+/// (W, grad W, hess W); one 3 x 3 solve per particle in 1D, 6 x 6 in 2D, 10 x 10 in 3D.
+template <int dim>
+ParticleOperators<dim> fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel);
 } // namespace sphfem

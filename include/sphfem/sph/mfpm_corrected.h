@@ -4,11 +4,8 @@
 
 namespace sphfem
 {
-class Kernel;
-struct ParticleSet;
-
 /// The two constructions of formulas section 3 that make the seed's projection second order
-/// at every particle, the boundary one included.
+/// at every particle of the bar, the boundary one included.
 enum class MfpmCorrection
 {
   /// (a) Psi_1 = W (1 + a_i q + b_i q^2), with a_i, b_i such that the moments m_1 and m_3 of
@@ -18,7 +15,8 @@ enum class MfpmCorrection
   third_order
 };
 
-ParticleOperators mfpm_corrected_operators(const ParticleSet& particles,
-                                           const Kernel& kernel,
-                                           MfpmCorrection correction);
+/// On the bar; the construction in 2D and 3D is not settled yet (formulas section 9).
+ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
+                                              const Kernel& kernel,
+                                              MfpmCorrection correction);
 } // namespace sphfem

@@ -14,9 +14,8 @@ class ParameterHandler;
 namespace sphfem
 {
 class Kernel;
-struct ParticleSet;
 
-/// How the particles are laid out on the bar.
+/// How the particles are laid out in the box.
 enum class ParticleDistribution
 {
   uniform,
@@ -35,20 +34,25 @@ struct ParticleSettings
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;
 
-  /// `n` particles on [0, length] with their smoothing lengths.
-  ParticleSet make_particles(double length, unsigned int n) const;
+  /// `n` particles along the first edge of the box with these edge lengths, with their
+  /// smoothing lengths.
+  template <int dim>
+  ParticleSet<dim> make_particles(const std::array<double, dim>& edge_lengths,
+                                  unsigned int n) const;
 };
 
-/// What every particle (collocation) kind shares, so far on the bar: the particle set, the
-/// kernel, and the use of its D1 and D2 in the harness (formulas section 4):
-/// - spectrum: A = -D2 on the free particles; a fixed end drops its particle, a free end
-///   eliminates it through its D1 row (u'_b = 0). B is the identity.
-/// - static problem: EA (D2 u)_i = -f(x_i) at the interior particles, u_b = g (dirichlet) or
-///   (D1 u)_b = g (neumann) at the ends, solved with UMFPACK.
+/// What every particle (collocation) kind shares: the particle set, the kernel, and the use of
+/// its gradient G and Laplacian L in the harness (formulas sections 4 and 9):
+/// - spectrum: A = -L on the free particles; a particle on a fixed face drops out, one on free
+///   faces only is eliminated through its row n . G u = 0 (u' = 0 at a free end of the bar).
+///   B is the identity.
+/// - static problem: T (L u)_i = -f(x_i) at the interior particles, u_b = g (dirichlet) or
+///   (n . G u)_b = g (neumann; in 1D (G u)_b = u') at the boundary, solved directly.
 /// A kind derives from it, declares its own entries after declare_particle_parameters() (a
 /// kind without entries of its own inherits both declaring and reading them) and builds its
-/// operators in assemble().
-class ParticleMethod : public Method<1>
+/// operators in assemble(). In 2D and 3D the domain must be a box.
+template <int dim>
+class ParticleMethod : public Method<dim>
 {
 public:
   static void declare_particle_parameters(dealii::ParameterHandler& prm);
@@ -58,20 +62,26 @@ public:
   }
 
   void parse_parameters(dealii::ParameterHandler& prm) override;
-  std::string description(const Domain<1>& domain) const override;
-  unsigned int resolution(const Domain<1>&) const override { return settings.n_particles - 1; }
-  DiscreteProblem<1> eigenproblem(const Domain<1>& domain, unsigned int intervals) const override;
-  StaticSystem<1> static_system(const Domain<1>& domain,
-                                const StaticProblem<1>& problem,
-                                unsigned int intervals) const override;
-  DerivativeSample<1> derivatives(const Domain<1>& domain,
-                                  const dealii::Function<1, double>& f,
+  void check(const Domain<dim>& domain) const override;
+  std::string description(const Domain<dim>& domain) const override;
+  unsigned int resolution(const Domain<dim>&) const override { return settings.n_particles - 1; }
+  DiscreteProblem<dim> eigenproblem(const Domain<dim>& domain,
+                                    unsigned int intervals) const override;
+  StaticSystem<dim> static_system(const Domain<dim>& domain,
+                                  const StaticProblem<dim>& problem,
                                   unsigned int intervals) const override;
+  DerivativeSample<dim> derivatives(const Domain<dim>& domain,
+                                    const dealii::Function<dim, double>& f,
+                                    unsigned int intervals) const override;
 
-  /// The operators on `particles`. A singular moment matrix becomes an InputError that names
-  /// the particle and the smallest smoothing length ratio with which every moment matrix of
-  /// this particle distribution can be solved.
-  ParticleOperators operators(const ParticleSet& particles, double length) const;
+  /// The particles of `intervals` + 1 per first edge of the domain's box.
+  ParticleSet<dim> particles(const Domain<dim>& domain, unsigned int intervals) const;
+
+  /// The operators on `particles` of `domain`. A singular moment matrix becomes an InputError
+  /// that names the particle and the smallest smoothing length ratio with which every moment
+  /// matrix of this particle distribution can be solved.
+  ParticleOperators<dim> operators(const ParticleSet<dim>& particles,
+                                   const Domain<dim>& domain) const;
 
   const ParticleSettings& particle_settings() const { return settings; }
 
@@ -80,7 +90,8 @@ protected:
   virtual void parse_operator_parameters(dealii::ParameterHandler&) {}
   /// e.g. "mfpm-corrected (third-order)".
   virtual std::string operator_description() const = 0;
-  virtual ParticleOperators assemble(const ParticleSet& particles, const Kernel& kernel) const = 0;
+  virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                          const Kernel& kernel) const = 0;
 
 private:
   ParticleSettings settings;

@@ -2,8 +2,11 @@
 
 #include <sphfem/core/sparse_row_builder.h>
 
+#include <deal.II/base/point.h>
+
 #include <Eigen/Dense>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -12,68 +15,109 @@
 namespace sphfem
 {
 class Kernel;
+template <int dim>
 class NeighbourList;
+template <int dim>
 struct ParticleSet;
 
-/// The derivative operators of a particle method: (first A)_i ~ A'(x_i) and
-/// (second A)_i ~ A''(x_i), one row per particle.
+/// The derivative operators of a particle method, one row per particle:
+/// (gradient[k] A)_i ~ dA/dx_k (x_i) and (laplacian A)_i ~ lap A (x_i); in 1D A' and A''.
+template <int dim>
 struct ParticleOperators
 {
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
-  dealii::SparseMatrix<double> first;
-  dealii::SparseMatrix<double> second;
+  std::array<dealii::SparseMatrix<double>, dim> gradient;
+  dealii::SparseMatrix<double> laplacian;
 };
 
-/// What a particle sees of its neighbours (itself first): signed distances
-/// r_j = x_j - x_i, volumes and kernel values with the particle's smoothing length.
-/// `first_derivative` is W'_ij = d/dx W(x - x_i) at x = x_j (odd in r), as in formulas
-/// section 1.
+/// d(d+1)/2, the independent components of a symmetric d x d tensor, ordered as deal.II
+/// unrolls a SymmetricTensor: the diagonal first, then (0,1), (0,2), (1,2).
+constexpr unsigned int n_symmetric(const int dim)
+{
+  return dim * (dim + 1) / 2;
+}
+
+/// The number of multi-indices of total order `order` in `dim` dimensions,
+/// (order + dim - 1)! / (order! (dim - 1)!).
+constexpr unsigned int multi_index_count(const int dim, const unsigned int order)
+{
+  unsigned int count = 1;
+  for (int k = 1; k < dim; ++k)
+    count = count * (order + k) / k;
+  return count;
+}
+
+/// A multi-index alpha of a Taylor term r^alpha / alpha! D^alpha A.
+template <int dim>
+using MultiIndex = std::array<unsigned int, dim>;
+
+/// Every multi-index of total order `order`: for order 1 the unit vectors, for order 2 in the
+/// order of n_symmetric(), for order 3 lexicographically from the highest power of x_1 down.
+template <int dim>
+std::vector<MultiIndex<dim>> multi_indices_of_order(unsigned int order);
+
+/// What a particle sees of its neighbours (itself first): offsets r_j = x_j - x_i (row j),
+/// distances, volumes, and the kernel with the particle's smoothing length: its value, its
+/// radial derivatives W'(|r|) and W''(|r|), and the gradient and Hessian of W(x - x_i) at
+/// x = x_j (formulas section 9: the gradient is odd in r, the Hessian even; in 1D they are the
+/// signed W' and W'' of section 1).
+template <int dim>
 struct Neighbourhood
 {
   unsigned int particle;
-  double position;
+  dealii::Point<dim> position;
   double h;
   std::vector<unsigned int> index;
-  Eigen::VectorXd r, volume, value, first_derivative, second_derivative;
+  Eigen::Matrix<double, Eigen::Dynamic, dim> r;
+  Eigen::VectorXd distance, volume, value, radial_first, radial_second;
+  Eigen::Matrix<double, Eigen::Dynamic, dim> gradient;
+  /// Columns in the order of n_symmetric().
+  Eigen::MatrixXd hessian;
 
   Neighbourhood(unsigned int i,
-                const ParticleSet& particles,
-                const NeighbourList& neighbours,
+                const ParticleSet<dim>& particles,
+                const NeighbourList<dim>& neighbours,
                 const Kernel& kernel);
 
   unsigned int size() const { return index.size(); }
+
+  /// lap W(x - x_i) at every neighbour: the trace of the Hessian.
+  Eigen::VectorXd kernel_laplacian() const;
 };
 
 /// The moment matrix of a particle is singular or too ill-conditioned to be solved.
 class SingularMomentMatrix : public std::runtime_error
 {
 public:
-  /// `n_neighbours` counts the other particles in the support.
+  /// `n_neighbours` counts the other particles in the support; `position` holds the
+  /// particle's coordinates.
   SingularMomentMatrix(unsigned int particle,
-                       double position,
+                       const std::vector<double>& position,
                        unsigned int n_neighbours,
                        double reciprocal_condition);
 
   unsigned int particle;
-  double position;
+  std::vector<double> position;
   unsigned int n_neighbours;
   double reciprocal_condition;
 };
 
 /// Moment matrices whose estimated reciprocal condition number (1-norm, after scaling each
-/// row to unit maximum and each unknown A^(p) by h^p) falls below this are refused.
+/// row to unit maximum and each unknown D^alpha A by h^|alpha|) falls below this are refused.
 constexpr double minimum_reciprocal_condition = 1e-8;
 
-/// One particle's rows of a projection (moment) system, formulas section 3: with the values
-/// psi(k, j) of the projection functions at the neighbours, solves for p in `orders`
-///   sum_j w_j psi_k(r_j) V_j = sum_p [sum_j r_j^p / p! psi_k(r_j) V_j] A^(p)_i
+/// One particle's rows of a projection (moment) system, formulas sections 3 and 9: with the
+/// values psi(k, j) of the projection functions at the neighbours, solves for the unknowns
+/// D^alpha A_i, alpha in `unknowns`,
+///   sum_j w_j psi_k(r_j) V_j = sum_alpha [sum_j r_j^alpha / alpha! psi_k(r_j) V_j] D^alpha A_i
 /// where w_j = A_j - A_i (difference form, orders from 1) or w_j = A_j (orders from 0).
-/// Returns C with A^(orders[k])_i = sum_j C(k, j) A_j over the neighbours; in difference
+/// Returns C with D^alpha_k A_i = sum_j C(k, j) A_j over the neighbours; in difference
 /// form the particle's own coefficient makes each row sum to zero. Throws
 /// SingularMomentMatrix below minimum_reciprocal_condition.
-Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
+template <int dim>
+Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
                                     const Eigen::MatrixXd& psi,
-                                    const std::vector<unsigned int>& orders,
+                                    const std::vector<MultiIndex<dim>>& unknowns,
                                     bool difference_form);
 
 /// `weights` (one per neighbour, the particle itself first) in difference form: the
@@ -81,28 +125,33 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood& neighbourhood,
 /// A is sum_j w_j (A_j - A_i) and differentiates a constant exactly to zero.
 Eigen::VectorXd to_difference_form(Eigen::VectorXd weights);
 
-/// The rows of D1 and D2 of one particle, one coefficient per neighbour.
+/// The rows of one particle, one coefficient per neighbour: gradient.row(k) and laplacian.
+template <int dim>
 struct OperatorRows
 {
-  Eigen::VectorXd first;
-  Eigen::VectorXd second;
+  Eigen::Matrix<double, dim, Eigen::Dynamic> gradient;
+  Eigen::VectorXd laplacian;
 };
 
 /// What distinguishes one particle kind from another: the rows of one particle from its
 /// neighbourhood.
-using RowsOfNeighbourhood = std::function<OperatorRows(const Neighbourhood&)>;
+template <int dim>
+using RowsOfNeighbourhood = std::function<OperatorRows<dim>(const Neighbourhood<dim>&)>;
 
 /// The one loop over the particles that every kind shares: the neighbour search, the
 /// neighbourhood of each particle with its kernel values, `rows_of` it, and the sparse
-/// assembly of D1 and D2.
-ParticleOperators assemble_rows(const ParticleSet& particles,
-                                const Kernel& kernel,
-                                const RowsOfNeighbourhood& rows_of);
+/// assembly of the gradient and the Laplacian.
+template <int dim>
+ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
+                                     const Kernel& kernel,
+                                     const RowsOfNeighbourhood<dim>& rows_of);
 
-/// The same with D1 alone from `first_row_of`, and D2 = D1 D1, the iterated second derivative
-/// of classical SPH (seed eq. 3.3).
-ParticleOperators
-assemble_iterated(const ParticleSet& particles,
-                  const Kernel& kernel,
-                  const std::function<Eigen::VectorXd(const Neighbourhood&)>& first_row_of);
+/// The gradient alone, from `gradient_rows_of`; the Laplacian is its divergence,
+/// sum_k G_k G_k, the iterated second derivative of classical SPH (seed eq. 3.3).
+template <int dim>
+ParticleOperators<dim> assemble_iterated(
+    const ParticleSet<dim>& particles,
+    const Kernel& kernel,
+    const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(const Neighbourhood<dim>&)>&
+        gradient_rows_of);
 } // namespace sphfem

@@ -7,31 +7,49 @@
 
 namespace sphfem
 {
-class Kernel;
-struct ParticleSet;
-
-/// A projection function q^power W^(derivative)(r), q = |r| / h (or the signed r / h),
-/// W' and W'' being the x-derivatives of W(x - x_i) at x_j, as in formulas section 1.
+/// A projection function, or a group of them in 2D and 3D: q^power times W, grad W (d
+/// functions) or hess W (d(d+1)/2), q = |r| / h; or, with `signed_power`, every monomial
+/// (r/h)^alpha with |alpha| = power times W. In 1D grad W and hess W are the W' and W'' of
+/// formulas section 1, and (r/h)^power W is one function.
 struct ProjectionFunction
 {
   unsigned int power = 0;
   unsigned int derivative = 0;
   bool signed_power = false;
 
-  /// Values at every neighbour.
-  Eigen::VectorXd values(const Neighbourhood& neighbourhood) const;
+  /// How many functions the group holds in `dim` dimensions.
+  unsigned int count(int dim) const;
 
-  /// "W", "W'", "q^2 W'", ...
+  /// Values at every neighbour, one row per function of the group.
+  template <int dim>
+  Eigen::MatrixXd values(const Neighbourhood<dim>& neighbourhood) const;
+
+  /// "W", "W'", "q^2 W'", "r^3 W", ...
   std::string name() const;
 
-  /// Reads "W", "W'", "W''", "q W", "q^2 W'", ...; throws InputError otherwise.
+  /// Reads "W", "W'", "W''", "q W", "q^2 W'", "r^3 W", ...; throws InputError otherwise.
   static ProjectionFunction parse(const std::string& text);
 };
 
-/// The projection family of formulas section 3 (FPM, MSPH, the seed's proposal): the Taylor
-/// expansion of A_j - A_i about x_i to order m, projected on m functions; one m x m solve per
-/// particle gives the rows of D1 and D2.
-ParticleOperators projection_operators(const ParticleSet& particles,
-                                       const Kernel& kernel,
-                                       const std::vector<ProjectionFunction>& functions);
+/// The unknowns of a Taylor expansion of A_j - A_i to order m: every D^alpha A_i with
+/// 1 <= |alpha| <= m, the first derivatives first, then the second (in the order of
+/// n_symmetric()), then the third.
+template <int dim>
+std::vector<MultiIndex<dim>> taylor_unknowns(unsigned int order);
+
+/// The projection family of formulas sections 3 and 9 (FPM, MSPH, the seed's proposal): the
+/// Taylor expansion of A_j - A_i about x_i to order m, projected on as many functions as it
+/// has unknowns; one solve per particle gives the rows of the gradient and the Laplacian.
+template <int dim>
+ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
+                                            const Kernel& kernel,
+                                            const std::vector<ProjectionFunction>& functions,
+                                            unsigned int taylor_order);
+
+/// The rows of the projection of particle `nb` on `psi` (one row per function) with the
+/// Taylor unknowns of that order.
+template <int dim>
+OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
+                                  const Eigen::MatrixXd& psi,
+                                  unsigned int taylor_order);
 } // namespace sphfem

@@ -4,15 +4,14 @@
 
 namespace sphfem
 {
-class Kernel;
-struct ParticleSet;
-
 /// Reproducing kernel particle method (Liu, Jun, Li, Adee, Belytschko 1995): the corrected
 /// kernel C(x) W with C = H(0)^T M^{-1} H(r), H the monomials up to `basis_degree` and
 /// M = sum_j H(r_j) H(r_j)^T W_j V_j, reproduces those polynomials. The derivatives come
 /// from the corrected kernel through the derivative reproducing conditions (implicit
-/// gradients): D^(k)_ij = k! e_k^T M^{-1} H(r_ij) W_ij V_j. A linear basis gives D1, and then
-/// D2 = D1 D1; a quadratic basis gives both directly.
-ParticleOperators
-rkpm_operators(const ParticleSet& particles, const Kernel& kernel, unsigned int basis_degree);
+/// gradients): D^alpha_ij = alpha! e_alpha^T M^{-1} H(r_ij) W_ij V_j. A linear basis gives
+/// the gradient, and the Laplacian is then its divergence; a quadratic basis gives both
+/// directly.
+template <int dim>
+ParticleOperators<dim>
+rkpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel, unsigned int basis_degree);
 } // namespace sphfem
