@@ -1,0 +1,87 @@
+#include "run_helpers.h"
+
+#include <cmath>
+
+namespace sphfem::testing
+{
+namespace
+{
+/// Runs one of the 2D and 3D particle parameter files in the test's working directory.
+class ParticlesRun : public RunTest
+{
+protected:
+  fs::path run_file(const std::string& name)
+  {
+    const RunResult result =
+        sphfem("-q '" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return work / "output" / name;
+  }
+
+  /// The row of `method` (and `case_name`, and the largest N) in `csv`.
+  static std::size_t
+  last_row_of(const Csv& csv, const std::string& method, const std::string& case_name = "")
+  {
+    std::size_t found = csv.rows.size();
+    for (std::size_t row = 0; row < csv.rows.size(); ++row)
+      if (csv.rows[row].at("method") == method &&
+          (case_name.empty() || csv.rows[row].at("case") == case_name))
+        found = row;
+    EXPECT_LT(found, csv.rows.size()) << method << " " << case_name;
+    return found;
+  }
+};
+
+TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
+{
+  const Csv summary = read_csv(run_file("particles-square") / "spectrum-summary.csv");
+  // Particles and nodes are the same 361 points.
+  for (const std::string method :
+       {"sph-classical", "sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 361) << method;
+  // The clean ones, and the consistent kinds whose spectra a time integrator cannot use.
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "fe-q1"})
+  {
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "complex"), 0) << method;
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
+  }
+  EXPECT_EQ(summary.number(last_row_of(summary, "fpm"), "negative_real"), 3);
+  EXPECT_EQ(summary.number(last_row_of(summary, "fpm"), "complex"), 18);
+  EXPECT_EQ(summary.number(last_row_of(summary, "projection"), "negative_real"), 87);
+  EXPECT_GT(summary.number(last_row_of(summary, "rkpm"), "negative_real"), 0);
+}
+
+TEST_F(ParticlesRun, CubeRunsEveryKindOnTheInteriorNodesOfTheMesh)
+{
+  const Csv summary = read_csv(run_file("particles-cube") / "spectrum-summary.csv");
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "rkpm", "fe-q1"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 729) << method;
+  for (const std::string method : {"sph-brookshaw", "mfpm", "fe-q1"})
+  {
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "complex"), 0) << method;
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
+  }
+  EXPECT_GT(summary.number(last_row_of(summary, "rkpm"), "negative_real"), 0);
+}
+
+TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
+{
+  const Csv csv = read_csv(run_file("particles-static-2d") / "convergence.csv");
+  for (const std::string case_name : {"dirichlet", "mixed"})
+  {
+    // Second order, Neumann rows included, for the kinds whose gradient is exact for linear
+    // fields at the boundary.
+    for (const std::string method : {"cspm", "mfpm", "fe-q1"})
+      EXPECT_NEAR(csv.number(last_row_of(csv, method, case_name), "rate_l2"), 2.0, 0.1)
+          << method << ", " << case_name;
+    EXPECT_NEAR(csv.number(last_row_of(csv, "fpm", case_name), "rate_l2"), 2.0, 0.15) << case_name;
+  }
+  // Brookshaw: first order with Dirichlet data; its classical gradient is not exact for linear
+  // fields at the boundary, so the Neumann rows are inconsistent and the mixed problem does not
+  // converge.
+  EXPECT_NEAR(csv.number(last_row_of(csv, "sph-brookshaw", "dirichlet"), "rate_l2"), 1.0, 0.1);
+  EXPECT_LT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "rate_l2"), 0.1);
+  EXPECT_GT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "error_l2"), 0.3);
+}
+} // namespace
+} // namespace sphfem::testing
