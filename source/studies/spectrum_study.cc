@@ -38,6 +38,9 @@ struct SpectrumFigures
   double within_1_percent = 0.0;
   double within_10_percent = 0.0;
 
+  /// A mode counts as complex when |Im lambda| exceeds this times the largest |lambda|.
+  static constexpr double complex_tolerance = 1e-10;
+
   /// Stability limit of the central-difference scheme, 2 / omega_max.
   double critical_time_step() const { return 2.0 / omega_max; }
 
@@ -49,11 +52,15 @@ struct SpectrumFigures
                   const double highest)
   {
     double largest = 0.0;
+    for (const SpectrumMode& mode : spectrum.modes)
+      largest = std::max(largest, std::abs(mode.lambda));
+    // A repeated real eigenvalue of a non-symmetric matrix splits into a pair with an imaginary
+    // part of round-off size (1e-16 of the spectrum on the cube): not a complex mode.
+    const double imaginary_noise = complex_tolerance * largest;
     unsigned int accurate_1 = 0, accurate_10 = 0, known = 0;
     for (const SpectrumMode& mode : spectrum.modes)
     {
-      largest = std::max(largest, std::abs(mode.lambda));
-      complex += mode.lambda.imag() != 0.0;
+      complex += std::abs(mode.lambda.imag()) > imaginary_noise;
       negative_real += mode.lambda.real() < 0.0;
       spurious += mode.spurious;
       known += !std::isnan(mode.omega_ratio);

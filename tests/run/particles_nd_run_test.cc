@@ -64,6 +64,31 @@ TEST_F(ParticlesRun, CubeRunsEveryKindOnTheInteriorNodesOfTheMesh)
   EXPECT_GT(summary.number(last_row_of(summary, "rkpm"), "negative_real"), 0);
 }
 
+TEST_F(ParticlesRun, CubeUnderTwoRanksGivesTheSerialSpectra)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  const Csv serial = read_csv(run_file("particles-cube") / "spectrum-summary.csv");
+  fs::remove_all(work / "output");
+  // OpenMPI refuses to start as root without these two variables (containers, CI).
+  const std::string command =
+      "cd '" + work.string() +
+      "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 "
+      "--oversubscribe '" SPHFEM_EXECUTABLE "' -q '" +
+      (source_dir / "parameter-files" / "particles-cube.prm").string() + "' > mpi.txt 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(work / "mpi.txt");
+  const Csv parallel = read_csv(work / "output" / "particles-cube" / "spectrum-summary.csv");
+  ASSERT_EQ(serial.rows.size(), parallel.rows.size());
+  for (std::size_t row = 0; row < serial.rows.size(); ++row)
+  {
+    const std::string method = serial.rows[row].at("method");
+    for (const std::string column : {"N", "complex", "negative_real"})
+      EXPECT_EQ(serial.rows[row].at(column), parallel.rows[row].at(column)) << method << column;
+    EXPECT_NEAR(parallel.number(row, "omega_max") / serial.number(row, "omega_max"), 1.0, 1e-9)
+        << method;
+  }
+}
+
 TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
 {
   const Csv csv = read_csv(run_file("particles-static-2d") / "convergence.csv");

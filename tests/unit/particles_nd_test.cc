@@ -394,10 +394,14 @@ struct SpectrumCounts
 SpectrumCounts counts_of(const std::vector<std::complex<double>>& eigenvalues)
 {
   SpectrumCounts counts;
+  double largest = 0.0;
+  for (const auto& lambda : eigenvalues)
+    largest = std::max(largest, std::abs(lambda));
   for (const auto& lambda : eigenvalues)
   {
     counts.negative_real += lambda.real() < 0 ? 1 : 0;
-    counts.complex += lambda.imag() != 0 ? 1 : 0;
+    // Not the round-off splitting of a repeated real eigenvalue.
+    counts.complex += std::abs(lambda.imag()) > 1e-10 * largest ? 1 : 0;
     counts.lowest_real = std::min(counts.lowest_real, lambda.real());
     if (lambda.real() > 0)
       counts.smallest_positive = std::min(counts.smallest_positive, lambda.real());
