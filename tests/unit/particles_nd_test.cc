@@ -8,6 +8,7 @@
 #include <sphfem/sph/classical_sph.h>
 #include <sphfem/sph/cspm.h>
 #include <sphfem/sph/fpm.h>
+#include <sphfem/sph/particle_method.h>
 #include <sphfem/sph/projection.h>
 #include <sphfem/sph/rkpm.h>
 
@@ -375,6 +376,17 @@ TEST(FourierSymbolInTwoDimensions, InteriorRowsMatchTheClosedFormAlongTheAxisAnd
   }
 }
 
+TEST(FourierSymbolInTwoDimensions, ProjectionOnTheHessianIsNegativeAtTheCheckerboard)
+{
+  // The independent implementation's figure: -0.19 at k dx = (pi, pi) for h = 1.5 dx.
+  const auto kernel = create_kernel("cubic-spline", 2);
+  const Symbol2d& projection = symbols_2d[2];
+  const double lambda = projection.lambda(*kernel, 1.5, dealii::Tensor<1, 2>({pi, pi}));
+  EXPECT_NEAR(lambda, -0.19, 0.005);
+  for (double theta = 0.1; theta <= pi; theta += 0.1)
+    EXPECT_GE(symbols_2d[0].lambda(*kernel, 1.5, dealii::Tensor<1, 2>({theta, theta})), 0.0);
+}
+
 /// The eigenvalues of -lap_h on the fixed unit square, from the registered kind.
 std::vector<std::complex<double>>
 square_eigenvalues(const std::string& kind, const unsigned int n, const double ratio)
@@ -407,6 +419,23 @@ SpectrumCounts counts_of(const std::vector<std::complex<double>>& eigenvalues)
       counts.smallest_positive = std::min(counts.smallest_positive, lambda.real());
   }
   return counts;
+}
+
+// The seed's {W, W'} carried to 2D (W, grad W and W times the traceless quadratic harmonics):
+// it reproduces quadratics (above), and on the square its spectrum stays real and positive at
+// every smoothing length of the stability map, with lambda_1 converging at 2.
+TEST(ParticleSpectrumOnTheSquare, MfpmIsRealAndPositiveAtEverySmoothingLength)
+{
+  for (const double ratio : {1.2, 1.5, 2.0, 2.5, 3.0})
+  {
+    const SpectrumCounts counts = counts_of(square_eigenvalues("mfpm", 21, ratio));
+    EXPECT_EQ(counts.negative_real, 0u) << ratio;
+    EXPECT_EQ(counts.complex, 0u) << ratio;
+  }
+  const double exact = 2 * pi * pi;
+  const double e21 = 1 - counts_of(square_eigenvalues("mfpm", 21, 1.5)).smallest_positive / exact;
+  const double e41 = 1 - counts_of(square_eigenvalues("mfpm", 41, 1.5)).smallest_positive / exact;
+  EXPECT_NEAR(std::log(e21 / e41) / std::log(2.0), 2.0, 0.1);
 }
 
 // The numbers an independent implementation found on the fixed unit square, 21 x 21 lattice,
