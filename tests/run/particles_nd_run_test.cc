@@ -56,7 +56,7 @@ TEST_F(ParticlesRun, CubeRunsEveryKindOnTheInteriorNodesOfTheMesh)
   const Csv summary = read_csv(run_file("particles-cube") / "spectrum-summary.csv");
   for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "rkpm", "fe-q1"})
     EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 729) << method;
-  for (const std::string method : {"sph-brookshaw", "mfpm", "fe-q1"})
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "fe-q1"})
   {
     EXPECT_EQ(summary.number(last_row_of(summary, method), "complex"), 0) << method;
     EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
