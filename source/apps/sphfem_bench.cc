@@ -289,7 +289,7 @@ int main(int argc, char** argv)
     for (const double n : assembly_sizes)
     {
       const ParticleSet<1> particles =
-          particles_method.particle_settings().make_particles<1>({length}, n);
+          particles_method.particle_settings().make_particles<1>({{length}}, n);
       // Best of two at least: the first touch of fresh memory at N = 1e6 costs as much again.
       const double t =
           seconds([&] { particles_method.operators(particles, bar); }, n >= 1e6 ? 2 : 3);

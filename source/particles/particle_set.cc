@@ -61,19 +61,28 @@ double ParticleSet<dim>::local_spacing(const unsigned int i) const
 }
 
 template <int dim>
+std::array<unsigned int, dim>
+ParticleSet<dim>::lattice_counts(const std::array<double, dim>& edge_lengths, const unsigned int n)
+{
+  std::array<unsigned int, dim> count;
+  for (unsigned int k = 0; k < dim; ++k)
+    count[k] =
+        k == 0 ? n : std::max(2l, std::lround((n - 1) * edge_lengths[k] / edge_lengths[0]) + 1);
+  return count;
+}
+
+template <int dim>
 ParticleSet<dim> ParticleSet<dim>::lattice(const std::array<double, dim>& edge_lengths,
                                            const unsigned int n,
                                            const bool half_boundary_volumes)
 {
   AssertThrow(n >= 2, dealii::ExcMessage("a particle set needs at least two particles"));
-  std::array<unsigned int, dim> count;
+  const std::array<unsigned int, dim> count = lattice_counts(edge_lengths, n);
   ParticleSet particles;
   double cell_volume = 1.0;
   unsigned int total = 1;
   for (unsigned int k = 0; k < dim; ++k)
   {
-    count[k] =
-        k == 0 ? n : std::max(2l, std::lround((n - 1) * edge_lengths[k] / edge_lengths[0]) + 1);
     particles.spacing[k] = edge_lengths[k] / (count[k] - 1);
     cell_volume *= particles.spacing[k];
     total *= count[k];
@@ -133,13 +142,13 @@ namespace bar_particles
 {
 ParticleSet<1> uniform(const unsigned int n, const double length, const bool half_end_volumes)
 {
-  return ParticleSet<1>::lattice({length}, n, half_end_volumes);
+  return ParticleSet<1>::lattice({{length}}, n, half_end_volumes);
 }
 
 ParticleSet<1>
 perturbed(const unsigned int n, const double length, const double fraction, const unsigned int seed)
 {
-  return ParticleSet<1>::perturbed({length}, n, fraction, seed);
+  return ParticleSet<1>::perturbed({{length}}, n, fraction, seed);
 }
 
 ParticleSet<1> graded(const unsigned int n, const double length, const double last_over_first)
@@ -163,7 +172,7 @@ ParticleSet<1> graded(const unsigned int n, const double length, const double la
   particles.position.back()[0] = length;
   particles.volume = midpoint_volumes(particles.position);
   particles.faces = end_faces(n);
-  particles.spacing = {length / (n - 1)};
+  particles.spacing = {{length / (n - 1)}};
   return particles;
 }
 } // namespace bar_particles

@@ -2,25 +2,18 @@
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/fpm.h>
 #include <sphfem/sph/particle_method.h>
+#include <sphfem/sph/projection.h>
 
 namespace sphfem
 {
 template <int dim>
 ParticleOperators<dim> fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel)
 {
-  std::vector<MultiIndex<dim>> unknowns{MultiIndex<dim>{}};
-  for (unsigned int order = 1; order <= 2; ++order)
-    for (const auto& alpha : multi_indices_of_order<dim>(order))
-      unknowns.push_back(alpha);
-
+  const auto unknowns = taylor_unknowns<dim>(0, 2);
   return assemble_rows<dim>(particles, kernel, [unknowns](const Neighbourhood<dim>& nb) {
     Eigen::MatrixXd psi(unknowns.size(), nb.size());
     psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
-    const Eigen::MatrixXd rows = solve_moment_system<dim>(nb, psi, unknowns, false);
-    Eigen::VectorXd laplacian = rows.row(1 + dim).transpose();
-    for (unsigned int k = 1; k < dim; ++k)
-      laplacian += rows.row(1 + dim + k).transpose();
-    return OperatorRows<dim>{rows.middleRows(1, dim), laplacian};
+    return derivative_rows<dim>(solve_moment_system<dim>(nb, psi, unknowns, false), 1);
   });
 }
 

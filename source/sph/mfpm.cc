@@ -28,7 +28,8 @@ OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb)
     for (unsigned int l = k + 1; l < dim; ++l)
       psi.row(row++) =
           (q.col(k).array() * q.col(l).array() * nb.value.array()).matrix().transpose();
-  return projection_rows<dim>(nb, psi, 2);
+  static const auto unknowns = taylor_unknowns<dim>(1, 2);
+  return projection_rows<dim>(nb, psi, unknowns);
 }
 
 template <int dim>

@@ -52,11 +52,12 @@ ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
   if (correction == MfpmCorrection::third_order)
     return projection_operators<1>(particles, kernel, {{0, 0}, {0, 1}, {2, 1}}, 3);
 
-  return assemble_rows<1>(particles, kernel, [](const Neighbourhood<1>& nb) {
+  const auto unknowns = taylor_unknowns<1>(1, 2);
+  return assemble_rows<1>(particles, kernel, [&unknowns](const Neighbourhood<1>& nb) {
     Eigen::MatrixXd psi(2, nb.size());
     psi.row(0) = moment_corrected_kernel(nb).transpose();
     psi.row(1) = nb.gradient.transpose();
-    return projection_rows<1>(nb, psi, 2);
+    return projection_rows<1>(nb, psi, unknowns);
   });
 }
 

@@ -31,6 +31,9 @@ const SelectionTable<ParticleDistribution>& distribution_names()
       {"graded", ParticleDistribution::graded}};
   return names;
 }
+
+const std::string graded_on_the_bar_only =
+    "entry 'Particle distribution': graded particles exist on the bar only";
 } // namespace
 
 template <int dim>
@@ -45,7 +48,7 @@ ParticleSet<dim> ParticleSettings::make_particles(const std::array<double, dim>&
     if constexpr (dim == 1)
       particles = bar_particles::graded(n, edge_lengths[0], grading_ratio);
     else
-      throw InputError("entry 'Particle distribution': graded particles exist on the bar only");
+      throw InputError(graded_on_the_bar_only);
   }
   else
     particles = ParticleSet<dim>::lattice(edge_lengths, n, half_end_volumes);
@@ -108,7 +111,7 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
     throw InputError("particle kinds run on boxes in 2D and 3D so far; this Domain is not a box "
                      "(particle sets on the L-shape and the ball are not built yet)");
   if (dim > 1 && settings.distribution == ParticleDistribution::graded)
-    throw InputError("entry 'Particle distribution': graded particles exist on the bar only");
+    throw InputError(graded_on_the_bar_only);
 }
 
 template <int dim>
@@ -121,9 +124,9 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
     text << settings.n_particles;
   else
   {
-    const ParticleSet<dim> set = particles(domain, settings.n_particles - 1);
+    const auto counts = ParticleSet<dim>::lattice_counts(domain.edge_lengths, settings.n_particles);
     for (unsigned int k = 0; k < dim; ++k)
-      text << (k == 0 ? "" : " x ") << std::lround(domain.edge_lengths[k] / set.spacing[k]) + 1;
+      text << (k == 0 ? "" : " x ") << counts[k];
   }
   text << " " << distribution_names().name(settings.distribution) << " particles";
   return text.str();

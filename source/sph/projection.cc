@@ -73,27 +73,50 @@ ProjectionFunction ProjectionFunction::parse(const std::string& text)
 }
 
 template <int dim>
-std::vector<MultiIndex<dim>> taylor_unknowns(const unsigned int order)
+std::vector<MultiIndex<dim>> taylor_unknowns(const unsigned int lowest_order,
+                                             const unsigned int highest_order)
 {
   std::vector<MultiIndex<dim>> unknowns;
-  for (unsigned int p = 1; p <= order; ++p)
+  for (unsigned int p = lowest_order; p <= highest_order; ++p)
     for (const auto& alpha : multi_indices_of_order<dim>(p))
       unknowns.push_back(alpha);
   return unknowns;
 }
 
 template <int dim>
+Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>& functions,
+                                  const Neighbourhood<dim>& nb)
+{
+  unsigned int n_functions = 0;
+  for (const auto& function : functions)
+    n_functions += function.count(dim);
+  Eigen::MatrixXd psi(n_functions, nb.size());
+  unsigned int row = 0;
+  for (const auto& function : functions)
+  {
+    const unsigned int count = function.count(dim);
+    psi.middleRows(row, count) = function.values(nb);
+    row += count;
+  }
+  return psi;
+}
+
+template <int dim>
+OperatorRows<dim> derivative_rows(const Eigen::MatrixXd& rows, const unsigned int first_row)
+{
+  // The first derivatives, then the diagonal of the Hessian.
+  Eigen::VectorXd laplacian = rows.row(first_row + dim).transpose();
+  for (unsigned int k = 1; k < dim; ++k)
+    laplacian += rows.row(first_row + dim + k).transpose();
+  return OperatorRows<dim>{rows.middleRows(first_row, dim), laplacian};
+}
+
+template <int dim>
 OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
                                   const Eigen::MatrixXd& psi,
-                                  const unsigned int taylor_order)
+                                  const std::vector<MultiIndex<dim>>& unknowns)
 {
-  const Eigen::MatrixXd rows =
-      solve_moment_system<dim>(nb, psi, taylor_unknowns<dim>(taylor_order), true);
-  // The first derivatives, then the diagonal of the Hessian.
-  Eigen::VectorXd laplacian = rows.row(dim).transpose();
-  for (unsigned int k = 1; k < dim; ++k)
-    laplacian += rows.row(dim + k).transpose();
-  return OperatorRows<dim>{rows.topRows(dim), laplacian};
+  return derivative_rows<dim>(solve_moment_system<dim>(nb, psi, unknowns, true), 0);
 }
 
 template <int dim>
@@ -102,19 +125,9 @@ ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
                                             const std::vector<ProjectionFunction>& functions,
                                             const unsigned int taylor_order)
 {
+  const auto unknowns = taylor_unknowns<dim>(1, taylor_order);
   return assemble_rows<dim>(particles, kernel, [&](const Neighbourhood<dim>& nb) {
-    unsigned int n_functions = 0;
-    for (const auto& function : functions)
-      n_functions += function.count(dim);
-    Eigen::MatrixXd psi(n_functions, nb.size());
-    unsigned int row = 0;
-    for (const auto& function : functions)
-    {
-      const unsigned int count = function.count(dim);
-      psi.middleRows(row, count) = function.values(nb);
-      row += count;
-    }
-    return projection_rows<dim>(nb, psi, taylor_order);
+    return projection_rows<dim>(nb, projection_matrix(functions, nb), unknowns);
   });
 }
 
@@ -158,7 +171,7 @@ protected:
         throw InputError("entry 'Projection functions': " + std::string(error.what()));
       }
     order = prm.get_integer("Taylor order");
-    const unsigned int n_unknowns = taylor_unknowns<dim>(order).size();
+    const unsigned int n_unknowns = taylor_unknowns<dim>(1, order).size();
     if (n_functions != n_unknowns)
       throw InputError("entry 'Projection functions' gives " + std::to_string(n_functions) +
                        " functions in " + std::to_string(dim) + "D but 'Taylor order' " +
@@ -186,9 +199,12 @@ private:
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>&) const;            \
-  template std::vector<MultiIndex<dim>> taylor_unknowns<dim>(unsigned int);                        \
-  template OperatorRows<dim> projection_rows(const Neighbourhood<dim>&, const Eigen::MatrixXd&,    \
-                                             unsigned int);                                        \
+  template std::vector<MultiIndex<dim>> taylor_unknowns<dim>(unsigned int, unsigned int);          \
+  template Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>&,               \
+                                             const Neighbourhood<dim>&);                           \
+  template OperatorRows<dim> derivative_rows<dim>(const Eigen::MatrixXd&, unsigned int);           \
+  template OperatorRows<dim> projection_rows<dim>(                                                 \
+      const Neighbourhood<dim>&, const Eigen::MatrixXd&, const std::vector<MultiIndex<dim>>&);     \
   template ParticleOperators<dim> projection_operators(const ParticleSet<dim>&, const Kernel&,     \
                                                        const std::vector<ProjectionFunction>&,     \
                                                        unsigned int);

@@ -18,34 +18,18 @@ ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
   // Projecting the Taylor expansion (orders 0..n) on (r/h)^alpha W, |alpha| <= n, is the same
   // system as M^{-1} H W V with the factorials moved into the unknowns.
   std::vector<ProjectionFunction> basis;
-  std::vector<MultiIndex<dim>> unknowns;
   for (unsigned int k = 0; k <= basis_degree; ++k)
-  {
     basis.push_back({k, 0, true});
-    for (const auto& alpha : multi_indices_of_order<dim>(k))
-      unknowns.push_back(alpha);
-  }
+  const auto unknowns = taylor_unknowns<dim>(0, basis_degree);
   const auto rows_of = [basis, unknowns](const Neighbourhood<dim>& nb) {
-    Eigen::MatrixXd psi(unknowns.size(), nb.size());
-    unsigned int row = 0;
-    for (const auto& function : basis)
-    {
-      const unsigned int count = function.count(dim);
-      psi.middleRows(row, count) = function.values(nb);
-      row += count;
-    }
-    return solve_moment_system<dim>(nb, psi, unknowns, false);
+    return solve_moment_system<dim>(nb, projection_matrix(basis, nb), unknowns, false);
   };
   if (basis_degree < 2)
     return assemble_iterated<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
       return Eigen::Matrix<double, dim, Eigen::Dynamic>(rows_of(nb).middleRows(1, dim));
     });
   return assemble_rows<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
-    const Eigen::MatrixXd rows = rows_of(nb);
-    Eigen::VectorXd laplacian = rows.row(1 + dim).transpose();
-    for (unsigned int k = 1; k < dim; ++k)
-      laplacian += rows.row(1 + dim + k).transpose();
-    return OperatorRows<dim>{rows.middleRows(1, dim), laplacian};
+    return derivative_rows<dim>(rows_of(nb), 1);
   });
 }
 

@@ -15,16 +15,6 @@ const double pi = std::acos(-1.0);
 class MembraneRun : public RunTest
 {
 protected:
-  fs::path run_file(const std::string& name, RunResult* result_out = nullptr)
-  {
-    const RunResult result =
-        sphfem("'" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
-    EXPECT_EQ(result.exit_code, 0) << result.err;
-    if (result_out)
-      *result_out = result;
-    return work / "output" / name;
-  }
-
   static std::vector<std::size_t> rows_of(const Csv& csv, const std::string& method)
   {
     std::vector<std::size_t> rows;
@@ -48,7 +38,7 @@ protected:
 TEST_F(MembraneRun, SquareSpectraBoundTheExactOnesAndConvergeAtTwiceTheDegree)
 {
   RunResult result;
-  const fs::path output = run_file("membrane-square", &result);
+  const fs::path output = run_parameter_file("membrane-square", "", &result);
   const Csv spectrum = read_csv(output / "spectrum.csv");
   EXPECT_EQ(spectrum.header,
             (std::vector<std::string>{"method", "n", "N", "n_over_N", "omega_ratio", "lambda_re",
@@ -102,7 +92,7 @@ TEST_F(MembraneRun, SquareSpectraBoundTheExactOnesAndConvergeAtTwiceTheDegree)
 
 TEST_F(MembraneRun, LShapeFirstEigenvalueConvergesAtFourThirdsTheThirdAtTwiceTheDegree)
 {
-  const fs::path output = run_file("membrane-l-shape");
+  const fs::path output = run_parameter_file("membrane-l-shape", "");
   const Csv convergence = read_csv(output / "frequency-convergence.csv");
   for (const std::string method : {"q2", "q3"})
     EXPECT_NEAR(finest_rate(convergence, method, 1), 4.0 / 3.0, 0.1) << method;
@@ -121,7 +111,7 @@ TEST_F(MembraneRun, LShapeFirstEigenvalueConvergesAtFourThirdsTheThirdAtTwiceThe
 
 TEST_F(MembraneRun, DiscMatchesTheBesselZeros)
 {
-  const fs::path output = run_file("membrane-disc");
+  const fs::path output = run_parameter_file("membrane-disc", "");
   const Csv spectrum = read_csv(output / "spectrum.csv");
   // lambda_1 = j_01^2, then the pair j_11^2 (cos and sin of theta).
   const double j01 = 2.404825557695773, j11 = 3.831705970207512;
@@ -146,7 +136,7 @@ TEST_F(MembraneRun, DiscMatchesTheBesselZeros)
 
 TEST_F(MembraneRun, CubeFindsEveryCopyOfItsRepeatedEigenvalues)
 {
-  const fs::path output = run_file("membrane-cube");
+  const fs::path output = run_parameter_file("membrane-cube", "");
   const Csv spectrum = read_csv(output / "spectrum.csv");
   for (const std::string method : {"q1", "q2", "q2-spectral"})
   {

@@ -10,14 +10,6 @@ namespace
 class ParameterFileRun : public RunTest
 {
 protected:
-  fs::path run_file(const std::string& name)
-  {
-    const RunResult result =
-        sphfem("-q '" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
-    EXPECT_EQ(result.exit_code, 0) << result.err;
-    return work / "output" / name;
-  }
-
   /// Rows of `csv` whose columns have the given values.
   static std::vector<std::size_t> rows_where(const Csv& csv,
                                              const std::map<std::string, std::string>& values)
@@ -39,7 +31,7 @@ const double pi = std::acos(-1.0);
 
 TEST_F(ParameterFileRun, SeedFigureTwoShowsSecondOrderForTheCorrectedVariants)
 {
-  const Csv csv = read_csv(run_file("seed-figure-2") / "convergence.csv");
+  const Csv csv = read_csv(run_parameter_file("seed-figure-2") / "convergence.csv");
   for (const std::string method : {"mfpm-corrected", "mfpm-moment-corrected"})
     for (const std::string case_name : {"dirichlet-dirichlet", "dirichlet-neumann"})
     {
@@ -54,7 +46,7 @@ TEST_F(ParameterFileRun, SeedFigureTwoShowsSecondOrderForTheCorrectedVariants)
 
 TEST_F(ParameterFileRun, FemHigherOrderBranchesMatchFormulasSectionSix)
 {
-  const fs::path output = run_file("fem-higher-order");
+  const fs::path output = run_parameter_file("fem-higher-order");
   const Csv spectrum = read_csv(output / "spectrum.csv");
   const auto ratio = [&](const std::string& method, const unsigned int n) {
     const auto rows = rows_where(spectrum, {{"method", method}, {"n", std::to_string(n)}});
@@ -124,7 +116,7 @@ TEST_F(ParameterFileRun, FemHigherOrderBranchesMatchFormulasSectionSix)
 
 TEST_F(ParameterFileRun, KernelStudyIsSecondOrderWithEveryKernel)
 {
-  const fs::path output = run_file("kernel-study");
+  const fs::path output = run_parameter_file("kernel-study");
   const Csv consistency = read_csv(output / "consistency.csv");
   const Csv spectrum = read_csv(output / "spectrum.csv");
   for (const std::string kernel :
@@ -143,7 +135,7 @@ TEST_F(ParameterFileRun, KernelStudyIsSecondOrderWithEveryKernel)
 
 TEST_F(ParameterFileRun, WiderSmoothingLengthLowersTheTopOfTheSpectrum)
 {
-  const fs::path output = run_file("smoothing-length-study");
+  const fs::path output = run_parameter_file("smoothing-length-study");
   const Csv spectrum = read_csv(output / "spectrum.csv");
   const Csv consistency = read_csv(output / "consistency.csv");
   double previous_ratio = 2.0, previous_error = 0.0;
@@ -167,7 +159,7 @@ TEST_F(ParameterFileRun, WiderSmoothingLengthLowersTheTopOfTheSpectrum)
 
 TEST_F(ParameterFileRun, IrregularParticlesKeepSecondOrderOnlyWithTheThirdOrderCorrection)
 {
-  const fs::path output = run_file("irregular-particles");
+  const fs::path output = run_parameter_file("irregular-particles");
   const Csv consistency = read_csv(output / "consistency.csv");
   const auto last_rate = [&](const Csv& csv, const std::map<std::string, std::string>& where,
                              const std::string& column) {

@@ -6,18 +6,10 @@ namespace sphfem::testing
 {
 namespace
 {
-/// Runs one of the 2D and 3D particle parameter files in the test's working directory.
+/// The 2D and 3D particle parameter files, run in the test's working directory.
 class ParticlesRun : public RunTest
 {
 protected:
-  fs::path run_file(const std::string& name)
-  {
-    const RunResult result =
-        sphfem("-q '" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
-    EXPECT_EQ(result.exit_code, 0) << result.err;
-    return work / "output" / name;
-  }
-
   /// The row of `method` (and `case_name`, and the largest N) in `csv`.
   static std::size_t
   last_row_of(const Csv& csv, const std::string& method, const std::string& case_name = "")
@@ -34,7 +26,7 @@ protected:
 
 TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
 {
-  const Csv summary = read_csv(run_file("particles-square") / "spectrum-summary.csv");
+  const Csv summary = read_csv(run_parameter_file("particles-square") / "spectrum-summary.csv");
   // Particles and nodes are the same 361 points.
   for (const std::string method :
        {"sph-classical", "sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
@@ -53,7 +45,7 @@ TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
 
 TEST_F(ParticlesRun, CubeRunsEveryKindOnTheInteriorNodesOfTheMesh)
 {
-  const Csv summary = read_csv(run_file("particles-cube") / "spectrum-summary.csv");
+  const Csv summary = read_csv(run_parameter_file("particles-cube") / "spectrum-summary.csv");
   for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "rkpm", "fe-q1"})
     EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 729) << method;
   for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "fe-q1"})
@@ -68,7 +60,7 @@ TEST_F(ParticlesRun, CubeUnderTwoRanksGivesTheSerialSpectra)
 {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "no mpirun";
-  const Csv serial = read_csv(run_file("particles-cube") / "spectrum-summary.csv");
+  const Csv serial = read_csv(run_parameter_file("particles-cube") / "spectrum-summary.csv");
   fs::remove_all(work / "output");
   // OpenMPI refuses to start as root without these two variables (containers, CI).
   const std::string command =
@@ -91,7 +83,7 @@ TEST_F(ParticlesRun, CubeUnderTwoRanksGivesTheSerialSpectra)
 
 TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
 {
-  const Csv csv = read_csv(run_file("particles-static-2d") / "convergence.csv");
+  const Csv csv = read_csv(run_parameter_file("particles-static-2d") / "convergence.csv");
   for (const std::string case_name : {"dirichlet", "mixed"})
   {
     // Second order, Neumann rows included, for the kinds whose gradient is exact for linear

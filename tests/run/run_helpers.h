@@ -72,6 +72,12 @@ protected:
     return result;
   }
 
+  /// Runs parameter-files/NAME.prm of the source tree (with `options`, e.g. "-q") in the working
+  /// directory, expects success and returns its output directory, output/NAME.
+  fs::path run_parameter_file(const std::string& name,
+                              const std::string& options = "-q",
+                              RunResult* result_out = nullptr) const;
+
   /// Every file under the working directory, with its content.
   std::map<std::string, std::string> snapshot() const
   {
@@ -86,6 +92,18 @@ protected:
 };
 
 inline const fs::path source_dir = SPHFEM_SOURCE_DIR;
+
+inline fs::path RunTest::run_parameter_file(const std::string& name,
+                                            const std::string& options,
+                                            RunResult* result_out) const
+{
+  const RunResult result =
+      sphfem(options + " '" + (source_dir / "parameter-files" / (name + ".prm")).string() + "'");
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  if (result_out)
+    *result_out = result;
+  return work / "output" / name;
+}
 
 /// Plots are rendered only where gnuplot is installed (scripts/test installs it).
 inline bool gnuplot_installed()

@@ -18,10 +18,13 @@ protected:
   const double h = 0.37;
 };
 
-/// The integral of W over its support [-R, R], with a 20-point Gauss rule on each interval
-/// of length h/2: the piecewise polynomial kernels break only at multiples of h.
+/// The integral of W over the d-dimensional space, radially: int_0^R W(r) |S^(d-1)| r^(d-1) dr
+/// (|S^0| = 2: both sides of the origin in 1D), with a 20-point Gauss rule on each interval of
+/// length h/2: the piecewise polynomial kernels break only at multiples of h.
 double integral_of(const Kernel& kernel, const double h)
 {
+  const double pi = std::acos(-1.0);
+  const double sphere = kernel.dimension == 1 ? 2.0 : kernel.dimension == 2 ? 2 * pi : 4 * pi;
   const dealii::QGauss<1> gauss(20);
   const unsigned int pieces = std::lround(2 * kernel.support_factor());
   double integral = 0.0;
@@ -29,7 +32,8 @@ double integral_of(const Kernel& kernel, const double h)
     for (unsigned int k = 0; k < gauss.size(); ++k)
     {
       const double r = (piece + gauss.point(k)[0]) * 0.5 * h;
-      integral += 2.0 * gauss.weight(k) * 0.5 * h * kernel.value(r, h);
+      integral += gauss.weight(k) * 0.5 * h * sphere * std::pow(r, kernel.dimension - 1) *
+                  kernel.value(r, h);
     }
   return integral;
 }
@@ -70,7 +74,9 @@ TEST_P(KernelTest, VanishesOutsideItsSupportAndIsPositiveInside)
   {
     EXPECT_GT(kernel->value(q * h, h), 0.0) << "q = " << q;
     if (q > 0.0)
+    {
       EXPECT_LT(kernel->first_derivative(q * h, h), 0.0) << "decreasing at q = " << q;
+    }
   }
   // Smooth at the origin: W'(0) = 0.
   EXPECT_EQ(kernel->first_derivative(0.0, h), 0.0);
@@ -83,24 +89,6 @@ TEST_P(KernelTest, ScalesWithTheSmoothingLength)
     EXPECT_NEAR(kernel->value(q * h, h), kernel->value(q, 1.0) / h, 1e-14 / h);
 }
 
-/// The integral of a d-dimensional kernel, radially: int_0^R W(r) |S^(d-1)| r^(d-1) dr.
-double radial_integral_of(const Kernel& kernel, const double h)
-{
-  const double pi = std::acos(-1.0);
-  const double sphere = kernel.dimension == 2 ? 2 * pi : 4 * pi;
-  const dealii::QGauss<1> gauss(20);
-  const unsigned int pieces = std::lround(2 * kernel.support_factor());
-  double integral = 0.0;
-  for (unsigned int piece = 0; piece < pieces; ++piece)
-    for (unsigned int k = 0; k < gauss.size(); ++k)
-    {
-      const double r = (piece + gauss.point(k)[0]) * 0.5 * h;
-      integral += gauss.weight(k) * 0.5 * h * sphere * std::pow(r, kernel.dimension - 1) *
-                  kernel.value(r, h);
-    }
-  return integral;
-}
-
 TEST_P(KernelTest, HasUnitIntegralInTwoAndThreeDimensions)
 {
   for (const unsigned int dimension : {2u, 3u})
@@ -111,7 +99,7 @@ TEST_P(KernelTest, HasUnitIntegralInTwoAndThreeDimensions)
             ? (dimension == 2 ? std::exp(-9.0)
                               : std::erfc(3.0) + 6.0 / std::sqrt(std::acos(-1.0)) * std::exp(-9.0))
             : 0.0;
-    EXPECT_NEAR(radial_integral_of(*kernel_d, h), 1.0 - expected, 1e-12) << dimension << "D";
+    EXPECT_NEAR(integral_of(*kernel_d, h), 1.0 - expected, 1e-12) << dimension << "D";
     // h^d scaling, and the 2D/3D Wendland forms still have W'(0) = 0.
     EXPECT_NEAR(kernel_d->value(0.3 * h, h), kernel_d->value(0.3, 1.0) / std::pow(h, dimension),
                 1e-13 * kernel_d->value(0.3, 1.0) / std::pow(h, dimension));

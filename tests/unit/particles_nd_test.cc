@@ -56,7 +56,7 @@ std::vector<double> apply(const dealii::SparseMatrix<double>& matrix,
 
 TEST(ParticleSetInTwoAndThreeDimensions, LatticeHasItsCountsVolumesFacesAndNormals)
 {
-  const ParticleSet<2> square = ParticleSet<2>::lattice({1.0, 0.5}, 11, true);
+  const ParticleSet<2> square = ParticleSet<2>::lattice({{1.0, 0.5}}, 11, true);
   ASSERT_EQ(square.size(), 11u * 6u);
   EXPECT_DOUBLE_EQ(square.spacing[0], 0.1);
   EXPECT_DOUBLE_EQ(square.spacing[1], 0.1);
@@ -95,7 +95,9 @@ TEST(ParticleSetInTwoAndThreeDimensions, PerturbedMovesOnlyInteriorParticlesWith
     {
       const double move = std::abs(moved.position[i][k] - lattice.position[i][k]);
       if (lattice.on_boundary(i))
+      {
         EXPECT_EQ(move, 0.0);
+      }
       largest = std::max(largest, move);
     }
   EXPECT_LE(largest, 0.3 * 0.05);
@@ -119,7 +121,7 @@ void expect_all_pairs_neighbours(const ParticleSet<dim>& particles, const double
 
 TEST(NeighbourListInTwoAndThreeDimensions, CellListMatchesAllPairs)
 {
-  expect_all_pairs_neighbours(with_ratio(ParticleSet<2>::perturbed({1.0, 0.7}, 23, 0.4, 9), 1.7),
+  expect_all_pairs_neighbours(with_ratio(ParticleSet<2>::perturbed({{1.0, 0.7}}, 23, 0.4, 9), 1.7),
                               2.0);
   expect_all_pairs_neighbours(
       with_ratio(ParticleSet<3>::perturbed(unit_edges<3>(), 9, 0.4, 2), 1.3), 3.0);
@@ -293,8 +295,8 @@ std::array<double, 3> hessian_of(const Kernel& W, const double h, const dealii::
 {
   const double d = r.norm(), w1 = W.first_derivative(d, h), w2 = W.second_derivative(d, h);
   const double ex = r[0] / d, ey = r[1] / d;
-  return {w2 * ex * ex + w1 / d * (1 - ex * ex), w2 * ey * ey + w1 / d * (1 - ey * ey),
-          (w2 - w1 / d) * ex * ey};
+  return {{w2 * ex * ex + w1 / d * (1 - ex * ex), w2 * ey * ey + w1 / d * (1 - ey * ey),
+           (w2 - w1 / d) * ex * ey}};
 }
 
 const std::vector<Symbol2d> symbols_2d = {
@@ -347,7 +349,7 @@ TEST(FourierSymbolInTwoDimensions, InteriorRowsMatchTheClosedFormAlongTheAxisAnd
     const auto kernel = create_kernel(kernel_name, 2);
     for (const double ratio : {1.3, 2.0})
     {
-      ParticleSet<2> particles = ParticleSet<2>::lattice({n - 1.0, n - 1.0}, n, false);
+      ParticleSet<2> particles = ParticleSet<2>::lattice({{n - 1.0, n - 1.0}}, n, false);
       particles.set_smoothing_lengths(ratio);
       const unsigned int centre = (n / 2) * n + n / 2;
       for (const auto& symbol : symbols_2d)

@@ -35,6 +35,10 @@ struct ParticleSet
   /// spacing.
   double local_spacing(unsigned int i) const;
 
+  /// n_k, the particles along each edge of lattice(edge_lengths, n, ...).
+  static std::array<unsigned int, dim> lattice_counts(const std::array<double, dim>& edge_lengths,
+                                                      unsigned int n);
+
   /// A lattice of n_k particles along edge k, n_1 = n and n_k = round((n - 1) L_k / L_1) + 1,
   /// x = (i_1 L_1 / (n_1 - 1), ...), the first index running fastest; every volume
   /// dx_1 ... dx_d, or with `half_boundary_volumes` halved once per face the particle lies on

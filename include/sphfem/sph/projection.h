@@ -31,11 +31,21 @@ struct ProjectionFunction
   static ProjectionFunction parse(const std::string& text);
 };
 
-/// The unknowns of a Taylor expansion of A_j - A_i to order m: every D^alpha A_i with
-/// 1 <= |alpha| <= m, the first derivatives first, then the second (in the order of
-/// n_symmetric()), then the third.
+/// The unknowns D^alpha A_i of a Taylor expansion with lowest_order <= |alpha| <=
+/// highest_order: by order, the first derivatives as the unit vectors, the second in the order
+/// of n_symmetric(), then the third. (1, m) for the difference form, (0, m) with A_i itself.
 template <int dim>
-std::vector<MultiIndex<dim>> taylor_unknowns(unsigned int order);
+std::vector<MultiIndex<dim>> taylor_unknowns(unsigned int lowest_order, unsigned int highest_order);
+
+/// The values of every function of every group at the neighbours, one row each, in order.
+template <int dim>
+Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>& functions,
+                                  const Neighbourhood<dim>& nb);
+
+/// The gradient and Laplacian rows of solved Taylor unknowns whose first derivatives start at
+/// row `first_row` (0 in difference form, 1 after A_i), the second ones following them.
+template <int dim>
+OperatorRows<dim> derivative_rows(const Eigen::MatrixXd& rows, unsigned int first_row);
 
 /// The projection family of formulas sections 3 and 9 (FPM, MSPH, the seed's proposal): the
 /// Taylor expansion of A_j - A_i about x_i to order m, projected on as many functions as it
@@ -46,10 +56,10 @@ ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
                                             const std::vector<ProjectionFunction>& functions,
                                             unsigned int taylor_order);
 
-/// The rows of the projection of particle `nb` on `psi` (one row per function) with the
-/// Taylor unknowns of that order.
+/// The difference-form rows of particle `nb` from its projection functions `psi` (one row
+/// each) and the Taylor unknowns (taylor_unknowns(1, m)).
 template <int dim>
 OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
                                   const Eigen::MatrixXd& psi,
-                                  unsigned int taylor_order);
+                                  const std::vector<MultiIndex<dim>>& unknowns);
 } // namespace sphfem
