@@ -24,6 +24,27 @@ namespace sphfem
 {
 namespace
 {
+/// |omega_h / omega - 1|, or "not found" when no non-spurious mode of that number was
+/// identified (a spectrum whose lowest modes are all spurious or complex).
+std::string error_text(const double ratio)
+{
+  if (std::isnan(ratio))
+    return "not found";
+  std::ostringstream text;
+  text << std::setprecision(3) << std::abs(ratio - 1.0);
+  return text.str();
+}
+
+/// An observed rate, or "-" where there is none (the coarsest resolution, a mode not found).
+std::string rate_text(const double rate)
+{
+  if (std::isnan(rate))
+    return "-";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2) << rate;
+  return text.str();
+}
+
 /// One configuration swept over the resolutions.
 struct FrequencyRecord
 {
@@ -115,8 +136,7 @@ public:
         }
         std::ostringstream line;
         line << configuration.label << ", " << record.n_unknowns.back() << " modes: " << within
-             << " lowest within 1%, mode 1 error " << std::setprecision(3)
-             << std::abs(record.ratios[0].back() - 1.0);
+             << " lowest within 1%, mode 1 error " << error_text(record.ratios[0].back());
         log.step_done(line.str());
       }
       records.push_back(std::move(record));
@@ -235,14 +255,16 @@ private:
         if (m == 0)
           slopes.anchor_at(h.front(), error.front());
       }
-      summary << std::setprecision(3) << "| " << record.label << " | " << record.n_unknowns.back()
-              << " | " << std::abs(record.ratios[0].back() - 1) << " | " << std::fixed
-              << std::setprecision(2) << rates[0].back() << " | " << std::defaultfloat
-              << std::setprecision(3) << std::abs(record.ratios[n_modes - 1].back() - 1) << " | "
-              << std::fixed << std::setprecision(2) << rates[n_modes - 1].back() << " | "
-              << std::setprecision(1) << (record.at_least.back() ? "<= " : "")
-              << unknowns_per_wavelength << " |\n"
-              << std::defaultfloat;
+      summary << "| " << record.label << " | " << record.n_unknowns.back() << " | "
+              << error_text(record.ratios[0].back()) << " | " << rate_text(rates[0].back()) << " | "
+              << error_text(record.ratios[n_modes - 1].back()) << " | "
+              << rate_text(rates[n_modes - 1].back()) << " | ";
+      if (std::isnan(unknowns_per_wavelength))
+        summary << "not reached |\n";
+      else
+        summary << std::fixed << std::setprecision(1) << (record.at_least.back() ? "<= " : "")
+                << unknowns_per_wavelength << " |\n"
+                << std::defaultfloat;
 
       for (const unsigned int m : {1u, n_modes})
       {

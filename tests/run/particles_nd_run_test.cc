@@ -100,5 +100,39 @@ TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
   EXPECT_LT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "rate_l2"), 0.1);
   EXPECT_GT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "error_l2"), 0.3);
 }
+TEST_F(ParticlesRun, FrequencyConvergenceSaysNotFoundForAModeThatIsNotAmongTheComputedOnes)
+{
+  // At 29 x 29 unknowns ARPACK computes the 42 eigenvalues nearest -pi^2; the projection's
+  // negative boundary modes crowd mode 4 out of them.
+  write_text(work / "fc.prm", R"(set Dimension        = 2
+set Output directory = fc
+set Study            = frequency-convergence
+set Methods          = projection
+subsection Domain
+  set Shape        = box
+  set Edge lengths = 1
+  set Boundary     = fixed
+end
+subsection Study frequency-convergence
+  set Resolutions = 20, 30
+  set Modes       = 4
+end
+subsection Method projection
+  set Kind                   = projection
+  set Smoothing length ratio = 1.5
+  set Taylor order           = 2
+  set Projection functions   = W', W''
+end
+)");
+  const RunResult run = sphfem("-q fc.prm");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string summary = read_text(work / "fc" / "summary.md");
+  const std::size_t row = summary.find("| projection | 841 | ");
+  ASSERT_NE(row, std::string::npos) << summary;
+  const std::string line = summary.substr(row, summary.find('\n', row) - row);
+  EXPECT_NE(line.find(" | not found | - | "), std::string::npos) << line;
+  EXPECT_EQ(summary.find("nan"), std::string::npos) << summary;
+}
+
 } // namespace
 } // namespace sphfem::testing
