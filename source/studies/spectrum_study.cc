@@ -11,6 +11,7 @@
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
+#include <sphfem/studies/eigenvalue_counts.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 #include <sphfem/studies/mode_shape_output.h>
 
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <iomanip>
 #include <limits>
 #include <optional>
@@ -31,37 +33,33 @@ namespace
 struct SpectrumFigures
 {
   double omega_max = 0.0; ///< c sqrt(max |lambda|)
-  unsigned int complex = 0;
-  unsigned int negative_real = 0;
+  /// Complex, negative-real and near-zero-energy modes.
+  EigenvalueCounts counts;
   unsigned int spurious = 0;
   /// Fractions of the computed modes with a known exact frequency.
   double within_1_percent = 0.0;
   double within_10_percent = 0.0;
-
-  /// A mode counts as complex when |Im lambda| exceeds this times the largest |lambda|.
-  static constexpr double complex_tolerance = 1e-10;
 
   /// Stability limit of the central-difference scheme, 2 / omega_max.
   double critical_time_step() const { return 2.0 / omega_max; }
 
   SpectrumFigures() = default;
 
-  /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise).
+  /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise);
+  /// `lowest_wavenumber` the exact k_1 (NaN when unknown: no near-zero count).
   SpectrumFigures(const FrequencyRatioSpectrum& spectrum,
                   const double wave_speed,
-                  const double highest)
+                  const double highest,
+                  const double lowest_wavenumber)
   {
-    double largest = 0.0;
+    std::vector<std::complex<double>> eigenvalues;
     for (const SpectrumMode& mode : spectrum.modes)
-      largest = std::max(largest, std::abs(mode.lambda));
-    // A repeated real eigenvalue of a non-symmetric matrix splits into a pair with an imaginary
-    // part of round-off size (1e-16 of the spectrum on the cube): not a complex mode.
-    const double imaginary_noise = complex_tolerance * largest;
+      eigenvalues.push_back(mode.lambda);
+    counts = count_eigenvalues(eigenvalues, lowest_wavenumber * lowest_wavenumber);
+    const double largest = counts.largest_magnitude;
     unsigned int accurate_1 = 0, accurate_10 = 0, known = 0;
     for (const SpectrumMode& mode : spectrum.modes)
     {
-      complex += std::abs(mode.lambda.imag()) > imaginary_noise;
-      negative_real += mode.lambda.real() < 0.0;
       spurious += mode.spurious;
       known += !std::isnan(mode.omega_ratio);
       const double error = std::abs(mode.omega_ratio - 1.0);
@@ -252,7 +250,8 @@ private:
       record.highest = highest_eigenvalue(problem);
       highest = std::abs(record.highest->value);
     }
-    record.figures = SpectrumFigures(record.spectrum, domain.wave_speed(), highest);
+    record.figures =
+        SpectrumFigures(record.spectrum, domain.wave_speed(), highest, exact.wavenumber(1));
     if (n_mode_shapes > 0)
       record.mode_shape_files = mode_shapes(configuration.label, problem, pairs, record.spectrum);
     return record;
@@ -326,8 +325,8 @@ private:
     if (spectrum.n_modes() < N)
       line << spectrum.n_modes() << " of ";
     line << N << " modes, dt_crit " << std::setprecision(4) << record.figures.critical_time_step()
-         << ", " << record.figures.complex / 2 << " complex pairs, " << record.figures.negative_real
-         << " with Re(lambda) < 0";
+         << ", " << record.figures.counts.complex / 2 << " complex pairs, " << record.figures.counts.negative_real
+         << " with Re(lambda) < 0, " << record.figures.counts.near_zero << " near-zero";
     if (matched)
       line << ", " << record.figures.spurious << " spurious";
     if (spectrum.has_rigid_mode)
@@ -358,29 +357,29 @@ private:
       columns.insert(columns.end(), {"mac", "spurious"});
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
-                            "negative_real", "spurious", "within_1pct", "within_10pct"});
+                            "negative_real", "near_zero", "spurious", "within_1pct",
+                            "within_10pct"});
     const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
     std::ostringstream summary;
-    summary
-        << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
-        << "omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the stability limit of "
-           "the "
-           "central-difference scheme; the last two columns are the fractions of the computed "
-           "modes "
-           "within 1% and 10% of exact"
-        << (matched ? ", spurious ones not counted"
-                    : "; spurious modes are identified in the matched ordering only")
-        << ". Data: [spectrum.csv](spectrum.csv), "
-           "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
+    summary << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
+            << "First what decides whether a time integrator can use the operator: the complex "
+               "eigenvalues, those with Re(lambda) < 0, and the near-zero-energy ones (real, "
+               "lambda below a tenth of the lowest exact one: the hourglass modes of a particle "
+               "operator). omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the "
+               "stability limit of the central-difference scheme; the last two columns are the "
+               "fractions of the computed modes within 1% and 10% of exact"
+            << (matched ? ", spurious ones not counted"
+                        : "; spurious modes are identified in the matched ordering only")
+            << ". Data: [spectrum.csv](spectrum.csv), "
+               "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
     if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
       summary << "No closed form is known for this domain: the exact eigenvalues are the "
               << exact.n_known_modes()
               << " reference values of the literature (omega_ratio is nan beyond them), and the "
                  "ordering is sorted, since there are no exact shapes to match.\n\n";
-    summary
-        << "| method | modes | omega_max | dt_crit | complex | Re(lambda) < 0 | spurious | within "
-           "1% | within 10% |\n"
-        << "|---|---|---|---|---|---|---|---|---|\n";
+    summary << "| method | modes | complex | Re(lambda) < 0 | near-zero | spurious | omega_max | "
+               "dt_crit | within 1% | within 10% |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|\n";
 
     GnuplotScript plot("spectrum", "Numerical spectra: omega_h / omega against n / N");
     plot.set("set xlabel \"n / N\"").set("set ylabel \"omega_h / omega\"").set("set xrange [0:1]");
@@ -413,8 +412,9 @@ private:
           .add(spectrum.n_modes())
           .add(figures.omega_max)
           .add(figures.critical_time_step())
-          .add(figures.complex)
-          .add(figures.negative_real);
+          .add(figures.counts.complex)
+          .add(figures.counts.negative_real)
+          .add(figures.counts.near_zero);
       if (matched)
         figures_table.add(figures.spurious);
       else
@@ -424,9 +424,10 @@ private:
       summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
                                          : std::string())
-              << N << " | " << figures.omega_max << " | " << figures.critical_time_step() << " | "
-              << figures.complex << " | " << figures.negative_real << " | "
+              << N << " | " << figures.counts.complex << " | " << figures.counts.negative_real << " | "
+              << figures.counts.near_zero << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
+              << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
               << 100 * figures.within_10_percent << "% |\n";
       if (record.highest)

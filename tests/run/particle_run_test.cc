@@ -57,6 +57,47 @@ TEST_F(ParticleRun, SeedFigureThreeOrdersTheMethodsAsThePaperSays)
   EXPECT_NE(result.out.find("with Re(lambda) < 0"), std::string::npos) << "the summary counts them";
 }
 
+TEST_F(ParticleRun, SpectrumSummaryCountsTheNearZeroEnergyModesAndNamesThemSpurious)
+{
+  // Liu's FPM on 41 particles of the fixed bar, h = 2 dx: two modes at lambda = 0.059 and
+  // 0.442 against the exact pi^2, both below a tenth of it (the next, 1.69, is spurious too but
+  // not near zero); the linear element has none.
+  write_text(work / "fpm.prm", R"(set Output directory = fpm
+set Study            = spectrum
+set Methods          = fpm, fem
+subsection Study spectrum
+  set Mode ordering = matched
+end
+subsection Method fpm
+  set Kind                   = fpm
+  set Number of particles    = 41
+  set Smoothing length ratio = 2
+end
+subsection Method fem
+  set Kind               = fem
+  set Number of elements = 40
+end
+)");
+  const RunResult result = sphfem("fpm.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv summary = read_csv(work / "fpm" / "spectrum-summary.csv");
+  ASSERT_EQ(summary.rows.size(), 2u);
+  EXPECT_EQ(summary.rows[0].at("method"), "fpm");
+  EXPECT_EQ(summary.number(0, "near_zero"), 2);
+  EXPECT_GE(summary.number(0, "spurious"), 2);
+  EXPECT_EQ(summary.number(1, "near_zero"), 0);
+  const Csv spectrum = read_csv(work / "fpm" / "spectrum.csv");
+  unsigned int spurious_near_zero = 0;
+  for (std::size_t row = 0; row < spectrum.rows.size(); ++row)
+    if (spectrum.rows[row].at("method") == "fpm" && spectrum.number(row, "lambda_re") < 0.5)
+    {
+      EXPECT_EQ(spectrum.number(row, "spurious"), 1) << spectrum.number(row, "lambda_re");
+      ++spurious_near_zero;
+    }
+  EXPECT_EQ(spurious_near_zero, 2u);
+  EXPECT_NE(result.out.find("2 near-zero"), std::string::npos) << result.out;
+}
+
 TEST_F(ParticleRun, SingularMomentMatrixStopsTheRunNamingTheParticle)
 {
   write_text(work / "too-small.prm", "set Output directory = results\n"
