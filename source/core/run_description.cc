@@ -259,7 +259,12 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
         run.methods.push_back(std::move(configuration));
       }
     });
-    // Every study checks its input before any of them runs.
+    std::ostringstream parameters;
+    prm.print_parameters(parameters, dealii::ParameterHandler::PRM);
+    run.parameters_prm = parameters.str();
+    run.parameters_json = declared_parameters_as_json(prm);
+    // Every study checks its input before any of them runs (a study may read the parameters
+    // the run uses).
     for (const auto& study : run.studies)
       try
       {
@@ -275,10 +280,6 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
     throw InputError(filename + ": " + error.what());
   }
 
-  std::ostringstream parameters;
-  prm.print_parameters(parameters, dealii::ParameterHandler::PRM);
-  run.parameters_prm = parameters.str();
-  run.parameters_json = declared_parameters_as_json(prm);
   return run;
 }
 
@@ -295,6 +296,21 @@ void RunDescription<dim>::print_template(std::ostream& out, const bool json)
   for (const auto& [name, kind] : MethodRegistry<dim>::entries())
     declare_method<dim>(prm, name, name);
   prm.print_parameters(out, json ? dealii::ParameterHandler::JSON : dealii::ParameterHandler::PRM);
+}
+
+template <int dim>
+void RunDescription<dim>::check_resolution(const unsigned int n, const std::string& entry) const
+{
+  domain.check_resolution(n, entry);
+  for (const auto& configuration : methods)
+    try
+    {
+      configuration.method->check_resolution(domain, n, entry);
+    }
+    catch (const InputError& error)
+    {
+      throw InputError("subsection 'Method " + configuration.label + "': " + error.what());
+    }
 }
 
 template struct RunDescription<1>;

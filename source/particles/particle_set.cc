@@ -184,18 +184,26 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
   const unsigned int n = particles.size();
   if constexpr (dim == 1)
   {
-    std::vector<double> x(n);
+    // In the order of x (the bar's sets are sorted already; ghosts are appended at the end).
+    std::vector<unsigned int> order(n);
     for (unsigned int i = 0; i < n; ++i)
-      x[i] = particles.position[i][0];
+      order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+      return particles.position[a][0] < particles.position[b][0];
+    });
+    std::vector<double> x(n);
+    for (unsigned int k = 0; k < n; ++k)
+      x[k] = particles.position[order[k]][0];
     for (unsigned int i = 0; i < n; ++i)
     {
+      const double xi = particles.position[i][0];
       const double radius = support_factor * particles.smoothing_length[i];
-      const auto first = std::upper_bound(x.begin(), x.end(), x[i] - radius);
-      const auto last = std::lower_bound(x.begin(), x.end(), x[i] + radius);
+      const auto first = std::upper_bound(x.begin(), x.end(), xi - radius);
+      const auto last = std::lower_bound(x.begin(), x.end(), xi + radius);
       neighbours[i].push_back(i);
       for (auto j = first; j != last; ++j)
-        if (static_cast<unsigned int>(j - x.begin()) != i)
-          neighbours[i].push_back(j - x.begin());
+        if (order[j - x.begin()] != i)
+          neighbours[i].push_back(order[j - x.begin()]);
     }
     return;
   }

@@ -32,6 +32,13 @@ const SelectionTable<ParticleDistribution>& distribution_names()
   return names;
 }
 
+const SelectionTable<BoundaryTreatment>& boundary_treatment_names()
+{
+  static const SelectionTable<BoundaryTreatment> names{{"truncated", BoundaryTreatment::truncated},
+                                                       {"mirror", BoundaryTreatment::mirror}};
+  return names;
+}
+
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
 } // namespace
@@ -88,6 +95,13 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
   declare_entry(prm, "Smoothing length ratio", "2", PositiveDouble(),
                 "h / dx: each particle's smoothing length is this times its local spacing (the "
                 "lattice spacing in 2D and 3D).");
+  declare_entry(prm, "Boundary treatment", "truncated", boundary_treatment_names().pattern(),
+                "truncated: a neighbourhood is cut by the boundary; free faces replace a "
+                "boundary particle's row by n . grad u = 0. mirror: every particle within two "
+                "supports of a face is reflected across it as a ghost with u_ghost = -u across "
+                "fixed (Dirichlet) faces and +u across free (Neumann) ones, plus the boundary "
+                "data's offset 2 g or 2 d g_n in a static problem (the classical SPH treatment); "
+                "a particle on free faces then keeps its Laplacian row.");
 }
 
 template <int dim>
@@ -101,6 +115,7 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.random_seed = prm.get_integer("Random seed");
   settings.kernel = prm.get("Kernel");
   settings.smoothing_length_ratio = prm.get_double("Smoothing length ratio");
+  settings.boundary_treatment = boundary_treatment_names().value(prm.get("Boundary treatment"));
   parse_operator_parameters(prm);
 }
 
@@ -112,6 +127,29 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
                      "(particle sets on the L-shape and the ball are not built yet)");
   if (dim > 1 && settings.distribution == ParticleDistribution::graded)
     throw InputError(graded_on_the_bar_only);
+  check_resolution(domain, settings.n_particles - 1, "Number of particles");
+}
+
+template <int dim>
+void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
+                                           const unsigned int n,
+                                           const std::string& entry) const
+{
+  const auto counts = ParticleSet<dim>::lattice_counts(domain.edge_lengths, n + 1);
+  for (unsigned int k = 1; k < dim; ++k)
+    if (counts[k] < 3)
+    {
+      // The fewest intervals along the first edge that give edge k two of them.
+      const unsigned int needed =
+          std::ceil(1.5 * domain.edge_lengths[0] / domain.edge_lengths[k] - 1e-12);
+      std::ostringstream message;
+      message << "entry '" << entry << "' = " << (entry == "Number of particles" ? n + 1 : n)
+              << ": the particle spacing " << domain.edge_lengths[0] / n
+              << " is more than half of edge " << k + 1 << " of the box (" << domain.edge_lengths[k]
+              << "), which would get no interior particle; at least " << needed + 1
+              << " particles along the first edge are needed";
+      throw InputError(message.str());
+    }
 }
 
 template <int dim>
@@ -129,6 +167,8 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
       text << (k == 0 ? "" : " x ") << counts[k];
   }
   text << " " << distribution_names().name(settings.distribution) << " particles";
+  if (settings.boundary_treatment == BoundaryTreatment::mirror)
+    text << ", mirror boundaries";
   return text.str();
 }
 
@@ -140,13 +180,52 @@ ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
 }
 
 template <int dim>
+std::array<double, 2 * dim> ParticleMethod<dim>::vibration_signs(const Domain<dim>& domain)
+{
+  std::array<double, 2 * dim> sign;
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    sign[face] = domain.condition(face) == BoundaryCondition::fixed ? -1.0 : 1.0;
+  return sign;
+}
+
+template <int dim>
 ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
                                                       const Domain<dim>& domain) const
 {
+  return assembled(particles, domain, vibration_signs(domain)).operators;
+}
+
+template <int dim>
+typename ParticleMethod<dim>::Assembled
+ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
+                               const Domain<dim>& domain,
+                               const std::array<double, 2 * dim>& face_sign) const
+{
   const auto kernel = create_kernel(settings.kernel, dim);
+  const auto build = [&](const ParticleSet<dim>& set) {
+    Assembled result;
+    if (settings.boundary_treatment == BoundaryTreatment::truncated)
+    {
+      result.operators = assemble(set, *kernel);
+      return result;
+    }
+    const double largest_h =
+        *std::max_element(set.smoothing_length.begin(), set.smoothing_length.end());
+    result.extension = std::make_unique<MirrorExtension<dim>>(
+        set, domain.edge_lengths, face_sign, 2 * kernel->support_factor() * largest_h);
+    result.on_extension = assemble(result.extension->particles(), *kernel);
+    for (unsigned int k = 0; k <= dim; ++k)
+      result.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    for (unsigned int k = 0; k < dim; ++k)
+      result.extension->fold(result.on_extension.gradient[k], *result.operators.patterns[k],
+                             result.operators.gradient[k]);
+    result.extension->fold(result.on_extension.laplacian, *result.operators.patterns[dim],
+                           result.operators.laplacian);
+    return result;
+  };
   try
   {
-    return assemble(particles, *kernel);
+    return build(particles);
   }
   catch (const SingularMomentMatrix& singular)
   {
@@ -160,7 +239,7 @@ ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& pa
       larger.smoothing_length_ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
       try
       {
-        assemble(larger.make_particles<dim>(domain.edge_lengths, n_first_edge), *kernel);
+        build(larger.make_particles<dim>(domain.edge_lengths, n_first_edge));
         advice << "; a 'Smoothing length ratio' of " << larger.smoothing_length_ratio
                << " would do";
         break;
@@ -221,7 +300,9 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   const ParticleOperators<dim> ops = operators(set, domain);
 
   // Interior particles stay; a particle on a fixed face drops out; one on free faces only is
-  // eliminated through its row n . G u = 0.
+  // eliminated through its row n . G u = 0, or with mirror boundaries stays with its
+  // Laplacian row.
+  const bool mirror = settings.boundary_treatment == BoundaryTreatment::mirror;
   std::vector<unsigned int> kept, eliminated;
   for (unsigned int i = 0; i < set.size(); ++i)
     if (!set.on_boundary(i))
@@ -229,7 +310,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
     else if (!on_part_where(set, i, [&](const unsigned int face) {
                return domain.condition(face) == BoundaryCondition::fixed;
              }))
-      eliminated.push_back(i);
+      (mirror ? kept : eliminated).push_back(i);
   const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
 
   std::vector<int> kept_index(set.size(), -1), eliminated_index(set.size(), -1);
@@ -306,27 +387,56 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
                                                      const unsigned int intervals) const
 {
   const ParticleSet<dim> set = particles(domain, intervals);
-  const ParticleOperators<dim> ops = operators(set, domain);
   const auto load = problem.make_load(domain);
   const auto exact = problem.make_exact_solution(domain);
   const auto exact_gradient = problem.make_exact_gradient(domain);
   const unsigned int n = set.size();
+  const auto is_dirichlet = [&](const unsigned int face) {
+    return problem.boundary[face].kind == BoundaryKind::dirichlet;
+  };
+  std::array<double, 2 * dim> face_sign;
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    face_sign[face] = is_dirichlet(face) ? -1.0 : 1.0;
+  const Assembled assembly = assembled(set, domain, face_sign);
+  const ParticleOperators<dim>& ops = assembly.operators;
+
+  // Mirror boundaries: the ghosts' offsets from the boundary data, 2 g at the foot of a
+  // Dirichlet face, 2 d g_n at distance d from a Neumann one (g_n the outward normal
+  // derivative; on the bar the data are u'), and what they add to L u at every particle.
+  dealii::Vector<double> laplacian_of_offsets(n);
+  if (assembly.extension)
+  {
+    const auto offset = [&](const unsigned int face, const dealii::Point<dim>& p) {
+      const unsigned int k = face / 2;
+      const double outward = face % 2 == 0 ? -1.0 : 1.0;
+      dealii::Point<dim> foot = p;
+      foot[k] = face % 2 == 0 ? 0.0 : domain.edge_lengths[k];
+      if (is_dirichlet(face))
+        return 2.0 * (dim == 1 ? problem.boundary[face].value : exact->value(foot));
+      const double normal_derivative =
+          outward * (dim == 1 ? problem.boundary[face].value : exact_gradient->value(foot, k));
+      return 2.0 * std::abs(p[k] - foot[k]) * normal_derivative;
+    };
+    const dealii::Vector<double> offsets = assembly.extension->ghost_offsets(offset);
+    dealii::Vector<double> product(offsets.size());
+    assembly.on_extension.laplacian.vmult(product, offsets);
+    for (unsigned int i = 0; i < n; ++i)
+      laplacian_of_offsets[i] = product[i];
+  }
 
   SparseRowBuilder system(n, n);
   StaticSystem<dim> result;
   result.rhs.reinit(n);
   for (unsigned int i = 0; i < n; ++i)
   {
-    if (!set.on_boundary(i))
+    const bool dirichlet = set.on_boundary(i) && on_part_where(set, i, is_dirichlet);
+    if (!set.on_boundary(i) || (assembly.extension && !dirichlet))
     {
       for (auto entry = ops.laplacian.begin(i); entry != ops.laplacian.end(i); ++entry)
         system.add(i, entry->column(), domain.tension * entry->value());
-      result.rhs[i] = -load->value(set.position[i]);
+      result.rhs[i] = -load->value(set.position[i]) - domain.tension * laplacian_of_offsets[i];
       continue;
     }
-    const bool dirichlet = on_part_where(set, i, [&](const unsigned int face) {
-      return problem.boundary[face].kind == BoundaryKind::dirichlet;
-    });
     if (dirichlet)
       system.add(i, i, 1.0);
     else

@@ -259,7 +259,8 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
   const unsigned int n = particles.size();
   std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
   SparseRowBuilder laplacian(n, n);
-  for (unsigned int i = 0; i < n; ++i)
+  // A ghost's rows stay empty: only an iterated operator needs them (assemble_iterated).
+  for (unsigned int i = 0; i + particles.n_ghosts < n; ++i)
   {
     const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
     const OperatorRows<dim> rows = rows_of(neighbourhood);

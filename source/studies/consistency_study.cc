@@ -93,7 +93,7 @@ public:
   void check(const RunDescription<dim>& run) const override
   {
     for (const unsigned int n : resolutions)
-      run.domain.check_resolution(n, "Resolutions");
+      run.check_resolution(n, "Resolutions");
     functions(run);
   }
 

@@ -62,7 +62,7 @@ public:
   void check(const RunDescription<dim>& run) const override
   {
     for (const unsigned int n : resolutions)
-      run.domain.check_resolution(n, "Resolutions");
+      run.check_resolution(n, "Resolutions");
     for (const auto& case_name : cases)
       problem_of(run, case_name);
   }

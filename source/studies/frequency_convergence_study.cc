@@ -84,7 +84,7 @@ public:
   void check(const RunDescription<dim>& run) const override
   {
     for (const unsigned int n : resolutions)
-      run.domain.check_resolution(n, "Resolutions");
+      run.check_resolution(n, "Resolutions");
     const unsigned int known = run.domain.exact_spectrum().n_known_modes();
     if (n_modes > known)
       throw InputError("entry 'Modes' = " + std::to_string(n_modes) + ": only " +

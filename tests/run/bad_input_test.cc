@@ -214,7 +214,24 @@ INSTANTIATE_TEST_SUITE_P(
                 "subsection Method fem-p1\n  set Kind = fem\n  set Number of elements = 4\nend\n"
                 "subsection Domain\n  set Shape = L-shape\nend\n"
                 "subsection Study spectrum\n  set Mode ordering = matched\nend\n",
-            {"'Mode ordering' = matched needs the exact mode shapes", "use sorted"}}),
+            {"'Mode ordering' = matched needs the exact mode shapes", "use sorted"}},
+        BadInput{"ParticleSpacingLargerThanAnEdge",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "subsection Method cspm\n  set Kind = cspm\n  set Number of particles = 21\n"
+                 "end\nsubsection Domain\n  set Edge lengths = 1, 0.02\nend\n",
+                 {"subsection 'Method cspm'", "'Number of particles' = 21",
+                  "spacing 0.05 is more than half of edge 2 of the box (0.02)",
+                  "at least 76 particles"}},
+        BadInput{"ParticleResolutionLargerThanAnEdge",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "set Study = convergence\n"
+                 "subsection Method cspm\n  set Kind = cspm\n  set Number of particles = 101\n"
+                 "end\nsubsection Domain\n  set Edge lengths = 1, 0.1\nend\n"
+                 "subsection Study convergence\n  set Resolutions = 10, 20\nend\n",
+                 {"subsection 'Study convergence'", "subsection 'Method cspm'",
+                  "'Resolutions' = 10", "more than half of edge 2", "at least 16 particles"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 } // namespace
 } // namespace sphfem::testing

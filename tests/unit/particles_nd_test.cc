@@ -20,6 +20,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <map>
 
 namespace sphfem
 {
@@ -387,6 +388,51 @@ TEST(FourierSymbolInTwoDimensions, ProjectionOnTheHessianIsNegativeAtTheCheckerb
   EXPECT_NEAR(lambda, -0.19, 0.005);
   for (double theta = 0.1; theta <= pi; theta += 0.1)
     EXPECT_GE(symbols_2d[0].lambda(*kernel, 1.5, dealii::Tensor<1, 2>({theta, theta})), 0.0);
+}
+
+// With mirror boundaries on the fixed square, every particle of a lattice has the complete
+// neighbourhood of the interior and the odd extension of sin(m pi x) sin(l pi y) is that sine:
+// the spectrum is the interior symbol sampled at k dx = pi (m, l) / (n - 1), m, l = 1 .. n - 2,
+// negative values included (mirror particles alone cannot cure a negative symbol).
+TEST(FourierSymbolInTwoDimensions, MirrorSpectrumOnTheSquareIsTheSampledSymbol)
+{
+  const unsigned int n = 11;
+  const double dx = 1.0 / (n - 1);
+  const auto kernel = create_kernel("cubic-spline", 2);
+  const std::map<std::string, std::map<std::string, std::string>> kinds = {
+      {"brookshaw", {{"Kind", "sph-brookshaw"}}},
+      {"classical_direct", {{"Kind", "sph-classical"}, {"Second derivative", "direct"}}},
+      {"projection_hessian",
+       {{"Kind", "projection"}, {"Taylor order", "2"}, {"Projection functions", "W', W''"}}}};
+  for (const auto& symbol : symbols_2d)
+    for (const double ratio : {1.5, 2.0})
+    {
+      std::map<std::string, std::string> entries = kinds.at(symbol.name);
+      const std::string kind = entries.at("Kind");
+      entries.erase("Kind");
+      entries["Number of particles"] = std::to_string(n);
+      entries["Smoothing length ratio"] = std::to_string(ratio);
+      entries["Boundary treatment"] = "mirror";
+      const auto method = create_method<2>(kind, entries);
+      std::vector<double> computed;
+      for (const auto& lambda : compute_all_eigenvalues(method->eigenproblem(Domain<2>(), n - 1)))
+      {
+        EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda)) << symbol.name;
+        computed.push_back(lambda.real());
+      }
+      std::vector<double> sampled;
+      for (unsigned int m = 1; m + 1 < n; ++m)
+        for (unsigned int l = 1; l + 1 < n; ++l)
+          sampled.push_back(
+              symbol.lambda(*kernel, ratio, dealii::Tensor<1, 2>({pi * m * dx, pi * l * dx})) /
+              (dx * dx));
+      std::sort(computed.begin(), computed.end());
+      std::sort(sampled.begin(), sampled.end());
+      ASSERT_EQ(computed.size(), sampled.size());
+      const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
+      for (std::size_t i = 0; i < sampled.size(); ++i)
+        EXPECT_NEAR(computed[i], sampled[i], 1e-10 * scale) << symbol.name << ", h = " << ratio;
+    }
 }
 
 /// The eigenvalues of -lap_h on the fixed unit square, from the registered kind.

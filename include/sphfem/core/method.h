@@ -68,6 +68,14 @@ public:
   /// domain cannot mesh, say); throws InputError.
   virtual void check(const Domain<dim>& domain) const;
 
+  /// Checks that the configuration can be built at resolution `n` (a study's `Resolutions`
+  /// named by `entry`) beyond what the domain checks itself; throws InputError.
+  virtual void check_resolution(const Domain<dim>& /*domain*/,
+                                unsigned int /*n*/,
+                                const std::string& /*entry*/) const
+  {
+  }
+
   /// One line for the terminal and the summary, e.g. "FE_Q(2), consistent mass, 100 elements".
   virtual std::string description(const Domain<dim>& domain) const = 0;
 

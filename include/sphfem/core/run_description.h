@@ -63,6 +63,10 @@ struct RunDescription
   /// each study's and method's check() finds.
   static RunDescription from_file(const std::string& filename);
 
+  /// Checks resolution `n` of a study's entry `entry` against the domain and against every
+  /// method configuration; throws InputError naming the configuration.
+  void check_resolution(unsigned int n, const std::string& entry) const;
+
   /// Every parameter with its documentation, default and allowed values, with one method
   /// configuration per kind registered in `dim` dimensions (labelled by the kind's name).
   /// `json` selects deal.II's JSON style instead of the prm style.

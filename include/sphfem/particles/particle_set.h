@@ -22,6 +22,9 @@ struct ParticleSet
   std::vector<unsigned int> faces;
   /// The lattice spacing along each edge (the nominal one of a perturbed set).
   std::array<double, dim> spacing;
+  /// The last n_ghosts particles are ghosts (mirror images): neighbours of the others, whose
+  /// operator rows are not needed.
+  unsigned int n_ghosts = 0;
 
   unsigned int size() const { return position.size(); }
   bool on_boundary(unsigned int i) const { return faces[i] != 0; }

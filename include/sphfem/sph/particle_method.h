@@ -1,6 +1,7 @@
 #pragma once
 
 #include <sphfem/core/method.h>
+#include <sphfem/particles/mirror_particles.h>
 #include <sphfem/sph/particle_operators.h>
 
 #include <memory>
@@ -14,6 +15,13 @@ class ParameterHandler;
 namespace sphfem
 {
 class Kernel;
+
+/// How a neighbourhood meets the boundary of the box.
+enum class BoundaryTreatment
+{
+  truncated, ///< cut by the boundary
+  mirror     ///< completed by ghost particles reflected across the faces (MirrorExtension)
+};
 
 /// How the particles are laid out in the box.
 enum class ParticleDistribution
@@ -33,6 +41,7 @@ struct ParticleSettings
   unsigned int random_seed = 1;
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;
+  BoundaryTreatment boundary_treatment = BoundaryTreatment::truncated;
 
   /// `n` particles along the first edge of the box with these edge lengths, with their
   /// smoothing lengths.
@@ -48,6 +57,10 @@ struct ParticleSettings
 ///   B is the identity.
 /// - static problem: T (L u)_i = -f(x_i) at the interior particles, u_b = g (dirichlet) or
 ///   (n . G u)_b = g (neumann; in 1D (G u)_b = u') at the boundary, solved directly.
+/// With mirror boundaries the operators are those of the set extended by ghosts (odd across
+/// fixed or Dirichlet faces, even across free or Neumann ones, offset by the boundary data in
+/// the static problem), and a particle on free faces only keeps its Laplacian row: the ghosts
+/// impose the condition.
 /// A kind derives from it, declares its own entries after declare_particle_parameters() (a
 /// kind without entries of its own inherits both declaring and reading them) and builds its
 /// operators in assemble(). In 2D and 3D the domain must be a box.
@@ -63,6 +76,10 @@ public:
 
   void parse_parameters(dealii::ParameterHandler& prm) override;
   void check(const Domain<dim>& domain) const override;
+  /// Every edge of the box gets at least three particles, one of them interior.
+  void check_resolution(const Domain<dim>& domain,
+                        unsigned int n,
+                        const std::string& entry) const override;
   std::string description(const Domain<dim>& domain) const override;
   unsigned int resolution(const Domain<dim>&) const override { return settings.n_particles - 1; }
   DiscreteProblem<dim> eigenproblem(const Domain<dim>& domain,
@@ -77,9 +94,11 @@ public:
   /// The particles of `intervals` + 1 per first edge of the domain's box.
   ParticleSet<dim> particles(const Domain<dim>& domain, unsigned int intervals) const;
 
-  /// The operators on `particles` of `domain`. A singular moment matrix becomes an InputError
-  /// that names the particle and the smallest smoothing length ratio with which every moment
-  /// matrix of this particle distribution can be solved.
+  /// The operators on `particles` of `domain`, truncated or, with mirror boundaries, folded
+  /// from the extension by ghosts with the signs of the domain's free and fixed faces. A
+  /// singular moment matrix becomes an InputError that names the particle and the smallest
+  /// smoothing length ratio with which every moment matrix of this particle distribution can
+  /// be solved.
   ParticleOperators<dim> operators(const ParticleSet<dim>& particles,
                                    const Domain<dim>& domain) const;
 
@@ -94,6 +113,20 @@ protected:
                                           const Kernel& kernel) const = 0;
 
 private:
+  /// The operators on `particles` and, with mirror boundaries, the extension by ghosts whose
+  /// signs are `face_sign` with the operators on it.
+  struct Assembled
+  {
+    ParticleOperators<dim> operators;
+    std::unique_ptr<MirrorExtension<dim>> extension;
+    ParticleOperators<dim> on_extension;
+  };
+  Assembled assembled(const ParticleSet<dim>& particles,
+                      const Domain<dim>& domain,
+                      const std::array<double, 2 * dim>& face_sign) const;
+  /// -1 on the fixed faces of the domain, +1 on the free ones.
+  static std::array<double, 2 * dim> vibration_signs(const Domain<dim>& domain);
+
   ParticleSettings settings;
 };
 } // namespace sphfem

@@ -140,7 +140,7 @@ using RowsOfNeighbourhood = std::function<OperatorRows<dim>(const Neighbourhood<
 
 /// The one loop over the particles that every kind shares: the neighbour search, the
 /// neighbourhood of each particle with its kernel values, `rows_of` it, and the sparse
-/// assembly of the gradient and the Laplacian.
+/// assembly of the gradient and the Laplacian. Ghost particles get empty rows.
 template <int dim>
 ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
                                      const Kernel& kernel,

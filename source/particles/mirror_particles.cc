@@ -1,0 +1,124 @@
+#include <sphfem/particles/mirror_particles.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+namespace sphfem
+{
+namespace
+{
+/// The reflection of p across face f of the box.
+template <int dim>
+dealii::Point<dim> reflected(dealii::Point<dim> p,
+                             const unsigned int face,
+                             const std::array<double, dim>& edge_lengths)
+{
+  const unsigned int k = face / 2;
+  p[k] = face % 2 == 0 ? -p[k] : 2 * edge_lengths[k] - p[k];
+  return p;
+}
+} // namespace
+
+template <int dim>
+MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
+                                      const std::array<double, dim>& edge_lengths_,
+                                      const std::array<double, 2 * dim>& face_sign_,
+                                      const double layer)
+  : extended(real)
+  , n_real_particles(real.size())
+  , edge_lengths(edge_lengths_)
+  , face_sign(face_sign_)
+{
+  int n_choices = 1; // per axis: no reflection, across the lower face, across the upper face
+  for (unsigned int k = 0; k < dim; ++k)
+    n_choices *= 3;
+  for (unsigned int i = 0; i < n_real_particles; ++i)
+    for (int choice = 1; choice < n_choices; ++choice)
+    {
+      dealii::Point<dim> position = real.position[i];
+      unsigned int faces = 0;
+      double product = 1.0;
+      bool within = true;
+      for (int k = 0, rest = choice; k < static_cast<int>(dim) && within; ++k, rest /= 3)
+      {
+        if (rest % 3 == 0)
+          continue;
+        const unsigned int face = 2 * k + (rest % 3 == 1 ? 0 : 1);
+        const double distance =
+            face % 2 == 0 ? real.position[i][k] : edge_lengths[k] - real.position[i][k];
+        // A particle on the face is its own image.
+        within = distance > 1e-12 * edge_lengths[k] && distance < layer;
+        position = reflected<dim>(position, face, edge_lengths);
+        faces |= 1u << face;
+        product *= face_sign[face];
+      }
+      if (!within)
+        continue;
+      extended.position.push_back(position);
+      extended.volume.push_back(real.volume[i]);
+      extended.smoothing_length.push_back(real.smoothing_length[i]);
+      extended.faces.push_back(0);
+      source.push_back(i);
+      sign.push_back(product);
+      reflected_faces.push_back(faces);
+    }
+  extended.n_ghosts = source.size();
+}
+
+template <int dim>
+void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
+                                dealii::SparsityPattern& pattern,
+                                dealii::SparseMatrix<double>& folded) const
+{
+  const auto column_of = [&](const unsigned int j) {
+    return j < n_real_particles ? j : source[j - n_real_particles];
+  };
+  dealii::DynamicSparsityPattern dynamic(n_real_particles, n_real_particles);
+  for (unsigned int i = 0; i < n_real_particles; ++i)
+    for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
+      dynamic.add(i, column_of(entry->column()));
+  pattern.copy_from(dynamic);
+  folded.reinit(pattern);
+  for (unsigned int i = 0; i < n_real_particles; ++i)
+    for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
+    {
+      const unsigned int j = entry->column();
+      folded.add(i, column_of(j),
+                 (j < n_real_particles ? 1.0 : sign[j - n_real_particles]) * entry->value());
+    }
+}
+
+template <int dim>
+dealii::Vector<double> MirrorExtension<dim>::extend(const dealii::Vector<double>& real_values) const
+{
+  dealii::Vector<double> values(extended.size());
+  for (unsigned int i = 0; i < n_real_particles; ++i)
+    values[i] = real_values[i];
+  for (unsigned int g = 0; g < source.size(); ++g)
+    values[n_real_particles + g] = sign[g] * real_values[source[g]];
+  return values;
+}
+
+template <int dim>
+dealii::Vector<double> MirrorExtension<dim>::ghost_offsets(
+    const std::function<double(unsigned int, const dealii::Point<dim>&)>& offset) const
+{
+  dealii::Vector<double> values(extended.size());
+  for (unsigned int g = 0; g < source.size(); ++g)
+  {
+    dealii::Point<dim> p = extended.position[source[g]];
+    double constant = 0.0;
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      if (reflected_faces[g] & (1u << face))
+      {
+        constant = face_sign[face] * constant + offset(face, p);
+        p = reflected<dim>(p, face, edge_lengths);
+      }
+    values[n_real_particles + g] = constant;
+  }
+  return values;
+}
+
+template class MirrorExtension<1>;
+template class MirrorExtension<2>;
+template class MirrorExtension<3>;
+} // namespace sphfem

@@ -1,0 +1,128 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/method.h>
+#include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/mirror_particles.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/sph/particle_method.h>
+
+#include <deal.II/lac/vector.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <functional>
+
+namespace sphfem
+{
+namespace
+{
+const double pi = std::acos(-1.0);
+
+dealii::Vector<double> values_at(const ParticleSet<2>& particles,
+                                 const std::function<double(const dealii::Point<2>&)>& f)
+{
+  dealii::Vector<double> values(particles.size());
+  for (unsigned int j = 0; j < particles.size(); ++j)
+    values[j] = f(particles.position[j]);
+  return values;
+}
+
+TEST(MirrorExtension, GhostsAreTheReflectionsWithinTheLayer)
+{
+  ParticleSet<2> square = ParticleSet<2>::lattice({{1.0, 1.0}}, 11, false);
+  square.set_smoothing_lengths(1.5);
+  const MirrorExtension<2> mirror(square, {{1.0, 1.0}}, {{-1.0, -1.0, 1.0, 1.0}}, 0.25);
+  // Two columns (x = 0.1, 0.2) of 11 particles per face, and 2 x 2 per corner; the particles
+  // on a face are their own images.
+  ASSERT_EQ(mirror.n_ghosts(), 4u * 22u + 4u * 4u);
+  const ParticleSet<2>& extended = mirror.particles();
+  EXPECT_EQ(extended.n_ghosts, mirror.n_ghosts());
+  for (unsigned int g = mirror.n_real(); g < extended.size(); ++g)
+  {
+    const dealii::Point<2>& x = extended.position[g];
+    EXPECT_TRUE(x[0] < 0 || x[0] > 1 || x[1] < 0 || x[1] > 1) << x;
+    EXPECT_GT(std::min({x[0], x[1], 1 - x[0], 1 - x[1]}), -0.25) << x;
+    EXPECT_EQ(extended.faces[g], 0u);
+    EXPECT_DOUBLE_EQ(extended.smoothing_length[g], 1.5 * 0.1);
+  }
+  // Fixed left and right faces, free bottom and top: a corner ghost carries the product.
+  dealii::Vector<double> ones(mirror.n_real());
+  ones = 1.0;
+  const dealii::Vector<double> extended_ones = mirror.extend(ones);
+  for (unsigned int g = mirror.n_real(); g < extended.size(); ++g)
+  {
+    const dealii::Point<2>& x = extended.position[g];
+    const bool across_left_or_right = x[0] < 0 || x[0] > 1;
+    EXPECT_EQ(extended_ones[g], across_left_or_right ? -1.0 : 1.0) << x;
+  }
+}
+
+// The folded operator applied to the particles' values is the operator of the extended set
+// applied to the extended field, for a field with the symmetry the signs say: odd across x = 0
+// and x = 1, even across y = 0 and y = 1. Iterated classical SPH needs the ghosts' own rows.
+TEST(MirrorExtension, FoldedOperatorIsTheOperatorOnTheExtendedField)
+{
+  const std::function<double(const dealii::Point<2>&)> field = [](const dealii::Point<2>& x) {
+    return std::sin(pi * x[0]) * std::cos(2 * pi * x[1]) + 0.3 * std::sin(3 * pi * x[0]);
+  };
+  Domain<2> domain;
+  domain.conditions = {BoundaryCondition::fixed, BoundaryCondition::fixed, BoundaryCondition::free,
+                       BoundaryCondition::free};
+  for (const std::string kind : {"sph-classical", "sph-brookshaw", "cspm", "fpm", "mfpm"})
+  {
+    const auto method = create_method<2>(
+        kind, {{"Smoothing length ratio", "1.5"}, {"Boundary treatment", "mirror"}});
+    const auto& particle_method = dynamic_cast<const ParticleMethod<2>&>(*method);
+    const ParticleSet<2> square = particle_method.particles(domain, 20);
+    const ParticleOperators<2> folded = particle_method.operators(square, domain);
+
+    const auto kernel = create_kernel("cubic-spline", 2);
+    const MirrorExtension<2> mirror(square, {{1.0, 1.0}}, {{-1.0, -1.0, 1.0, 1.0}},
+                                    2 * kernel->support_factor() * 0.075);
+    const dealii::Vector<double> on_extension = values_at(mirror.particles(), field);
+    const auto unfolded = create_method<2>(kind, {{"Smoothing length ratio", "1.5"}});
+    const ParticleOperators<2> extended_operators =
+        dynamic_cast<const ParticleMethod<2>&>(*unfolded).operators(mirror.particles(), domain);
+    dealii::Vector<double> expected(mirror.particles().size()), folded_result(square.size());
+    extended_operators.laplacian.vmult(expected, on_extension);
+    folded.laplacian.vmult(folded_result, values_at(square, field));
+    double largest = 0.0, difference = 0.0;
+    for (unsigned int i = 0; i < square.size(); ++i)
+    {
+      largest = std::max(largest, std::abs(expected[i]));
+      difference = std::max(difference, std::abs(expected[i] - folded_result[i]));
+    }
+    EXPECT_LT(difference, 1e-12 * largest) << kind;
+  }
+}
+
+// With Dirichlet data on x = 0 and x = 1 and Neumann data on y = 0 and y = 1, the offsets
+// 2 g and 2 d g_n make the extension of a linear field exact at every ghost, corners included.
+TEST(MirrorExtension, OffsetsExtendALinearFieldExactly)
+{
+  const auto u = [](const dealii::Point<2>& x) { return 0.7 + 1.3 * x[0] - 2.1 * x[1]; };
+  const double gradient[2] = {1.3, -2.1};
+  ParticleSet<2> box = ParticleSet<2>::lattice({{1.0, 0.5}}, 11, false);
+  box.set_smoothing_lengths(2.0);
+  const std::array<double, 2> edges{{1.0, 0.5}};
+  const MirrorExtension<2> mirror(box, edges, {{-1.0, -1.0, 1.0, 1.0}}, 0.3);
+  const dealii::Vector<double> offsets =
+      mirror.ghost_offsets([&](const unsigned int face, const dealii::Point<2>& p) {
+        const unsigned int k = face / 2;
+        dealii::Point<2> foot = p;
+        foot[k] = face % 2 == 0 ? 0.0 : edges[k];
+        if (k == 0)
+          return 2 * u(foot);
+        return 2 * std::abs(p[k] - foot[k]) * (face % 2 == 0 ? -1.0 : 1.0) * gradient[k];
+      });
+  dealii::Vector<double> extended = mirror.extend(values_at(box, u));
+  extended += offsets;
+  for (unsigned int g = mirror.n_real(); g < mirror.particles().size(); ++g)
+    EXPECT_NEAR(extended[g], u(mirror.particles().position[g]), 1e-14)
+        << mirror.particles().position[g];
+}
+} // namespace
+} // namespace sphfem
