@@ -325,8 +325,9 @@ private:
     if (spectrum.n_modes() < N)
       line << spectrum.n_modes() << " of ";
     line << N << " modes, dt_crit " << std::setprecision(4) << record.figures.critical_time_step()
-         << ", " << record.figures.counts.complex / 2 << " complex pairs, " << record.figures.counts.negative_real
-         << " with Re(lambda) < 0, " << record.figures.counts.near_zero << " near-zero";
+         << ", " << record.figures.counts.complex / 2 << " complex pairs, "
+         << record.figures.counts.negative_real << " with Re(lambda) < 0, "
+         << record.figures.counts.near_zero << " near-zero";
     if (matched)
       line << ", " << record.figures.spurious << " spurious";
     if (spectrum.has_rigid_mode)
@@ -424,8 +425,8 @@ private:
       summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
                                          : std::string())
-              << N << " | " << figures.counts.complex << " | " << figures.counts.negative_real << " | "
-              << figures.counts.near_zero << " | "
+              << N << " | " << figures.counts.complex << " | " << figures.counts.negative_real
+              << " | " << figures.counts.near_zero << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
               << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "

@@ -231,7 +231,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "end\nsubsection Domain\n  set Edge lengths = 1, 0.1\nend\n"
                  "subsection Study convergence\n  set Resolutions = 10, 20\nend\n",
                  {"subsection 'Study convergence'", "subsection 'Method cspm'",
-                  "'Resolutions' = 10", "more than half of edge 2", "at least 16 particles"}}),
+                  "'Resolutions' = 10", "more than half of edge 2", "at least 16 particles"}},
+        BadInput{"StabilityMapOfAnElementMethod",
+                 "input.prm",
+                 "set Dimension = 2\nset Study = stability-map\n" + valid_header + valid_method,
+                 {"subsection 'Study stability-map'", "configuration 'fem-p1' (kind fem)",
+                  "no entry 'Kernel'"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 } // namespace
 } // namespace sphfem::testing

@@ -1,6 +1,7 @@
 #include "run_helpers.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace sphfem::testing
 {
@@ -99,6 +100,19 @@ TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
   EXPECT_NEAR(csv.number(last_row_of(csv, "sph-brookshaw", "dirichlet"), "rate_l2"), 1.0, 0.1);
   EXPECT_LT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "rate_l2"), 0.1);
   EXPECT_GT(csv.number(last_row_of(csv, "sph-brookshaw", "mixed"), "error_l2"), 0.3);
+  // Mirror particles: CSPM and MFPM stay second order; Brookshaw's boundary rows become
+  // interior ones, its Dirichlet error falls more than tenfold and the mixed problem converges.
+  for (const std::string case_name : {"dirichlet", "mixed"})
+  {
+    for (const std::string method : {"cspm-mirror", "mfpm-mirror"})
+      EXPECT_NEAR(csv.number(last_row_of(csv, method, case_name), "rate_l2"), 2.0, 0.1)
+          << method << ", " << case_name;
+    EXPECT_LT(csv.number(last_row_of(csv, "sph-brookshaw-mirror", case_name), "error_l2"),
+              0.1 * csv.number(last_row_of(csv, "sph-brookshaw", case_name), "error_l2"))
+        << case_name;
+    EXPECT_GT(csv.number(last_row_of(csv, "sph-brookshaw-mirror", case_name), "rate_l2"), 1.0)
+        << case_name;
+  }
 }
 TEST_F(ParticlesRun, FrequencyConvergenceSaysNotFoundForAModeThatIsNotAmongTheComputedOnes)
 {
@@ -132,6 +146,52 @@ end
   const std::string line = summary.substr(row, summary.find('\n', row) - row);
   EXPECT_NE(line.find(" | not found | - | "), std::string::npos) << line;
   EXPECT_EQ(summary.find("nan"), std::string::npos) << summary;
+}
+
+TEST_F(ParticlesRun, StabilityMapIsTheOneInTheReadme)
+{
+  const fs::path output = run_parameter_file("particles-stability-map");
+  const Csv map = read_csv(output / "stability-map.csv");
+  ASSERT_EQ(map.rows.size(), 7u * 3u * 5u * 2u);
+  for (std::size_t row = 0; row < map.rows.size(); ++row)
+  {
+    const auto& point = map.rows[row];
+    const std::string where = point.at("method") + ", " + point.at("kernel") +
+                              ", h = " + point.at("h_over_dx") + ", " + point.at("boundary");
+    ASSERT_NE(point.at("N"), "singular") << where;
+    EXPECT_EQ(map.number(row, "N"), 361) << where;
+    // Mirror particles give every particle the interior's neighbourhood: the operator is
+    // diagonalised by the sines, its spectrum the (real) symbol sampled.
+    if (point.at("boundary") == "mirror")
+      EXPECT_EQ(map.number(row, "complex"), 0) << where;
+    // Brookshaw and MFPM are clean with every kernel at every smoothing length.
+    if (point.at("method") == "sph-brookshaw" || point.at("method") == "mfpm")
+      for (const std::string count : {"complex", "negative_real", "near_zero"})
+        EXPECT_EQ(map.number(row, count), 0) << where << ", " << count;
+    // The independent implementation's counts (cubic spline, h = 1.5 dx, truncated).
+    if (point.at("kernel") == "cubic-spline" && point.at("h_over_dx") == "1.5" &&
+        point.at("boundary") == "truncated")
+    {
+      if (point.at("method") == "fpm")
+      {
+        EXPECT_EQ(map.number(row, "negative_real"), 3);
+        EXPECT_EQ(map.number(row, "complex"), 18);
+      }
+      if (point.at("method") == "projection")
+        EXPECT_EQ(map.number(row, "negative_real"), 87);
+    }
+  }
+  // Every row of the map in the summary is in the README, as it is.
+  const std::string summary = read_text(output / "summary.md");
+  const std::string readme = read_text(source_dir / "README.md");
+  std::istringstream lines(summary.substr(summary.find("| method | kernel | boundary |")));
+  unsigned int n_rows = 0;
+  for (std::string line; std::getline(lines, line) && line.rfind("|", 0) == 0;)
+  {
+    EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "not in README.md: " << line;
+    ++n_rows;
+  }
+  EXPECT_EQ(n_rows, 2u + 7u * 3u * 2u);
 }
 
 } // namespace
