@@ -57,6 +57,8 @@ MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
       extended.volume.push_back(real.volume[i]);
       extended.smoothing_length.push_back(real.smoothing_length[i]);
       extended.faces.push_back(0);
+      if (!extended.normals.empty())
+        extended.normals.emplace_back();
       source.push_back(i);
       sign.push_back(product);
       reflected_faces.push_back(faces);

@@ -37,6 +37,8 @@ std::vector<unsigned int> end_faces(const unsigned int n)
 template <int dim>
 dealii::Tensor<1, dim> ParticleSet<dim>::outward_normal(const unsigned int i) const
 {
+  if (!normals.empty())
+    return normals[i];
   dealii::Tensor<1, dim> normal;
   for (unsigned int face = 0; face < 2 * dim; ++face)
     if (faces[i] & (1u << face))

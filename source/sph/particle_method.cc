@@ -5,6 +5,7 @@
 #include <sphfem/core/selection_table.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/mesh_node_particles.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
 
@@ -28,7 +29,8 @@ const SelectionTable<ParticleDistribution>& distribution_names()
   static const SelectionTable<ParticleDistribution> names{
       {"uniform", ParticleDistribution::uniform},
       {"perturbed", ParticleDistribution::perturbed},
-      {"graded", ParticleDistribution::graded}};
+      {"graded", ParticleDistribution::graded},
+      {"mesh-nodes", ParticleDistribution::mesh_nodes}};
   return names;
 }
 
@@ -79,7 +81,16 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "spacing in each direction; graded (bar only): spacing growing geometrically from "
                 "left to right, the last spacing 'Grading ratio' times the first. On the bar "
                 "perturbed and graded particles have the volumes of the midpoints between "
-                "neighbours; otherwise every volume is dx^d unless 'Half end volumes' is set.");
+                "neighbours; otherwise every volume is dx^d unless 'Half end volumes' is set; "
+                "mesh-nodes: the nodes of FE_Q('Mesh node degree') on the domain's mesh of "
+                "'Mesh resolution', volumes from the Gauss-Lobatto lumped mass, normals from "
+                "the boundary faces (the particle sets of the L-shape and the ball).");
+  declare_entry(prm, "Mesh node degree", "1", dealii::Patterns::Integer(1, 8),
+                "mesh-nodes: the degree p of FE_Q(p) whose support points are the particles.");
+  declare_entry(prm, "Mesh resolution", "0", dealii::Patterns::Integer(0),
+                "mesh-nodes: cells along each edge of a box, along each side of the L-shape's "
+                "square (even), or refinements of a ball, as 'Number of elements' of the "
+                "elements; 0: 'Number of particles' - 1 (a box or an L-shape).");
   declare_entry(prm, "Half end volumes", "false", dealii::Patterns::Bool(),
                 "uniform particles: halve a boundary particle's volume once for each face it "
                 "lies on (the trapezoidal weights; the two end particles of the bar).");
@@ -112,6 +123,8 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.half_end_volumes = prm.get_bool("Half end volumes");
   settings.perturbation = prm.get_double("Perturbation");
   settings.grading_ratio = prm.get_double("Grading ratio");
+  settings.mesh_degree = prm.get_integer("Mesh node degree");
+  settings.mesh_resolution = prm.get_integer("Mesh resolution");
   settings.random_seed = prm.get_integer("Random seed");
   settings.kernel = prm.get("Kernel");
   settings.smoothing_length_ratio = prm.get_double("Smoothing length ratio");
@@ -122,12 +135,29 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
 template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
-  if (dim > 1 && domain.shape != Shape::box)
-    throw InputError("particle kinds run on boxes in 2D and 3D so far; this Domain is not a box "
-                     "(particle sets on the L-shape and the ball are not built yet)");
+  const bool mesh_nodes = settings.distribution == ParticleDistribution::mesh_nodes;
+  if (domain.shape != Shape::box && !mesh_nodes)
+    throw InputError("entry 'Particle distribution': on the " + domain.description() +
+                     " the particles are the nodes of a mesh: set it to mesh-nodes");
+  if (domain.shape != Shape::box && settings.boundary_treatment == BoundaryTreatment::mirror)
+    throw InputError("entry 'Boundary treatment' = mirror: ghost particles are reflected "
+                     "across the flat faces of a box, and this domain is the " +
+                     domain.description());
   if (dim > 1 && settings.distribution == ParticleDistribution::graded)
     throw InputError(graded_on_the_bar_only);
-  check_resolution(domain, settings.n_particles - 1, "Number of particles");
+  if (mesh_nodes && settings.mesh_resolution == 0 && domain.shape == Shape::ball)
+    throw InputError("entry 'Mesh resolution' = 0: the refinements of a ball must be given");
+  check_resolution(domain, resolution(domain),
+                   mesh_nodes && settings.mesh_resolution > 0 ? "Mesh resolution"
+                                                              : "Number of particles");
+}
+
+template <int dim>
+unsigned int ParticleMethod<dim>::resolution(const Domain<dim>&) const
+{
+  if (settings.distribution == ParticleDistribution::mesh_nodes && settings.mesh_resolution > 0)
+    return settings.mesh_resolution;
+  return settings.n_particles - 1;
 }
 
 template <int dim>
@@ -135,6 +165,11 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
                                            const unsigned int n,
                                            const std::string& entry) const
 {
+  if (settings.distribution == ParticleDistribution::mesh_nodes)
+  {
+    domain.check_resolution(n, entry);
+    return;
+  }
   const auto counts = ParticleSet<dim>::lattice_counts(domain.edge_lengths, n + 1);
   for (unsigned int k = 1; k < dim; ++k)
     if (counts[k] < 3)
@@ -158,7 +193,10 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
   std::ostringstream text;
   text << operator_description() << ", " << settings.kernel
        << ", h = " << settings.smoothing_length_ratio << " dx, ";
-  if (dim == 1)
+  if (settings.distribution == ParticleDistribution::mesh_nodes)
+    text << "the nodes of FE_Q(" << settings.mesh_degree << ") at resolution " << resolution(domain)
+         << " as";
+  else if (dim == 1)
     text << settings.n_particles;
   else
   {
@@ -176,7 +214,11 @@ template <int dim>
 ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
                                                 const unsigned int intervals) const
 {
-  return settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+  if (settings.distribution != ParticleDistribution::mesh_nodes)
+    return settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+  ParticleSet<dim> nodes = mesh_node_particles(domain, intervals, settings.mesh_degree);
+  nodes.set_smoothing_lengths(settings.smoothing_length_ratio);
+  return nodes;
 }
 
 template <int dim>
@@ -230,18 +272,17 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
   catch (const SingularMomentMatrix& singular)
   {
     // Find the smallest ratio, in steps of 0.05, with which every particle can be solved.
-    const unsigned int n_first_edge =
-        std::lround(domain.edge_lengths[0] / particles.spacing[0]) + 1;
-    ParticleSettings larger = settings;
+    ParticleSet<dim> larger = particles;
+    double ratio = settings.smoothing_length_ratio;
     std::ostringstream advice;
     for (unsigned int step = 1; step <= 200; ++step)
     {
-      larger.smoothing_length_ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
+      ratio = std::round(20 * settings.smoothing_length_ratio + step) / 20;
+      larger.set_smoothing_lengths(ratio);
       try
       {
-        build(larger.make_particles<dim>(domain.edge_lengths, n_first_edge));
-        advice << "; a 'Smoothing length ratio' of " << larger.smoothing_length_ratio
-               << " would do";
+        build(larger);
+        advice << "; a 'Smoothing length ratio' of " << ratio << " would do";
         break;
       }
       catch (const SingularMomentMatrix&)
@@ -249,8 +290,7 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
       }
     }
     if (advice.str().empty())
-      advice << "; no 'Smoothing length ratio' up to " << larger.smoothing_length_ratio
-             << " would do: use more particles";
+      advice << "; no 'Smoothing length ratio' up to " << ratio << " would do: use more particles";
     std::ostringstream message;
     message << singular.what() << " with 'Smoothing length ratio' "
             << settings.smoothing_length_ratio << " and " << particles.size() << " particles"
@@ -505,9 +545,13 @@ DerivativeSample<dim> ParticleMethod<dim>::derivatives(const Domain<dim>& domain
     sample.laplacian.push_back(laplacian[j]);
     const double layer = 2 * support * set.smoothing_length[j];
     bool interior = true;
-    for (unsigned int k = 0; k < dim; ++k)
-      interior = interior && set.position[j][k] >= layer &&
-                 set.position[j][k] <= domain.edge_lengths[k] - layer;
+    if (domain.shape == Shape::box)
+      for (unsigned int k = 0; k < dim; ++k)
+        interior = interior && set.position[j][k] >= layer &&
+                   set.position[j][k] <= domain.edge_lengths[k] - layer;
+    else
+      for (unsigned int b = 0; b < n && interior; ++b)
+        interior = !set.on_boundary(b) || set.position[j].distance(set.position[b]) >= layer;
     sample.interior.push_back(interior);
   }
   return sample;

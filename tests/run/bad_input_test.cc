@@ -236,7 +236,21 @@ INSTANTIATE_TEST_SUITE_P(
                  "input.prm",
                  "set Dimension = 2\nset Study = stability-map\n" + valid_header + valid_method,
                  {"subsection 'Study stability-map'", "configuration 'fem-p1' (kind fem)",
-                  "no entry 'Kernel'"}}),
+                  "no entry 'Kernel'"}},
+        BadInput{"LatticeOnTheLShape",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "subsection Method cspm\n  set Kind = cspm\nend\n"
+                 "subsection Domain\n  set Shape = L-shape\nend\n",
+                 {"subsection 'Method cspm'", "'Particle distribution'",
+                  "the particles are the nodes of a mesh: set it to mesh-nodes"}},
+        BadInput{"MirrorParticlesOnTheDisc",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "subsection Method cspm\n  set Kind = cspm\n  set Particle distribution = "
+                 "mesh-nodes\n  set Mesh resolution = 2\n  set Boundary treatment = mirror\n"
+                 "end\nsubsection Domain\n  set Shape = ball\nend\n",
+                 {"'Boundary treatment' = mirror", "flat faces of a box"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 } // namespace
 } // namespace sphfem::testing

@@ -1,6 +1,7 @@
 #include "run_helpers.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace sphfem::testing
@@ -192,6 +193,67 @@ TEST_F(ParticlesRun, StabilityMapIsTheOneInTheReadme)
     ++n_rows;
   }
   EXPECT_EQ(n_rows, 2u + 7u * 3u * 2u);
+}
+
+TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAsTheElement)
+{
+  const fs::path output = run_parameter_file("particles-l-shape");
+  const Csv summary = read_csv(output / "spectrum-summary.csv");
+  for (const std::string method :
+       {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 705) << method;
+  for (const std::string count : {"complex", "negative_real", "near_zero"})
+  {
+    EXPECT_EQ(summary.number(last_row_of(summary, "sph-brookshaw"), count), 0) << count;
+    EXPECT_EQ(summary.number(last_row_of(summary, "fe-q1"), count), 0) << count;
+  }
+  EXPECT_EQ(summary.number(last_row_of(summary, "cspm"), "negative_real"), 0);
+  EXPECT_EQ(summary.number(last_row_of(summary, "mfpm"), "negative_real"), 0);
+  // The re-entrant corner breaks the lattice's symmetry: a few complex pairs for CSPM and MFPM,
+  // many negative eigenvalues for the consistent kinds.
+  EXPECT_GT(summary.number(last_row_of(summary, "mfpm"), "complex"), 0);
+  for (const std::string method : {"fpm", "rkpm", "projection"})
+    EXPECT_GT(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
+
+  // lambda_1 = 9.6397238440219, singular at the corner: MFPM within 1% at 32 cells per side,
+  // converging at FE_Q(1)'s rate (at least 4/3 in lambda), Brookshaw first order at best.
+  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
+  std::map<std::string, std::vector<double>> error, rate;
+  for (std::size_t row = 0; row < frequencies.rows.size(); ++row)
+    if (frequencies.number(row, "mode") == 1)
+    {
+      error[frequencies.rows[row].at("method")].push_back(frequencies.number(row, "error"));
+      rate[frequencies.rows[row].at("method")].push_back(frequencies.number(row, "rate"));
+    }
+  EXPECT_LT(error.at("mfpm").back(), 0.01);
+  EXPECT_GT(rate.at("mfpm").back(), 4.0 / 3.0);
+  EXPECT_GT(rate.at("fe-q1").back(), 4.0 / 3.0);
+  EXPECT_LT(rate.at("sph-brookshaw").back(), 1.0);
+  // The consistent kinds' lowest eigenvalue is negative: 100% error in the sorted ordering.
+  for (const std::string method : {"fpm", "rkpm", "projection"})
+    EXPECT_EQ(error.at(method).back(), 1.0) << method;
+}
+
+TEST_F(ParticlesRun, DiscParticlesAreTheNodesOfTheCurvedMesh)
+{
+  const fs::path output = run_parameter_file("particles-disc");
+  const Csv summary = read_csv(output / "spectrum-summary.csv");
+  for (const std::string method :
+       {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 1249) << method;
+  for (const std::string method : {"sph-brookshaw", "cspm", "fe-q1"})
+    for (const std::string count : {"complex", "negative_real", "near_zero"})
+      EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
+  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
+  std::map<std::string, double> error;
+  for (std::size_t row = 0; row < frequencies.rows.size(); ++row)
+    if (frequencies.number(row, "mode") == 1)
+      error[frequencies.rows[row].at("method")] = frequencies.number(row, "error");
+  // j_01 = 2.404825557695773, matched by shape: CSPM and MFPM as close as FE_Q(1).
+  EXPECT_LT(error.at("cspm"), 0.002);
+  EXPECT_LT(error.at("mfpm"), 0.002);
+  EXPECT_LT(error.at("fe-q1"), 0.002);
+  EXPECT_GT(error.at("sph-brookshaw"), 0.05);
 }
 
 } // namespace

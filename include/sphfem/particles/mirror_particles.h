@@ -12,16 +12,16 @@
 
 namespace sphfem
 {
-/// The particles of a box extended by ghost particles, the classical SPH boundary treatment
-/// (Libersky and Petschek 1991; Randles and Libersky 1996; Morris et al. 1997): every particle
-/// within `layer` of a face is reflected across it (and across two or three faces near an edge
-/// or a corner), and a ghost carries its source's value times the sign of the faces it was
-/// reflected across, -1 where u = 0 (a fixed face: the odd extension), +1 where the normal
-/// derivative vanishes (a free face: the even one). A particle on a face is its own image and
-/// has no ghost across it. An operator assembled on the extended set and folded onto the real
-/// particles is the operator applied to the extended field; with `layer` two supports wide the
-/// ghosts that a real particle sees have complete neighbourhoods themselves, so that an iterated
-/// operator (div grad) folds correctly too.
+/// The particles of a box extended by ghost particles (formulas section 4), the classical SPH
+/// boundary treatment (Libersky and Petschek 1991; Randles and Libersky 1996; Morris et al.
+/// 1997): every particle within `layer` of a face is reflected across it (and across two or
+/// three faces near an edge or a corner), and a ghost carries its source's value times the sign
+/// of the faces it was reflected across, -1 where u = 0 (a fixed face: the odd extension), +1
+/// where the normal derivative vanishes (a free face: the even one). A particle on a face is its
+/// own image and has no ghost across it. An operator assembled on the extended set and folded
+/// onto the real particles is the operator applied to the extended field; with `layer` two
+/// supports wide the ghosts that a real particle sees have complete neighbourhoods themselves,
+/// so that an iterated operator (div grad) folds correctly too.
 template <int dim>
 class MirrorExtension
 {

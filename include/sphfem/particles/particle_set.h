@@ -18,8 +18,12 @@ struct ParticleSet
   std::vector<dealii::Point<dim>> position;
   std::vector<double> volume;
   std::vector<double> smoothing_length;
-  /// Bit f is set when the particle lies on face f; 0 for an interior particle.
+  /// Bit f is set when the particle lies on face f (boundary part f); 0 for an interior
+  /// particle.
   std::vector<unsigned int> faces;
+  /// The outward unit normals of a set not on a box (zero for interior particles); empty for
+  /// the box's sets, whose normals follow from their faces.
+  std::vector<dealii::Tensor<1, dim>> normals;
   /// The lattice spacing along each edge (the nominal one of a perturbed set).
   std::array<double, dim> spacing;
   /// The last n_ghosts particles are ghosts (mirror images): neighbours of the others, whose
@@ -29,8 +33,8 @@ struct ParticleSet
   unsigned int size() const { return position.size(); }
   bool on_boundary(unsigned int i) const { return faces[i] != 0; }
 
-  /// The outward unit normal of a boundary particle: that of its face, or at an edge or a
-  /// corner the normalised sum of the normals of the faces it lies on.
+  /// The outward unit normal of a boundary particle: the given one, or on a box that of its
+  /// face, or at an edge or a corner the normalised sum of the normals of the faces it lies on.
   dealii::Tensor<1, dim> outward_normal(unsigned int i) const;
 
   /// How far particle i is from its neighbours. 1D: half the distance between its two

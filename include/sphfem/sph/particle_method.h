@@ -28,7 +28,8 @@ enum class ParticleDistribution
 {
   uniform,
   perturbed,
-  graded
+  graded,
+  mesh_nodes ///< the nodes of FE_Q(p) on the domain's mesh
 };
 
 struct ParticleSettings
@@ -38,6 +39,10 @@ struct ParticleSettings
   bool half_end_volumes = false;
   double perturbation = 0.3;
   double grading_ratio = 4.0;
+  unsigned int mesh_degree = 1;
+  /// Cells per edge (refinements of a ball) of the mesh of mesh-node particles; 0: the
+  /// lattice's intervals.
+  unsigned int mesh_resolution = 0;
   unsigned int random_seed = 1;
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;
@@ -63,7 +68,7 @@ struct ParticleSettings
 /// impose the condition.
 /// A kind derives from it, declares its own entries after declare_particle_parameters() (a
 /// kind without entries of its own inherits both declaring and reading them) and builds its
-/// operators in assemble(). In 2D and 3D the domain must be a box.
+/// operators in assemble(). On the L-shape and the ball the particles are mesh nodes.
 template <int dim>
 class ParticleMethod : public Method<dim>
 {
@@ -81,7 +86,8 @@ public:
                         unsigned int n,
                         const std::string& entry) const override;
   std::string description(const Domain<dim>& domain) const override;
-  unsigned int resolution(const Domain<dim>&) const override { return settings.n_particles - 1; }
+  /// The lattice's intervals along the first edge, or the mesh resolution of mesh nodes.
+  unsigned int resolution(const Domain<dim>&) const override;
   DiscreteProblem<dim> eigenproblem(const Domain<dim>& domain,
                                     unsigned int intervals) const override;
   StaticSystem<dim> static_system(const Domain<dim>& domain,
@@ -91,7 +97,8 @@ public:
                                     const dealii::Function<dim, double>& f,
                                     unsigned int intervals) const override;
 
-  /// The particles of `intervals` + 1 per first edge of the domain's box.
+  /// The particles of `intervals` + 1 per first edge of the domain's box, or the nodes of the
+  /// mesh of resolution `intervals`.
   ParticleSet<dim> particles(const Domain<dim>& domain, unsigned int intervals) const;
 
   /// The operators on `particles` of `domain`, truncated or, with mirror boundaries, folded
