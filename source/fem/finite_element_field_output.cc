@@ -44,6 +44,10 @@ public:
     data_out.build_patches(*fem.mapping, fem.settings.degree,
                            dealii::DataOut<dim>::curved_inner_cells);
 
+    // No date in the file: a rerun writes the same bytes.
+    dealii::DataOutBase::VtkFlags flags;
+    flags.print_date_and_time = false;
+    data_out.set_flags(flags);
     std::ostringstream piece;
     data_out.write_vtu(piece);
     if (!fem.distributed)

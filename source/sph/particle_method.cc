@@ -6,6 +6,7 @@
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/mesh_node_particles.h>
+#include <sphfem/particles/particle_field_output.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
 
@@ -418,6 +419,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   for (const unsigned int i : kept)
     problem.coordinates.push_back(set.position[i]);
   problem.symmetric = false;
+  problem.field_output = make_particle_field_output<dim>(problem.coordinates);
   return problem;
 }
 
@@ -504,6 +506,7 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
     evaluated.values.assign(solution.begin(), solution.end());
     evaluated.n_unknowns = set.size();
     evaluated.spacing = set.spacing[0];
+    evaluated.field_output = make_particle_field_output<dim>(set.position);
     evaluated.error_max = error_norms::nodal_max(evaluated.coordinates, evaluated.values, *exact);
     evaluated.error_l2 =
         error_norms::weighted_l2(evaluated.coordinates, evaluated.values, set.volume, *exact);
