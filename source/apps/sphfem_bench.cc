@@ -246,6 +246,53 @@ double process_seconds(const std::string& program,
 }
 } // namespace
 
+/// The operator assembly of every particle kind on `domain` at each resolution (intervals
+/// along the first edge): seconds per particle, particles per second, the fitted exponent.
+template <int dim>
+void assembly_rates(CsvTable& table,
+                    const std::string& benchmark,
+                    const Domain<dim>& domain,
+                    const std::vector<unsigned int>& resolutions)
+{
+  for (const auto& [name, kind] : MethodRegistry<dim>::entries())
+  {
+    if (name == "fem")
+      continue;
+    const auto method = create_method<dim>(name);
+    const auto& particles_method = dynamic_cast<const ParticleMethod<dim>&>(*method);
+    std::vector<double> sizes, times;
+    std::cout << "  " << std::setw(16) << std::left << name << std::right;
+    for (const unsigned int n : resolutions)
+    {
+      const ParticleSet<dim> particles = particles_method.particles(domain, n);
+      const double size = particles.size();
+      // Best of two at least: the first touch of fresh memory at 1e6 particles costs as much
+      // again.
+      const double t =
+          seconds([&] { particles_method.operators(particles, domain); }, size >= 1e5 ? 2 : 3);
+      sizes.push_back(size);
+      times.push_back(t);
+      table.new_row()
+          .add(benchmark)
+          .add(name)
+          .add(static_cast<unsigned int>(size))
+          .add(t)
+          .add(t / size)
+          .add(std::nan(""));
+      std::cout << "  N=" << size << ": " << 1e6 * t / size << " us (" << size / t << "/s)";
+    }
+    const double exponent = fitted_exponent(sizes, times);
+    table.new_row()
+        .add(benchmark + " exponent")
+        .add(name)
+        .add(0u)
+        .add(std::nan(""))
+        .add(std::nan(""))
+        .add(exponent);
+    std::cout << "  exponent " << exponent << "\n";
+  }
+}
+
 int main(int argc, char** argv)
 {
   // Each line as soon as it is measured, also into a pipe or a file.
@@ -272,47 +319,19 @@ int main(int argc, char** argv)
   CsvTable table({"benchmark", "method", "N", "seconds", "per_unit", "ratio"});
   std::cout << "sphfem-bench on " << machine() << "\n" << std::setprecision(4);
   const Domain<1> bar;
-  const double length = bar.edge_lengths[0];
 
-  // 1. Operator assembly per particle, every particle kind; the cost should grow like N.
-  const std::vector<double> assembly_sizes =
-      quick ? std::vector<double>{1e3, 1e4} : std::vector<double>{1e3, 1e4, 1e5, 1e6};
-  std::cout << "\noperator assembly (D1 and D2), seconds per particle:\n";
-  for (const auto& [name, kind] : MethodRegistry<1>::entries())
-  {
-    if (name == "fem")
-      continue;
-    const auto method = create_method<1>(name);
-    const auto& particles_method = dynamic_cast<const ParticleMethod<1>&>(*method);
-    std::vector<double> times;
-    std::cout << "  " << std::setw(16) << std::left << name << std::right;
-    for (const double n : assembly_sizes)
-    {
-      const ParticleSet<1> particles =
-          particles_method.particle_settings().make_particles<1>({{length}}, n);
-      // Best of two at least: the first touch of fresh memory at N = 1e6 costs as much again.
-      const double t =
-          seconds([&] { particles_method.operators(particles, bar); }, n >= 1e6 ? 2 : 3);
-      times.push_back(t);
-      table.new_row()
-          .add("assembly")
-          .add(name)
-          .add(static_cast<unsigned int>(n))
-          .add(t)
-          .add(t / n)
-          .add(std::nan(""));
-      std::cout << "  N=" << n << ": " << t / n;
-    }
-    const double exponent = fitted_exponent(assembly_sizes, times);
-    table.new_row()
-        .add("assembly exponent")
-        .add(name)
-        .add(0u)
-        .add(std::nan(""))
-        .add(std::nan(""))
-        .add(exponent);
-    std::cout << "  exponent " << exponent << "\n";
-  }
+  // 1. Operator assembly per particle, every particle kind, on the bar and on the square's
+  // lattice; the cost should grow like N (the target for the corrected kinds in 2D:
+  // 5e5 particles per second per core, exponent at most 1.05).
+  std::cout << "\noperator assembly (gradient and Laplacian), per particle:\n";
+  assembly_rates<1>(table, "assembly", bar,
+                    quick ? std::vector<unsigned int>{999, 9999}
+                          : std::vector<unsigned int>{999, 9999, 99999, 999999});
+  std::cout << "\noperator assembly in 2D, the unit square's lattice:\n";
+  const Domain<2> square;
+  assembly_rates<2>(table, "assembly 2d", square,
+                    quick ? std::vector<unsigned int>{31, 99}
+                          : std::vector<unsigned int>{31, 99, 316, 499});
 
   // 2. The whole dense harness against the bare LAPACK call on the same matrix.
   const std::vector<unsigned int> dense_sizes =
@@ -384,6 +403,35 @@ int main(int argc, char** argv)
           .add(std::nan(""))
           .add(exponent);
       std::cout << "  " << kind << " exponent " << exponent << "\n";
+    }
+  }
+
+  // 3b. ARPACK on the square: the 20 lowest modes of MFPM and CSPM (real spectra) on a lattice
+  // of up to 2.5e5 particles, against the target of 60 s.
+  std::cout << "\nARPACK in 2D, 20 lowest modes of the fixed square (assembly excluded):\n";
+  for (const std::string kind : {"mfpm", "cspm"})
+  {
+    const auto method = create_method<2>(kind);
+    for (const unsigned int edge :
+         quick ? std::vector<unsigned int>{101} : std::vector<unsigned int>{101, 317, 501})
+    {
+      const DiscreteProblem<2> problem = method->eigenproblem(square, edge - 1);
+      const double t = seconds(
+          [&] {
+            arpack_eigenpairs(problem, 20,
+                              -0.5 * square.exact_spectrum().wavenumber(1) *
+                                  square.exact_spectrum().wavenumber(1));
+          },
+          1);
+      table.new_row()
+          .add("arpack 2d lowest 20")
+          .add(kind)
+          .add(problem.size())
+          .add(t)
+          .add(t / problem.size())
+          .add(std::nan(""));
+      std::cout << "  " << std::setw(16) << std::left << kind << std::right
+                << " N=" << problem.size() << ": " << t << " s\n";
     }
   }
 

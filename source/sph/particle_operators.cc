@@ -236,6 +236,7 @@ void add_row(SparseRowBuilder& builder,
              const Neighbourhood<dim>& neighbourhood,
              const Row& coefficients)
 {
+  builder.reserve(neighbourhood.particle, neighbourhood.size());
   for (unsigned int j = 0; j < neighbourhood.size(); ++j)
     builder.add(neighbourhood.particle, neighbourhood.index[j], coefficients[j]);
 }

@@ -17,6 +17,9 @@ public:
 
   void add(unsigned int row, unsigned int column, double value);
 
+  /// Room for `n` more entries in `row`, so that a row written at once grows only once.
+  void reserve(unsigned int row, unsigned int n);
+
   /// `pattern` receives the sparsity pattern `matrix` refers to.
   void build(dealii::SparsityPattern& pattern, dealii::SparseMatrix<double>& matrix);
 
