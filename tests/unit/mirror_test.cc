@@ -60,43 +60,77 @@ TEST(MirrorExtension, GhostsAreTheReflectionsWithinTheLayer)
   }
 }
 
-// The folded operator applied to the particles' values is the operator of the extended set
-// applied to the extended field, for a field with the symmetry the signs say: odd across x = 0
-// and x = 1, even across y = 0 and y = 1. Iterated classical SPH needs the ghosts' own rows.
-TEST(MirrorExtension, FoldedOperatorIsTheOperatorOnTheExtendedField)
+template <int dim>
+dealii::Vector<double> field_at(const ParticleSet<dim>& particles,
+                                const std::function<double(const dealii::Point<dim>&)>& f)
 {
-  const std::function<double(const dealii::Point<2>&)> field = [](const dealii::Point<2>& x) {
-    return std::sin(pi * x[0]) * std::cos(2 * pi * x[1]) + 0.3 * std::sin(3 * pi * x[0]);
-  };
-  Domain<2> domain;
-  domain.conditions = {BoundaryCondition::fixed, BoundaryCondition::fixed, BoundaryCondition::free,
-                       BoundaryCondition::free};
-  for (const std::string kind : {"sph-classical", "sph-brookshaw", "cspm", "fpm", "mfpm"})
-  {
-    const auto method = create_method<2>(
-        kind, {{"Smoothing length ratio", "1.5"}, {"Boundary treatment", "mirror"}});
-    const auto& particle_method = dynamic_cast<const ParticleMethod<2>&>(*method);
-    const ParticleSet<2> square = particle_method.particles(domain, 20);
-    const ParticleOperators<2> folded = particle_method.operators(square, domain);
+  dealii::Vector<double> values(particles.size());
+  for (unsigned int j = 0; j < particles.size(); ++j)
+    values[j] = f(particles.position[j]);
+  return values;
+}
 
-    const auto kernel = create_kernel("cubic-spline", 2);
-    const MirrorExtension<2> mirror(square, {{1.0, 1.0}}, {{-1.0, -1.0, 1.0, 1.0}},
-                                    2 * kernel->support_factor() * 0.075);
-    const dealii::Vector<double> on_extension = values_at(mirror.particles(), field);
-    const auto unfolded = create_method<2>(kind, {{"Smoothing length ratio", "1.5"}});
-    const ParticleOperators<2> extended_operators =
-        dynamic_cast<const ParticleMethod<2>&>(*unfolded).operators(mirror.particles(), domain);
-    dealii::Vector<double> expected(mirror.particles().size()), folded_result(square.size());
-    extended_operators.laplacian.vmult(expected, on_extension);
-    folded.laplacian.vmult(folded_result, values_at(square, field));
+/// The folded Laplacian of every kind against the operator of the extended set applied to a
+/// field with the symmetry of the signs: odd across the fixed faces x_1 = 0, 1 and x_3 = 0, 1,
+/// even across the free faces x_2 = 0, 1.
+template <int dim>
+void check_folding(const unsigned int intervals, const std::vector<std::string>& kinds)
+{
+  const std::function<double(const dealii::Point<dim>&)> field = [](const dealii::Point<dim>& x) {
+    double value = std::sin(pi * x[0]) + 0.3 * std::sin(3 * pi * x[0]);
+    if (dim > 1)
+      value *= std::cos(2 * pi * x[1]);
+    if (dim > 2)
+      value *= std::sin(2 * pi * x[dim - 1]);
+    return value;
+  };
+  Domain<dim> domain;
+  std::array<double, 2 * dim> sign;
+  domain.conditions.clear();
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+  {
+    const bool free = face / 2 == 1;
+    domain.conditions.push_back(free ? BoundaryCondition::free : BoundaryCondition::fixed);
+    sign[face] = free ? 1.0 : -1.0;
+  }
+  std::array<double, dim> edges;
+  edges.fill(1.0);
+  for (const std::string& kind : kinds)
+  {
+    const auto method = create_method<dim>(
+        kind, {{"Smoothing length ratio", "1.5"}, {"Boundary treatment", "mirror"}});
+    const auto& particle_method = dynamic_cast<const ParticleMethod<dim>&>(*method);
+    const ParticleSet<dim> box = particle_method.particles(domain, intervals);
+    const ParticleOperators<dim> folded = particle_method.operators(box, domain);
+
+    const auto kernel = create_kernel("cubic-spline", dim);
+    const MirrorExtension<dim> mirror(box, edges, sign,
+                                      2 * kernel->support_factor() * 1.5 / intervals);
+    const auto unfolded = create_method<dim>(kind, {{"Smoothing length ratio", "1.5"}});
+    const ParticleOperators<dim> extended_operators =
+        dynamic_cast<const ParticleMethod<dim>&>(*unfolded).operators(mirror.particles(), domain);
+    dealii::Vector<double> expected(mirror.particles().size()), folded_result(box.size());
+    extended_operators.laplacian.vmult(expected, field_at<dim>(mirror.particles(), field));
+    folded.laplacian.vmult(folded_result, field_at<dim>(box, field));
     double largest = 0.0, difference = 0.0;
-    for (unsigned int i = 0; i < square.size(); ++i)
+    for (unsigned int i = 0; i < box.size(); ++i)
     {
       largest = std::max(largest, std::abs(expected[i]));
       difference = std::max(difference, std::abs(expected[i] - folded_result[i]));
     }
-    EXPECT_LT(difference, 1e-12 * largest) << kind;
+    EXPECT_GT(mirror.n_ghosts(), 0u);
+    EXPECT_LT(difference, 1e-12 * largest) << kind << " in " << dim << "D";
   }
+}
+
+// The folded operator applied to the particles' values is the operator of the extended set
+// applied to the extended field, on the bar, the square and the cube (edges and corners by
+// two and three reflections). Iterated classical SPH needs the ghosts' own rows.
+TEST(MirrorExtension, FoldedOperatorIsTheOperatorOnTheExtendedField)
+{
+  check_folding<1>(40, {"sph-classical", "sph-brookshaw", "cspm", "fpm", "mfpm", "mfpm-corrected"});
+  check_folding<2>(20, {"sph-classical", "sph-brookshaw", "cspm", "fpm", "mfpm"});
+  check_folding<3>(8, {"sph-classical", "sph-brookshaw", "cspm", "mfpm"});
 }
 
 // With Dirichlet data on x = 0 and x = 1 and Neumann data on y = 0 and y = 1, the offsets
