@@ -237,6 +237,15 @@ INSTANTIATE_TEST_SUITE_P(
                  "set Dimension = 2\nset Study = stability-map\n" + valid_header + valid_method,
                  {"subsection 'Study stability-map'", "configuration 'fem-p1' (kind fem)",
                   "no entry 'Kernel'"}},
+        // FPM's five unknowns in 2D need five neighbours: the corner (0, 0) has three within
+        // the support 2 h < 2 dx, and five from h just above dx on, (2, 0) and (0, 2) joining.
+        BadInput{"SingularMomentMatrixInTwoDimensions",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = fpm\n"
+                 "subsection Method fpm\n  set Kind = fpm\n  set Smoothing length ratio = "
+                 "0.8\nend\n",
+                 {"subsection 'Method fpm'", "particle 0 at (0, 0) with 3 neighbours",
+                  "moment matrix singular", "a 'Smoothing length ratio' of 1.05 would do"}},
         BadInput{"LatticeOnTheLShape",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
