@@ -321,7 +321,7 @@ int main(int argc, char** argv)
   const Domain<1> bar;
 
   // 1. Operator assembly per particle, every particle kind, on the bar and on the square's
-  // lattice; the cost should grow like N (the target for the corrected kinds in 2D:
+  // lattice; the cost should grow like N (the target for the corrected kinds in 2D:
   // 5e5 particles per second per core, exponent at most 1.05).
   std::cout << "\noperator assembly (gradient and Laplacian), per particle:\n";
   assembly_rates<1>(table, "assembly", bar,
@@ -407,7 +407,7 @@ int main(int argc, char** argv)
   }
 
   // 3b. ARPACK on the square: the 20 lowest modes of MFPM and CSPM (real spectra) on a lattice
-  // of up to 2.5e5 particles, against the target of 60 s.
+  // of up to 2.5e5 particles, against a target of 60 s.
   std::cout << "\nARPACK in 2D, 20 lowest modes of the fixed square (assembly excluded):\n";
   for (const std::string kind : {"mfpm", "cspm"})
   {
