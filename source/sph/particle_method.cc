@@ -44,6 +44,17 @@ const SelectionTable<BoundaryTreatment>& boundary_treatment_names()
 
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
+
+/// The ghosts' signs per face: -1 (odd) where `is_held` (u given: fixed or Dirichlet), +1
+/// (even) elsewhere.
+template <int dim, typename Predicate>
+std::array<double, 2 * dim> mirror_signs(Predicate is_held)
+{
+  std::array<double, 2 * dim> sign;
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    sign[face] = is_held(face) ? -1.0 : 1.0;
+  return sign;
+}
 } // namespace
 
 template <int dim>
@@ -223,19 +234,13 @@ ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
 }
 
 template <int dim>
-std::array<double, 2 * dim> ParticleMethod<dim>::vibration_signs(const Domain<dim>& domain)
-{
-  std::array<double, 2 * dim> sign;
-  for (unsigned int face = 0; face < 2 * dim; ++face)
-    sign[face] = domain.condition(face) == BoundaryCondition::fixed ? -1.0 : 1.0;
-  return sign;
-}
-
-template <int dim>
 ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
                                                       const Domain<dim>& domain) const
 {
-  return assembled(particles, domain, vibration_signs(domain)).operators;
+  return assembled(particles, domain, mirror_signs<dim>([&](const unsigned int face) {
+                     return domain.condition(face) == BoundaryCondition::fixed;
+                   }))
+      .operators;
 }
 
 template <int dim>
@@ -436,10 +441,7 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
   const auto is_dirichlet = [&](const unsigned int face) {
     return problem.boundary[face].kind == BoundaryKind::dirichlet;
   };
-  std::array<double, 2 * dim> face_sign;
-  for (unsigned int face = 0; face < 2 * dim; ++face)
-    face_sign[face] = is_dirichlet(face) ? -1.0 : 1.0;
-  const Assembled assembly = assembled(set, domain, face_sign);
+  const Assembled assembly = assembled(set, domain, mirror_signs<dim>(is_dirichlet));
   const ParticleOperators<dim>& ops = assembly.operators;
 
   // Mirror boundaries: the ghosts' offsets from the boundary data, 2 g at the foot of a
@@ -537,6 +539,10 @@ DerivativeSample<dim> ParticleMethod<dim>::derivatives(const Domain<dim>& domain
   // Interior: two supports from every face, clear of every stencil a boundary particle is
   // in, also for an iterated Laplacian.
   const double support = create_kernel(settings.kernel, dim)->support_factor();
+  std::vector<unsigned int> boundary;
+  for (unsigned int b = 0; b < n; ++b)
+    if (set.on_boundary(b))
+      boundary.push_back(b);
   DerivativeSample<dim> sample;
   for (unsigned int j = 0; j < n; ++j)
   {
@@ -553,8 +559,8 @@ DerivativeSample<dim> ParticleMethod<dim>::derivatives(const Domain<dim>& domain
         interior = interior && set.position[j][k] >= layer &&
                    set.position[j][k] <= domain.edge_lengths[k] - layer;
     else
-      for (unsigned int b = 0; b < n && interior; ++b)
-        interior = !set.on_boundary(b) || set.position[j].distance(set.position[b]) >= layer;
+      for (auto b = boundary.begin(); b != boundary.end() && interior; ++b)
+        interior = set.position[j].distance(set.position[*b]) >= layer;
     sample.interior.push_back(interior);
   }
   return sample;

@@ -24,6 +24,26 @@ protected:
     EXPECT_LT(found, csv.rows.size()) << method << " " << case_name;
     return found;
   }
+
+  /// Every kind of the L-shape's and the disc's parameter files and FE_Q(1) have `n` unknowns.
+  static void expect_unknowns(const Csv& summary, const unsigned int n)
+  {
+    for (const std::string method :
+         {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+      EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), n) << method;
+  }
+
+  /// `column` of mode 1 in frequency-convergence.csv by method, in the order of the
+  /// resolutions.
+  static std::map<std::string, std::vector<double>> mode_one(const Csv& frequencies,
+                                                             const std::string& column)
+  {
+    std::map<std::string, std::vector<double>> values;
+    for (std::size_t row = 0; row < frequencies.rows.size(); ++row)
+      if (frequencies.number(row, "mode") == 1)
+        values[frequencies.rows[row].at("method")].push_back(frequencies.number(row, column));
+    return values;
+  }
 };
 
 TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
@@ -208,9 +228,7 @@ TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAs
 {
   const fs::path output = run_parameter_file("particles-l-shape");
   const Csv summary = read_csv(output / "spectrum-summary.csv");
-  for (const std::string method :
-       {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
-    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 705) << method;
+  expect_unknowns(summary, 705);
   for (const std::string count : {"complex", "negative_real", "near_zero"})
   {
     EXPECT_EQ(summary.number(last_row_of(summary, "sph-brookshaw"), count), 0) << count;
@@ -227,13 +245,7 @@ TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAs
   // lambda_1 = 9.6397238440219, singular at the corner: MFPM within 1% at 32 cells per side,
   // converging at FE_Q(1)'s rate (at least 4/3 in lambda), Brookshaw first order at best.
   const Csv frequencies = read_csv(output / "frequency-convergence.csv");
-  std::map<std::string, std::vector<double>> error, rate;
-  for (std::size_t row = 0; row < frequencies.rows.size(); ++row)
-    if (frequencies.number(row, "mode") == 1)
-    {
-      error[frequencies.rows[row].at("method")].push_back(frequencies.number(row, "error"));
-      rate[frequencies.rows[row].at("method")].push_back(frequencies.number(row, "rate"));
-    }
+  const auto error = mode_one(frequencies, "error"), rate = mode_one(frequencies, "rate");
   EXPECT_LT(error.at("mfpm").back(), 0.01);
   EXPECT_GT(rate.at("mfpm").back(), 4.0 / 3.0);
   EXPECT_GT(rate.at("fe-q1").back(), 4.0 / 3.0);
@@ -247,22 +259,16 @@ TEST_F(ParticlesRun, DiscParticlesAreTheNodesOfTheCurvedMesh)
 {
   const fs::path output = run_parameter_file("particles-disc");
   const Csv summary = read_csv(output / "spectrum-summary.csv");
-  for (const std::string method :
-       {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
-    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 1249) << method;
+  expect_unknowns(summary, 1249);
   for (const std::string method : {"sph-brookshaw", "cspm", "fe-q1"})
     for (const std::string count : {"complex", "negative_real", "near_zero"})
       EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
-  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
-  std::map<std::string, double> error;
-  for (std::size_t row = 0; row < frequencies.rows.size(); ++row)
-    if (frequencies.number(row, "mode") == 1)
-      error[frequencies.rows[row].at("method")] = frequencies.number(row, "error");
+  const auto error = mode_one(read_csv(output / "frequency-convergence.csv"), "error");
   // j_01 = 2.404825557695773, matched by shape: CSPM and MFPM as close as FE_Q(1).
-  EXPECT_LT(error.at("cspm"), 0.002);
-  EXPECT_LT(error.at("mfpm"), 0.002);
-  EXPECT_LT(error.at("fe-q1"), 0.002);
-  EXPECT_GT(error.at("sph-brookshaw"), 0.05);
+  EXPECT_LT(error.at("cspm").back(), 0.002);
+  EXPECT_LT(error.at("mfpm").back(), 0.002);
+  EXPECT_LT(error.at("fe-q1").back(), 0.002);
+  EXPECT_GT(error.at("sph-brookshaw").back(), 0.05);
 }
 
 } // namespace

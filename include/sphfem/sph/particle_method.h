@@ -131,8 +131,6 @@ private:
   Assembled assembled(const ParticleSet<dim>& particles,
                       const Domain<dim>& domain,
                       const std::array<double, 2 * dim>& face_sign) const;
-  /// -1 on the fixed faces of the domain, +1 on the free ones.
-  static std::array<double, 2 * dim> vibration_signs(const Domain<dim>& domain);
 
   ParticleSettings settings;
 };
