@@ -121,15 +121,21 @@ ParticleSet<dim> ParticleSet<dim>::perturbed(const std::array<double, dim>& edge
                                              const unsigned int seed)
 {
   ParticleSet particles = lattice(edge_lengths, n, false);
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> shift(-fraction, fraction);
-  for (unsigned int i = 0; i < particles.size(); ++i)
-    if (!particles.on_boundary(i))
-      for (unsigned int k = 0; k < dim; ++k)
-        particles.position[i][k] += shift(generator) * particles.spacing[k];
+  particles.perturb_interior(fraction, seed);
   if constexpr (dim == 1)
     particles.volume = midpoint_volumes(particles.position);
   return particles;
+}
+
+template <int dim>
+void ParticleSet<dim>::perturb_interior(const double fraction, const unsigned int seed)
+{
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> shift(-fraction, fraction);
+  for (unsigned int i = 0; i < size(); ++i)
+    if (!on_boundary(i))
+      for (unsigned int k = 0; k < dim; ++k)
+        position[i][k] += shift(generator) * spacing[k];
 }
 
 template <int dim>

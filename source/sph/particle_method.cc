@@ -5,6 +5,7 @@
 #include <sphfem/core/selection_table.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/clipped_lattice.h>
 #include <sphfem/particles/mesh_node_particles.h>
 #include <sphfem/particles/particle_field_output.h>
 #include <sphfem/particles/particle_set.h>
@@ -86,26 +87,33 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                            : "11",
                 dealii::Patterns::Integer(3),
                 "Particles along the bar, or along the first edge of a box, both boundary "
-                "particles included; the other edges of a box get as many as keep the spacing.");
+                "particles included; the other edges of a box get as many as keep the spacing. "
+                "On an L-shape (odd): along each edge of the cube (-a, a)^d whose lattice is "
+                "clipped to the domain; a ball takes 'Mesh resolution'.");
   declare_entry(prm, "Particle distribution", "uniform", distribution_names().pattern(),
                 "uniform: the lattice x = (i, j, k) dx (x_j = j L / (N - 1) on the bar); "
                 "perturbed: interior particles moved randomly by up to 'Perturbation' of the "
                 "spacing in each direction; graded (bar only): spacing growing geometrically from "
                 "left to right, the last spacing 'Grading ratio' times the first. On the bar "
                 "perturbed and graded particles have the volumes of the midpoints between "
-                "neighbours; otherwise every volume is dx^d unless 'Half end volumes' is set; "
+                "neighbours; otherwise every volume is dx^d unless 'Half end volumes' is set. "
+                "On an L-shape the lattice points of the closed domain; on a ball those at least "
+                "dx/2 inside the sphere, and particles on it at about dx sharing the measure the "
+                "others leave (formulas section 9); "
                 "mesh-nodes: the nodes of FE_Q('Mesh node degree') on the domain's mesh of "
                 "'Mesh resolution', volumes from the Gauss-Lobatto lumped mass, normals from "
-                "the boundary faces (the particle sets of the L-shape and the ball).");
+                "the boundary faces.");
   declare_entry(prm, "Mesh node degree", "1", dealii::Patterns::Integer(1, 8),
                 "mesh-nodes: the degree p of FE_Q(p) whose support points are the particles.");
   declare_entry(prm, "Mesh resolution", "0", dealii::Patterns::Integer(0),
                 "mesh-nodes: cells along each edge of a box, along each side of the L-shape's "
                 "square (even), or refinements of a ball, as 'Number of elements' of the "
-                "elements; 0: 'Number of particles' - 1 (a box or an L-shape).");
+                "elements; 0: 'Number of particles' - 1 (a box or an L-shape). On a ball the "
+                "lattice too: the spacing of the mesh refined so often, 2R / (3 2^n).");
   declare_entry(prm, "Half end volumes", "false", dealii::Patterns::Bool(),
                 "uniform particles: halve a boundary particle's volume once for each face it "
-                "lies on (the trapezoidal weights; the two end particles of the bar).");
+                "lies on (the trapezoidal weights; the two end particles of the bar); on an "
+                "L-shape the part of its cell inside (3/4 at the re-entrant corner in 2D).");
   declare_entry(prm, "Perturbation", "0.3", dealii::Patterns::Double(0.0, 0.45),
                 "perturbed particles: the largest move, as a fraction of the spacing.");
   declare_entry(prm, "Grading ratio", "4", PositiveDouble(),
@@ -148,16 +156,13 @@ template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
   const bool mesh_nodes = settings.distribution == ParticleDistribution::mesh_nodes;
-  if (domain.shape != Shape::box && !mesh_nodes)
-    throw InputError("entry 'Particle distribution': on the " + domain.description() +
-                     " the particles are the nodes of a mesh: set it to mesh-nodes");
   if (domain.shape != Shape::box && settings.boundary_treatment == BoundaryTreatment::mirror)
     throw InputError("entry 'Boundary treatment' = mirror: ghost particles are reflected "
                      "across the flat faces of a box, and this domain is the " +
                      domain.description());
   if (dim > 1 && settings.distribution == ParticleDistribution::graded)
     throw InputError(graded_on_the_bar_only);
-  if (mesh_nodes && settings.mesh_resolution == 0 && domain.shape == Shape::ball)
+  if (settings.mesh_resolution == 0 && domain.shape == Shape::ball)
     throw InputError("entry 'Mesh resolution' = 0: the refinements of a ball must be given");
   check_resolution(domain, resolution(domain),
                    mesh_nodes && settings.mesh_resolution > 0 ? "Mesh resolution"
@@ -165,9 +170,10 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 }
 
 template <int dim>
-unsigned int ParticleMethod<dim>::resolution(const Domain<dim>&) const
+unsigned int ParticleMethod<dim>::resolution(const Domain<dim>& domain) const
 {
-  if (settings.distribution == ParticleDistribution::mesh_nodes && settings.mesh_resolution > 0)
+  if ((settings.distribution == ParticleDistribution::mesh_nodes || domain.shape == Shape::ball) &&
+      settings.mesh_resolution > 0)
     return settings.mesh_resolution;
   return settings.n_particles - 1;
 }
@@ -177,11 +183,19 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
                                            const unsigned int n,
                                            const std::string& entry) const
 {
-  if (settings.distribution == ParticleDistribution::mesh_nodes)
+  if (settings.distribution == ParticleDistribution::mesh_nodes || domain.shape == Shape::ball)
   {
     domain.check_resolution(n, entry);
     return;
   }
+  const std::string given =
+      "entry '" + entry + "' = " + std::to_string(entry == "Number of particles" ? n + 1 : n);
+  if (domain.shape == Shape::l_shape && n % 2 != 0)
+    throw InputError(given + ": the lattice clipped to an L-shape needs an odd number of "
+                             "particles along each side, so that the re-entrant faces are "
+                             "lattice lines");
+  if (domain.shape != Shape::box)
+    return;
   const auto counts = ParticleSet<dim>::lattice_counts(domain.edge_lengths, n + 1);
   for (unsigned int k = 1; k < dim; ++k)
     if (counts[k] < 3)
@@ -210,6 +224,11 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
          << " as";
   else if (dim == 1)
     text << settings.n_particles;
+  else if (domain.shape == Shape::l_shape)
+    text << settings.n_particles << " per edge of the lattice clipped to the L-shape,";
+  else if (domain.shape == Shape::ball)
+    text << "the lattice of the mesh at resolution " << resolution(domain)
+         << " clipped to the ball,";
   else
   {
     const auto counts = ParticleSet<dim>::lattice_counts(domain.edge_lengths, settings.n_particles);
@@ -226,8 +245,21 @@ template <int dim>
 ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
                                                 const unsigned int intervals) const
 {
-  if (settings.distribution != ParticleDistribution::mesh_nodes)
+  if (settings.distribution != ParticleDistribution::mesh_nodes && domain.shape == Shape::box)
     return settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+  if constexpr (dim > 1)
+    if (settings.distribution != ParticleDistribution::mesh_nodes)
+    {
+      // On a ball, as for its mesh, the resolution is a refinement level: the spacing of the
+      // mesh, 2R / (3 2^n).
+      const unsigned int n_across =
+          domain.shape == Shape::ball ? 3 * (1u << intervals) + 1 : intervals + 1;
+      ParticleSet<dim> lattice = clipped_lattice(domain, n_across, settings.half_end_volumes);
+      if (settings.distribution == ParticleDistribution::perturbed)
+        lattice.perturb_interior(settings.perturbation, settings.random_seed);
+      lattice.set_smoothing_lengths(settings.smoothing_length_ratio);
+      return lattice;
+    }
   ParticleSet<dim> nodes = mesh_node_particles(domain, intervals, settings.mesh_degree);
   nodes.set_smoothing_lengths(settings.smoothing_length_ratio);
   return nodes;

@@ -61,6 +61,10 @@ struct ParticleSet
                                double fraction,
                                unsigned int seed);
 
+  /// Moves every coordinate of every interior particle by a uniformly random fraction, at
+  /// most `fraction`, of the spacing (fixed `seed`), volumes unchanged.
+  void perturb_interior(double fraction, unsigned int seed);
+
   /// Sets every smoothing length to `ratio` times the particle's local spacing.
   void set_smoothing_lengths(double ratio);
 };

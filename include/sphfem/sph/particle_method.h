@@ -68,7 +68,8 @@ struct ParticleSettings
 /// impose the condition.
 /// A kind derives from it, declares its own entries after declare_particle_parameters() (a
 /// kind without entries of its own inherits both declaring and reading them) and builds its
-/// operators in assemble(). On the L-shape and the ball the particles are mesh nodes.
+/// operators in assemble(). On the L-shape and the ball the particles are a clipped lattice
+/// or mesh nodes.
 template <int dim>
 class ParticleMethod : public Method<dim>
 {
