@@ -47,7 +47,13 @@ std::string GnuplotScript::str() const
       << "set datafile separator comma\n"
       << "set title \"" << title << "\" noenhanced\n"
       << "set key below center horizontal noenhanced\n"
-      << "set grid\n";
+      << "set grid\n"
+      // gnuplot's eight colours repeat from the ninth curve on: four more, dashed.
+      << "set linetype 9 linecolor rgb \"#a0522d\" dashtype 2\n"
+      << "set linetype 10 linecolor rgb \"#d81b60\" dashtype 2\n"
+      << "set linetype 11 linecolor rgb \"#808000\" dashtype 2\n"
+      << "set linetype 12 linecolor rgb \"#00a0a0\" dashtype 2\n"
+      << "set linetype cycle 12\n";
   for (const auto& line : settings)
     out << line << "\n";
   // Labels are plain text: method labels and omega_h carry underscores.
