@@ -1,3 +1,4 @@
+#include <sphfem/sph/mfpm_functions.h>
 #include <sphfem/sph/particle_method.h>
 #include <sphfem/sph/projection.h>
 
@@ -8,26 +9,16 @@ namespace
 /// The seed's proposal (eqs. 3.6-3.7): m = 2, the first derivatives projected on W' and the
 /// second on W. In d dimensions W' becomes grad W (d odd functions for the d first
 /// derivatives), and W, which sees only the trace of the Hessian, is joined by W times the
-/// traceless quadratic harmonics of q = r / h (q_1^2 - q_2^2, ..., q_k q_l), one for each
-/// remaining second derivative: the set that reduces to {W, W'} in 1D and whose even part
+/// traceless quadratic harmonics: the set that reduces to {W, W'} in 1D and whose even part
 /// keeps the seed's kernel W as the projection of the Laplacian (formulas section 9).
 template <int dim>
 OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb)
 {
   Eigen::MatrixXd psi(dim + n_symmetric(dim), nb.size());
-  psi.row(0) = nb.value.transpose();
+  const Eigen::MatrixXd even = mfpm_even_functions<dim>(nb);
+  psi.row(0) = even.row(0);
   psi.middleRows(1, dim) = nb.gradient.transpose();
-  const Eigen::Matrix<double, Eigen::Dynamic, dim> q = nb.r / nb.h;
-  unsigned int row = 1 + dim;
-  for (unsigned int k = 0; k + 1 < dim; ++k)
-    psi.row(row++) =
-        ((q.col(k).array().square() - q.col(k + 1).array().square()) * nb.value.array())
-            .matrix()
-            .transpose();
-  for (unsigned int k = 0; k < dim; ++k)
-    for (unsigned int l = k + 1; l < dim; ++l)
-      psi.row(row++) =
-          (q.col(k).array() * q.col(l).array() * nb.value.array()).matrix().transpose();
+  psi.bottomRows(n_symmetric(dim) - 1) = even.bottomRows(n_symmetric(dim) - 1);
   static const auto unknowns = taylor_unknowns<dim>(1, 2);
   return projection_rows<dim>(nb, psi, unknowns);
 }

@@ -1,8 +1,10 @@
+#include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/selection_table.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/mfpm_corrected.h>
+#include <sphfem/sph/mfpm_functions.h>
 #include <sphfem/sph/particle_method.h>
 #include <sphfem/sph/projection.h>
 
@@ -61,6 +63,22 @@ ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
   });
 }
 
+template <int dim>
+ParticleOperators<dim> third_order_mfpm_operators(const ParticleSet<dim>& particles,
+                                                  const Kernel& kernel)
+{
+  static const auto unknowns = taylor_unknowns<dim>(1, 3);
+  return assemble_rows<dim>(particles, kernel, [](const Neighbourhood<dim>& nb) {
+    Eigen::MatrixXd psi(unknowns.size(), nb.size());
+    psi << mfpm_even_functions<dim>(nb), mfpm_third_order_odd_functions<dim>(nb);
+    return projection_rows<dim>(nb, psi, unknowns);
+  });
+}
+
+template ParticleOperators<1> third_order_mfpm_operators(const ParticleSet<1>&, const Kernel&);
+template ParticleOperators<2> third_order_mfpm_operators(const ParticleSet<2>&, const Kernel&);
+template ParticleOperators<3> third_order_mfpm_operators(const ParticleSet<3>&, const Kernel&);
+
 namespace
 {
 const SelectionTable<MfpmCorrection>& construction_names()
@@ -71,35 +89,45 @@ const SelectionTable<MfpmCorrection>& construction_names()
   return names;
 }
 
-/// On the bar only: its construction in 2D and 3D is open (formulas section 9).
-class MfpmCorrected : public ParticleMethod<1>
+template <int dim>
+class MfpmCorrected : public ParticleMethod<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_particle_parameters(prm);
+    ParticleMethod<dim>::declare_particle_parameters(prm);
     declare_entry(prm, "Construction", "third-order", construction_names().pattern(),
-                  "third-order: m = 3 on {W, W', q^2 W'}; moment-corrected: m = 2 on {W (1 + a q "
-                  "+ b q^2), W'} with a, b cancelling the odd moments m_1, m_3 at each particle "
-                  "(minimum-norm where the two conditions coincide). Both are second order at "
-                  "every particle from about 20 particles on; off the lattice only third-order "
-                  "stays so (formulas section 3, (b) and (a)).");
+                  "third-order: m = 3 on {W, W', q^2 W'} (in 2D and 3D: W and W times the "
+                  "traceless quadratic harmonics for the second derivatives, W'(|r|) q^alpha / "
+                  "|q| with |alpha| = 1, 3 for the first and the third); moment-corrected (bar "
+                  "only): m = 2 on {W (1 + a q + b q^2), W'} with a, b cancelling the odd "
+                  "moments m_1, m_3 at each particle (minimum-norm where the two conditions "
+                  "coincide). Both are second order at every particle from about 20 particles "
+                  "on; off the lattice only third-order stays so (formulas sections 3 and 9).");
   }
 
 protected:
   void parse_operator_parameters(dealii::ParameterHandler& prm) override
   {
     correction = construction_names().value(prm.get("Construction"));
+    if (dim > 1 && correction == MfpmCorrection::moment_corrected)
+      throw InputError("entry 'Construction' = moment-corrected: the moment-corrected kernel "
+                       "is built on the bar only; in 2D and 3D use third-order");
   }
   std::string operator_description() const override
   {
-    return correction == MfpmCorrection::third_order ? "MFPM corrected, m = 3 {W, W', q^2 W'}"
-                                                     : "MFPM corrected, {W (1 + a q + b q^2), W'}";
+    if (correction == MfpmCorrection::moment_corrected)
+      return "MFPM corrected, {W (1 + a q + b q^2), W'}";
+    return dim == 1 ? "MFPM corrected, m = 3 {W, W', q^2 W'}"
+                    : "MFPM corrected, m = 3 {W, traceless q q W, W' q^alpha / |q|}";
   }
-  ParticleOperators<1> assemble(const ParticleSet<1>& particles,
-                                const Kernel& kernel) const override
+  ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
+                                  const Kernel& kernel) const override
   {
-    return mfpm_corrected_operators(particles, kernel, correction);
+    if constexpr (dim == 1)
+      return mfpm_corrected_operators(particles, kernel, correction);
+    else
+      return third_order_mfpm_operators<dim>(particles, kernel);
   }
 
 private:
@@ -107,8 +135,9 @@ private:
 };
 } // namespace
 
-SPHFEM_REGISTER_METHOD_1D(MfpmCorrected,
-                          "mfpm-corrected",
-                          "the seed's projection made second order at every particle, boundary "
-                          "included: third-order {W, W', q^2 W'} or moment-corrected W")
+SPHFEM_REGISTER_METHOD(MfpmCorrected,
+                       "mfpm-corrected",
+                       "the seed's projection made second order at every particle, boundary "
+                       "included: m = 3 on {W, W', q^2 W'} and its d-dimensional form, or on the "
+                       "bar the moment-corrected W")
 } // namespace sphfem

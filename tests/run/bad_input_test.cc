@@ -161,13 +161,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "input.prm",
                  "set Dimension = 4\n" + valid_header + valid_method,
                  {"input.prm:1:", "'Dimension' = '4'", "[Integer range 1...3"}},
-        BadInput{"BarOnlyKindInTwoDimensions",
+        BadInput{"BarOnlyConstructionInTwoDimensions",
                  "input.prm",
                  "set Dimension = 2\n" + valid_header +
-                     "subsection Method fem-p1\n  set Kind = mfpm-corrected\nend\n",
-                 {"'Method fem-p1/Kind' = 'mfpm-corrected' is not a method kind in 2D",
-                  "exists in 1D only",
-                  "allowed: cspm, fem, fpm, mfpm, projection, rkpm, sph-brookshaw"}},
+                     "subsection Method fem-p1\n  set Kind = mfpm-corrected\n  set Construction "
+                     "= moment-corrected\nend\n",
+                 {"subsection 'Method fem-p1'", "'Construction' = moment-corrected",
+                  "on the bar only; in 2D and 3D use third-order"}},
         BadInput{"LShapeInOneDimension",
                  "input.prm",
                  valid_header + valid_method + "subsection Domain\n  set Shape = L-shape\nend\n",
@@ -246,13 +246,20 @@ INSTANTIATE_TEST_SUITE_P(
                  "0.8\nend\n",
                  {"subsection 'Method fpm'", "particle 0 at (0, 0) with 3 neighbours",
                   "moment matrix singular", "a 'Smoothing length ratio' of 1.05 would do"}},
-        BadInput{"LatticeOnTheLShape",
+        BadInput{"EvenLatticeOnTheLShape",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
-                 "subsection Method cspm\n  set Kind = cspm\nend\n"
-                 "subsection Domain\n  set Shape = L-shape\nend\n",
-                 {"subsection 'Method cspm'", "'Particle distribution'",
-                  "the particles are the nodes of a mesh: set it to mesh-nodes"}},
+                 "subsection Method cspm\n  set Kind = cspm\n  set Number of particles = "
+                 "20\nend\nsubsection Domain\n  set Shape = L-shape\nend\n",
+                 {"subsection 'Method cspm'", "'Number of particles' = 20",
+                  "odd number of particles along each side"}},
+        BadInput{"LatticeOnTheDiscWithoutRefinements",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "subsection Method cspm\n  set Kind = cspm\nend\nsubsection Domain\n  set "
+                 "Shape = ball\nend\n",
+                 {"subsection 'Method cspm'", "'Mesh resolution' = 0",
+                  "the refinements of a ball must be given"}},
         BadInput{"MirrorParticlesOnTheDisc",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"

@@ -29,8 +29,20 @@ protected:
   static void expect_unknowns(const Csv& summary, const unsigned int n)
   {
     for (const std::string method :
-         {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+         {"sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "mfpm-corrected", "projection", "fe-q1"})
       EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), n) << method;
+  }
+
+  /// The largest |Im lambda| / |lambda| of `method`'s eigenvalues in spectrum.csv.
+  static double largest_relative_imaginary_part(const Csv& spectrum, const std::string& method)
+  {
+    double largest = 0.0;
+    for (std::size_t row = 0; row < spectrum.rows.size(); ++row)
+      if (spectrum.rows[row].at("method") == method)
+        largest = std::max(largest, std::abs(spectrum.number(row, "lambda_im")) /
+                                        std::hypot(spectrum.number(row, "lambda_re"),
+                                                   spectrum.number(row, "lambda_im")));
+    return largest;
   }
 
   /// `column` of mode 1 in frequency-convergence.csv by method, in the order of the
@@ -59,11 +71,11 @@ TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
   EXPECT_TRUE(fs::exists(output / "modes-mfpm.csv"));
   const Csv summary = read_csv(output / "spectrum-summary.csv");
   // Particles and nodes are the same 361 points.
-  for (const std::string method :
-       {"sph-classical", "sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm", "projection", "fe-q1"})
+  for (const std::string method : {"sph-classical", "sph-brookshaw", "cspm", "fpm", "rkpm", "mfpm",
+                                   "mfpm-corrected", "projection", "fe-q1"})
     EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 361) << method;
   // The clean ones, and the consistent kinds whose spectra a time integrator cannot use.
-  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "fe-q1"})
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "mfpm-corrected", "fe-q1"})
   {
     EXPECT_EQ(summary.number(last_row_of(summary, method), "complex"), 0) << method;
     EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
@@ -77,9 +89,10 @@ TEST_F(ParticlesRun, SquareCountsTheNegativeAndComplexEigenvaluesOfEveryKind)
 TEST_F(ParticlesRun, CubeRunsEveryKindOnTheInteriorNodesOfTheMesh)
 {
   const Csv summary = read_csv(run_parameter_file("particles-cube") / "spectrum-summary.csv");
-  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "rkpm", "fe-q1"})
+  for (const std::string method :
+       {"sph-brookshaw", "cspm", "mfpm", "mfpm-corrected", "rkpm", "fe-q1"})
     EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 729) << method;
-  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "fe-q1"})
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm", "mfpm-corrected", "fe-q1"})
   {
     EXPECT_EQ(summary.number(last_row_of(summary, method), "complex"), 0) << method;
     EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
@@ -124,6 +137,11 @@ TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
           << method << ", " << case_name;
     EXPECT_NEAR(csv.number(last_row_of(csv, "fpm", case_name), "rate_l2"), 2.0, 0.15) << case_name;
   }
+  // The third-order MFPM, truncated: second order with Dirichlet data; with Neumann rows still
+  // approaching it at 81 per edge (rates 0.8, 1.8 from 21 to 81 particles).
+  EXPECT_NEAR(csv.number(last_row_of(csv, "mfpm-corrected", "dirichlet"), "rate_l2"), 2.0, 0.05);
+  EXPECT_GT(csv.number(last_row_of(csv, "mfpm-corrected", "mixed"), "rate_l2"), 1.75);
+  EXPECT_LT(csv.number(last_row_of(csv, "mfpm-corrected", "mixed"), "error_l2"), 0.0015);
   // Brookshaw: first order with Dirichlet data; its classical gradient is not exact for linear
   // fields at the boundary, so the Neumann rows are inconsistent and the mixed problem does not
   // converge.
@@ -144,6 +162,77 @@ TEST_F(ParticlesRun, StaticTwoDimensionalConvergenceHasTheOrderOfEachKind)
         << case_name;
   }
 }
+TEST_F(ParticlesRun, ObservedOrdersInThreeDimensions)
+{
+  const fs::path output = run_parameter_file("particles-orders-3d");
+  const Csv csv = read_csv(output / "convergence.csv");
+  const auto rate = [&](const std::string& method, const std::string& case_name) {
+    return csv.number(last_row_of(csv, method, case_name), "rate_l2");
+  };
+  for (const std::string method : {"cspm", "mfpm", "mfpm-corrected", "fe-q1"})
+    EXPECT_NEAR(rate(method, "dirichlet"), 2.0, 0.1) << method;
+  EXPECT_GT(rate("sph-brookshaw", "dirichlet"), 1.0);
+  EXPECT_LT(rate("sph-brookshaw", "dirichlet"), 1.5);
+  // Neumann rows: CSPM and FE_Q(1) second order, MFPM approaching it, Brookshaw not converging;
+  // the third-order MFPM's normal-derivative rows make the mixed problem erratic (its error at
+  // 11^3 particles above that at 6^3).
+  EXPECT_GT(rate("cspm", "mixed"), 1.9);
+  EXPECT_NEAR(rate("fe-q1", "mixed"), 2.0, 0.1);
+  EXPECT_GT(rate("mfpm", "mixed"), 1.5);
+  EXPECT_LT(rate("sph-brookshaw", "mixed"), 0.5);
+  std::vector<double> corrected_mixed;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+    if (csv.rows[row].at("method") == "mfpm-corrected" && csv.rows[row].at("case") == "mixed")
+      corrected_mixed.push_back(csv.number(row, "error_l2"));
+  ASSERT_EQ(corrected_mixed.size(), 3u);
+  EXPECT_GT(corrected_mixed[1], corrected_mixed[0]);
+
+  // lambda_1 = 3 pi^2: the consistent kinds at about 2 like FE_Q(1), Brookshaw at 1.
+  const auto omega_rate = mode_one(read_csv(output / "frequency-convergence.csv"), "rate");
+  for (const std::string method : {"cspm", "mfpm", "mfpm-corrected"})
+    EXPECT_GT(omega_rate.at(method).back(), 1.85) << method;
+  EXPECT_NEAR(omega_rate.at("fe-q1").back(), 2.0, 0.05);
+  EXPECT_LT(omega_rate.at("sph-brookshaw").back(), 1.3);
+}
+
+// Free faces eliminate their particles through the normal-derivative rows: with the
+// third-order gradient's one-sided weights the reduced operator is far from normal and most of
+// its spectrum complex; mirror particles (even ghosts, every particle keeping its Laplacian row)
+// make it clean again.
+TEST_F(ParticlesRun, ThirdOrderMfpmNeedsMirrorParticlesAtFreeFaces)
+{
+  write_text(work / "free.prm", R"(set Dimension        = 2
+set Output directory = free
+set Study            = spectrum
+set Methods          = truncated, mirror, mfpm
+subsection Domain
+  set Shape    = box
+  set Boundary = left: fixed, right: free, bottom: fixed, top: free
+end
+subsection Study spectrum
+  set Eigen solver  = dense
+  set Mode ordering = sorted
+end
+subsection Method truncated
+  set Kind = mfpm-corrected
+end
+subsection Method mirror
+  set Kind               = mfpm-corrected
+  set Boundary treatment = mirror
+end
+subsection Method mfpm
+  set Kind = mfpm
+end
+)");
+  const RunResult run = sphfem("-q free.prm");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Csv summary = read_csv(work / "free" / "spectrum-summary.csv");
+  EXPECT_GT(summary.number(last_row_of(summary, "truncated"), "complex"), 100); // 114 of 361
+  for (const std::string method : {"mirror", "mfpm"})
+    for (const std::string count : {"complex", "negative_real", "near_zero"})
+      EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
+}
+
 TEST_F(ParticlesRun, FrequencyConvergenceSaysNotFoundForAModeThatIsNotAmongTheComputedOnes)
 {
   // At 29 x 29 unknowns ARPACK computes the 42 eigenvalues nearest -pi^2; the projection's
@@ -182,14 +271,28 @@ TEST_F(ParticlesRun, StabilityMapIsTheOneInTheReadme)
 {
   const fs::path output = run_parameter_file("particles-stability-map");
   const Csv map = read_csv(output / "stability-map.csv");
-  ASSERT_EQ(map.rows.size(), 7u * 3u * 5u * 2u);
+  ASSERT_EQ(map.rows.size(), 8u * 3u * 5u * 2u);
   for (std::size_t row = 0; row < map.rows.size(); ++row)
   {
     const auto& point = map.rows[row];
     const std::string where = point.at("method") + ", " + point.at("kernel") +
                               ", h = " + point.at("h_over_dx") + ", " + point.at("boundary");
+    // The third-order MFPM's 9 unknowns: a truncated corner has too few neighbours below
+    // h = 2 dx, except with the quintic spline's support of 3 h.
+    const bool sparse_corner =
+        point.at("method") == "mfpm-corrected" && point.at("boundary") == "truncated" &&
+        point.at("kernel") != "quintic-spline" && map.number(row, "h_over_dx") < 2.0;
+    if (sparse_corner)
+    {
+      EXPECT_EQ(point.at("N"), "singular") << where;
+      continue;
+    }
     ASSERT_NE(point.at("N"), "singular") << where;
     EXPECT_EQ(map.number(row, "N"), 361) << where;
+    // The third-order MFPM with mirror particles: clean at every kernel and h/dx.
+    if (point.at("method") == "mfpm-corrected" && point.at("boundary") == "mirror")
+      for (const std::string count : {"complex", "negative_real", "near_zero"})
+        EXPECT_EQ(map.number(row, count), 0) << where << ", " << count;
     // Mirror particles give every particle the interior's neighbourhood: the operator is
     // diagonalised by the sines, its spectrum the (real) symbol sampled.
     if (point.at("boundary") == "mirror")
@@ -221,7 +324,7 @@ TEST_F(ParticlesRun, StabilityMapIsTheOneInTheReadme)
     EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "not in README.md: " << line;
     ++n_rows;
   }
-  EXPECT_EQ(n_rows, 2u + 7u * 3u * 2u);
+  EXPECT_EQ(n_rows, 2u + 8u * 3u * 2u);
 }
 
 TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAsTheElement)
@@ -234,11 +337,15 @@ TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAs
     EXPECT_EQ(summary.number(last_row_of(summary, "sph-brookshaw"), count), 0) << count;
     EXPECT_EQ(summary.number(last_row_of(summary, "fe-q1"), count), 0) << count;
   }
-  EXPECT_EQ(summary.number(last_row_of(summary, "cspm"), "negative_real"), 0);
-  EXPECT_EQ(summary.number(last_row_of(summary, "mfpm"), "negative_real"), 0);
+  for (const std::string method : {"cspm", "mfpm", "mfpm-corrected"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
   // The re-entrant corner breaks the lattice's symmetry: a few complex pairs for CSPM and MFPM,
+  // one left by the third-order MFPM, whose imaginary part is below 1e-6 of its eigenvalue;
   // many negative eigenvalues for the consistent kinds.
   EXPECT_GT(summary.number(last_row_of(summary, "mfpm"), "complex"), 0);
+  EXPECT_EQ(summary.number(last_row_of(summary, "mfpm-corrected"), "complex"), 2);
+  EXPECT_LT(largest_relative_imaginary_part(read_csv(output / "spectrum.csv"), "mfpm-corrected"),
+            1e-6);
   for (const std::string method : {"fpm", "rkpm", "projection"})
     EXPECT_GT(summary.number(last_row_of(summary, method), "negative_real"), 0) << method;
 
@@ -246,8 +353,11 @@ TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAs
   // converging at FE_Q(1)'s rate (at least 4/3 in lambda), Brookshaw first order at best.
   const Csv frequencies = read_csv(output / "frequency-convergence.csv");
   const auto error = mode_one(frequencies, "error"), rate = mode_one(frequencies, "rate");
-  EXPECT_LT(error.at("mfpm").back(), 0.01);
-  EXPECT_GT(rate.at("mfpm").back(), 4.0 / 3.0);
+  for (const std::string method : {"mfpm", "mfpm-corrected"})
+  {
+    EXPECT_LT(error.at(method).back(), 0.01) << method;
+    EXPECT_GT(rate.at(method).back(), 4.0 / 3.0) << method;
+  }
   EXPECT_GT(rate.at("fe-q1").back(), 4.0 / 3.0);
   EXPECT_LT(rate.at("sph-brookshaw").back(), 1.0);
   // The consistent kinds' lowest eigenvalue is negative: 100% error in the sorted ordering.
@@ -255,20 +365,32 @@ TEST_F(ParticlesRun, LShapeParticlesAreTheNodesOfTheMeshAndMfpmConvergesAsFastAs
     EXPECT_EQ(error.at(method).back(), 1.0) << method;
 }
 
-TEST_F(ParticlesRun, DiscParticlesAreTheNodesOfTheCurvedMesh)
+TEST_F(ParticlesRun, DiscParticlesAreTheNodesOfTheCurvedMeshOrTheClippedLattice)
 {
   const fs::path output = run_parameter_file("particles-disc");
   const Csv summary = read_csv(output / "spectrum-summary.csv");
   expect_unknowns(summary, 1249);
-  for (const std::string method : {"sph-brookshaw", "cspm", "fe-q1"})
+  for (const std::string method :
+       {"sph-brookshaw-lattice", "cspm-lattice", "mfpm-corrected-lattice"})
+    EXPECT_EQ(summary.number(last_row_of(summary, method), "N"), 1741) << method;
+  // Real and non-negative: Brookshaw and CSPM on the mesh nodes, the third-order MFPM on both
+  // sets, Brookshaw on the lattice.
+  for (const std::string method : {"sph-brookshaw", "cspm", "mfpm-corrected", "fe-q1",
+                                   "sph-brookshaw-lattice", "mfpm-corrected-lattice"})
     for (const std::string count : {"complex", "negative_real", "near_zero"})
       EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
-  const auto error = mode_one(read_csv(output / "frequency-convergence.csv"), "error");
-  // j_01 = 2.404825557695773, matched by shape: CSPM and MFPM as close as FE_Q(1).
-  EXPECT_LT(error.at("cspm").back(), 0.002);
-  EXPECT_LT(error.at("mfpm").back(), 0.002);
-  EXPECT_LT(error.at("fe-q1").back(), 0.002);
-  EXPECT_GT(error.at("sph-brookshaw").back(), 0.05);
+  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
+  const auto error = mode_one(frequencies, "error"), rate = mode_one(frequencies, "rate");
+  // j_01 = 2.404825557695773, matched by shape: CSPM and the MFPMs as close as FE_Q(1), the
+  // third-order MFPM converging at 2 on either set; Brookshaw 11% off.
+  for (const std::string method :
+       {"cspm", "mfpm", "fe-q1", "mfpm-corrected-lattice", "cspm-lattice"})
+    EXPECT_LT(error.at(method).back(), 0.002) << method;
+  EXPECT_LT(error.at("mfpm-corrected").back(), 0.004);
+  for (const std::string method : {"mfpm-corrected", "mfpm-corrected-lattice", "fe-q1"})
+    EXPECT_GT(rate.at(method).back(), 1.9) << method;
+  for (const std::string method : {"sph-brookshaw", "sph-brookshaw-lattice"})
+    EXPECT_GT(error.at(method).back(), 0.05) << method;
 }
 
 } // namespace

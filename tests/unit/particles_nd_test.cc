@@ -8,6 +8,7 @@
 #include <sphfem/sph/classical_sph.h>
 #include <sphfem/sph/cspm.h>
 #include <sphfem/sph/fpm.h>
+#include <sphfem/sph/mfpm_corrected.h>
 #include <sphfem/sph/particle_method.h>
 #include <sphfem/sph/projection.h>
 #include <sphfem/sph/rkpm.h>
@@ -235,17 +236,89 @@ void expect_quadratics_reproduced(const ParticleSet<dim>& particles, const std::
   }
 }
 
+/// The sets on which polynomials are differentiated: the 11^2 and 6^3 lattices of the unit
+/// square and cube and those lattices perturbed, h = 2 dx (a corner particle of the m = 3
+/// expansion needs 9 (2D) or 19 (3D) neighbours).
+template <int dim>
+std::vector<std::pair<std::string, ParticleSet<dim>>> reproduction_sets()
+{
+  const unsigned int n = dim == 2 ? 11 : 6;
+  const double perturbation = dim == 2 ? 0.3 : 0.25;
+  const std::string d = std::to_string(dim) + "D ";
+  return {
+      {d + "lattice", with_ratio(ParticleSet<dim>::lattice(unit_edges<dim>(), n, false), 2.0)},
+      {d + "perturbed",
+       with_ratio(ParticleSet<dim>::perturbed(unit_edges<dim>(), n, perturbation, dim - 1), 2.0)}};
+}
+
 TEST(ParticleOperatorsInTwoAndThreeDimensions, ProjectionKindsReproduceQuadraticsAtEveryParticle)
 {
-  // h = 2 dx: a corner particle of the m = 3 expansion needs 9 (2D) or 19 (3D) neighbours.
-  expect_quadratics_reproduced(with_ratio(ParticleSet<2>::lattice(unit_edges<2>(), 11, false), 2.0),
-                               "2D lattice");
-  expect_quadratics_reproduced(
-      with_ratio(ParticleSet<2>::perturbed(unit_edges<2>(), 11, 0.3, 1), 2.0), "2D perturbed");
-  expect_quadratics_reproduced(with_ratio(ParticleSet<3>::lattice(unit_edges<3>(), 6, false), 2.0),
-                               "3D lattice");
-  expect_quadratics_reproduced(
-      with_ratio(ParticleSet<3>::perturbed(unit_edges<3>(), 6, 0.25, 2), 2.0), "3D perturbed");
+  for (const auto& [name, particles] : reproduction_sets<2>())
+    expect_quadratics_reproduced(particles, name);
+  for (const auto& [name, particles] : reproduction_sets<3>())
+    expect_quadratics_reproduced(particles, name);
+}
+
+/// The third-order MFPM differentiates every cubic exactly at every particle, boundary and
+/// corners included: its Laplacian is second order everywhere (formulas section 9).
+template <int dim>
+void expect_cubics_reproduced(const ParticleSet<dim>& particles, const std::string& set_name)
+{
+  const auto kernel = create_kernel("cubic-spline", dim);
+  // u = x^3 - 2 x^2 y + x y z + 3 y^3 - z^3 + x^2 + y (the terms the dimension has); the
+  // exact gradient and Laplacian below.
+  const auto u = [](const dealii::Point<dim>& x) {
+    const double y = dim > 1 ? x[1] : 0.0, z = dim > 2 ? x[2] : 0.0;
+    return std::pow(x[0], 3) - 2 * x[0] * x[0] * y + x[0] * y * z + 3 * std::pow(y, 3) -
+           std::pow(z, 3) + x[0] * x[0] + y;
+  };
+  const ParticleOperators<dim> ops = third_order_mfpm_operators<dim>(particles, *kernel);
+  const auto lap = apply<dim>(ops.laplacian, particles, u);
+  std::array<std::vector<double>, dim> gradient;
+  for (unsigned int k = 0; k < dim; ++k)
+    gradient[k] = apply<dim>(ops.gradient[k], particles, u);
+  for (unsigned int i = 0; i < particles.size(); ++i)
+  {
+    const auto& p = particles.position[i];
+    const double x = p[0], y = dim > 1 ? p[1] : 0.0, z = dim > 2 ? p[2] : 0.0;
+    const double exact_gradient[3] = {3 * x * x - 4 * x * y + y * z + 2 * x,
+                                      -2 * x * x + x * z + 9 * y * y + 1, x * y - 3 * z * z};
+    const double exact_laplacian =
+        6 * x - 4 * y + 2 + (dim > 1 ? 18 * y : 0.0) + (dim > 2 ? -6 * z : 0.0);
+    ASSERT_NEAR(lap[i], exact_laplacian, 1e-8) << set_name << ", particle " << i << " " << p;
+    for (unsigned int k = 0; k < dim; ++k)
+      ASSERT_NEAR(gradient[k][i], exact_gradient[k], 1e-9)
+          << set_name << ", particle " << i << " " << p << ", component " << k;
+  }
+}
+
+TEST(ParticleOperatorsInTwoAndThreeDimensions, ThirdOrderMfpmReproducesCubicsAtEveryParticle)
+{
+  for (const auto& [name, particles] : reproduction_sets<2>())
+    expect_cubics_reproduced(particles, name);
+  for (const auto& [name, particles] : reproduction_sets<3>())
+    expect_cubics_reproduced(particles, name);
+}
+
+// On the bar the d-dimensional functions span {W, W', q^2 W'}: the same operators as the 1D
+// third-order construction, lattice and perturbed.
+TEST(ParticleOperatorsInTwoAndThreeDimensions, ThirdOrderMfpmOnTheBarIsTheBarsConstruction)
+{
+  const auto kernel = create_kernel("cubic-spline", 1);
+  for (const auto& particles : {with_ratio(ParticleSet<1>::lattice({{1.0}}, 31, false), 2.0),
+                                with_ratio(ParticleSet<1>::perturbed({{1.0}}, 31, 0.3, 4), 3.0)})
+  {
+    const auto general = third_order_mfpm_operators<1>(particles, *kernel);
+    const auto bar = mfpm_corrected_operators(particles, *kernel, MfpmCorrection::third_order);
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      for (unsigned int j = 0; j < particles.size(); ++j)
+      {
+        const double scale = 1.0 / std::pow(particles.spacing[0], 2);
+        ASSERT_NEAR(general.laplacian.el(i, j), bar.laplacian.el(i, j), 1e-11 * scale) << i << j;
+        ASSERT_NEAR(general.gradient[0].el(i, j), bar.gradient[0].el(i, j), 1e-11 * scale)
+            << i << " " << j;
+      }
+  }
 }
 
 TEST(ParticleOperatorsInTwoAndThreeDimensions, CorrectedGradientsAreExactForLinearFields)

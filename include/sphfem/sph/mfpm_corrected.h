@@ -15,8 +15,15 @@ enum class MfpmCorrection
   third_order
 };
 
-/// On the bar; the construction in 2D and 3D is not settled yet (formulas section 9).
+/// On the bar.
 ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
                                               const Kernel& kernel,
                                               MfpmCorrection correction);
+
+/// (b) in d dimensions (formulas section 9): m = 3, the even functions of the d-dimensional
+/// MFPM for the second derivatives and W'(|r|) q^alpha / |q|, |alpha| = 1 and 3, for the first
+/// and the third; on the bar the span of {W, W', q^2 W'}.
+template <int dim>
+ParticleOperators<dim> third_order_mfpm_operators(const ParticleSet<dim>& particles,
+                                                  const Kernel& kernel);
 } // namespace sphfem
