@@ -1,9 +1,13 @@
 #include <sphfem/core/domain.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/fem/finite_element_model.h>
 
 #include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
 
 namespace sphfem
 {
@@ -11,7 +15,7 @@ namespace
 {
 /// The `fem` kind: FE_Q(p) Lagrange elements on the domain's mesh.
 template <int dim>
-class FemMethod : public Method<dim>
+class FemMethod : public Method<dim>, public InteriorSymbol<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
@@ -99,6 +103,40 @@ public:
                                     const unsigned int n) const override
   {
     return FiniteElementModel<dim>(domain, at(n), /*distributed=*/false).derivatives(f);
+  }
+
+  /// FE_Q(1) on a uniform mesh: the tensor sum of the 1D stiffness 2 - 2 cos(theta) and mass
+  /// (2 + cos(theta)) / 3 (1 where lumped) symbols (formulas sections 6 and 8),
+  /// lambda = sum_k K(theta_k) prod_(l != k) M_K(theta_l) / prod_l M(theta_l), M_K the mass
+  /// factor of the stiffness (consistent with Gauss quadrature, 1 with Gauss-Lobatto).
+  std::vector<double>
+  interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const override
+  {
+    if (settings.degree != 1)
+      throw InputError("FE_Q(" + std::to_string(settings.degree) + ") has " +
+                       std::to_string(settings.degree) +
+                       " branches on a uniform mesh, not one symbol: the dispersion study takes "
+                       "FE_Q(1)");
+    const auto consistent = [](const double theta) { return (2.0 + std::cos(theta)) / 3.0; };
+    const bool lumped_mass = settings.mass_matrix != MassMatrix::consistent;
+    const bool lumped_stiffness = settings.mass_matrix == MassMatrix::spectral_element;
+    std::vector<double> symbol;
+    for (const auto& k : k_dx)
+    {
+      double lambda = 0.0, mass = 1.0;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        double term = 2.0 - 2.0 * std::cos(k[d]);
+        for (unsigned int e = 0; e < dim; ++e)
+          if (e != d && !lumped_stiffness)
+            term *= consistent(k[e]);
+        lambda += term;
+        if (!lumped_mass)
+          mass *= consistent(k[d]);
+      }
+      symbol.push_back(lambda / mass);
+    }
+    return symbol;
   }
 
 private:

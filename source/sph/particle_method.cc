@@ -266,6 +266,33 @@ ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
 }
 
 template <int dim>
+std::vector<double>
+ParticleMethod<dim>::interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const
+{
+  // m spacings on each side of the centre reach beyond every kernel's support (3 h at most),
+  // and a mirror boundary's ghosts stay out of the centre's neighbourhood.
+  const unsigned int m = std::ceil(3.0 * settings.smoothing_length_ratio) + 1;
+  Domain<dim> box;
+  box.edge_lengths.fill(2.0 * m);
+  ParticleSet<dim> lattice = ParticleSet<dim>::lattice(box.edge_lengths, 2 * m + 1, false);
+  lattice.set_smoothing_lengths(settings.smoothing_length_ratio);
+  unsigned int centre = 0;
+  for (int k = dim - 1; k >= 0; --k)
+    centre = centre * (2 * m + 1) + m;
+  const ParticleOperators<dim> ops = operators(lattice, box);
+  std::vector<double> symbol;
+  for (const auto& k : k_dx)
+  {
+    double sum = 0.0;
+    for (auto entry = ops.laplacian.begin(centre); entry != ops.laplacian.end(centre); ++entry)
+      sum += entry->value() *
+             std::cos(k * (lattice.position[entry->column()] - lattice.position[centre]));
+    symbol.push_back(-sum);
+  }
+  return symbol;
+}
+
+template <int dim>
 ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
                                                       const Domain<dim>& domain) const
 {

@@ -233,6 +233,48 @@ end
       EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
 }
 
+TEST_F(ParticlesRun, DispersionIsTheOneInTheReadme)
+{
+  const fs::path output = run_parameter_file("particles-dispersion");
+  const Csv csv = read_csv(output / "dispersion.csv");
+  // omega_h / omega by method and direction, in the order of |k| dx.
+  std::map<std::string, std::vector<double>> ratio;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+    ratio[csv.rows[row].at("method") + " " + csv.rows[row].at("direction")].push_back(
+        csv.number(row, "omega_ratio"));
+  ASSERT_EQ(ratio.size(), 20u);
+  for (const auto& [curve, values] : ratio)
+    ASSERT_EQ(values.size(), 48u) << curve;
+  for (unsigned int j = 0; j < 48; ++j)
+    for (const std::string direction : {" axis", " diagonal"})
+    {
+      // In the interior CSPM's kernel-normalised Laplacian, MFPM and the third-order MFPM are
+      // one operator: W alone projects the Laplacian on a symmetric neighbourhood.
+      EXPECT_NEAR(ratio.at("mfpm" + direction)[j], ratio.at("cspm" + direction)[j], 1e-9);
+      EXPECT_NEAR(ratio.at("mfpm-corrected" + direction)[j], ratio.at("cspm" + direction)[j], 1e-9);
+      // Consistent mass too fast, lumped mass too slow, every particle kind slower still.
+      EXPECT_GT(ratio.at("fe-q1" + direction)[j], 1.0);
+      EXPECT_LT(ratio.at("fe-q1-lumped" + direction)[j], 1.0);
+      EXPECT_LT(ratio.at("cspm" + direction)[j], ratio.at("fe-q1-lumped" + direction)[j]);
+    }
+  // The anisotropy: below 0.2% for Brookshaw and CSPM over the whole range, 7% (at pi) for
+  // FE_Q(1) with consistent mass, 14% with lumped mass.
+  for (const std::string method : {"sph-brookshaw", "cspm"})
+    for (unsigned int j = 0; j < 48; ++j)
+      EXPECT_NEAR(ratio.at(method + " diagonal")[j] / ratio.at(method + " axis")[j], 1.0, 2e-3)
+          << method << j;
+  EXPECT_GT(std::abs(ratio.at("fe-q1 diagonal")[47] / ratio.at("fe-q1 axis")[47] - 1.0), 0.05);
+  EXPECT_GT(1.0 - ratio.at("fe-q1-lumped diagonal")[47] / ratio.at("fe-q1-lumped axis")[47], 0.1);
+  // Every row of the summary's table is in the README, as it is.
+  const std::string summary = read_text(output / "summary.md");
+  const std::string readme = read_text(source_dir / "README.md");
+  std::istringstream lines(summary.substr(summary.find("| method | direction |")));
+  unsigned int n_rows = 0;
+  for (std::string line; std::getline(lines, line) && line.rfind("|", 0) == 0; ++n_rows)
+    EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "not in README.md: " << line;
+  EXPECT_EQ(n_rows, 2u + 20u);
+}
+
 TEST_F(ParticlesRun, FrequencyConvergenceSaysNotFoundForAModeThatIsNotAmongTheComputedOnes)
 {
   // At 29 x 29 unknowns ARPACK computes the 42 eigenvalues nearest -pi^2; the projection's

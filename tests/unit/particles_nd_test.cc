@@ -1,4 +1,6 @@
 #include <sphfem/core/domain.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/neighbour_list.h>
@@ -21,7 +23,6 @@
 #include <cmath>
 #include <complex>
 #include <functional>
-#include <map>
 
 namespace sphfem
 {
@@ -590,5 +591,96 @@ TEST(ParticleSpectrumOnTheSquare, ReproducesTheIndependentImplementation)
   EXPECT_EQ(projection_2.negative_real, 111u);
   EXPECT_NEAR(projection_2.lowest_real, -1317, 1.0);
 }
+/// The sorted eigenvalues of `method` on the fixed unit square at n - 1 intervals, and its
+/// interior symbol sampled at k dx = pi (m, l) / (n - 1), m, l = 1 .. n - 2, divided by dx^2.
+std::pair<std::vector<double>, std::vector<double>>
+spectrum_and_sampled_symbol(const Method<2>& method, const unsigned int n)
+{
+  const double dx = 1.0 / (n - 1);
+  std::vector<double> computed;
+  for (const auto& lambda : compute_all_eigenvalues(method.eigenproblem(Domain<2>(), n - 1)))
+  {
+    EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda));
+    computed.push_back(lambda.real());
+  }
+  std::vector<dealii::Tensor<1, 2>> k_dx;
+  for (unsigned int m = 1; m + 1 < n; ++m)
+    for (unsigned int l = 1; l + 1 < n; ++l)
+      k_dx.push_back(dealii::Tensor<1, 2>({pi * m * dx, pi * l * dx}));
+  std::vector<double> sampled =
+      dynamic_cast<const InteriorSymbol<2>&>(method).interior_symbol(k_dx);
+  for (double& lambda : sampled)
+    lambda /= dx * dx;
+  std::sort(computed.begin(), computed.end());
+  std::sort(sampled.begin(), sampled.end());
+  return {computed, sampled};
+}
+
+// What the dispersion study draws is each method's spectrum on the fixed square: the sines
+// diagonalise translation-invariant interior equations, so with mirror particles (every row
+// an interior row) and for FE_Q(1) on the uniform mesh the eigenvalues are the symbol sampled
+// at k dx = pi (m, l) / (n - 1); for the elements the closed form of the tensor sum, for the
+// particles the centre row of a lattice of their own.
+TEST(InteriorSymbol, IsTheSpectrumOnTheSquareWithMirrorParticlesAndForLinearElements)
+{
+  const unsigned int n = 11;
+  const std::vector<std::map<std::string, std::string>> configurations = {
+      {{"Kind", "sph-brookshaw"}, {"Boundary treatment", "mirror"}},
+      {{"Kind", "sph-classical"},
+       {"Second derivative", "direct"},
+       {"Boundary treatment", "mirror"}},
+      {{"Kind", "cspm"}, {"Boundary treatment", "mirror"}},
+      {{"Kind", "mfpm"}, {"Boundary treatment", "mirror"}, {"Kernel", "wendland-c2"}},
+      {{"Kind", "mfpm-corrected"},
+       {"Boundary treatment", "mirror"},
+       {"Smoothing length ratio", "2.5"}},
+      {{"Kind", "fem"}, {"Mass matrix", "consistent"}},
+      {{"Kind", "fem"}, {"Mass matrix", "lumped"}},
+      {{"Kind", "fem"}, {"Mass matrix", "spectral-element"}}};
+  for (auto entries : configurations)
+  {
+    const std::string kind = entries.at("Kind");
+    entries.erase("Kind");
+    entries[kind == "fem" ? "Number of elements" : "Number of particles"] =
+        std::to_string(kind == "fem" ? n - 1 : n);
+    const auto method = create_method<2>(kind, entries);
+    const auto [computed, sampled] = spectrum_and_sampled_symbol(*method, n);
+    ASSERT_EQ(computed.size(), sampled.size()) << kind;
+    const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
+    for (std::size_t i = 0; i < sampled.size(); ++i)
+      ASSERT_NEAR(computed[i], sampled[i], 1e-10 * scale) << method->description(Domain<2>());
+  }
+}
+
+// Long waves are exact: omega_h / omega -> 1 as k dx -> 0 along the axis and the diagonal, at
+// second order, for every kind that differentiates quadratics exactly in the interior;
+// Brookshaw's lattice sum of r r^T W' / |r| is not the identity its integral is, so its long
+// waves keep a relative error in lambda of about 9e-4 (cubic spline, h = 2 dx). FE_Q(2) has no
+// single symbol.
+TEST(InteriorSymbol, LongWavesAreExactAtSecondOrder)
+{
+  const auto brookshaw = create_method<2>("sph-brookshaw");
+  const double limit = dynamic_cast<const InteriorSymbol<2>&>(*brookshaw)
+                           .interior_symbol({dealii::Tensor<1, 2>({1e-3, 0.0})})[0] /
+                       1e-6;
+  EXPECT_GT(std::abs(limit - 1.0), 5e-4);
+  EXPECT_LT(std::abs(limit - 1.0), 2e-3);
+  for (const std::string kind : {"cspm", "mfpm", "mfpm-corrected", "projection"})
+  {
+    const auto method = create_method<2>(kind);
+    const auto& symbol = dynamic_cast<const InteriorSymbol<2>&>(*method);
+    for (const auto& unit :
+         {dealii::Tensor<1, 2>({1.0, 0.0}), dealii::Tensor<1, 2>({std::sqrt(0.5), std::sqrt(0.5)})})
+    {
+      const std::vector<double> lambda = symbol.interior_symbol({0.1 * unit, 0.05 * unit});
+      const double e1 = std::abs(lambda[0] / 0.01 - 1.0), e2 = std::abs(lambda[1] / 0.0025 - 1.0);
+      EXPECT_LT(e1, 0.02) << kind;
+      EXPECT_NEAR(std::log(e1 / e2) / std::log(2.0), 2.0, 0.05) << kind;
+    }
+  }
+  const auto quadratic = create_method<2>("fem", {{"Degree", "2"}});
+  EXPECT_THROW(dynamic_cast<const InteriorSymbol<2>&>(*quadratic).interior_symbol({}), InputError);
+}
+
 } // namespace
 } // namespace sphfem

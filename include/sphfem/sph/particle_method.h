@@ -1,5 +1,6 @@
 #pragma once
 
+#include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/particles/mirror_particles.h>
 #include <sphfem/sph/particle_operators.h>
@@ -71,7 +72,7 @@ struct ParticleSettings
 /// operators in assemble(). On the L-shape and the ball the particles are a clipped lattice
 /// or mesh nodes.
 template <int dim>
-class ParticleMethod : public Method<dim>
+class ParticleMethod : public Method<dim>, public InteriorSymbol<dim>
 {
 public:
   static void declare_particle_parameters(dealii::ParameterHandler& prm);
@@ -97,6 +98,11 @@ public:
   DerivativeSample<dim> derivatives(const Domain<dim>& domain,
                                     const dealii::Function<dim, double>& f,
                                     unsigned int intervals) const override;
+
+  /// The Laplacian row of the centre particle of a lattice of spacing 1 wide enough for its
+  /// whole neighbourhood, applied to cos(k . r): sum_j L_ij cos(k . (x_j - x_i)), negated.
+  std::vector<double>
+  interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const override;
 
   /// The particles of `intervals` + 1 per first edge of the domain's box, or the nodes of the
   /// mesh of resolution `intervals`.
