@@ -591,24 +591,33 @@ TEST(ParticleSpectrumOnTheSquare, ReproducesTheIndependentImplementation)
   EXPECT_EQ(projection_2.negative_real, 111u);
   EXPECT_NEAR(projection_2.lowest_real, -1317, 1.0);
 }
-/// The sorted eigenvalues of `method` on the fixed unit square at n - 1 intervals, and its
-/// interior symbol sampled at k dx = pi (m, l) / (n - 1), m, l = 1 .. n - 2, divided by dx^2.
+/// The sorted eigenvalues of `method` on the fixed unit box at n - 1 intervals per edge, and its
+/// interior symbol sampled at k dx = pi (m_1, ..., m_d) / (n - 1), m_k = 1 .. n - 2, divided by
+/// dx^2.
+template <int dim>
 std::pair<std::vector<double>, std::vector<double>>
-spectrum_and_sampled_symbol(const Method<2>& method, const unsigned int n)
+spectrum_and_sampled_symbol(const Method<dim>& method, const unsigned int n)
 {
   const double dx = 1.0 / (n - 1);
   std::vector<double> computed;
-  for (const auto& lambda : compute_all_eigenvalues(method.eigenproblem(Domain<2>(), n - 1)))
+  for (const auto& lambda : compute_all_eigenvalues(method.eigenproblem(Domain<dim>(), n - 1)))
   {
     EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda));
     computed.push_back(lambda.real());
   }
-  std::vector<dealii::Tensor<1, 2>> k_dx;
-  for (unsigned int m = 1; m + 1 < n; ++m)
-    for (unsigned int l = 1; l + 1 < n; ++l)
-      k_dx.push_back(dealii::Tensor<1, 2>({pi * m * dx, pi * l * dx}));
+  std::vector<dealii::Tensor<1, dim>> k_dx;
+  unsigned int total = 1;
+  for (unsigned int d = 0; d < dim; ++d)
+    total *= n - 2;
+  for (unsigned int index = 0; index < total; ++index)
+  {
+    dealii::Tensor<1, dim> k;
+    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= n - 2)
+      k[d] = pi * (rest % (n - 2) + 1) * dx;
+    k_dx.push_back(k);
+  }
   std::vector<double> sampled =
-      dynamic_cast<const InteriorSymbol<2>&>(method).interior_symbol(k_dx);
+      dynamic_cast<const InteriorSymbol<dim>&>(method).interior_symbol(k_dx);
   for (double& lambda : sampled)
     lambda /= dx * dx;
   std::sort(computed.begin(), computed.end());
@@ -616,14 +625,9 @@ spectrum_and_sampled_symbol(const Method<2>& method, const unsigned int n)
   return {computed, sampled};
 }
 
-// What the dispersion study draws is each method's spectrum on the fixed square: the sines
-// diagonalise translation-invariant interior equations, so with mirror particles (every row
-// an interior row) and for FE_Q(1) on the uniform mesh the eigenvalues are the symbol sampled
-// at k dx = pi (m, l) / (n - 1); for the elements the closed form of the tensor sum, for the
-// particles the centre row of a lattice of their own.
-TEST(InteriorSymbol, IsTheSpectrumOnTheSquareWithMirrorParticlesAndForLinearElements)
+template <int dim>
+void expect_spectrum_is_the_sampled_symbol(const unsigned int n)
 {
-  const unsigned int n = 11;
   const std::vector<std::map<std::string, std::string>> configurations = {
       {{"Kind", "sph-brookshaw"}, {"Boundary treatment", "mirror"}},
       {{"Kind", "sph-classical"},
@@ -643,13 +647,26 @@ TEST(InteriorSymbol, IsTheSpectrumOnTheSquareWithMirrorParticlesAndForLinearElem
     entries.erase("Kind");
     entries[kind == "fem" ? "Number of elements" : "Number of particles"] =
         std::to_string(kind == "fem" ? n - 1 : n);
-    const auto method = create_method<2>(kind, entries);
+    const auto method = create_method<dim>(kind, entries);
     const auto [computed, sampled] = spectrum_and_sampled_symbol(*method, n);
     ASSERT_EQ(computed.size(), sampled.size()) << kind;
     const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
     for (std::size_t i = 0; i < sampled.size(); ++i)
-      ASSERT_NEAR(computed[i], sampled[i], 1e-10 * scale) << method->description(Domain<2>());
+      ASSERT_NEAR(computed[i], sampled[i], 1e-10 * scale) << method->description(Domain<dim>());
   }
+}
+
+// What the dispersion study draws is each method's spectrum on the fixed box: the sines
+// diagonalise translation-invariant interior equations, so with mirror particles (every row
+// an interior row) and for FE_Q(1) on the uniform mesh the eigenvalues are the symbol sampled
+// at k dx = pi (m_1, ..., m_d) / (n - 1); for the elements the closed form of the tensor sum,
+// for the particles the centre row of a lattice of their own. On the bar, the square and the
+// cube.
+TEST(InteriorSymbol, IsTheSpectrumOnTheBoxWithMirrorParticlesAndForLinearElements)
+{
+  expect_spectrum_is_the_sampled_symbol<1>(21);
+  expect_spectrum_is_the_sampled_symbol<2>(11);
+  expect_spectrum_is_the_sampled_symbol<3>(6);
 }
 
 // Long waves are exact: omega_h / omega -> 1 as k dx -> 0 along the axis and the diagonal, at
