@@ -275,6 +275,50 @@ TEST_F(ParticlesRun, DispersionIsTheOneInTheReadme)
   EXPECT_EQ(n_rows, 2u + 20u);
 }
 
+// The ball in 3D, two refinements: the lattice clipped to it (its surface particles on a
+// Fibonacci spiral) and the mesh nodes. Brookshaw stays real there; the third-order MFPM's
+// asymmetric surface neighbourhoods on the lattice give it complex pairs, on the mesh nodes
+// (h = 3 dx) none.
+TEST_F(ParticlesRun, BallInThreeDimensionsOnTheClippedLatticeAndTheMeshNodes)
+{
+  write_text(work / "ball.prm", R"(set Dimension        = 3
+set Output directory = ball
+set Study            = spectrum
+set Methods          = brookshaw, corrected, corrected-nodes
+subsection Domain
+  set Shape    = ball
+  set Boundary = fixed
+end
+subsection Study spectrum
+  set Eigen solver = dense
+end
+subsection Method brookshaw
+  set Kind            = sph-brookshaw
+  set Mesh resolution = 2
+end
+subsection Method corrected
+  set Kind            = mfpm-corrected
+  set Mesh resolution = 2
+end
+subsection Method corrected-nodes
+  set Kind                   = mfpm-corrected
+  set Particle distribution  = mesh-nodes
+  set Mesh resolution        = 2
+  set Smoothing length ratio = 3
+end
+)");
+  const RunResult run = sphfem("-q ball.prm");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Csv summary = read_csv(work / "ball" / "spectrum-summary.csv");
+  EXPECT_EQ(summary.number(last_row_of(summary, "brookshaw"), "N"), 739);
+  EXPECT_EQ(summary.number(last_row_of(summary, "corrected-nodes"), "N"), 419);
+  for (const std::string method : {"brookshaw", "corrected-nodes"})
+    for (const std::string count : {"complex", "negative_real", "near_zero"})
+      EXPECT_EQ(summary.number(last_row_of(summary, method), count), 0) << method << count;
+  EXPECT_GT(summary.number(last_row_of(summary, "corrected"), "complex"), 0);
+  EXPECT_EQ(summary.number(last_row_of(summary, "corrected"), "negative_real"), 0);
+}
+
 TEST_F(ParticlesRun, FrequencyConvergenceSaysNotFoundForAModeThatIsNotAmongTheComputedOnes)
 {
   // At 29 x 29 unknowns ARPACK computes the 42 eigenvalues nearest -pi^2; the projection's
