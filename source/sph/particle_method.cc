@@ -269,6 +269,15 @@ template <int dim>
 std::vector<double>
 ParticleMethod<dim>::interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const
 {
+  const bool on_a_lattice =
+      settings.distribution == ParticleDistribution::uniform ||
+      (settings.distribution == ParticleDistribution::mesh_nodes && settings.mesh_degree == 1);
+  if (!on_a_lattice)
+    throw InputError("its particles are " + distribution_names().name(settings.distribution) +
+                     (settings.distribution == ParticleDistribution::mesh_nodes
+                          ? " of degree " + std::to_string(settings.mesh_degree)
+                          : std::string()) +
+                     ", and a symbol exists on a uniform lattice only");
   // m spacings on each side of the centre reach beyond every kernel's support (3 h at most),
   // and a mirror boundary's ghosts stay out of the centre's neighbourhood.
   const unsigned int m = std::ceil(3.0 * settings.smoothing_length_ratio) + 1;

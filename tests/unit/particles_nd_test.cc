@@ -672,8 +672,8 @@ TEST(InteriorSymbol, IsTheSpectrumOnTheBoxWithMirrorParticlesAndForLinearElement
 // Long waves are exact: omega_h / omega -> 1 as k dx -> 0 along the axis and the diagonal, at
 // second order, for every kind that differentiates quadratics exactly in the interior;
 // Brookshaw's lattice sum of r r^T W' / |r| is not the identity its integral is, so its long
-// waves keep a relative error in lambda of about 9e-4 (cubic spline, h = 2 dx). FE_Q(2) has no
-// single symbol.
+// waves keep a relative error in lambda of about 9e-4 (cubic spline, h = 2 dx). FE_Q(2) and
+// perturbed particles have no single symbol.
 TEST(InteriorSymbol, LongWavesAreExactAtSecondOrder)
 {
   const auto brookshaw = create_method<2>("sph-brookshaw");
@@ -695,6 +695,8 @@ TEST(InteriorSymbol, LongWavesAreExactAtSecondOrder)
       EXPECT_NEAR(std::log(e1 / e2) / std::log(2.0), 2.0, 0.05) << kind;
     }
   }
+  const auto perturbed = create_method<2>("cspm", {{"Particle distribution", "perturbed"}});
+  EXPECT_THROW(dynamic_cast<const InteriorSymbol<2>&>(*perturbed).interior_symbol({}), InputError);
   const auto quadratic = create_method<2>("fem", {{"Degree", "2"}});
   EXPECT_THROW(dynamic_cast<const InteriorSymbol<2>&>(*quadratic).interior_symbol({}), InputError);
 }
