@@ -10,7 +10,8 @@ namespace sphfem
 {
 namespace
 {
-/// Every point of the lattice x = -c + i dx (i = 0 .. n - 1 per direction), c the half side.
+/// Every point of the lattice x = -c + i dx (i = 0 .. n - 1 per direction), c the half side
+/// and dx = 2 c / (n - 1).
 template <int dim>
 std::vector<dealii::Point<dim>> cube_lattice(const double half_side, const unsigned int n)
 {
@@ -86,7 +87,8 @@ clipped_lattice(const Domain<dim>& domain, const unsigned int n, const bool half
               dealii::ExcMessage("a clipped lattice is built on an L-shape or a ball"));
   ParticleSet<dim> particles;
   const double half_side = domain.shape == Shape::l_shape ? domain.size : domain.radius;
-  const double dx = 2.0 * half_side / (n - 1);
+  const unsigned int n_per_edge = std::lround(2.0 * half_side / domain.spacing(n)) + 1;
+  const double dx = 2.0 * half_side / (n_per_edge - 1);
   const double cell_volume = std::pow(dx, dim);
   particles.spacing.fill(dx);
   const auto add = [&](const dealii::Point<dim>& x, const double volume,
@@ -99,7 +101,7 @@ clipped_lattice(const Domain<dim>& domain, const unsigned int n, const bool half
 
   if (domain.shape == Shape::l_shape)
   {
-    for (const auto& x : cube_lattice<dim>(half_side, n))
+    for (const auto& x : cube_lattice<dim>(half_side, n_per_edge))
     {
       if (!domain.contains(x))
         continue;
@@ -122,7 +124,7 @@ clipped_lattice(const Domain<dim>& domain, const unsigned int n, const bool half
     return particles;
   }
 
-  for (const auto& x : cube_lattice<dim>(half_side, n))
+  for (const auto& x : cube_lattice<dim>(half_side, n_per_edge))
     if (x.norm() < domain.radius - 0.5 * dx)
       add(x, cell_volume, dealii::Tensor<1, dim>());
   const std::vector<dealii::Point<dim>> surface = sphere_points<dim>(domain.radius, dx);

@@ -153,9 +153,14 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
 }
 
 template <int dim>
+bool ParticleMethod<dim>::resolution_is_the_mesh_s(const Domain<dim>& domain) const
+{
+  return settings.distribution == ParticleDistribution::mesh_nodes || domain.shape == Shape::ball;
+}
+
+template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
-  const bool mesh_nodes = settings.distribution == ParticleDistribution::mesh_nodes;
   if (domain.shape != Shape::box && settings.boundary_treatment == BoundaryTreatment::mirror)
     throw InputError("entry 'Boundary treatment' = mirror: ghost particles are reflected "
                      "across the flat faces of a box, and this domain is the " +
@@ -165,15 +170,15 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
   if (settings.mesh_resolution == 0 && domain.shape == Shape::ball)
     throw InputError("entry 'Mesh resolution' = 0: the refinements of a ball must be given");
   check_resolution(domain, resolution(domain),
-                   mesh_nodes && settings.mesh_resolution > 0 ? "Mesh resolution"
-                                                              : "Number of particles");
+                   resolution_is_the_mesh_s(domain) && settings.mesh_resolution > 0
+                       ? "Mesh resolution"
+                       : "Number of particles");
 }
 
 template <int dim>
 unsigned int ParticleMethod<dim>::resolution(const Domain<dim>& domain) const
 {
-  if ((settings.distribution == ParticleDistribution::mesh_nodes || domain.shape == Shape::ball) &&
-      settings.mesh_resolution > 0)
+  if (resolution_is_the_mesh_s(domain) && settings.mesh_resolution > 0)
     return settings.mesh_resolution;
   return settings.n_particles - 1;
 }
@@ -183,7 +188,7 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
                                            const unsigned int n,
                                            const std::string& entry) const
 {
-  if (settings.distribution == ParticleDistribution::mesh_nodes || domain.shape == Shape::ball)
+  if (resolution_is_the_mesh_s(domain))
   {
     domain.check_resolution(n, entry);
     return;
@@ -204,8 +209,7 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
       const unsigned int needed =
           std::ceil(1.5 * domain.edge_lengths[0] / domain.edge_lengths[k] - 1e-12);
       std::ostringstream message;
-      message << "entry '" << entry << "' = " << (entry == "Number of particles" ? n + 1 : n)
-              << ": the particle spacing " << domain.edge_lengths[0] / n
+      message << given << ": the particle spacing " << domain.edge_lengths[0] / n
               << " is more than half of edge " << k + 1 << " of the box (" << domain.edge_lengths[k]
               << "), which would get no interior particle; at least " << needed + 1
               << " particles along the first edge are needed";
@@ -250,11 +254,7 @@ ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
   if constexpr (dim > 1)
     if (settings.distribution != ParticleDistribution::mesh_nodes)
     {
-      // On a ball, as for its mesh, the resolution is a refinement level: the spacing of the
-      // mesh, 2R / (3 2^n).
-      const unsigned int n_across =
-          domain.shape == Shape::ball ? 3 * (1u << intervals) + 1 : intervals + 1;
-      ParticleSet<dim> lattice = clipped_lattice(domain, n_across, settings.half_end_volumes);
+      ParticleSet<dim> lattice = clipped_lattice(domain, intervals, settings.half_end_volumes);
       if (settings.distribution == ParticleDistribution::perturbed)
         lattice.perturb_interior(settings.perturbation, settings.random_seed);
       lattice.set_smoothing_lengths(settings.smoothing_length_ratio);

@@ -20,13 +20,6 @@ namespace sphfem
 {
 namespace
 {
-/// A direction of the plane waves: along the first lattice axis, or the diagonal of every axis.
-struct Direction
-{
-  std::string name;
-  dealii::Tensor<1, 3> unit; // the first dim components are used
-};
-
 /// The `dispersion` study: the interior symbol lambda_h(k) of every configuration (formulas
 /// section 9), omega_h / omega = sqrt(lambda_h) / |k| against |k| dx in (0, pi], along the
 /// lattice axis and the diagonal: the dispersion and the anisotropy of the interior equations,
@@ -49,12 +42,14 @@ public:
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
     const double pi = dealii::numbers::PI;
-    std::vector<Direction> directions{{"axis", dealii::Tensor<1, 3>({1.0, 0.0, 0.0})}};
+    // The plane waves' directions: the first lattice axis, and the diagonal of every axis.
+    dealii::Tensor<1, dim> axis, diagonal;
+    axis[0] = 1.0;
+    for (unsigned int c = 0; c < dim; ++c)
+      diagonal[c] = 1.0 / std::sqrt(static_cast<double>(dim));
+    std::vector<std::pair<std::string, dealii::Tensor<1, dim>>> directions{{"axis", axis}};
     if (dim > 1)
-    {
-      const double c = 1.0 / std::sqrt(static_cast<double>(dim));
-      directions.push_back({"diagonal", dealii::Tensor<1, 3>({c, c, dim > 2 ? c : 0.0})});
-    }
+      directions.emplace_back("diagonal", diagonal);
 
     CsvTable table({"method", "direction", "k_dx", "lambda_ratio", "omega_ratio"});
     std::ostringstream summary, refusals;
@@ -68,11 +63,10 @@ public:
            "[dispersion.csv](dispersion.csv).\n\n"
         << "| method | direction | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n|---|---|---|---|---|---|\n";
     std::vector<GnuplotScript> plots;
-    for (const auto& direction : directions)
+    for (const auto& [name, unit] : directions)
     {
-      plots.emplace_back("dispersion-" + direction.name,
-                         "Interior dispersion along the " + direction.name +
-                             ": omega_h / omega against |k| dx / pi");
+      plots.emplace_back("dispersion-" + name, "Interior dispersion along the " + name +
+                                                   ": omega_h / omega against |k| dx / pi");
       plots.back()
           .set("set xlabel \"|k| dx / pi\"")
           .set("set ylabel \"omega_h / omega\"")
@@ -95,10 +89,10 @@ public:
       }
       for (std::size_t d = 0; d < directions.size(); ++d)
       {
-        std::vector<dealii::Tensor<1, dim>> k_dx(n_wave_numbers);
+        const auto& [name, unit] = directions[d];
+        std::vector<dealii::Tensor<1, dim>> k_dx;
         for (unsigned int j = 0; j < n_wave_numbers; ++j)
-          for (unsigned int c = 0; c < dim; ++c)
-            k_dx[j][c] = pi * (j + 1) / n_wave_numbers * directions[d].unit[c];
+          k_dx.push_back(pi * (j + 1) / n_wave_numbers * unit);
         std::vector<double> lambda;
         try
         {
@@ -109,7 +103,7 @@ public:
           refusals << "- " << configuration.label << ": " << no_symbol.what() << ".\n";
           break;
         }
-        summary << "| " << configuration.label << " | " << directions[d].name << " |";
+        summary << "| " << configuration.label << " | " << name << " |";
         for (unsigned int j = 0; j < n_wave_numbers; ++j)
         {
           const double k = k_dx[j].norm();
@@ -120,7 +114,7 @@ public:
                                               : std::sqrt(std::max(lambda[j], 0.0)) / k;
           table.new_row()
               .add(configuration.label)
-              .add(directions[d].name)
+              .add(name)
               .add(k)
               .add(lambda[j] / (k * k))
               .add(omega_ratio);
@@ -137,7 +131,7 @@ public:
         summary << "\n";
         plots[d].curve("dispersion.csv",
                        "(strcol(\"method\") eq \"" + configuration.label +
-                           "\" && strcol(\"direction\") eq \"" + directions[d].name +
+                           "\" && strcol(\"direction\") eq \"" + name +
                            "\" ? column(\"k_dx\") / pi : 1/0):(column(\"omega_ratio\"))",
                        "with lines linewidth 2", configuration.label);
       }

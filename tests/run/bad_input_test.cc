@@ -260,6 +260,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "Shape = ball\nend\n",
                  {"subsection 'Method cspm'", "'Mesh resolution' = 0",
                   "the refinements of a ball must be given"}},
+        BadInput{"LatticeOnTheDiscRefinedTooOften",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "subsection Method cspm\n  set Kind = cspm\n  set Mesh resolution = 11\nend\n"
+                 "subsection Domain\n  set Shape = ball\nend\n",
+                 {"subsection 'Method cspm'", "'Mesh resolution' = 11",
+                  "a ball is refined at most 10 times"}},
         BadInput{"MirrorParticlesOnTheDisc",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"

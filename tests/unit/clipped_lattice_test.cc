@@ -42,7 +42,7 @@ void expect_clipped_l_shape_is_the_mesh_nodes(const unsigned int n)
 {
   Domain<dim> l_shape;
   l_shape.shape = Shape::l_shape;
-  const ParticleSet<dim> lattice = clipped_lattice(l_shape, n + 1, true);
+  const ParticleSet<dim> lattice = clipped_lattice(l_shape, n, true);
   const ParticleSet<dim> nodes = mesh_node_particles(l_shape, n, 1);
   ASSERT_EQ(lattice.size(), nodes.size());
   for (unsigned int i = 0; i < lattice.size(); ++i)
@@ -73,7 +73,7 @@ TEST(ClippedLattice, OnTheLShapeItIsTheMeshNodesWithTheLumpedMass)
   expect_clipped_l_shape_is_the_mesh_nodes<3>(4);
   Domain<2> l_shape;
   l_shape.shape = Shape::l_shape;
-  const ParticleSet<2> lattice = clipped_lattice(l_shape, 9, true);
+  const ParticleSet<2> lattice = clipped_lattice(l_shape, 8, true);
   const unsigned int corner = particle_at(lattice, dealii::Point<2>(0.0, 0.0));
   EXPECT_DOUBLE_EQ(lattice.volume[corner], 0.75 * 0.25 * 0.25);
   EXPECT_LT(
@@ -81,14 +81,14 @@ TEST(ClippedLattice, OnTheLShapeItIsTheMeshNodesWithTheLumpedMass)
       1e-15);
   Domain<3> l_shape_3d;
   l_shape_3d.shape = Shape::l_shape;
-  const ParticleSet<3> lattice_3d = clipped_lattice(l_shape_3d, 5, true);
+  const ParticleSet<3> lattice_3d = clipped_lattice(l_shape_3d, 4, true);
   const unsigned int edge = particle_at(lattice_3d, dealii::Point<3>(0.0, -1.0, 0.0));
   EXPECT_LT(
       (lattice_3d.outward_normal(edge) - dealii::Tensor<1, 3>({1.0, -1.0, 1.0}) / std::sqrt(3.0))
           .norm(),
       1e-15);
   // Without 'Half end volumes' every particle has dx^2, as on the box.
-  const ParticleSet<2> plain = clipped_lattice(l_shape, 9, false);
+  const ParticleSet<2> plain = clipped_lattice(l_shape, 8, false);
   for (const double volume : plain.volume)
     EXPECT_DOUBLE_EQ(volume, 0.0625);
 }
@@ -97,13 +97,14 @@ TEST(ClippedLattice, OnTheLShapeItIsTheMeshNodesWithTheLumpedMass)
 // particles on it with the radial normal, about dx apart, and the volumes adding up to the
 // measure pi R^2 or 4/3 pi R^3.
 template <int dim>
-void expect_clipped_ball(const unsigned int n, const double radius)
+void expect_clipped_ball(const unsigned int refinements, const double radius)
 {
   Domain<dim> ball;
   ball.shape = Shape::ball;
   ball.radius = radius;
-  const ParticleSet<dim> particles = clipped_lattice(ball, n, false);
-  const double dx = 2.0 * radius / (n - 1);
+  const ParticleSet<dim> particles = clipped_lattice(ball, refinements, false);
+  // The spacing of the mesh, 3 2^refinements cells across.
+  const double dx = 2.0 * radius / (3 << refinements);
   unsigned int on_sphere = 0;
   for (unsigned int i = 0; i < particles.size(); ++i)
   {
@@ -128,9 +129,9 @@ void expect_clipped_ball(const unsigned int n, const double radius)
 
 TEST(ClippedLattice, OnTheBallTheVolumesAddUpToItsMeasure)
 {
-  expect_clipped_ball<2>(49, 1.0);
-  expect_clipped_ball<2>(21, 2.5);
-  expect_clipped_ball<3>(17, 1.0);
+  expect_clipped_ball<2>(4, 1.0);
+  expect_clipped_ball<2>(3, 2.5);
+  expect_clipped_ball<3>(2, 1.0);
 }
 } // namespace
 } // namespace sphfem

@@ -57,6 +57,19 @@ std::vector<double> apply(const dealii::SparseMatrix<double>& matrix,
   return {result.begin(), result.end()};
 }
 
+/// The d gradient matrices of `ops` applied to f at the particles.
+template <int dim>
+std::array<std::vector<double>, dim>
+apply_gradient(const ParticleOperators<dim>& ops,
+               const ParticleSet<dim>& particles,
+               const std::function<double(const dealii::Point<dim>&)>& f)
+{
+  std::array<std::vector<double>, dim> gradient;
+  for (unsigned int k = 0; k < dim; ++k)
+    gradient[k] = apply<dim>(ops.gradient[k], particles, f);
+  return gradient;
+}
+
 TEST(ParticleSetInTwoAndThreeDimensions, LatticeHasItsCountsVolumesFacesAndNormals)
 {
   const ParticleSet<2> square = ParticleSet<2>::lattice({{1.0, 0.5}}, 11, true);
@@ -220,9 +233,7 @@ void expect_quadratics_reproduced(const ParticleSet<dim>& particles, const std::
   {
     const ParticleOperators<dim> ops = build(particles, *kernel);
     const auto lap = apply<dim>(ops.laplacian, particles, u);
-    std::array<std::vector<double>, dim> gradient;
-    for (unsigned int k = 0; k < dim; ++k)
-      gradient[k] = apply<dim>(ops.gradient[k], particles, u);
+    const auto gradient = apply_gradient<dim>(ops, particles, u);
     for (unsigned int i = 0; i < particles.size(); ++i)
     {
       const auto& x = particles.position[i];
@@ -275,9 +286,7 @@ void expect_cubics_reproduced(const ParticleSet<dim>& particles, const std::stri
   };
   const ParticleOperators<dim> ops = third_order_mfpm_operators<dim>(particles, *kernel);
   const auto lap = apply<dim>(ops.laplacian, particles, u);
-  std::array<std::vector<double>, dim> gradient;
-  for (unsigned int k = 0; k < dim; ++k)
-    gradient[k] = apply<dim>(ops.gradient[k], particles, u);
+  const auto gradient = apply_gradient<dim>(ops, particles, u);
   for (unsigned int i = 0; i < particles.size(); ++i)
   {
     const auto& p = particles.position[i];

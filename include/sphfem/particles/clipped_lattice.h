@@ -7,11 +7,11 @@ namespace sphfem
 template <int dim>
 class Domain;
 
-/// The lattice of n particles along each edge of the domain's bounding cube, clipped to an
-/// L-shape or a ball (formulas section 9), boundary particles on boundary part 0 with their
-/// outward normals.
+/// The lattice of the domain's nominal spacing at resolution n (Domain::spacing: 2a / n on an
+/// L-shape, 2R / (3 2^n) on a ball) over its bounding cube, clipped to the L-shape or the ball
+/// (formulas section 9), boundary particles on boundary part 0 with their outward normals.
 ///
-/// L-shape (n odd, so that the re-entrant faces are lattice planes): the lattice points of
+/// L-shape (n even, so that the re-entrant faces are lattice planes): the lattice points of
 /// the closed domain; volumes dx^d, or with `half_boundary_volumes` the part of each
 /// particle's lattice cell that lies in the domain (1/2 on a face, 3/4 at the re-entrant
 /// corner in 2D). Ball: the lattice points at least dx/2 inside the sphere, volume dx^d, and

@@ -104,7 +104,8 @@ public:
   std::vector<double>
   interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const override;
 
-  /// The particles of `intervals` + 1 per first edge of the domain's box, or the nodes of the
+  /// The particles of `intervals` + 1 per first edge of the domain's box, the lattice of the
+  /// spacing of resolution `intervals` clipped to an L-shape or a ball, or the nodes of the
   /// mesh of resolution `intervals`.
   ParticleSet<dim> particles(const Domain<dim>& domain, unsigned int intervals) const;
 
@@ -138,6 +139,11 @@ private:
   Assembled assembled(const ParticleSet<dim>& particles,
                       const Domain<dim>& domain,
                       const std::array<double, 2 * dim>& face_sign) const;
+
+  /// Whether a resolution means what it means for the domain's mesh (cells per edge,
+  /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than
+  /// lattice intervals.
+  bool resolution_is_the_mesh_s(const Domain<dim>& domain) const;
 
   ParticleSettings settings;
 };
