@@ -8,6 +8,17 @@ target_link_libraries(sphfem-unit-tests sphfem-library GTest::gtest)
 deal_ii_setup_target(sphfem-unit-tests)
 gtest_discover_tests(sphfem-unit-tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "unit/")
 
+# The library tests that need two MPI ranks (TwoRanks.*, skipped on one), under mpirun.
+find_program(SPHFEM_MPIRUN NAMES mpirun)
+if(SPHFEM_MPIRUN)
+  add_test(NAME mpi/two-ranks
+    COMMAND ${SPHFEM_MPIRUN} -np 2 --oversubscribe $<TARGET_FILE:sphfem-unit-tests>
+            --gtest_filter=TwoRanks.*)
+  # Open MPI refuses to start as root without these two variables (containers, CI).
+  set_tests_properties(mpi/two-ranks PROPERTIES
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
+
 # Run tests: the sphfem executable on parameter files, judged by exit code, messages and
 # the files it writes. They only start the program, so they need neither deal.II nor MPI.
 file(GLOB RUN_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/run/*.cc")

@@ -63,7 +63,9 @@ MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
       sign.push_back(product);
       reflected_faces.push_back(faces);
     }
-  extended.n_ghosts = source.size();
+  // A set may have ghosts of its own (another rank's particles).
+  extended.ghost.resize(n_real_particles, false);
+  extended.ghost.resize(extended.size(), true);
 }
 
 template <int dim>

@@ -8,6 +8,14 @@
 
 namespace sphfem
 {
+std::vector<MatrixEntry> all_gathered(const std::vector<MatrixEntry>& entries)
+{
+  std::vector<MatrixEntry> all;
+  for (const auto& block : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, entries))
+    all.insert(all.end(), block.begin(), block.end());
+  return all;
+}
+
 dealii::IndexSet owned_rows(const unsigned int n)
 {
   const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
@@ -64,20 +72,6 @@ namespace sphfem
 {
 namespace
 {
-/// One entry of a matrix, as MPI sends it (deal.II packs it with boost serialization).
-struct MatrixEntry
-{
-  unsigned int row;
-  unsigned int column;
-  double value;
-
-  template <class Archive>
-  void serialize(Archive& archive, const unsigned int)
-  {
-    archive& row& column& value;
-  }
-};
-
 /// Every row of a distributed matrix, whole on every rank.
 void gather_rows(const dealii::TrilinosWrappers::SparseMatrix& distributed,
                  const dealii::IndexSet& owned,
@@ -91,9 +85,8 @@ void gather_rows(const dealii::TrilinosWrappers::SparseMatrix& distributed,
                          entry->value()});
   const unsigned int n = owned.size();
   SparseRowBuilder builder(n, n);
-  for (const auto& block : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, entries))
-    for (const auto& entry : block)
-      builder.add(entry.row, entry.column, entry.value);
+  for (const auto& entry : all_gathered(entries))
+    builder.add(entry.row, entry.column, entry.value);
   builder.build(pattern, whole);
 }
 } // namespace

@@ -74,6 +74,10 @@ protected:
   {
     return classical_sph_operators(particles, kernel, second_derivative);
   }
+  unsigned int laplacian_reach() const override
+  {
+    return second_derivative == ClassicalSecondDerivative::iterated ? 2 : 1;
+  }
 
 private:
   ClassicalSecondDerivative second_derivative = ClassicalSecondDerivative::iterated;

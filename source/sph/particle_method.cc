@@ -1,6 +1,8 @@
+#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
+#include <sphfem/core/parallel.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/selection_table.h>
 #include <sphfem/core/sparse_row_builder.h>
@@ -9,9 +11,11 @@
 #include <sphfem/particles/mesh_node_particles.h>
 #include <sphfem/particles/particle_field_output.h>
 #include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 #include <deal.II/lac/full_matrix.h>
@@ -20,6 +24,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace sphfem
@@ -46,15 +52,38 @@ const SelectionTable<BoundaryTreatment>& boundary_treatment_names()
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
 
-/// The ghosts' signs per face: -1 (odd) where `is_held` (u given: fixed or Dirichlet), +1
-/// (even) elsewhere.
+/// The ghosts' signs per face of a box: -1 (odd) where `is_held` (u given: fixed or
+/// Dirichlet), +1 (even) elsewhere. Other domains have one boundary part and no mirror.
 template <int dim, typename Predicate>
-std::array<double, 2 * dim> mirror_signs(Predicate is_held)
+std::array<double, 2 * dim> mirror_signs(const Domain<dim>& domain, Predicate is_held)
 {
   std::array<double, 2 * dim> sign;
-  for (unsigned int face = 0; face < 2 * dim; ++face)
-    sign[face] = is_held(face) ? -1.0 : 1.0;
+  sign.fill(1.0);
+  if (domain.shape == Shape::box)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      sign[face] = is_held(face) ? -1.0 : 1.0;
   return sign;
+}
+
+/// The ghosts' signs for the spectrum: odd across the fixed faces.
+template <int dim>
+std::array<double, 2 * dim> fixed_face_signs(const Domain<dim>& domain)
+{
+  return mirror_signs<dim>(domain, [&](const unsigned int face) {
+    return domain.condition(face) == BoundaryCondition::fixed;
+  });
+}
+
+/// The rows `owned` of `matrix`, which has no others, as the distributed matrices of a
+/// collocation problem (B the identity).
+std::shared_ptr<const DistributedMatrixPair>
+distributed_rows(const dealii::SparseMatrix<double>& matrix, const dealii::IndexSet& owned)
+{
+  auto distributed = std::make_shared<DistributedMatrixPair>();
+  distributed->owned = owned;
+  distribute(matrix, owned, distributed->A);
+  distributed->identity_mass = true;
+  return distributed;
 }
 } // namespace
 
@@ -305,10 +334,113 @@ template <int dim>
 ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
                                                       const Domain<dim>& domain) const
 {
-  return assembled(particles, domain, mirror_signs<dim>([&](const unsigned int face) {
-                     return domain.condition(face) == BoundaryCondition::fixed;
-                   }))
-      .operators;
+  return assembled(particles, domain, fixed_face_signs(domain)).operators;
+}
+
+template <int dim>
+ParticleOperators<dim> ParticleMethod<dim>::operators(const ParticleSet<dim>& particles,
+                                                      const Domain<dim>& domain,
+                                                      const ParticlePartition<dim>& partition) const
+{
+  return owned_rows(particles, domain, fixed_face_signs(domain), partition).operators;
+}
+
+template <int dim>
+ParticlePartition<dim> ParticleMethod<dim>::partition(const ParticleSet<dim>& particles) const
+{
+  if constexpr (dim > 1)
+    if (parallel::n_ranks() > 1)
+    {
+      const double largest_h =
+          *std::max_element(particles.smoothing_length.begin(), particles.smoothing_length.end());
+      return distribute_particles(
+          particles,
+          laplacian_reach() * create_kernel(settings.kernel, dim)->support_factor() * largest_h);
+    }
+  return ParticlePartition<dim>::whole(particles);
+}
+
+template <int dim>
+typename ParticleMethod<dim>::OwnedRows
+ParticleMethod<dim>::owned_rows(const ParticleSet<dim>& particles,
+                                const Domain<dim>& domain,
+                                const std::array<double, 2 * dim>& face_sign,
+                                const ParticlePartition<dim>& partition,
+                                const GhostOffset& ghost_offset) const
+{
+  // L applied to the ghosts' offsets, at the first n particles of the assembly.
+  const auto laplacian_of_offsets = [&](const Assembled& assembly, const unsigned int n) {
+    dealii::Vector<double> result(n);
+    if (assembly.extension && ghost_offset)
+    {
+      const dealii::Vector<double> offsets = assembly.extension->ghost_offsets(ghost_offset);
+      dealii::Vector<double> product(offsets.size());
+      assembly.on_extension.laplacian.vmult(product, offsets);
+      for (unsigned int i = 0; i < n; ++i)
+        result[i] = product[i];
+    }
+    return result;
+  };
+  OwnedRows rows;
+  if (partition.is_whole())
+  {
+    Assembled assembly = assembled(particles, domain, face_sign);
+    rows.laplacian_of_offsets = laplacian_of_offsets(assembly, particles.size());
+    rows.operators = std::move(assembly.operators);
+    return rows;
+  }
+
+  // Every rank fails together, with the message of the whole set. A rank may own nothing.
+  const ParticleSet<dim> local = partition.local_particles(particles);
+  std::optional<Assembled> assembly;
+  bool failed = false;
+  if (!partition.owned.empty())
+    try
+    {
+      assembly.emplace(assembled(local, domain, face_sign));
+    }
+    catch (const InputError&)
+    {
+      failed = true;
+    }
+  if (dealii::Utilities::MPI::max(failed ? 1u : 0u, MPI_COMM_WORLD) > 0)
+  {
+    assembled(particles, domain, face_sign);
+    AssertThrow(false, dealii::ExcMessage("a moment matrix singular on a rank's particles and "
+                                          "regular on the whole set"));
+  }
+
+  // The owned rows, renumbered to the whole set.
+  const unsigned int n = particles.size();
+  const std::vector<unsigned int> whole_index = partition.local();
+  const auto renumbered = [&](const dealii::SparseMatrix<double>& on_local,
+                              dealii::SparsityPattern& pattern,
+                              dealii::SparseMatrix<double>& whole) {
+    SparseRowBuilder builder(n, n);
+    for (unsigned int l = 0; l < local.size(); ++l)
+      if (!local.is_ghost(l))
+      {
+        builder.reserve(whole_index[l], on_local.get_row_length(l));
+        for (auto entry = on_local.begin(l); entry != on_local.end(l); ++entry)
+          builder.add(whole_index[l], whole_index[entry->column()], entry->value());
+      }
+    builder.build(pattern, whole);
+  };
+  if (!assembly)
+    assembly.emplace();
+  for (unsigned int k = 0; k <= dim; ++k)
+    rows.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+  for (unsigned int k = 0; k < dim; ++k)
+    renumbered(assembly->operators.gradient[k], *rows.operators.patterns[k],
+               rows.operators.gradient[k]);
+  renumbered(assembly->operators.laplacian, *rows.operators.patterns[dim],
+             rows.operators.laplacian);
+  const dealii::Vector<double> local_offsets = laplacian_of_offsets(*assembly, local.size());
+  rows.laplacian_of_offsets.reinit(n);
+  for (unsigned int l = 0; l < local.size(); ++l)
+    if (!local.is_ghost(l))
+      rows.laplacian_of_offsets[whole_index[l]] = local_offsets[l];
+  return rows;
 }
 
 template <int dim>
@@ -411,7 +543,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
                                                        const unsigned int intervals) const
 {
   const ParticleSet<dim> set = particles(domain, intervals);
-  const ParticleOperators<dim> ops = operators(set, domain);
+  const ParticlePartition<dim> share = partition(set);
+  const ParticleOperators<dim> ops = operators(set, domain, share);
 
   // Interior particles stay; a particle on a fixed face drops out; one on free faces only is
   // eliminated through its row n . G u = 0, or with mirror boundaries stays with its
@@ -425,6 +558,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
                return domain.condition(face) == BoundaryCondition::fixed;
              }))
       (mirror ? kept : eliminated).push_back(i);
+  share.sort_by_rank(kept);
   const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
 
   std::vector<int> kept_index(set.size(), -1), eliminated_index(set.size(), -1);
@@ -433,16 +567,27 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   for (unsigned int b = 0; b < n_eliminated; ++b)
     eliminated_index[eliminated[b]] = b;
 
-  // u_B = -G_BB^{-1} G_BK u_K, on the kept particles the boundary rows reach.
+  // u_B = -G_BB^{-1} G_BK u_K, on the kept particles the boundary rows reach; every rank
+  // eliminates with the rows of all the boundary particles.
   std::vector<std::vector<std::pair<unsigned int, double>>> rows(n_eliminated);
+  for (unsigned int b = 0; b < n_eliminated; ++b)
+    if (share.owns(eliminated[b]))
+      rows[b] = normal_derivative_row(ops, set, eliminated[b]);
+  if (!share.is_whole())
+  {
+    std::vector<MatrixEntry> owned_entries;
+    for (unsigned int b = 0; b < n_eliminated; ++b)
+      for (const auto& [column, value] : rows[b])
+        owned_entries.push_back({b, column, value});
+    rows.assign(n_eliminated, {});
+    for (const auto& entry : all_gathered(owned_entries))
+      rows[entry.row].emplace_back(entry.column, entry.value);
+  }
   std::vector<unsigned int> reached;
   for (unsigned int b = 0; b < n_eliminated; ++b)
-  {
-    rows[b] = normal_derivative_row(ops, set, eliminated[b]);
     for (const auto& [column, value] : rows[b])
       if (kept_index[column] >= 0)
         reached.push_back(kept_index[column]);
-  }
   std::sort(reached.begin(), reached.end());
   reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
   std::vector<int> reached_index(n_kept, -1);
@@ -473,22 +618,28 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
       if (elimination(b, t) != 0.0)
         elimination_rows[b].emplace_back(reached[t], elimination(b, t));
 
-  // A = -(L_KK + L_KB elimination).
+  // A = -(L_KK + L_KB elimination), this rank's rows.
   SparseRowBuilder a(n_kept, n_kept);
   for (unsigned int k = 0; k < n_kept; ++k)
-    for (auto entry = ops.laplacian.begin(kept[k]); entry != ops.laplacian.end(kept[k]); ++entry)
-    {
-      const unsigned int column = entry->column();
-      if (kept_index[column] >= 0)
-        a.add(k, kept_index[column], -entry->value());
-      else if (eliminated_index[column] >= 0)
-        for (const auto& [l, value] : elimination_rows[eliminated_index[column]])
-          a.add(k, l, -entry->value() * value);
-    }
+    if (share.owns(kept[k]))
+      for (auto entry = ops.laplacian.begin(kept[k]); entry != ops.laplacian.end(kept[k]); ++entry)
+      {
+        const unsigned int column = entry->column();
+        if (kept_index[column] >= 0)
+          a.add(k, kept_index[column], -entry->value());
+        else if (eliminated_index[column] >= 0)
+          for (const auto& [l, value] : elimination_rows[eliminated_index[column]])
+            a.add(k, l, -entry->value() * value);
+      }
 
   DiscreteProblem<dim> problem;
   problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
   a.build(*problem.patterns[0], problem.A);
+  if (!share.is_whole())
+  {
+    problem.distributed = distributed_rows(problem.A, share.block_of(kept));
+    problem.A.clear();
+  }
   for (const unsigned int i : kept)
     problem.coordinates.push_back(set.position[i]);
   problem.symmetric = false;
@@ -509,71 +660,81 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
   const auto is_dirichlet = [&](const unsigned int face) {
     return problem.boundary[face].kind == BoundaryKind::dirichlet;
   };
-  const Assembled assembly = assembled(set, domain, mirror_signs<dim>(is_dirichlet));
-  const ParticleOperators<dim>& ops = assembly.operators;
+  const ParticlePartition<dim> share = partition(set);
 
   // Mirror boundaries: the ghosts' offsets from the boundary data, 2 g at the foot of a
   // Dirichlet face, 2 d g_n at distance d from a Neumann one (g_n the outward normal
   // derivative; on the bar the data are u'), and what they add to L u at every particle.
-  dealii::Vector<double> laplacian_of_offsets(n);
-  if (assembly.extension)
-  {
-    const auto offset = [&](const unsigned int face, const dealii::Point<dim>& p) {
-      const unsigned int k = face / 2;
-      const double outward = face % 2 == 0 ? -1.0 : 1.0;
-      dealii::Point<dim> foot = p;
-      foot[k] = face % 2 == 0 ? 0.0 : domain.edge_lengths[k];
-      if (is_dirichlet(face))
-        return 2.0 * (dim == 1 ? problem.boundary[face].value : exact->value(foot));
-      const double normal_derivative =
-          outward * (dim == 1 ? problem.boundary[face].value : exact_gradient->value(foot, k));
-      return 2.0 * std::abs(p[k] - foot[k]) * normal_derivative;
-    };
-    const dealii::Vector<double> offsets = assembly.extension->ghost_offsets(offset);
-    dealii::Vector<double> product(offsets.size());
-    assembly.on_extension.laplacian.vmult(product, offsets);
-    for (unsigned int i = 0; i < n; ++i)
-      laplacian_of_offsets[i] = product[i];
-  }
+  const auto offset = [&](const unsigned int face, const dealii::Point<dim>& p) {
+    const unsigned int k = face / 2;
+    const double outward = face % 2 == 0 ? -1.0 : 1.0;
+    dealii::Point<dim> foot = p;
+    foot[k] = face % 2 == 0 ? 0.0 : domain.edge_lengths[k];
+    if (is_dirichlet(face))
+      return 2.0 * (dim == 1 ? problem.boundary[face].value : exact->value(foot));
+    const double normal_derivative =
+        outward * (dim == 1 ? problem.boundary[face].value : exact_gradient->value(foot, k));
+    return 2.0 * std::abs(p[k] - foot[k]) * normal_derivative;
+  };
+  const bool mirror = settings.boundary_treatment == BoundaryTreatment::mirror;
+  const OwnedRows owned =
+      owned_rows(set, domain, mirror_signs<dim>(domain, is_dirichlet), share, offset);
+  const ParticleOperators<dim>& ops = owned.operators;
+
+  // One unknown per particle, numbered rank by rank.
+  std::vector<unsigned int> order(n), unknown(n);
+  std::iota(order.begin(), order.end(), 0u);
+  share.sort_by_rank(order);
+  for (unsigned int u = 0; u < n; ++u)
+    unknown[order[u]] = u;
 
   SparseRowBuilder system(n, n);
   StaticSystem<dim> result;
   result.rhs.reinit(n);
-  for (unsigned int i = 0; i < n; ++i)
+  for (const unsigned int i : share.owned)
   {
+    const unsigned int row = unknown[i];
     const bool dirichlet = set.on_boundary(i) && on_part_where(set, i, is_dirichlet);
-    if (!set.on_boundary(i) || (assembly.extension && !dirichlet))
+    if (!set.on_boundary(i) || (mirror && !dirichlet))
     {
       for (auto entry = ops.laplacian.begin(i); entry != ops.laplacian.end(i); ++entry)
-        system.add(i, entry->column(), domain.tension * entry->value());
-      result.rhs[i] = -load->value(set.position[i]) - domain.tension * laplacian_of_offsets[i];
+        system.add(row, unknown[entry->column()], domain.tension * entry->value());
+      result.rhs[row] =
+          -load->value(set.position[i]) - domain.tension * owned.laplacian_of_offsets[i];
       continue;
     }
     if (dirichlet)
-      system.add(i, i, 1.0);
+      system.add(row, row, 1.0);
     else
       for (const auto& [column, value] : normal_derivative_row(ops, set, i))
-        system.add(i, column, value);
+        system.add(row, unknown[column], value);
     if constexpr (dim == 1)
-      result.rhs[i] = problem.boundary[set.faces[i] & 1u ? 0 : 1].value;
+      result.rhs[row] = problem.boundary[set.faces[i] & 1u ? 0 : 1].value;
     else if (dirichlet)
-      result.rhs[i] = exact->value(set.position[i]);
+      result.rhs[row] = exact->value(set.position[i]);
     else
     {
       const dealii::Tensor<1, dim> normal = set.outward_normal(i);
       for (unsigned int k = 0; k < dim; ++k)
-        result.rhs[i] += normal[k] * exact_gradient->value(set.position[i], k);
+        result.rhs[row] += normal[k] * exact_gradient->value(set.position[i], k);
     }
   }
   result.system.patterns = {std::make_shared<dealii::SparsityPattern>()};
   system.build(*result.system.patterns[0], result.system.A);
+  if (!share.is_whole())
+  {
+    dealii::Utilities::MPI::sum(result.rhs, MPI_COMM_WORLD, result.rhs);
+    result.system.distributed = distributed_rows(result.system.A, share.block_of(order));
+    result.system.A.clear();
+  }
 
   // The values at the particles against the exact solution; the L2 norm with the volumes.
-  result.evaluate = [set, problem, domain](const dealii::Vector<double>& solution) {
+  result.evaluate = [set, problem, domain, unknown](const dealii::Vector<double>& solution) {
     const auto exact = problem.make_exact_solution(domain);
     StaticSolution<dim> evaluated;
     evaluated.coordinates = set.position;
-    evaluated.values.assign(solution.begin(), solution.end());
+    for (const unsigned int u : unknown)
+      evaluated.values.push_back(solution[u]);
     evaluated.n_unknowns = set.size();
     evaluated.spacing = set.spacing[0];
     evaluated.field_output = make_particle_field_output<dim>(set.position);

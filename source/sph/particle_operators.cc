@@ -261,8 +261,10 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
   std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
   SparseRowBuilder laplacian(n, n);
   // A ghost's rows stay empty: only an iterated operator needs them (assemble_iterated).
-  for (unsigned int i = 0; i + particles.n_ghosts < n; ++i)
+  for (unsigned int i = 0; i < n; ++i)
   {
+    if (particles.is_ghost(i))
+      continue;
     const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
     const OperatorRows<dim> rows = rows_of(neighbourhood);
     for (unsigned int k = 0; k < dim; ++k)
@@ -285,9 +287,18 @@ ParticleOperators<dim> assemble_iterated(
 {
   const NeighbourList<dim> neighbours(particles, kernel.support_factor());
   const unsigned int n = particles.size();
+  // The Laplacian rows of the particles that are not ghosts take the gradient rows of their
+  // neighbours only: a ghost further out gets none (its neighbourhood may be cut short).
+  std::vector<bool> needed(n, false);
+  for (unsigned int i = 0; i < n; ++i)
+    if (!particles.is_ghost(i))
+      for (const unsigned int j : neighbours.of(i))
+        needed[j] = true;
   std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
   for (unsigned int i = 0; i < n; ++i)
   {
+    if (!needed[i])
+      continue;
     const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
     const Eigen::Matrix<double, dim, Eigen::Dynamic> rows = gradient_rows_of(neighbourhood);
     for (unsigned int k = 0; k < dim; ++k)

@@ -67,6 +67,7 @@ protected:
   {
     return rkpm_operators(particles, kernel, basis_degree);
   }
+  unsigned int laplacian_reach() const override { return basis_degree == 1 ? 2 : 1; }
 
 private:
   unsigned int basis_degree = 2;

@@ -7,15 +7,61 @@ namespace sphfem::testing
 {
 namespace
 {
-using MpiRun = RunTest;
+class MpiRun : public RunTest
+{
+protected:
+  /// sphfem `arguments` under mpirun -np 2 in the test's directory; `out` holds what every
+  /// rank and mpirun printed.
+  RunResult on_two_ranks(const std::string& arguments) const
+  {
+    // Open MPI refuses to start as root without these two variables (containers, CI).
+    const std::string command = "cd '" + work.string() +
+                                "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                                "mpirun -np 2 --oversubscribe '" SPHFEM_EXECUTABLE "' " +
+                                arguments + " > mpi.txt 2>&1";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(work / "mpi.txt"), ""};
+  }
 
-/// Every field of two CSV files equal, numbers to `relative` or, where `absolute(row)` says
+  /// Empty if `run` succeeded, otherwise what it printed.
+  static std::string failure_of(const RunResult& run)
+  {
+    return run.exit_code == 0 ? "" : "mpirun failed:\n" + run.out;
+  }
+
+  /// `file` run by one process into `serial` and on two ranks into `parallel`, both in the
+  /// test's directory: empty, or what went wrong.
+  std::string run_serial_and_on_two_ranks(const std::string& file,
+                                          const std::string& serial,
+                                          const std::string& parallel) const
+  {
+    write_text(work / "serial.prm", file + "set Output directory = " + serial + "\n");
+    write_text(work / "parallel.prm", file + "set Output directory = " + parallel + "\n");
+    if (sphfem("-q serial.prm").exit_code != 0)
+      return "the serial run failed: " + read_text(work / "stderr.txt");
+    return failure_of(on_two_ranks("-q parallel.prm"));
+  }
+
+  /// parameter-files/`name`.prm as it is, by one process into serial/ and on two ranks into
+  /// output/`name`: empty, or what went wrong.
+  std::string run_shipped_serial_and_on_two_ranks(const std::string& name) const
+  {
+    const std::string file = (source_dir / ("parameter-files/" + name + ".prm")).string();
+    if (sphfem("-q '" + file + "'").exit_code != 0)
+      return "the serial run failed: " + read_text(work / "stderr.txt");
+    fs::rename(work / "output" / name, work / "serial");
+    return failure_of(on_two_ranks("-q '" + file + "'"));
+  }
+};
+
+/// Every field of two CSV files equal, numbers to `relative` or, where `absolute(row, column)` says
 /// that the row's quantities are only determined to round-off, to that.
-void expect_same_csv(const fs::path& serial,
-                     const fs::path& parallel,
-                     const double relative,
-                     const std::function<double(const Csv&, std::size_t)>& absolute,
-                     const std::function<bool(const Csv&, std::size_t)>& compared = nullptr)
+void expect_same_csv(
+    const fs::path& serial,
+    const fs::path& parallel,
+    const double relative,
+    const std::function<double(const Csv&, std::size_t, const std::string&)>& absolute,
+    const std::function<bool(const Csv&, std::size_t)>& compared = nullptr)
 {
   const Csv a = read_csv(serial), b = read_csv(parallel);
   ASSERT_EQ(a.header, b.header);
@@ -35,9 +81,36 @@ void expect_same_csv(const fs::path& serial,
         continue;
       }
       const double v = std::stod(y);
-      EXPECT_LE(std::abs(u - v), std::max(relative * std::abs(u), absolute(a, row)))
+      EXPECT_LE(std::abs(u - v), std::max(relative * std::abs(u), absolute(a, row, column)))
           << serial.filename() << " row " << row << ", " << column << ": " << x << " against " << y;
     }
+}
+
+/// Eigenvalues to 1e-9 relative, except where any backward-stable solver fixes them only to
+/// its round-off eps ||A||: the zero-energy modes (below a tenth of their exact frequency), to
+/// 100 eps lambda_max, and a complex pair a +- i b that two nearly equal real eigenvalues
+/// form, whose b = sqrt(delta) moves by d(delta) / (2 b) when the round-off moves delta by
+/// |lambda| eps lambda_max: to 100 eps lambda_max |lambda| / (2 b).
+void expect_same_spectra(const fs::path& serial, const fs::path& parallel)
+{
+  const Csv figures = read_csv(serial / "spectrum-summary.csv");
+  std::map<std::string, double> lambda_max;
+  for (std::size_t row = 0; row < figures.rows.size(); ++row)
+    lambda_max[figures.rows[row].at("method")] = std::pow(figures.number(row, "omega_max"), 2);
+  expect_same_csv(
+      serial / "spectrum.csv", parallel / "spectrum.csv", 1e-9,
+      [&](const Csv& csv, std::size_t row, const std::string& column) {
+        const double round_off = 100 * 2.2e-16 * lambda_max.at(csv.rows[row].at("method"));
+        const double re = csv.number(row, "lambda_re"), im = csv.number(row, "lambda_im");
+        double allowed = 0.0;
+        if (csv.number(row, "omega_ratio") < 0.1)
+          allowed = round_off;
+        if (im != 0.0 && (column == "lambda_re" || column == "lambda_im"))
+          allowed = std::max(allowed, round_off * std::hypot(re, im) / (2 * std::abs(im)));
+        return allowed;
+      });
+  expect_same_csv(serial / "spectrum-summary.csv", parallel / "spectrum-summary.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 0.0; });
 }
 
 TEST_F(MpiRun, TwoRanksGiveTheSerialResults)
@@ -65,58 +138,114 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialResults)
   write_text(work / "parallel.prm", file("parallel"));
   ASSERT_EQ(sphfem("-q serial.prm").exit_code, 0);
 
-  // OpenMPI refuses to start as root without these two variables (containers, CI).
-  const std::string command = "cd '" + work.string() +
-                              "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                              "mpirun -np 2 --oversubscribe '" SPHFEM_EXECUTABLE
-                              "' parallel.prm > mpi.txt 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(work / "mpi.txt");
+  ASSERT_EQ(failure_of(on_two_ranks("parallel.prm")), "");
   const std::string printed = read_text(work / "mpi.txt");
   EXPECT_EQ(printed.find("[spectrum 1/3"), printed.rfind("[spectrum 1/3"))
       << "only rank 0 prints:\n"
       << printed;
 
-  // Eigenvalues and frequency ratios agree to 1e-9 relative. The exception is classical SPH's
-  // zero-energy modes (below a tenth of their exact frequency), whose eigenvalues are zero to
-  // the round-off eps ||A|| of any backward-stable solver: those agree to 100 eps lambda_max.
-  const Csv figures = read_csv(work / "serial/spectrum-summary.csv");
-  std::map<std::string, double> lambda_max;
-  for (std::size_t row = 0; row < figures.rows.size(); ++row)
-    lambda_max[figures.rows[row].at("method")] = std::pow(figures.number(row, "omega_max"), 2);
-  expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
-                  [&](const Csv& csv, std::size_t row) {
-                    return csv.number(row, "omega_ratio") < 0.1
-                               ? 100 * 2.2e-16 * lambda_max.at(csv.rows[row].at("method"))
-                               : 0.0;
-                  });
-  expect_same_csv(work / "serial/spectrum-summary.csv", work / "parallel/spectrum-summary.csv",
-                  1e-9, [](const Csv&, std::size_t) { return 0.0; });
+  expect_same_spectra(work / "serial", work / "parallel");
   // The static errors also carry the round-off of two direct solvers, UMFPACK and MUMPS:
   // eps cond(K) max|u|, about 2e-16 x 6e5 x 0.1 = 1e-11 for these systems (the nodal error
   // of FE_Q(2) is that small). Classical SPH's system, with its zero-energy modes, has a
   // condition number near 1e11 and a solution fixed only to about 1e-8: it is not compared.
   expect_same_csv(
       work / "serial/static.csv", work / "parallel/static.csv", 1e-9,
-      [](const Csv&, std::size_t) { return 1e-10; },
+      [](const Csv&, std::size_t, const std::string&) { return 1e-10; },
       [](const Csv& csv, std::size_t row) { return csv.rows[row].at("method") != "classical"; });
 }
+
+// Particles in 2D under MPI: each rank assembles the rows of the particles in its cells of
+// the distributed background mesh (a free-face elimination, mirror images and a perturbed
+// set among them), and the eigen and static solves are distributed (PARPACK, MUMPS).
+TEST_F(MpiRun, TwoRanksGiveTheSerialResultsOfParticlesIn2D)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  const std::string domain = "set Dimension = 2\n"
+                             "subsection Domain\n"
+                             "  set Edge lengths = 1, 0.75\n"
+                             "  set Boundary = left: fixed, right: free, bottom: fixed, top: free\n"
+                             "end\n";
+  // A configuration of 41 particles along the first edge.
+  const auto method = [](const std::string& label, const std::string& kind,
+                         const std::string& entry = "") {
+    return "subsection Method " + label + "\n  set Kind = " + kind + "\n" +
+           (entry.empty() ? "" : "  set " + entry + "\n") + "  set Number of particles = 41\nend\n";
+  };
+  const std::string solved =
+      domain +
+      "set Study = spectrum, static\n"
+      "set Methods = cspm, mfpm-mirror, corrected\n"
+      "subsection Static problem\n"
+      "  set Load                = 2*pi^2*T*sin(pi*x)*sin(pi*y)\n"
+      "  set Exact solution      = sin(pi*x)*sin(pi*y)\n"
+      "  set Exact gradient      = pi*cos(pi*x)*sin(pi*y); pi*sin(pi*x)*cos(pi*y)\n"
+      "  set Boundary conditions = left: dirichlet, right: neumann, bottom: dirichlet, top: "
+      "neumann\n"
+      "end\n"
+      "subsection Study spectrum\n  set Eigen solver = arpack\n  set Number of modes = "
+      "12\nend\n" +
+      method("cspm", "cspm") + method("mfpm-mirror", "mfpm", "Boundary treatment = mirror") +
+      method("corrected", "mfpm-corrected", "Particle distribution = perturbed");
+  ASSERT_EQ(run_serial_and_on_two_ranks(solved, "serial", "parallel"), "");
+  expect_same_spectra(work / "serial", work / "parallel");
+  // The static errors to 1e-9, or to the round-off of two direct solvers, UMFPACK and MUMPS.
+  expect_same_csv(work / "serial/static.csv", work / "parallel/static.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
+
+  // The Laplacians that are divergences of gradients, whose rows reach two supports, with
+  // their zero-energy modes (every eigenvalue, dense).
+  const std::string iterated = domain +
+                               "set Study = spectrum\n"
+                               "set Methods = classical, rkpm-linear\n"
+                               "subsection Study spectrum\n  set Eigen solver = dense\nend\n" +
+                               method("classical", "sph-classical") +
+                               method("rkpm-linear", "rkpm", "Basis = linear");
+  ASSERT_EQ(run_serial_and_on_two_ranks(iterated, "iterated-serial", "iterated-parallel"), "");
+  expect_same_spectra(work / "iterated-serial", work / "iterated-parallel");
+}
+
+// A moment matrix singular at a particle of one rank stops every rank with the serial run's
+// message and advice (found on the whole set), exit code 2, nothing written.
+TEST_F(MpiRun, TwoRanksReportASingularMomentMatrixAsTheSerialRunDoes)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  write_text(work / "input.prm", "set Dimension = 2\nset Output directory = results\n"
+                                 "set Methods = fpm\nsubsection Method fpm\n  set Kind = fpm\n"
+                                 "  set Smoothing length ratio = 0.8\n"
+                                 "  set Number of particles = 41\nend\n");
+  const RunResult serial = sphfem("-q input.prm");
+  ASSERT_EQ(serial.exit_code, 2);
+  ASSERT_NE(serial.err.find("a 'Smoothing length ratio' of 1.05 would do"), std::string::npos)
+      << serial.err;
+  const RunResult parallel = on_two_ranks("-q input.prm");
+  EXPECT_EQ(parallel.exit_code, 2) << parallel.out;
+  EXPECT_NE(parallel.out.find(serial.err.substr(0, serial.err.find('\n'))), std::string::npos)
+      << parallel.out;
+  EXPECT_FALSE(fs::exists(work / "results"));
+}
+
+// parameter-files/particles-cube.prm as it is, every particle kind of it distributed.
+TEST_F(MpiRun, TwoRanksGiveTheSerialSpectraOfTheParticleCube)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  ASSERT_EQ(run_shipped_serial_and_on_two_ranks("particles-cube"), "");
+  expect_same_spectra(work / "serial", work / "output/particles-cube");
+}
+
 TEST_F(MpiRun, TwoRanksGiveTheSerialEigenvaluesOfTheCube)
 {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "no mpirun";
   // membrane-cube.prm as it is: under mpirun its meshes are distributed over the ranks.
-  const std::string file = (source_dir / "parameter-files/membrane-cube.prm").string();
-  ASSERT_EQ(sphfem("-q '" + file + "'").exit_code, 0);
-  fs::rename(work / "output/membrane-cube", work / "serial");
-  const std::string command = "cd '" + work.string() +
-                              "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                              "mpirun -np 2 --oversubscribe '" SPHFEM_EXECUTABLE "' -q '" +
-                              file + "' > mpi.txt 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(work / "mpi.txt");
+  ASSERT_EQ(run_shipped_serial_and_on_two_ranks("membrane-cube"), "");
   const fs::path parallel = work / "output/membrane-cube";
   // The same modes, numbered by shape, to 1e-9; MAC values to the same round-off.
   expect_same_csv(work / "serial/spectrum.csv", parallel / "spectrum.csv", 1e-9,
-                  [](const Csv&, std::size_t) { return 1e-12; });
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
   // One VTU piece per rank and the record that joins them.
   for (const std::string file_name : {"modes-q1-0.vtu", "modes-q1-1.vtu", "modes-q1.pvtu"})
     EXPECT_TRUE(fs::exists(parallel / file_name)) << file_name;

@@ -39,7 +39,7 @@ TEST(MirrorExtension, GhostsAreTheReflectionsWithinTheLayer)
   // on a face are their own images.
   ASSERT_EQ(mirror.n_ghosts(), 4u * 22u + 4u * 4u);
   const ParticleSet<2>& extended = mirror.particles();
-  EXPECT_EQ(extended.n_ghosts, mirror.n_ghosts());
+  EXPECT_EQ(std::count(extended.ghost.begin(), extended.ghost.end(), true), mirror.n_ghosts());
   for (unsigned int g = mirror.n_real(); g < extended.size(); ++g)
   {
     const dealii::Point<2>& x = extended.position[g];

@@ -3,8 +3,9 @@
 namespace sphfem
 {
 /// Under `mpirun -np P`, every rank reads the parameter file; in 2D and 3D the finite element
-/// meshes are distributed over the ranks (p4est) and assembled where their cells are owned,
-/// 1D problems are built whole on every rank; the sparse solvers distribute their rows over
+/// meshes are distributed over the ranks (p4est) and assembled where their cells are owned, and
+/// so are particles (with the cells of a background mesh, ParticlePartition); 1D problems are
+/// built whole on every rank; the sparse solvers distribute their rows over
 /// the ranks, and only rank 0 prints and writes. A process not started by an MPI launcher
 /// does not initialise MPI at all.
 namespace parallel

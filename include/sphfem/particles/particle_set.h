@@ -26,12 +26,13 @@ struct ParticleSet
   std::vector<dealii::Tensor<1, dim>> normals;
   /// The lattice spacing along each edge (the nominal one of a perturbed set).
   std::array<double, dim> spacing;
-  /// The last n_ghosts particles are ghosts (mirror images): neighbours of the others, whose
-  /// operator rows are not needed.
-  unsigned int n_ghosts = 0;
+  /// Ghosts (mirror images, particles of another MPI rank) are neighbours of the others whose
+  /// own operator rows are not needed; empty when there are none.
+  std::vector<bool> ghost;
 
   unsigned int size() const { return position.size(); }
   bool on_boundary(unsigned int i) const { return faces[i] != 0; }
+  bool is_ghost(unsigned int i) const { return !ghost.empty() && ghost[i]; }
 
   /// The outward unit normal of a boundary particle: the given one, or on a box that of its
   /// face, or at an edge or a corner the normalised sum of the normals of the faces it lies on.

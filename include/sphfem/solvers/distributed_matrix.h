@@ -6,9 +6,28 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <vector>
+
 namespace sphfem
 {
 struct MatrixPair;
+
+/// One entry of a matrix, as MPI sends it (deal.II packs it with boost serialization).
+struct MatrixEntry
+{
+  unsigned int row;
+  unsigned int column;
+  double value;
+
+  template <class Archive>
+  void serialize(Archive& archive, const unsigned int)
+  {
+    archive& row& column& value;
+  }
+};
+
+/// The entries of every rank, in rank order, on every rank (MPI_COMM_WORLD).
+std::vector<MatrixEntry> all_gathered(const std::vector<MatrixEntry>& entries);
 
 /// This rank's block of n rows, contiguous, in rank order (MPI_COMM_WORLD).
 dealii::IndexSet owned_rows(unsigned int n);

@@ -3,8 +3,10 @@
 #include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/particles/mirror_particles.h>
+#include <sphfem/particles/particle_partition.h>
 #include <sphfem/sph/particle_operators.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -117,6 +119,18 @@ public:
   ParticleOperators<dim> operators(const ParticleSet<dim>& particles,
                                    const Domain<dim>& domain) const;
 
+  /// The rows of operators(particles, domain) for the particles `partition` gives this rank,
+  /// the others empty, assembled on those and their ghosts alone.
+  ParticleOperators<dim> operators(const ParticleSet<dim>& particles,
+                                   const Domain<dim>& domain,
+                                   const ParticlePartition<dim>& partition) const;
+
+  /// How `particles` are shared among the MPI ranks for assembly: in 2D and 3D under MPI
+  /// distributed, with ghosts as far as the kind's Laplacian rows reach (mirror images of
+  /// particles are never nearer than the particles themselves); otherwise the whole set on
+  /// every rank.
+  ParticlePartition<dim> partition(const ParticleSet<dim>& particles) const;
+
   const ParticleSettings& particle_settings() const { return settings; }
 
 protected:
@@ -126,6 +140,9 @@ protected:
   virtual std::string operator_description() const = 0;
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
+  /// How many supports away the particles are that a Laplacian row takes: 1, or 2 for the
+  /// divergence of a gradient.
+  virtual unsigned int laplacian_reach() const { return 1; }
 
 private:
   /// The operators on `particles` and, with mirror boundaries, the extension by ghosts whose
@@ -139,6 +156,25 @@ private:
   Assembled assembled(const ParticleSet<dim>& particles,
                       const Domain<dim>& domain,
                       const std::array<double, 2 * dim>& face_sign) const;
+
+  /// What a ghost across face f of a point p adds to its value in a static problem
+  /// (MirrorExtension::ghost_offsets).
+  using GhostOffset = std::function<double(unsigned int, const dealii::Point<dim>&)>;
+
+  /// The rows of the particles `partition` gives this rank, in the numbering of the whole
+  /// set, and with mirror boundaries and a `ghost_offset` the Laplacian of the ghosts' offsets
+  /// at them. A singular moment matrix on any rank is reported by every rank as on the whole
+  /// set.
+  struct OwnedRows
+  {
+    ParticleOperators<dim> operators;
+    dealii::Vector<double> laplacian_of_offsets;
+  };
+  OwnedRows owned_rows(const ParticleSet<dim>& particles,
+                       const Domain<dim>& domain,
+                       const std::array<double, 2 * dim>& face_sign,
+                       const ParticlePartition<dim>& partition,
+                       const GhostOffset& ghost_offset = nullptr) const;
 
   /// Whether a resolution means what it means for the domain's mesh (cells per edge,
   /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than

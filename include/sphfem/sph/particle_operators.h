@@ -147,7 +147,9 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
                                      const RowsOfNeighbourhood<dim>& rows_of);
 
 /// The gradient alone, from `gradient_rows_of`; the Laplacian is its divergence,
-/// sum_k G_k G_k, the iterated second derivative of classical SPH (seed eq. 3.3).
+/// sum_k G_k G_k, the iterated second derivative of classical SPH (seed eq. 3.3). A ghost gets
+/// gradient rows if it is a neighbour of a particle that is not one, which is what the
+/// Laplacian rows of those take.
 template <int dim>
 ParticleOperators<dim> assemble_iterated(
     const ParticleSet<dim>& particles,
