@@ -127,6 +127,7 @@ ParticlePartition<dim> distribute_particles(const ParticleSet<dim>& particles, c
   // the other keeps it as a ghost.
   ParticlePartition<dim> partition;
   partition.rank = rank;
+  partition.spans_ranks = true;
   partition.owner.assign(n, n_ranks);
   const auto all_claimed = dealii::Utilities::MPI::all_gather(world, claimed);
   for (unsigned int r = 0; r < n_ranks; ++r)

@@ -399,15 +399,17 @@ ParticleMethod<dim>::owned_rows(const ParticleSet<dim>& particles,
     {
       assembly.emplace(assembled(local, domain, face_sign));
     }
-    catch (const InputError&)
+    catch (const std::exception&)
     {
       failed = true;
     }
-  if (dealii::Utilities::MPI::max(failed ? 1u : 0u, MPI_COMM_WORLD) > 0)
+  if (partition.spans_ranks)
+    failed = dealii::Utilities::MPI::max(failed ? 1u : 0u, MPI_COMM_WORLD) > 0;
+  if (failed)
   {
     assembled(particles, domain, face_sign);
-    AssertThrow(false, dealii::ExcMessage("a moment matrix singular on a rank's particles and "
-                                          "regular on the whole set"));
+    AssertThrow(false, dealii::ExcMessage("the assembly failed on a rank's particles and not "
+                                          "on the whole set"));
   }
 
   // The owned rows, renumbered to the whole set.
@@ -573,7 +575,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   for (unsigned int b = 0; b < n_eliminated; ++b)
     if (share.owns(eliminated[b]))
       rows[b] = normal_derivative_row(ops, set, eliminated[b]);
-  if (!share.is_whole())
+  if (share.spans_ranks)
   {
     std::vector<MatrixEntry> owned_entries;
     for (unsigned int b = 0; b < n_eliminated; ++b)
@@ -635,7 +637,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   DiscreteProblem<dim> problem;
   problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
   a.build(*problem.patterns[0], problem.A);
-  if (!share.is_whole())
+  if (share.spans_ranks)
   {
     problem.distributed = distributed_rows(problem.A, share.block_of(kept));
     problem.A.clear();
@@ -721,7 +723,7 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
   }
   result.system.patterns = {std::make_shared<dealii::SparsityPattern>()};
   system.build(*result.system.patterns[0], result.system.A);
-  if (!share.is_whole())
+  if (share.spans_ranks)
   {
     dealii::Utilities::MPI::sum(result.rhs, MPI_COMM_WORLD, result.rhs);
     result.system.distributed = distributed_rows(result.system.A, share.block_of(order));

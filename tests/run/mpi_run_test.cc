@@ -204,6 +204,19 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialResultsOfParticlesIn2D)
                                method("rkpm-linear", "rkpm", "Basis = linear");
   ASSERT_EQ(run_serial_and_on_two_ranks(iterated, "iterated-serial", "iterated-parallel"), "");
   expect_same_spectra(work / "iterated-serial", work / "iterated-parallel");
+
+  // Nine particles along an edge, h = 4 dx: the background mesh is one cell, one rank owns
+  // every particle and the other none, and both take part in every collective step.
+  const std::string small =
+      domain + "set Study = spectrum, static\n"
+               "set Methods = cspm\n"
+               "subsection Study spectrum\n  set Eigen solver = dense\nend\n"
+               "subsection Method cspm\n  set Kind = cspm\n  set Smoothing length ratio = 4\n"
+               "  set Number of particles = 9\nend\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(small, "small-serial", "small-parallel"), "");
+  expect_same_spectra(work / "small-serial", work / "small-parallel");
+  expect_same_csv(work / "small-serial/static.csv", work / "small-parallel/static.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
 }
 
 // A moment matrix singular at a particle of one rank stops every rank with the serial run's

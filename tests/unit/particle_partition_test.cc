@@ -1,9 +1,12 @@
+#include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/parallel.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_partition.h>
 #include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/mpi.h>
@@ -215,7 +218,7 @@ void check_distribution(const Domain<dim>& domain,
   const auto& particle_method = dynamic_cast<const ParticleMethod<dim>&>(*method);
   const ParticleSet<dim> particles = particle_method.particles(domain, resolution);
   const ParticlePartition<dim> partition = particle_method.partition(particles);
-  ASSERT_FALSE(partition.is_whole());
+  EXPECT_TRUE(partition.spans_ranks);
   const auto owned = dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, partition.owned);
   const auto owners = dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, partition.owner);
   EXPECT_EQ(owners[0], owners[1]);
@@ -236,14 +239,15 @@ void check_distribution(const Domain<dim>& domain,
   const double reach =
       supports * create_kernel("cubic-spline", dim)->support_factor() *
       *std::max_element(particles.smoothing_length.begin(), particles.smoothing_length.end());
+  // (No ASSERT before the collective calls below: a rank that returned early would leave the
+  // other waiting.)
+  unsigned int missed = 0;
   for (unsigned int j = 0; j < particles.size(); ++j)
     if (!partition.owns(j) &&
         !std::binary_search(partition.ghosts.begin(), partition.ghosts.end(), j))
-    {
       for (const unsigned int i : partition.owned)
-        ASSERT_GE(particles.position[i].distance(particles.position[j]), reach)
-            << "particle " << j << " near " << i << " is neither owned nor a ghost";
-    }
+        missed += particles.position[i].distance(particles.position[j]) < reach;
+  EXPECT_EQ(missed, 0u) << "particles within reach of an owned one neither owned nor ghosts";
 
   // The rows agree to round-off: the iterated Laplacian has shown 1.4e-16 of its largest row
   // sum on the ghost cells of the handler (and none on the split of the test above).
@@ -251,6 +255,28 @@ void check_distribution(const Domain<dim>& domain,
                                  particle_method.operators(particles, domain), partition),
             1e-14)
       << kind << " in " << dim << "D";
+}
+
+/// Under mpirun -np 2: a set too small to be split (one background cell) is owned by one rank,
+/// and the other, owning nothing, still takes part in every collective step: the eigenproblem
+/// completes on both, its rows adding up to every unknown.
+void check_one_rank_owning_everything()
+{
+  const auto method = create_method<2>("sph-classical");
+  const auto& particle_method = dynamic_cast<const ParticleMethod<2>&>(*method);
+  const Domain<2> domain = square_with_free_faces();
+  const ParticleSet<2> particles = particle_method.particles(domain, 8);
+  const ParticlePartition<2> partition = particle_method.partition(particles);
+  EXPECT_TRUE(partition.spans_ranks);
+  const auto n_owned = dealii::Utilities::MPI::all_gather(
+      MPI_COMM_WORLD, static_cast<unsigned int>(partition.owned.size()));
+  EXPECT_EQ(std::min(n_owned[0], n_owned[1]), 0u);
+  EXPECT_EQ(n_owned[0] + n_owned[1], particles.size());
+  const DiscreteProblem<2> problem = particle_method.eigenproblem(domain, 8);
+  ASSERT_TRUE(problem.distributed);
+  const MatrixPair whole = gathered(problem);
+  EXPECT_EQ(dealii::Utilities::MPI::sum(problem.distributed->owned.n_elements(), MPI_COMM_WORLD),
+            whole.A.m());
 }
 
 TEST(TwoRanks, ParticleHandlerSharesTheParticlesAndTheirRows)
@@ -266,6 +292,7 @@ TEST(TwoRanks, ParticleHandlerSharesTheParticlesAndTheirRows)
   cube.edge_lengths = {{1.0, 1.0, 1.0}};
   cube.conditions.assign(6, BoundaryCondition::fixed);
   check_distribution<3>(cube, 12, "mfpm");
+  check_one_rank_owning_everything();
 }
 } // namespace
 } // namespace sphfem

@@ -27,8 +27,12 @@ struct ParticlePartition
   /// Every particle owned by rank 0, no ghosts: the serial case.
   static ParticlePartition whole(const ParticleSet<dim>& particles);
 
-  /// Whether this rank owns every particle.
-  bool is_whole() const { return ghosts.empty() && owned.size() == owner.size(); }
+  /// Shared among the ranks of an MPI run (by distribute_particles): assembly and solves are
+  /// then collective on every rank, also one that owns every particle or none.
+  bool spans_ranks = false;
+
+  /// Whether one process holds the whole set: the serial assembly applies.
+  bool is_whole() const { return !spans_ranks && ghosts.empty() && owned.size() == owner.size(); }
 
   bool owns(unsigned int i) const { return owner[i] == rank; }
 
@@ -52,8 +56,8 @@ struct ParticlePartition
 /// parallel::distributed::Triangulation (p4est) of the box around it, cells at least `reach`
 /// wide: deal.II's Particles::ParticleHandler takes the particles to the ranks owning their
 /// cells and sends each rank the particles of the cells around its own as ghost particles,
-/// which covers every particle within `reach`. A particle on a face between two ranks' cells
-/// belongs to the lower rank.
+/// which covers every particle within `reach`. A particle the handler places on two ranks (on
+/// a face between their cells) belongs to the lower one.
 template <int dim>
 ParticlePartition<dim> distribute_particles(const ParticleSet<dim>& particles, double reach);
 } // namespace sphfem
