@@ -229,6 +229,10 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
       upper[k] = std::max(upper[k], particles.position[i][k]);
     }
   }
+  // A little wider than the support, so that the rounding of a cell index never puts two
+  // particles nearer than the support two cells apart (it did, for a neighbour at the support's
+  // distance on a lattice that begins off the origin).
+  width *= 1.0 + 1e-9;
   std::array<int, dim> cells;
   for (unsigned int k = 0; k < dim; ++k)
     cells[k] = std::max(1, static_cast<int>((upper[k] - lower[k]) / width) + 1);

@@ -249,11 +249,9 @@ void check_distribution(const Domain<dim>& domain,
         missed += particles.position[i].distance(particles.position[j]) < reach;
   EXPECT_EQ(missed, 0u) << "particles within reach of an owned one neither owned nor ghosts";
 
-  // The rows agree to round-off: the iterated Laplacian has shown 1.4e-16 of its largest row
-  // sum on the ghost cells of the handler (and none on the split of the test above).
-  EXPECT_LT(owned_row_difference(particle_method.operators(particles, domain, partition),
+  EXPECT_EQ(owned_row_difference(particle_method.operators(particles, domain, partition),
                                  particle_method.operators(particles, domain), partition),
-            1e-14)
+            0.0)
       << kind << " in " << dim << "D";
 }
 

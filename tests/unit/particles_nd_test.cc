@@ -143,6 +143,33 @@ TEST(NeighbourListInTwoAndThreeDimensions, CellListMatchesAllPairs)
       with_ratio(ParticleSet<3>::perturbed(unit_edges<3>(), 9, 0.4, 2), 1.3), 3.0);
 }
 
+// On a lattice whose support is a whole number of spacings, neighbours at the support's
+// distance are found as the computed distance falls: whichever side of the support, the
+// cells' rounding must not put them two cells apart, wherever the set begins (here at every
+// column of a lattice, as a rank's share of a larger one).
+TEST(NeighbourListInTwoAndThreeDimensions, NeighboursAtTheSupportDistanceOnShiftedLattices)
+{
+  for (unsigned int first = 0; first < 30; ++first)
+  {
+    const double shift = first / 40.0 - 1e-12;
+    ParticleSet<2> lattice = with_ratio(ParticleSet<2>::lattice({{1.0, 0.75}}, 41, false), 2.0);
+    std::vector<unsigned int> kept;
+    for (unsigned int i = 0; i < lattice.size(); ++i)
+      if (lattice.position[i][0] >= shift)
+        kept.push_back(i);
+    ParticleSet<2> share;
+    share.spacing = lattice.spacing;
+    for (const unsigned int i : kept)
+    {
+      share.position.push_back(lattice.position[i]);
+      share.smoothing_length.push_back(lattice.smoothing_length[i]);
+      share.volume.push_back(lattice.volume[i]);
+      share.faces.push_back(lattice.faces[i]);
+    }
+    expect_all_pairs_neighbours(share, 2.0);
+  }
+}
+
 /// W(|y - x_i|) at y for the test's own finite differences.
 template <int dim>
 double kernel_at(const Kernel& kernel,
