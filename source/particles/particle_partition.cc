@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <numeric>
 
 namespace sphfem
 {
@@ -21,8 +22,7 @@ ParticlePartition<dim> ParticlePartition<dim>::whole(const ParticleSet<dim>& par
   ParticlePartition partition;
   partition.owner.assign(particles.size(), 0);
   partition.owned.resize(particles.size());
-  for (unsigned int i = 0; i < particles.size(); ++i)
-    partition.owned[i] = i;
+  std::iota(partition.owned.begin(), partition.owned.end(), 0u);
   return partition;
 }
 
@@ -57,19 +57,12 @@ std::vector<unsigned int> ParticlePartition<dim>::local() const
 template <int dim>
 ParticleSet<dim> ParticlePartition<dim>::local_particles(const ParticleSet<dim>& particles) const
 {
-  ParticleSet<dim> local;
-  local.spacing = particles.spacing;
-  for (const unsigned int i : this->local())
-  {
-    local.position.push_back(particles.position[i]);
-    local.volume.push_back(particles.volume[i]);
-    local.smoothing_length.push_back(particles.smoothing_length[i]);
-    local.faces.push_back(particles.faces[i]);
-    if (!particles.normals.empty())
-      local.normals.push_back(particles.normals[i]);
-    local.ghost.push_back(!owns(i));
-  }
-  return local;
+  const std::vector<unsigned int> indices = local();
+  ParticleSet<dim> local_set = particles.subset(indices);
+  local_set.ghost.clear();
+  for (const unsigned int i : indices)
+    local_set.ghost.push_back(!owns(i));
+  return local_set;
 }
 
 template <int dim>

@@ -139,6 +139,25 @@ void ParticleSet<dim>::perturb_interior(const double fraction, const unsigned in
 }
 
 template <int dim>
+ParticleSet<dim> ParticleSet<dim>::subset(const std::vector<unsigned int>& indices) const
+{
+  ParticleSet part;
+  part.spacing = spacing;
+  for (const unsigned int i : indices)
+  {
+    part.position.push_back(position[i]);
+    part.volume.push_back(volume[i]);
+    part.smoothing_length.push_back(smoothing_length[i]);
+    part.faces.push_back(faces[i]);
+    if (!normals.empty())
+      part.normals.push_back(normals[i]);
+    if (!ghost.empty())
+      part.ghost.push_back(ghost[i]);
+  }
+  return part;
+}
+
+template <int dim>
 void ParticleSet<dim>::set_smoothing_lengths(const double ratio)
 {
   smoothing_length.resize(size());

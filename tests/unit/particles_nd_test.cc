@@ -157,16 +157,7 @@ TEST(NeighbourListInTwoAndThreeDimensions, NeighboursAtTheSupportDistanceOnShift
     for (unsigned int i = 0; i < lattice.size(); ++i)
       if (lattice.position[i][0] >= shift)
         kept.push_back(i);
-    ParticleSet<2> share;
-    share.spacing = lattice.spacing;
-    for (const unsigned int i : kept)
-    {
-      share.position.push_back(lattice.position[i]);
-      share.smoothing_length.push_back(lattice.smoothing_length[i]);
-      share.volume.push_back(lattice.volume[i]);
-      share.faces.push_back(lattice.faces[i]);
-    }
-    expect_all_pairs_neighbours(share, 2.0);
+    expect_all_pairs_neighbours(lattice.subset(kept), 2.0);
   }
 }
 

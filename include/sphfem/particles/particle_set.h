@@ -66,6 +66,9 @@ struct ParticleSet
   /// most `fraction`, of the spacing (fixed `seed`), volumes unchanged.
   void perturb_interior(double fraction, unsigned int seed);
 
+  /// The particles `indices`, in that order, with every attribute (the spacing kept).
+  ParticleSet subset(const std::vector<unsigned int>& indices) const;
+
   /// Sets every smoothing length to `ratio` times the particle's local spacing.
   void set_smoothing_lengths(double ratio);
 };
