@@ -67,7 +67,7 @@ protected:
   }
   double shape_first_derivative(const double q) const override
   {
-    return q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * std::pow(2.0 - q, 2);
+    return q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * ((2.0 - q) * (2.0 - q));
   }
   double shape_second_derivative(const double q) const override
   {

@@ -1,3 +1,4 @@
+#include <sphfem/core/integer_power.h>
 #include <sphfem/sph/mfpm_functions.h>
 
 #include <cmath>
@@ -38,7 +39,7 @@ Eigen::MatrixXd mfpm_third_order_odd_functions(const Neighbourhood<dim>& nb)
       {
         double monomial = 1.0;
         for (unsigned int k = 0; k < dim; ++k)
-          monomial *= std::pow(q(j, k), alpha[k]);
+          monomial *= integer_power(q(j, k), alpha[k]);
         // Every function vanishes at the particle itself, where W'(0) = 0.
         psi(row++, j) = q_norm > 0.0 ? nb.radial_first[j] * monomial / q_norm : 0.0;
       }

@@ -1,3 +1,4 @@
+#include <sphfem/core/integer_power.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
@@ -182,7 +183,8 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
     {
       for (unsigned int f = 2; f <= unknowns[p][k]; ++f)
         factorial *= f;
-      monomial *= q.col(k).array().pow(unknowns[p][k]);
+      monomial *= q.col(k).array().unaryExpr(
+          [power = unknowns[p][k]](const double x) { return integer_power(x, power); });
       order[p] += unknowns[p][k];
     }
     const Eigen::VectorXd taylor = monomial / factorial;
@@ -231,22 +233,76 @@ Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
 
 namespace
 {
-template <int dim, typename Row>
-void add_row(SparseRowBuilder& builder,
-             const Neighbourhood<dim>& neighbourhood,
-             const Row& coefficients)
+/// The pattern of operators whose row i has the neighbours of particle i as columns, for the
+/// rows `has_row` (the others have their diagonal alone, as deal.II keeps it in a square
+/// matrix).
+template <int dim>
+void neighbour_pattern(const NeighbourList<dim>& neighbours,
+                       const std::vector<bool>& has_row,
+                       dealii::SparsityPattern& pattern)
 {
-  builder.reserve(neighbourhood.particle, neighbourhood.size());
-  for (unsigned int j = 0; j < neighbourhood.size(); ++j)
-    builder.add(neighbourhood.particle, neighbourhood.index[j], coefficients[j]);
+  struct Row
+  {
+    using const_iterator = const unsigned int*;
+    const_iterator first, last;
+    const_iterator begin() const { return first; }
+    const_iterator end() const { return last; }
+  };
+  const unsigned int n = has_row.size();
+  std::vector<Row> rows(n);
+  for (unsigned int i = 0; i < n; ++i)
+    if (has_row[i])
+    {
+      const std::vector<unsigned int>& list = neighbours.of(i);
+      rows[i] = {list.data(), list.data() + list.size()};
+    }
+  pattern.copy_from(n, n, rows.begin(), rows.end());
 }
 
+/// Writes a particle's coefficients, one per neighbour, into its row of matrices on a
+/// neighbour_pattern(). deal.II keeps the diagonal first in a row, then the other columns in
+/// increasing order: the order of a neighbour list in 2D and 3D, so the values go in as they
+/// are; in 1D the list follows x, and a mirror image's index does not, so a row out of order
+/// finds each value through its column.
+class RowWriter
+{
+public:
+  explicit RowWriter(const unsigned int n_columns)
+    : slot_of_column(n_columns)
+  {
+  }
+
+  void start(const unsigned int i, const std::vector<unsigned int>& index)
+  {
+    row = i;
+    in_order = index[0] == i;
+    for (std::size_t j = 2; j < index.size() && in_order; ++j)
+      in_order = index[j - 1] < index[j];
+    if (!in_order)
+      for (std::size_t j = 0; j < index.size(); ++j)
+        slot_of_column[index[j]] = j;
+  }
+
+  template <typename Row>
+  void write(dealii::SparseMatrix<double>& matrix, const Row& coefficients) const
+  {
+    std::size_t j = 0;
+    for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry, ++j)
+      // As added to a zero: -0 becomes +0.
+      entry->value() = 0.0 + coefficients[in_order ? j : slot_of_column[entry->column()]];
+  }
+
+private:
+  std::vector<std::size_t> slot_of_column;
+  unsigned int row = 0;
+  bool in_order = true;
+};
+
 template <int dim>
-ParticleOperators<dim> with_patterns()
+ParticleOperators<dim> with_one_pattern()
 {
   ParticleOperators<dim> operators;
-  for (unsigned int k = 0; k <= dim; ++k)
-    operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+  operators.patterns.assign(dim + 1, std::make_shared<dealii::SparsityPattern>());
   return operators;
 }
 } // namespace
@@ -258,23 +314,27 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
 {
   const NeighbourList<dim> neighbours(particles, kernel.support_factor());
   const unsigned int n = particles.size();
-  std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
-  SparseRowBuilder laplacian(n, n);
   // A ghost's rows stay empty: only an iterated operator needs them (assemble_iterated).
+  std::vector<bool> has_row(n);
+  for (unsigned int i = 0; i < n; ++i)
+    has_row[i] = !particles.is_ghost(i);
+  ParticleOperators<dim> operators = with_one_pattern<dim>();
+  neighbour_pattern(neighbours, has_row, *operators.patterns[0]);
+  for (unsigned int k = 0; k < dim; ++k)
+    operators.gradient[k].reinit(*operators.patterns[0]);
+  operators.laplacian.reinit(*operators.patterns[0]);
+  RowWriter writer(n);
   for (unsigned int i = 0; i < n; ++i)
   {
-    if (particles.is_ghost(i))
+    if (!has_row[i])
       continue;
     const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
     const OperatorRows<dim> rows = rows_of(neighbourhood);
+    writer.start(i, neighbourhood.index);
     for (unsigned int k = 0; k < dim; ++k)
-      add_row(gradient[k], neighbourhood, rows.gradient.row(k));
-    add_row(laplacian, neighbourhood, rows.laplacian);
+      writer.write(operators.gradient[k], rows.gradient.row(k));
+    writer.write(operators.laplacian, rows.laplacian);
   }
-  ParticleOperators<dim> operators = with_patterns<dim>();
-  for (unsigned int k = 0; k < dim; ++k)
-    gradient[k].build(*operators.patterns[k], operators.gradient[k]);
-  laplacian.build(*operators.patterns[dim], operators.laplacian);
   return operators;
 }
 
@@ -294,21 +354,25 @@ ParticleOperators<dim> assemble_iterated(
     if (!particles.is_ghost(i))
       for (const unsigned int j : neighbours.of(i))
         needed[j] = true;
-  std::vector<SparseRowBuilder> gradient(dim, SparseRowBuilder(n, n));
+  ParticleOperators<dim> operators;
+  operators.patterns.assign(dim, std::make_shared<dealii::SparsityPattern>());
+  neighbour_pattern(neighbours, needed, *operators.patterns[0]);
+  for (unsigned int k = 0; k < dim; ++k)
+    operators.gradient[k].reinit(*operators.patterns[0]);
+  RowWriter writer(n);
   for (unsigned int i = 0; i < n; ++i)
   {
     if (!needed[i])
       continue;
     const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
     const Eigen::Matrix<double, dim, Eigen::Dynamic> rows = gradient_rows_of(neighbourhood);
+    writer.start(i, neighbourhood.index);
     for (unsigned int k = 0; k < dim; ++k)
-      add_row(gradient[k], neighbourhood, rows.row(k));
+      writer.write(operators.gradient[k], rows.row(k));
   }
-  ParticleOperators<dim> operators = with_patterns<dim>();
-  for (unsigned int k = 0; k < dim; ++k)
-    gradient[k].build(*operators.patterns[k], operators.gradient[k]);
   // mmult rebuilds the pattern the product is initialised with; every G_k has the same
   // pattern, so every product has the one of the first.
+  operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
   operators.patterns[dim]->copy_from(*operators.patterns[0]);
   operators.laplacian.reinit(*operators.patterns[dim]);
   operators.gradient[0].mmult(operators.laplacian, operators.gradient[0]);

@@ -1,4 +1,5 @@
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/integer_power.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/particle_set.h>
@@ -33,12 +34,16 @@ Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>& neighbourho
     {
       Eigen::ArrayXd monomial = Eigen::ArrayXd::Ones(n);
       for (unsigned int k = 0; k < dim; ++k)
-        monomial *= q.col(k).array().pow(alphas[a][k]);
+        monomial *= q.col(k).array().unaryExpr(
+            [power = alphas[a][k]](const double x) { return integer_power(x, power); });
       result.row(a) = (monomial * neighbourhood.value.array()).matrix().transpose();
     }
     return result;
   }
-  const Eigen::ArrayXd factor = (neighbourhood.distance.array() / neighbourhood.h).pow(power);
+  const Eigen::ArrayXd factor =
+      (neighbourhood.distance.array() / neighbourhood.h).unaryExpr([this](const double x) {
+        return integer_power(x, power);
+      });
   const Eigen::MatrixXd kernel = derivative == 0   ? Eigen::MatrixXd(neighbourhood.value)
                                  : derivative == 1 ? Eigen::MatrixXd(neighbourhood.gradient)
                                                    : neighbourhood.hessian;
