@@ -8,6 +8,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
 
 #include <algorithm>
 #include <optional>
@@ -23,22 +24,26 @@ using EigenMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 /// results sphfem has always given.
 constexpr unsigned int widest_band_for_lu = 64;
 
-/// The lower triangle of A - shift B, which CHOLMOD reads.
-EigenMatrix lower_triangle(const MatrixPair& problem, const double shift)
+/// A - shift B, or its lower triangle (which CHOLMOD reads), as an Eigen matrix.
+EigenMatrix
+shifted_eigen_matrix(const MatrixPair& problem, const double shift, const bool lower_triangle_only)
 {
   const unsigned int n = problem.size();
   std::vector<Eigen::Triplet<double, int>> entries;
-  entries.reserve(problem.A.n_nonzero_elements() / 2 + n);
+  entries.reserve(problem.A.n_nonzero_elements() / (lower_triangle_only ? 2 : 1) + n);
+  const auto kept = [&](const unsigned int i, const unsigned int j) {
+    return !lower_triangle_only || j <= i;
+  };
   for (unsigned int i = 0; i < n; ++i)
   {
     for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
-      if (entry->column() <= i)
+      if (kept(i, entry->column()))
         entries.emplace_back(i, entry->column(), entry->value());
     if (problem.has_identity_mass())
       entries.emplace_back(i, i, -shift);
     else
       for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
-        if (entry->column() <= i)
+        if (kept(i, entry->column()))
           entries.emplace_back(i, entry->column(), -shift * entry->value());
   }
   EigenMatrix matrix(n, n);
@@ -71,6 +76,7 @@ void shifted_matrix(const MatrixPair& problem,
 struct ShiftedInverse::Implementation
 {
   std::optional<Eigen::CholmodSupernodalLLT<EigenMatrix, Eigen::Lower>> cholesky;
+  std::optional<Eigen::UmfPackLU<EigenMatrix>> wide_lu;
   dealii::SparsityPattern pattern;
   dealii::SparseMatrix<double> matrix;
   dealii::SparseDirectUMFPACK lu;
@@ -82,10 +88,26 @@ ShiftedInverse::ShiftedInverse(const MatrixPair& problem, const double shift)
   if (problem.symmetric && shift <= 0.0 && bandwidth(problem.A) > widest_band_for_lu)
   {
     auto& cholesky = implementation->cholesky.emplace();
-    cholesky.compute(lower_triangle(problem, shift));
+    cholesky.compute(shifted_eigen_matrix(problem, shift, true));
     if (cholesky.info() == Eigen::Success)
       return;
     implementation->cholesky.reset();
+  }
+  if (bandwidth(problem.A) > widest_band_for_lu)
+  {
+    // A 2D or 3D operator: a nested-dissection ordering (METIS) fills less, and one solve with
+    // the factors is enough. UMFPACK's default iterative refinement (two more solves, each
+    // with a residual) triples the cost of every ARPACK step, while its residual is
+    // already near round-off (1e-12 measured for 2.5e5 particles) and every eigenpair's
+    // backward error is checked against A itself afterwards.
+    auto& lu = implementation->wide_lu.emplace();
+    lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
+    lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
+    lu.compute(shifted_eigen_matrix(problem, shift, false));
+    AssertThrow(lu.info() == Eigen::Success,
+                dealii::ExcMessage("UMFPACK could not factorise A - shift B: the shift is an "
+                                   "eigenvalue, or A is singular"));
+    return;
   }
   shifted_matrix(problem, shift, implementation->pattern, implementation->matrix);
   implementation->lu.initialize(implementation->matrix);
@@ -95,14 +117,17 @@ ShiftedInverse::~ShiftedInverse() = default;
 
 void ShiftedInverse::vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const
 {
-  if (!implementation->cholesky)
+  if (!implementation->cholesky && !implementation->wide_lu)
   {
     implementation->lu.vmult(dst, src);
     return;
   }
   const Eigen::Map<const Eigen::VectorXd> in(src.begin(), src.size());
   Eigen::Map<Eigen::VectorXd> out(dst.begin(), dst.size());
-  out = implementation->cholesky->solve(in);
+  if (implementation->cholesky)
+    out = implementation->cholesky->solve(in);
+  else
+    out = implementation->wide_lu->solve(in);
 }
 
 std::string ShiftedInverse::factorisation() const

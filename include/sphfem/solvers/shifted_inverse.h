@@ -19,7 +19,8 @@ struct MatrixPair;
 /// and the matrix not banded (a 2D or 3D mesh's: with a nested-dissection ordering Cholesky is
 /// several times faster and smaller than an LU there, ten times in 3D), by UMFPACK's LU
 /// otherwise (a bar's banded matrix, a non-symmetric operator, a shift inside the spectrum) or
-/// when Cholesky finds the matrix not positive definite after all.
+/// when Cholesky finds the matrix not positive definite after all; a matrix that is not banded
+/// is ordered by METIS and solved without iterative refinement.
 class ShiftedInverse
 {
 public:
