@@ -1,0 +1,73 @@
+#pragma once
+
+#include <deal.II/lac/vector.h>
+
+#include <functional>
+#include <memory>
+
+namespace sphfem
+{
+struct MatrixPair;
+
+/// The schemes for B u'' + A u = f(t) (formulas section 10).
+enum class TimeScheme
+{
+  /// Explicit central differences (leapfrog, written as velocity Verlet): stable iff
+  /// dt <= 2 / omega_max.
+  central_difference,
+  /// Newmark's average acceleration (beta = 1/4, gamma = 1/2): implicit, unconditionally
+  /// stable, and it conserves 1/2 v^T B v + 1/2 u^T A u without load.
+  average_acceleration
+};
+
+/// f at time t, written into its argument (sized to the unknowns).
+using LoadFunction = std::function<void(double t, dealii::Vector<double>& f)>;
+
+/// Advances B u'' + A u = f(t) from u(0), u'(0) by a fixed step, whole matrices on this
+/// process. B is applied as it comes: the identity (collocation) or a diagonal (lumped mass)
+/// as a division, any other B factorised once (sparse direct); the average acceleration
+/// scheme factorises B + dt^2 / 4 A once. One product with A per step.
+class TimeIntegrator
+{
+public:
+  /// `load` may be empty (no load). `pair` must outlive the integrator.
+  TimeIntegrator(const MatrixPair& pair, TimeScheme scheme, double dt, LoadFunction load = {});
+  ~TimeIntegrator();
+
+  /// Starts at t = 0 from `u0`, `v0`; the acceleration from the equation itself.
+  void start(const dealii::Vector<double>& u0, const dealii::Vector<double>& v0);
+
+  /// One step of dt.
+  void step();
+
+  unsigned int steps() const { return n_steps; }
+  double time() const;
+  double time_step() const { return dt; }
+  const dealii::Vector<double>& displacement() const { return u; }
+  const dealii::Vector<double>& velocity() const { return v; }
+  const dealii::Vector<double>& acceleration() const { return a; }
+
+  /// 1/2 v^T B v + 1/2 u^T A u: the discrete energy, conserved by the average acceleration
+  /// scheme and, for central differences, oscillating about a conserved value below dt_crit.
+  /// For a non-symmetric A only its symmetric part counts.
+  double energy() const;
+
+  /// Whether every component of u and v is finite.
+  bool finite() const;
+
+private:
+  /// a = B^-1 (f(t) - A u).
+  void explicit_acceleration(double t);
+
+  const MatrixPair& pair;
+  TimeScheme scheme;
+  double dt;
+  LoadFunction load;
+  unsigned int n_steps = 0;
+  dealii::Vector<double> u, v, a, force, work;
+  /// The diagonal of B when B is diagonal (empty for the identity).
+  dealii::Vector<double> diagonal_mass;
+  struct Factorisation;
+  std::unique_ptr<Factorisation> factorisation;
+};
+} // namespace sphfem

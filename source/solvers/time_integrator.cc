@@ -1,0 +1,164 @@
+#include <sphfem/core/discrete_problem.h>
+#include <sphfem/solvers/shifted_inverse.h>
+#include <sphfem/solvers/time_integrator.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <cmath>
+#include <optional>
+
+namespace sphfem
+{
+namespace
+{
+/// Whether every entry of B lies on its diagonal.
+bool is_diagonal(const dealii::SparseMatrix<double>& matrix)
+{
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      if (entry->column() != i && entry->value() != 0.0)
+        return false;
+  return true;
+}
+} // namespace
+
+struct TimeIntegrator::Factorisation
+{
+  /// B as the A of a pair with the identity, for its factorisation B - 0 I.
+  MatrixPair mass;
+  std::optional<ShiftedInverse> mass_inverse;
+  /// (A + 4 / dt^2 B)^-1 for the average acceleration scheme.
+  std::optional<ShiftedInverse> implicit_inverse;
+};
+
+TimeIntegrator::TimeIntegrator(const MatrixPair& pair,
+                               const TimeScheme scheme,
+                               const double dt,
+                               LoadFunction load)
+  : pair(pair)
+  , scheme(scheme)
+  , dt(dt)
+  , load(std::move(load))
+  , factorisation(std::make_unique<Factorisation>())
+{
+  AssertThrow(!pair.distributed,
+              dealii::ExcMessage("the time integrator takes matrices whole on this process"));
+  AssertThrow(dt > 0.0 && std::isfinite(dt), dealii::ExcMessage("the time step must be positive"));
+  const unsigned int n = pair.size();
+  for (auto* vector : {&u, &v, &a, &force, &work})
+    vector->reinit(n);
+  if (!pair.has_identity_mass())
+  {
+    if (is_diagonal(pair.B))
+    {
+      diagonal_mass.reinit(n);
+      for (unsigned int i = 0; i < n; ++i)
+        diagonal_mass[i] = pair.B.diag_element(i);
+    }
+    else
+    {
+      auto& mass = factorisation->mass;
+      mass.patterns = {std::make_shared<dealii::SparsityPattern>()};
+      mass.patterns[0]->copy_from(pair.B.get_sparsity_pattern());
+      mass.A.reinit(*mass.patterns[0]);
+      mass.A.copy_from(pair.B);
+      mass.symmetric = true;
+      factorisation->mass_inverse.emplace(mass, 0.0);
+    }
+  }
+  if (scheme == TimeScheme::average_acceleration)
+    factorisation->implicit_inverse.emplace(pair, -4.0 / (dt * dt));
+}
+
+TimeIntegrator::~TimeIntegrator() = default;
+
+double TimeIntegrator::time() const
+{
+  return n_steps * dt;
+}
+
+void TimeIntegrator::explicit_acceleration(const double t)
+{
+  // work = f(t) - A u, then a = B^-1 work.
+  pair.A.vmult(work, u);
+  work *= -1.0;
+  if (load)
+  {
+    load(t, force);
+    work += force;
+  }
+  if (pair.has_identity_mass())
+    a = work;
+  else if (diagonal_mass.size() > 0)
+    for (unsigned int i = 0; i < a.size(); ++i)
+      a[i] = work[i] / diagonal_mass[i];
+  else
+    factorisation->mass_inverse->vmult(a, work);
+}
+
+void TimeIntegrator::start(const dealii::Vector<double>& u0, const dealii::Vector<double>& v0)
+{
+  AssertThrow(u0.size() == u.size() && v0.size() == v.size(),
+              dealii::ExcDimensionMismatch(u0.size(), u.size()));
+  u = u0;
+  v = v0;
+  n_steps = 0;
+  explicit_acceleration(0.0);
+}
+
+void TimeIntegrator::step()
+{
+  const double t_next = (n_steps + 1) * dt;
+  if (scheme == TimeScheme::central_difference)
+  {
+    // Velocity Verlet: u^(n+1) = u^n + dt v^n + dt^2 / 2 a^n, the velocity at the half step
+    // and then at the full one; u^(n+1) - 2 u^n + u^(n-1) = dt^2 a^n.
+    v.add(0.5 * dt, a);
+    u.add(dt, v);
+    explicit_acceleration(t_next);
+    v.add(0.5 * dt, a);
+  }
+  else
+  {
+    // (B + dt^2 / 4 A) a^(n+1) = f^(n+1) - A (u^n + dt v^n + dt^2 / 4 a^n), with
+    // B + dt^2 / 4 A = dt^2 / 4 (A + 4 / dt^2 B).
+    u.add(dt, v, 0.25 * dt * dt, a);
+    pair.A.vmult(work, u);
+    work *= -1.0;
+    if (load)
+    {
+      load(t_next, force);
+      work += force;
+    }
+    dealii::Vector<double> next(a.size());
+    factorisation->implicit_inverse->vmult(next, work);
+    next *= 4.0 / (dt * dt);
+    u.add(0.25 * dt * dt, next);
+    v.add(0.5 * dt, a, 0.5 * dt, next);
+    a.swap(next);
+  }
+  ++n_steps;
+}
+
+double TimeIntegrator::energy() const
+{
+  const double kinetic = pair.has_identity_mass() ? v.norm_sqr()
+                         : diagonal_mass.size() > 0
+                             ? [&] {
+                                 double sum = 0.0;
+                                 for (unsigned int i = 0; i < v.size(); ++i)
+                                   sum += diagonal_mass[i] * v[i] * v[i];
+                                 return sum;
+                               }()
+                             : pair.B.matrix_norm_square(v);
+  return 0.5 * kinetic + 0.5 * pair.A.matrix_norm_square(u);
+}
+
+bool TimeIntegrator::finite() const
+{
+  for (unsigned int i = 0; i < u.size(); ++i)
+    if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
+      return false;
+  return true;
+}
+} // namespace sphfem
