@@ -556,6 +556,37 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem() const
     problem.distributed = matrices;
   }
   problem.eigenvalue_bound = element_bound;
+
+  // The load of du/dn = 1 on each free part: r_i = int_part phi_i ds (the traction T du/dn
+  // over T, as A = K / T).
+  problem.boundary_load.resize(fem.domain.n_boundary_parts());
+  for (unsigned int part = 0; part < problem.boundary_load.size(); ++part)
+    if (fem.domain.condition(part) == BoundaryCondition::free)
+      problem.boundary_load[part].reinit(elimination.n_free);
+  const dealii::QGauss<dim - 1> face_quadrature(fem.settings.degree + 1);
+  dealii::FEFaceValues<dim> face_values(*fem.mapping, fem.fe, face_quadrature,
+                                        dealii::update_values | dealii::update_JxW_values);
+  for (const auto& cell : fem.dof_handler.active_cell_iterators())
+    if (cell->is_locally_owned() && cell->at_boundary())
+      for (const unsigned int face : cell->face_indices())
+      {
+        if (!cell->at_boundary(face))
+          continue;
+        dealii::Vector<double>& load = problem.boundary_load[cell->face(face)->boundary_id()];
+        if (load.size() == 0)
+          continue;
+        free_numbers(cell);
+        face_values.reinit(cell, face);
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+          for (unsigned int i = 0; i < dofs_per_cell; ++i)
+            if (free[i] != eliminated_dof)
+              load[free[i]] += face_values.shape_value(i, q) * face_values.JxW(q);
+      }
+  if (fem.distributed)
+    for (auto& load : problem.boundary_load)
+      if (load.size() > 0)
+        dealii::Utilities::MPI::sum(load, MPI_COMM_WORLD, load);
+
   problem.coordinates = fem.support_points(elimination.dof_of_free);
   problem.field_output =
       make_finite_element_field_output<dim>(implementation, elimination.dof_of_free);

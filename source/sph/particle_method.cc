@@ -529,6 +529,20 @@ std::vector<std::pair<unsigned int, double>> normal_derivative_row(
   return row;
 }
 
+/// The datum of boundary particle i's row (n_i . grad u, in 1D u') when du/dn = 1 on boundary
+/// part `part`: n_i . n_part for a box face, 1 on a domain with one part.
+template <int dim>
+double datum_of_unit_normal_derivative(const Domain<dim>& domain,
+                                       const ParticleSet<dim>& particles,
+                                       const unsigned int i,
+                                       const unsigned int part)
+{
+  if (domain.shape != Shape::box)
+    return 1.0;
+  const double sign = part % 2 == 0 ? -1.0 : 1.0;
+  return dim == 1 ? sign : sign * particles.outward_normal(i)[part / 2];
+}
+
 /// Whether a boundary particle lies on a part of the boundary for which `is_held` holds.
 template <int dim, typename Predicate>
 bool on_part_where(const ParticleSet<dim>& particles, const unsigned int i, Predicate is_held)
@@ -646,6 +660,32 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
     problem.coordinates.push_back(set.position[i]);
   problem.symmetric = false;
   problem.field_output = make_particle_field_output<dim>(problem.coordinates);
+
+  // The load of du/dn = 1 on each free part: the eliminated values gain G_BB^-1 d, d the data
+  // of their rows n . G u = d, and L_KB carries them to the kept rows (formulas section 10).
+  // Mirror images take Neumann data through their offsets instead: not provided there.
+  problem.boundary_load.resize(domain.n_boundary_parts());
+  for (unsigned int part = 0; part < problem.boundary_load.size() && !mirror; ++part)
+  {
+    if (domain.condition(part) != BoundaryCondition::free)
+      continue;
+    dealii::Vector<double> data(n_eliminated), values(n_eliminated);
+    for (unsigned int b = 0; b < n_eliminated; ++b)
+      if (set.faces[eliminated[b]] & (1u << part))
+        data[b] = datum_of_unit_normal_derivative(domain, set, eliminated[b], part);
+    if (n_eliminated > 0)
+      g_bb.vmult(values, data);
+    dealii::Vector<double>& load = problem.boundary_load[part];
+    load.reinit(n_kept);
+    for (unsigned int k = 0; k < n_kept; ++k)
+      if (share.owns(kept[k]))
+        for (auto entry = ops.laplacian.begin(kept[k]); entry != ops.laplacian.end(kept[k]);
+             ++entry)
+          if (eliminated_index[entry->column()] >= 0)
+            load[k] += entry->value() * values[eliminated_index[entry->column()]];
+    if (share.spans_ranks)
+      dealii::Utilities::MPI::sum(load, MPI_COMM_WORLD, load);
+  }
   return problem;
 }
 

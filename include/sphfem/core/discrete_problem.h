@@ -3,6 +3,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
 
 #include <limits>
 #include <memory>
@@ -49,5 +50,10 @@ struct DiscreteProblem : MatrixPair
   /// Writes fields given at the unknowns (mode shapes) for ParaView; null if the method has
   /// no such output.
   std::shared_ptr<const FieldOutput<dim>> field_output;
+  /// By boundary part: the load that a unit outward normal derivative du/dn = 1 on that part
+  /// puts on the unknowns, so that data g_p on the free parts give B u'' + A u = sum_p g_p r_p
+  /// (formulas section 10). Empty for a fixed part, and for every part where the method does
+  /// not provide it.
+  std::vector<dealii::Vector<double>> boundary_load;
 };
 } // namespace sphfem
