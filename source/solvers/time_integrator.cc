@@ -45,7 +45,7 @@ TimeIntegrator::TimeIntegrator(const MatrixPair& pair,
               dealii::ExcMessage("the time integrator takes matrices whole on this process"));
   AssertThrow(dt > 0.0 && std::isfinite(dt), dealii::ExcMessage("the time step must be positive"));
   const unsigned int n = pair.size();
-  for (auto* vector : {&u, &v, &a, &force, &work})
+  for (auto* vector : {&u, &v, &a, &force, &work, &next})
     vector->reinit(n);
   if (!pair.has_identity_mass())
   {
@@ -130,7 +130,6 @@ void TimeIntegrator::step()
       load(t_next, force);
       work += force;
     }
-    dealii::Vector<double> next(a.size());
     factorisation->implicit_inverse->vmult(next, work);
     next *= 4.0 / (dt * dt);
     u.add(0.25 * dt * dt, next);

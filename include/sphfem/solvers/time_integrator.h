@@ -65,6 +65,8 @@ private:
   LoadFunction load;
   unsigned int n_steps = 0;
   dealii::Vector<double> u, v, a, force, work;
+  /// The average acceleration scheme's a^(n+1) before it becomes a.
+  dealii::Vector<double> next;
   /// The diagonal of B when B is diagonal (empty for the identity).
   dealii::Vector<double> diagonal_mass;
   struct Factorisation;
