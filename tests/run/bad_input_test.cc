@@ -10,6 +10,9 @@ const std::string valid_method = "subsection Method fem-p1\n"
                                  "end\n";
 const std::string valid_header = "set Output directory = results\n"
                                  "set Methods = fem-p1\n";
+/// A transient run of valid_method on a fixed-free bar.
+const std::string transient_header = valid_header + "set Study = transient\n"
+                                                    "subsection Bar\n  set Right end = free\nend\n";
 
 struct BadInput
 {
@@ -273,7 +276,33 @@ INSTANTIATE_TEST_SUITE_P(
                  "subsection Method cspm\n  set Kind = cspm\n  set Particle distribution = "
                  "mesh-nodes\n  set Mesh resolution = 2\n  set Boundary treatment = mirror\n"
                  "end\nsubsection Domain\n  set Shape = ball\nend\n",
-                 {"'Boundary treatment' = mirror", "flat faces of a box"}}),
+                 {"'Boundary treatment' = mirror", "flat faces of a box"}},
+        BadInput{"TransientEndTimeNotPositive",
+                 "input.prm",
+                 transient_header + "subsection Study transient\n  set End time = 0\nend\n" +
+                     valid_method,
+                 {"'End time'", "positive time"}},
+        BadInput{"TransientTimeStepAboveTheCriticalOne",
+                 "input.prm",
+                 transient_header + "subsection Study transient\n  set Time step = 1.01\nend\n" +
+                     valid_method,
+                 {"'Time step'", "unstable above dt_crit", "'Allow unstable' = true"}},
+        BadInput{"TransientAbsoluteTimeStepAboveTheCriticalOne",
+                 "input.prm",
+                 transient_header +
+                     "subsection Study transient\n  set Time step unit = absolute\n"
+                     "  set Time step = 0.5\nend\n" +
+                     valid_method,
+                 {"subsection 'Method fem-p1'", "above its dt_crit", "'Allow unstable' = true"}},
+        BadInput{"TransientStationOutsideTheBar",
+                 "input.prm",
+                 transient_header + "subsection Study transient\n  set Stations = 0.5; 1.5\nend\n" +
+                     valid_method,
+                 {"'Stations'", "'1.5' lies outside the domain"}},
+        BadInput{"TransientStepLoadOnAFixedFixedBar",
+                 "input.prm",
+                 valid_header + "set Study = transient\n" + valid_method,
+                 {"'End strain'", "fixed at x = 0 and free elsewhere"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 } // namespace
 } // namespace sphfem::testing
