@@ -42,9 +42,13 @@ std::string general(const double value)
 /// The step load of formulas section 10 on a body fixed at x = 0 and pulled at x = L with the
 /// strain g from t = 0 (other faces free): the plane wave of d'Alembert, with c = 1,
 /// u(x, t) = g sum_k (-1)^k [R(t - 2k L - (L - x)) - R(t - 2k L - (L + x))], R(s) = max(s, 0).
-double step_load_displacement(const double g, const double length, const double x, const double t)
+double
+step_load_displacement(const double g, const double length, const double x, const double t_total)
 {
   const auto ramp = [](const double s) { return s > 0.0 ? s : 0.0; };
+  // Periodic with the bar's fundamental period 4 L / c: one period of the series suffices.
+  const double period = 4.0 * length;
+  const double t = t_total - period * std::floor(t_total / period);
   double u = 0.0;
   for (unsigned int k = 0; 2.0 * k * length < t; ++k)
     u += (k % 2 == 0 ? 1.0 : -1.0) *
@@ -65,8 +69,9 @@ public:
                   "Comma-separated schemes, each run for every configuration: central-difference "
                   "(explicit, stable up to dt_crit = 2 / omega_max) and average-acceleration "
                   "(Newmark, beta = 1/4, gamma = 1/2: implicit, unconditionally stable).");
-    declare_entry(prm, "Time step", "0.5", PositiveDouble(),
-                  "The time step: a fraction of each configuration's own dt_crit (computed from "
+    declare_entry(prm, "Time step", "0.5", dealii::Patterns::List(PositiveDouble(), 1),
+                  "Comma-separated time steps, each run for every configuration and scheme: a "
+                  "fraction of each configuration's own dt_crit (computed from "
                   "its operator, as the spectrum study does), or with 'Time step unit' = absolute "
                   "a time in units of L / c.");
     declare_entry(prm, "Time step unit", "critical",
@@ -95,7 +100,9 @@ public:
     schemes.clear();
     for (const auto& name : dealii::Utilities::split_string_list(prm.get("Time integration")))
       schemes.push_back(scheme_names().value(name));
-    time_step = prm.get_double("Time step");
+    time_steps.clear();
+    for (const auto& value : dealii::Utilities::split_string_list(prm.get("Time step")))
+      time_steps.push_back(dealii::Utilities::string_to_double(value));
     absolute_time_step = prm.get("Time step unit") == "absolute";
     end_time = prm.get_double("End time");
     end_strain = prm.get_double("End strain");
@@ -119,11 +126,12 @@ public:
       throw InputError("entry 'End strain': the step end stress needs a box fixed at x = 0 and "
                        "free elsewhere (the domain is " +
                        domain.description() + ")");
-    if (!absolute_time_step && time_step > 1.0 && !allow_unstable &&
-        std::count(schemes.begin(), schemes.end(), TimeScheme::central_difference) > 0)
-      throw InputError("entry 'Time step' = " + std::to_string(time_step) +
-                       " of dt_crit: central differences are unstable above dt_crit; set 'Allow "
-                       "unstable' = true to run it anyway");
+    for (const double time_step : time_steps)
+      if (!absolute_time_step && time_step > 1.0 && !allow_unstable &&
+          std::count(schemes.begin(), schemes.end(), TimeScheme::central_difference) > 0)
+        throw InputError("entry 'Time step' = " + general(time_step) +
+                         " of dt_crit: central differences are unstable above dt_crit; set "
+                         "'Allow unstable' = true to run it anyway");
     stations(domain);
   }
 
@@ -133,9 +141,10 @@ public:
     const double length = domain.edge_lengths[0];
     const double g = end_strain;
     const std::vector<dealii::Point<dim>> points = stations(domain);
-    CsvTable history({"method", "scheme", "t", "station", "x", "u", "v", "u_exact"});
-    CsvTable summary_table({"method", "scheme", "N", "dt", "dt_crit", "steps", "error_max",
+    CsvTable history({"run", "method", "scheme", "t", "station", "x", "u", "v", "u_exact"});
+    CsvTable summary_table({"run", "method", "scheme", "N", "dt", "dt_crit", "steps", "error_max",
                             "error_l2", "energy_drift", "stable"});
+    unsigned int run_number = 0;
     std::ostringstream summary;
     summary << "## Transient, step end stress\n\n"
             << "The end x = L pulled with sigma_0 = " << g
@@ -154,7 +163,7 @@ public:
     plot.set("set xlabel \"t c / L\"").set("set ylabel \"u / (g L)\"").set("set yrange [-0.5:2.5]");
     bool exact_drawn = false;
 
-    log.begin("transient", run.methods.size() * schemes.size());
+    log.begin("transient", run.methods.size() * schemes.size() * time_steps.size());
     for (const auto& configuration : run.methods)
     {
       const DiscreteProblem<dim> problem = for_configuration(run, configuration, [&] {
@@ -184,9 +193,10 @@ public:
               problem.coordinates[nearest[s]].distance(points[s]))
             nearest[s] = i;
 
-      for (const TimeScheme scheme : schemes)
+      for (const auto& [scheme, time_step] : variants())
       {
         const std::string scheme_name = scheme_names().name(scheme);
+        ++run_number;
         const double dt = absolute_time_step ? time_step : time_step * dt_crit;
         if (scheme == TimeScheme::central_difference && dt > dt_crit && !allow_unstable)
           for_configuration(run, configuration, [&] {
@@ -259,6 +269,7 @@ public:
         for (std::size_t s = 0; s < points.size(); ++s)
           for (const Row& row : rows[s])
             history.new_row()
+                .add(run_number)
                 .add(configuration.label)
                 .add(scheme_name)
                 .add(row.t)
@@ -269,6 +280,7 @@ public:
                 .add(row.exact);
         const double error_l2 = std::sqrt(error_square_sum / std::max(samples, 1u));
         summary_table.new_row()
+            .add(run_number)
             .add(configuration.label)
             .add(scheme_name)
             .add(problem.size())
@@ -287,9 +299,8 @@ public:
                 << (stable ? "yes"
                            : "no: grew without bound, stopped at t = " + general(integrator.time()))
                 << " |\n";
-        const std::string select = "strcol(\"method\") eq \"" + configuration.label +
-                                   "\" && strcol(\"scheme\") eq \"" + scheme_name +
-                                   "\" && column(\"station\") == 1";
+        const std::string select =
+            "column(\"run\") == " + std::to_string(run_number) + " && column(\"station\") == 1";
         if (!exact_drawn)
         {
           plot.curve("transient.csv",
@@ -298,10 +309,12 @@ public:
                      "with lines lw 3 lc rgb \"#bbbbbb\"", "exact (d'Alembert)");
           exact_drawn = true;
         }
-        plot.curve("transient.csv",
-                   "\"t\":(" + select + " ? column(\"u\") / " + std::to_string(g * length) +
-                       " : 1/0)",
-                   "with lines", configuration.label + " (" + scheme_name + ")");
+        plot.curve(
+            "transient.csv",
+            "\"t\":(" + select + " ? column(\"u\") / " + std::to_string(g * length) + " : 1/0)",
+            "with lines",
+            configuration.label + " (" + scheme_name +
+                (time_steps.size() > 1 ? ", " + general(dt / dt_crit) + " dt_crit" : "") + ")");
         std::ostringstream line;
         line << configuration.label << ", " << scheme_name << ": " << integrator.steps()
              << " steps of " << dt / dt_crit << " dt_crit, "
@@ -363,8 +376,18 @@ private:
     return points;
   }
 
+  /// Every scheme with every time step.
+  std::vector<std::pair<TimeScheme, double>> variants() const
+  {
+    std::vector<std::pair<TimeScheme, double>> result;
+    for (const TimeScheme scheme : schemes)
+      for (const double time_step : time_steps)
+        result.emplace_back(scheme, time_step);
+    return result;
+  }
+
   std::vector<TimeScheme> schemes;
-  double time_step = 0.5;
+  std::vector<double> time_steps;
   bool absolute_time_step = false;
   double end_time = 8.0;
   double end_strain = 0.01;

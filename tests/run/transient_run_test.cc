@@ -91,6 +91,49 @@ TEST_F(TransientRun, ImpactBarAsShippedKeepsTheElementsEnergyAndStopsClassicalSp
   }
 }
 
+TEST_F(TransientRun, StabilityLimitIsTheSpectrumsDtCrit)
+{
+  // Formulas section 10: central differences are stable iff omega_h dt <= 2 for every mode, so a
+  // real positive spectrum is stable at 0.99 dt_crit (for at least 1e5 steps) and not at 1.01;
+  // a spectrum with negative or complex eigenvalues is stable at no time step.
+  const fs::path output = run_parameter_file("stability-limit");
+  const Csv spectrum = read_csv(output / "spectrum-summary.csv");
+  const Csv transient = read_csv(output / "transient-summary.csv");
+  ASSERT_EQ(transient.rows.size(), 2 * spectrum.rows.size());
+  unsigned int real_spectra = 0, other_spectra = 0;
+  for (std::size_t c = 0; c < spectrum.rows.size(); ++c)
+  {
+    const std::string method = spectrum.rows[c].at("method");
+    const bool real_positive = spectrum.number(c, "complex") == 0 &&
+                               spectrum.number(c, "negative_real") == 0 &&
+                               spectrum.number(c, "near_zero") == 0;
+    const auto& below = transient.rows.at(2 * c);
+    const auto& above = transient.rows.at(2 * c + 1);
+    ASSERT_EQ(below.at("method"), method);
+    ASSERT_EQ(above.at("method"), method);
+    // The same dt_crit as the spectrum study's.
+    EXPECT_NEAR(std::stod(below.at("dt_crit")) / spectrum.number(c, "dt_crit"), 1.0, 1e-9)
+        << method;
+    EXPECT_NEAR(std::stod(below.at("dt")) / std::stod(below.at("dt_crit")), 0.99, 1e-12);
+    EXPECT_EQ(above.at("stable"), "0") << method;
+    if (real_positive)
+    {
+      EXPECT_EQ(below.at("stable"), "1") << method;
+      EXPECT_GE(std::stod(below.at("steps")), 1e5) << method;
+      ++real_spectra;
+    }
+    else
+    {
+      EXPECT_EQ(below.at("stable"), "0") << method;
+      ++other_spectra;
+    }
+  }
+  // Both kinds of finding are there: the elements and four particle kinds; classical SPH, FPM,
+  // RKPM and the corrected projection (complex pairs on the fixed-free bar).
+  EXPECT_GE(real_spectra, 5u);
+  EXPECT_GE(other_spectra, 3u);
+}
+
 TEST_F(TransientRun, LumpedLinearElementsAtCourantOneAreExact)
 {
   // dt = dx: the end displacement is the triangle wave to round-off (formulas section 10).
