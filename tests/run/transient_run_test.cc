@@ -146,6 +146,26 @@ TEST_F(TransientRun, LumpedLinearElementsAtCourantOneAreExact)
   EXPECT_LT(summary.number(0, "error_max"), 1e-12);
 }
 
+TEST_F(TransientRun, LumpedBilinearElementsCarryThePlaneWaveExactlyOnTheSquare)
+{
+  // The square fixed at x = 0, free elsewhere, pulled at x = 1: d'Alembert's plane wave. For a
+  // field constant in y, FE_Q(1) with lumped mass and Gauss stiffness is the bar's lumped
+  // element in x, so dt = dx is exact at every station here too.
+  write_text(work / "square.prm",
+             "set Dimension = 2\nset Output directory = results\nset Study = transient\n"
+             "set Methods = fem\nsubsection Domain\n"
+             "  set Boundary = left: fixed, right: free, bottom: free, top: free\nend\n"
+             "subsection Study transient\n  set Time step unit = absolute\n"
+             "  set Time step = 0.05\n  set Stations = 1 0.5; 0.5 0.5; 0.25 1\nend\n"
+             "subsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
+             "  set Number of elements = 20\nend\n");
+  const RunResult result = sphfem("-q square.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv summary = read_csv(work / "results" / "transient-summary.csv");
+  EXPECT_EQ(summary.number(0, "steps"), 160);
+  EXPECT_LT(summary.number(0, "error_max"), 1e-12);
+}
+
 TEST_F(TransientRun, CorrectedProjectionConvergesToTheFrontAtFirstOrder)
 {
   std::vector<double> errors;
