@@ -9,6 +9,7 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
+#include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/time_integrator.h>
 
@@ -23,6 +24,8 @@ namespace sphfem
 {
 namespace
 {
+const double pi = std::acos(-1.0);
+
 const SelectionTable<TimeScheme>& scheme_names()
 {
   static const SelectionTable<TimeScheme> names{
@@ -80,6 +83,15 @@ public:
     declare_entry(prm, "End time", "8", dealii::Patterns::Double(),
                   "Length of the run in units of L / c (positive): 4 is one period of the "
                   "step-loaded bar.");
+    declare_entry(prm, "Load", "step-stress", dealii::Patterns::Selection("step-stress|mode"),
+                  "step-stress: the end x = L pulled with sigma_0 = E g from t = 0 (see 'End "
+                  "strain'), against d'Alembert's solution; mode: the configuration's own "
+                  "discrete mode 'Mode' (by increasing omega_h, largest value 1) released from "
+                  "rest, against cos(omega_h t) times it, with the period each scheme predicts "
+                  "and the one measured.");
+    declare_entry(prm, "Mode", "1", dealii::Patterns::Integer(1),
+                  "With 'Load' = mode: which discrete mode (at most 2500 unknowns: the "
+                  "eigenvectors are dense LAPACK's).");
     declare_entry(prm, "End strain", "0.01", PositiveDouble(),
                   "g = sigma_0 / E (sigma_0 / T on a membrane): the end x = L is pulled with the "
                   "stress sigma_0 from t = 0; the body must be fixed at x = 0 and free at x = L.");
@@ -106,6 +118,8 @@ public:
     absolute_time_step = prm.get("Time step unit") == "absolute";
     end_time = prm.get_double("End time");
     end_strain = prm.get_double("End strain");
+    mode_load = prm.get("Load") == "mode";
+    mode = prm.get_integer("Mode");
     allow_unstable = prm.get_bool("Allow unstable");
     rows_per_station = prm.get_integer("Rows per station");
     station_text = prm.get("Stations");
@@ -122,7 +136,7 @@ public:
                       domain.condition(1) == BoundaryCondition::free;
     for (unsigned int part = 2; part < 2 * dim; ++part)
       pulled_bar = pulled_bar && domain.condition(part) == BoundaryCondition::free;
-    if (!pulled_bar)
+    if (!pulled_bar && !mode_load)
       throw InputError("entry 'End strain': the step end stress needs a box fixed at x = 0 and "
                        "free elsewhere (the domain is " +
                        domain.description() + ")");
@@ -143,24 +157,43 @@ public:
     const std::vector<dealii::Point<dim>> points = stations(domain);
     CsvTable history({"run", "method", "scheme", "t", "station", "x", "u", "v", "u_exact"});
     CsvTable summary_table({"run", "method", "scheme", "N", "dt", "dt_crit", "steps", "error_max",
-                            "error_l2", "energy_drift", "stable"});
+                            "error_l2", "energy_drift", "stable", "omega_h", "period_predicted",
+                            "period_measured"});
     unsigned int run_number = 0;
     std::ostringstream summary;
-    summary << "## Transient, step end stress\n\n"
-            << "The end x = L pulled with sigma_0 = " << g
-            << " E from t = 0, the end x = 0 fixed, until t = " << end_time
-            << " L / c; errors of u at the stations against d'Alembert's solution, relative to "
-               "2 g L (the largest end displacement). The energy drift is the largest change of "
-               "1/2 v^T B v + 1/2 u^T A u - f^T u over g^2 |body|, for symmetric operators (a "
-               "collocation operator conserves no such energy). A run whose energy leaves that "
-               "scale a thousandfold is stopped and reported unstable. Data: "
-               "[transient.csv](transient.csv), [transient-summary.csv](transient-summary.csv)."
-               "\n\n"
-            << "| method | scheme | N | dt / dt_crit | steps | max error | L2 error | energy "
-               "drift | stable |\n|---|---|---|---|---|---|---|---|---|\n";
-    GnuplotScript plot("transient-end",
-                       "Displacement at the first station against time, step end stress");
-    plot.set("set xlabel \"t c / L\"").set("set ylabel \"u / (g L)\"").set("set yrange [-0.5:2.5]");
+    if (mode_load)
+      summary << "## Transient, discrete mode " << mode << " released from rest\n\n"
+              << "Each configuration's own mode " << mode
+              << " (largest value 1) integrated until t = " << end_time
+              << " L / c; errors of u at the stations against cos(omega_h t) times the mode, "
+                 "the period measured from the zero crossings at its largest component against "
+                 "the one each scheme predicts, 2 pi dt / theta with theta = 2 arcsin(omega_h "
+                 "dt / 2) (central differences) or 2 arctan(omega_h dt / 2) (average "
+                 "acceleration). Data: [transient.csv](transient.csv), "
+                 "[transient-summary.csv](transient-summary.csv).\n\n"
+              << "| method | scheme | N | dt / dt_crit | steps | max error | L2 error | energy "
+                 "drift | stable |\n|---|---|---|---|---|---|---|---|---|\n";
+    else
+      summary << "## Transient, step end stress\n\n"
+              << "The end x = L pulled with sigma_0 = " << g
+              << " E from t = 0, the end x = 0 fixed, until t = " << end_time
+              << " L / c; errors of u at the stations against d'Alembert's solution, relative to "
+                 "2 g L (the largest end displacement). The energy drift is the largest change of "
+                 "1/2 v^T B v + 1/2 u^T A u - f^T u over g^2 |body|, for symmetric operators (a "
+                 "collocation operator conserves no such energy). A run whose energy leaves that "
+                 "scale a thousandfold is stopped and reported unstable. Data: "
+                 "[transient.csv](transient.csv), [transient-summary.csv](transient-summary.csv)."
+                 "\n\n"
+              << "| method | scheme | N | dt / dt_crit | steps | max error | L2 error | energy "
+                 "drift | stable |\n|---|---|---|---|---|---|---|---|---|\n";
+    GnuplotScript plot("transient-end", std::string("Displacement at the first station against "
+                                                    "time, ") +
+                                            (mode_load ? "a discrete mode" : "step end stress"));
+    plot.set("set xlabel \"t c / L\"")
+        .set(mode_load ? "set ylabel \"u\"" : "set ylabel \"u / (g L)\"")
+        .set(mode_load ? "set yrange [-1.2:1.2]" : "set yrange [-0.5:2.5]");
+    // The plotted displacement's unit.
+    const double unit = mode_load ? 1.0 : g * length;
     bool exact_drawn = false;
 
     log.begin("transient", run.methods.size() * schemes.size() * time_steps.size());
@@ -173,7 +206,8 @@ public:
       for_configuration(run, configuration, [&] {
         if (problem.distributed)
           throw InputError("the transient study runs in one process; run it without mpirun");
-        if (problem.boundary_load.size() < 2 || problem.boundary_load[1].size() == 0)
+        if (!mode_load &&
+            (problem.boundary_load.size() < 2 || problem.boundary_load[1].size() == 0))
           throw InputError("its method gives no load of an end stress (mirror particles take "
                            "Neumann data through their images); use 'Boundary treatment' = "
                            "truncated");
@@ -183,7 +217,39 @@ public:
         return highest_eigenvalue(problem);
       }();
       const double dt_crit = 2.0 / std::sqrt(std::abs(highest.value));
-      const dealii::Vector<double>& load_vector = problem.boundary_load[1];
+      const dealii::Vector<double> load_vector =
+          mode_load ? dealii::Vector<double>(problem.size()) : problem.boundary_load[1];
+
+      // With 'Load' = mode: the mode, largest value 1, and omega_h; NaN for a mode whose
+      // eigenvalue is not real and positive (no standing wave: the run is reported, not made).
+      dealii::Vector<double> initial(problem.size());
+      double omega_h = std::nan("");
+      unsigned int largest_component = 0;
+      if (mode_load)
+        for_configuration(run, configuration, [&] {
+          if (problem.size() > 2500 || mode > problem.size())
+            throw InputError("entry 'Load' = mode: mode " + std::to_string(mode) + " of " +
+                             std::to_string(problem.size()) +
+                             " unknowns (dense eigenvectors, at most 2500 unknowns)");
+          const Eigenpairs pairs = compute_eigenpairs(problem, true);
+          std::vector<unsigned int> order(pairs.values.size());
+          for (unsigned int k = 0; k < order.size(); ++k)
+            order[k] = k;
+          std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+            return pairs.values[a].real() < pairs.values[b].real();
+          });
+          const unsigned int k = order[mode - 1];
+          if (pairs.values[k].imag() != 0.0 || !(pairs.values[k].real() > 0.0))
+            return;
+          omega_h = std::sqrt(pairs.values[k].real());
+          for (unsigned int i = 0; i < problem.size(); ++i)
+          {
+            initial[i] = pairs.vectors[k][i].real();
+            if (std::abs(initial[i]) > std::abs(initial[largest_component]))
+              largest_component = i;
+          }
+          initial /= initial[largest_component];
+        });
 
       // The unknown nearest each station.
       std::vector<unsigned int> nearest(points.size(), 0);
@@ -209,9 +275,18 @@ public:
           f = load_vector;
           f *= g;
         };
-        TimeIntegrator integrator(problem, scheme, dt, load);
+        TimeIntegrator integrator(problem, scheme, dt, mode_load ? LoadFunction() : load);
         const unsigned int n = problem.size();
-        integrator.start(dealii::Vector<double>(n), dealii::Vector<double>(n));
+        const bool released = !mode_load || std::isfinite(omega_h);
+        integrator.start(mode_load ? initial : dealii::Vector<double>(n),
+                         dealii::Vector<double>(n));
+        // The phase per step of a mode omega_h, and the period it makes.
+        const double theta = scheme == TimeScheme::central_difference
+                                 ? 2.0 * std::asin(std::min(1.0, omega_h * dt / 2.0))
+                                 : 2.0 * std::atan(omega_h * dt / 2.0);
+        const double period_predicted = mode_load ? 2.0 * pi * dt / theta : std::nan("");
+        std::vector<double> crossings;
+        double previous = integrator.displacement()[largest_component];
         const unsigned int steps = std::ceil(end_time / dt - 1e-9);
         const unsigned int stride = std::max(1u, steps / (rows_per_station - 1));
 
@@ -220,11 +295,12 @@ public:
         const auto total_energy = [&] {
           return integrator.energy() - g * (load_vector * integrator.displacement());
         };
-        const double scale = g * g * domain.measure();
+        const double scale =
+            mode_load ? std::max(integrator.energy(), 1e-300) : g * g * domain.measure();
         const double initial_energy = total_energy();
         double error_max = 0.0, error_square_sum = 0.0, drift = 0.0;
         unsigned int samples = 0;
-        bool stable = true;
+        bool stable = released;
         // transient.csv's rows of this run, station by station (gnuplot draws a line through
         // consecutive rows only).
         struct Row
@@ -237,9 +313,11 @@ public:
           {
             const unsigned int i = nearest[s];
             const double x = problem.coordinates[i][0];
-            const double exact = step_load_displacement(g, length, x, integrator.time());
+            const double exact = mode_load
+                                     ? std::cos(omega_h * integrator.time()) * initial[i]
+                                     : step_load_displacement(g, length, x, integrator.time());
             const double u = integrator.displacement()[i];
-            const double error = std::abs(u - exact) / (2.0 * g * length);
+            const double error = std::abs(u - exact) / (mode_load ? 1.0 : 2.0 * g * length);
             error_max = std::max(error_max, error);
             error_square_sum += error * error;
             ++samples;
@@ -249,10 +327,16 @@ public:
         };
         {
           const auto timing = log.stage("transient/" + configuration.label + "/" + scheme_name);
-          record(true);
-          while (integrator.steps() < steps)
+          if (released)
+            record(true);
+          while (released && integrator.steps() < steps)
           {
             integrator.step();
+            // Zero crossings of the mode's largest component, interpolated linearly.
+            const double current = integrator.displacement()[largest_component];
+            if (mode_load && (previous < 0.0) != (current < 0.0))
+              crossings.push_back(integrator.time() - dt * current / (current - previous));
+            previous = current;
             const double energy = total_energy();
             // A run that grows without bound is stopped, never written out as inf or NaN.
             if (!integrator.finite() || std::abs(energy - initial_energy) > 1e3 * scale)
@@ -279,6 +363,11 @@ public:
                 .add(row.v)
                 .add(row.exact);
         const double error_l2 = std::sqrt(error_square_sum / std::max(samples, 1u));
+        // Consecutive crossings are half a period apart.
+        const double period_measured =
+            crossings.size() >= 2
+                ? 2.0 * (crossings.back() - crossings.front()) / (crossings.size() - 1)
+                : std::nan("");
         summary_table.new_row()
             .add(run_number)
             .add(configuration.label)
@@ -290,28 +379,31 @@ public:
             .add(stable ? error_max : std::nan(""))
             .add(stable ? error_l2 : std::nan(""))
             .add(stable && problem.symmetric ? drift : std::nan(""))
-            .add(stable ? 1u : 0u);
+            .add(stable ? 1u : 0u)
+            .add(omega_h)
+            .add(period_predicted)
+            .add(stable ? period_measured : std::nan(""));
         summary << "| " << configuration.label << " | " << scheme_name << " | " << problem.size()
                 << " | " << dt / dt_crit << " | " << integrator.steps() << " | "
                 << (stable ? general(error_max) : "-") << " | "
                 << (stable ? general(error_l2) : "-") << " | "
                 << (stable && problem.symmetric ? general(drift) : "-") << " | "
-                << (stable ? "yes"
-                           : "no: grew without bound, stopped at t = " + general(integrator.time()))
+                << (!released ? "not run: the mode's eigenvalue is not real and positive"
+                    : stable
+                        ? "yes"
+                        : "no: grew without bound, stopped at t = " + general(integrator.time()))
                 << " |\n";
         const std::string select =
             "column(\"run\") == " + std::to_string(run_number) + " && column(\"station\") == 1";
         if (!exact_drawn)
         {
           plot.curve("transient.csv",
-                     "\"t\":(" + select + " ? column(\"u_exact\") / " + std::to_string(g * length) +
-                         " : 1/0)",
+                     "\"t\":(" + select + " ? column(\"u_exact\") / " + general(unit) + " : 1/0)",
                      "with lines lw 3 lc rgb \"#bbbbbb\"", "exact (d'Alembert)");
           exact_drawn = true;
         }
         plot.curve(
-            "transient.csv",
-            "\"t\":(" + select + " ? column(\"u\") / " + std::to_string(g * length) + " : 1/0)",
+            "transient.csv", "\"t\":(" + select + " ? column(\"u\") / " + general(unit) + " : 1/0)",
             "with lines",
             configuration.label + " (" + scheme_name +
                 (time_steps.size() > 1 ? ", " + general(dt / dt_crit) + " dt_crit" : "") + ")");
@@ -391,6 +483,8 @@ private:
   bool absolute_time_step = false;
   double end_time = 8.0;
   double end_strain = 0.01;
+  bool mode_load = false;
+  unsigned int mode = 1;
   bool allow_unstable = false;
   unsigned int rows_per_station = 400;
   std::string station_text;

@@ -134,6 +134,36 @@ TEST_F(TransientRun, StabilityLimitIsTheSpectrumsDtCrit)
   EXPECT_GE(other_spectra, 3u);
 }
 
+TEST_F(TransientRun, StandingWaveKeepsThePeriodEachSchemePredicts)
+{
+  // A discrete mode released from rest oscillates with the phase theta per step: 2 arcsin(w dt/2)
+  // for central differences (a shorter period than 2 pi / w), 2 arctan(w dt/2) for the average
+  // acceleration scheme (a longer one); the zero crossings give that period (formulas
+  // section 10).
+  const fs::path output = run_parameter_file("standing-wave");
+  const Csv summary = read_csv(output / "transient-summary.csv");
+  ASSERT_EQ(summary.rows.size(), 12u);
+  const double pi = std::acos(-1.0);
+  for (std::size_t r = 0; r < summary.rows.size(); ++r)
+  {
+    const std::string name = summary.rows[r].at("method") + ", " + summary.rows[r].at("scheme");
+    ASSERT_EQ(summary.rows[r].at("stable"), "1") << name;
+    const double omega = summary.number(r, "omega_h"), dt = summary.number(r, "dt");
+    const bool explicit_scheme = summary.rows[r].at("scheme") == "central-difference";
+    const double theta =
+        explicit_scheme ? 2.0 * std::asin(omega * dt / 2.0) : 2.0 * std::atan(omega * dt / 2.0);
+    EXPECT_NEAR(summary.number(r, "period_predicted") / (2.0 * pi * dt / theta), 1.0, 1e-12)
+        << name;
+    EXPECT_NEAR(summary.number(r, "period_measured") / summary.number(r, "period_predicted"), 1.0,
+                1e-5)
+        << name;
+    if (explicit_scheme)
+      EXPECT_LT(summary.number(r, "period_predicted"), 2.0 * pi / omega) << name;
+    else
+      EXPECT_GT(summary.number(r, "period_predicted"), 2.0 * pi / omega) << name;
+  }
+}
+
 TEST_F(TransientRun, LumpedLinearElementsAtCourantOneAreExact)
 {
   // dt = dx: the end displacement is the triangle wave to round-off (formulas section 10).
