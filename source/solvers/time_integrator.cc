@@ -112,11 +112,39 @@ void TimeIntegrator::step()
   if (scheme == TimeScheme::central_difference)
   {
     // Velocity Verlet: u^(n+1) = u^n + dt v^n + dt^2 / 2 a^n, the velocity at the half step
-    // and then at the full one; u^(n+1) - 2 u^n + u^(n-1) = dt^2 a^n.
-    v.add(0.5 * dt, a);
-    u.add(dt, v);
-    explicit_acceleration(t_next);
-    v.add(0.5 * dt, a);
+    // and then at the full one; u^(n+1) - 2 u^n + u^(n-1) = dt^2 a^n. Where B is applied as a
+    // division the vector updates are two passes around the product with A (the same
+    // operations, entry by entry, as v += dt/2 a; u += dt v; a = B^-1 (f - A u); v += dt/2 a),
+    // so that a step costs little more than the product.
+    const double half = 0.5 * dt;
+    const unsigned int n = u.size();
+    if (factorisation->mass_inverse)
+    {
+      v.add(half, a);
+      u.add(dt, v);
+      explicit_acceleration(t_next);
+      v.add(half, a);
+    }
+    else
+    {
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        v[i] += half * a[i];
+        u[i] += dt * v[i];
+      }
+      pair.A.vmult(work, u);
+      if (load)
+        load(t_next, force);
+      const bool diagonal = diagonal_mass.size() > 0;
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        double residual = -work[i];
+        if (load)
+          residual += force[i];
+        a[i] = diagonal ? residual / diagonal_mass[i] : residual;
+        v[i] += half * a[i];
+      }
+    }
   }
   else
   {
