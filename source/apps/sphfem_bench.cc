@@ -23,6 +23,7 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
+#include <sphfem/solvers/time_integrator.h>
 #include <sphfem/sph/particle_method.h>
 #include <sphfem/studies/solve_static.h>
 
@@ -599,6 +600,53 @@ int main(int argc, char** argv)
     settings.resolution = static_cast<unsigned int>(std::cbrt(double(target))) / 2;
     highest_case("3D FE_Q(2) " + mass_matrix_names().name(mass),
                  FiniteElementModel<3>(Domain<3>(), settings).eigenproblem());
+  }
+
+  // 7b. Explicit time integration: the whole central-difference step against the bare product
+  // with A on the same matrix, in this process (target: at most 1.3). dt from Gershgorin's
+  // bound, inside the stable range.
+  std::cout << "\ncentral differences, one step / the bare product with A:\n";
+  const auto transient_case = [&](const std::string& label, const auto& problem,
+                                  const unsigned int steps) {
+    const unsigned int n = problem.size();
+    dealii::Vector<double> u0(n), product(n);
+    for (unsigned int i = 0; i < n; ++i)
+      u0[i] = std::sin(0.1 * i);
+    TimeIntegrator integrator(problem, TimeScheme::central_difference,
+                              1.0 / std::sqrt(eigenvalue_upper_bound(problem)));
+    integrator.start(u0, dealii::Vector<double>(n));
+    const double whole = seconds(
+        [&] {
+          for (unsigned int k = 0; k < steps; ++k)
+            integrator.step();
+        },
+        1);
+    const double bare = seconds(
+        [&] {
+          for (unsigned int k = 0; k < steps; ++k)
+            problem.A.vmult(product, u0);
+        },
+        1);
+    table.new_row()
+        .add("central difference steps")
+        .add(label)
+        .add(n)
+        .add(whole)
+        .add(whole / steps)
+        .add(whole / bare);
+    std::cout << "  " << std::setw(32) << std::left << label << std::right << " N=" << n << ", "
+              << steps << " steps: " << whole << " s (" << steps / whole
+              << " steps/s), bare products " << bare << " s, ratio " << whole / bare << "\n";
+  };
+  transient_case("1D mfpm-corrected bar",
+                 create_method<1>("mfpm-corrected")->eigenproblem(bar, quick ? 10000 : 100000),
+                 quick ? 1000 : 10000);
+  {
+    FiniteElementSettings settings;
+    settings.mass_matrix = MassMatrix::lumped;
+    settings.resolution = quick ? 100 : 316;
+    transient_case("2D FE_Q(1) lumped membrane",
+                   FiniteElementModel<2>(Domain<2>(), settings).eigenproblem(), quick ? 100 : 1000);
   }
 
   // 8. Start-up: whole sphfem processes against this program loading the same libraries and

@@ -257,7 +257,8 @@ TEST_F(BenchmarkRun, QuickRunWritesEveryBenchmark)
   for (std::size_t row = 0; row < csv.rows.size(); ++row)
     methods[csv.rows[row].at("benchmark")].insert(csv.rows[row].at("method"));
   for (const std::string benchmark :
-       {"assembly", "assembly exponent", "dense spectrum", "arpack lowest 20", "convergence sweep"})
+       {"assembly", "assembly exponent", "dense spectrum", "arpack lowest 20", "convergence sweep",
+        "central difference steps"})
     EXPECT_FALSE(methods[benchmark].empty()) << benchmark;
   EXPECT_EQ(methods["assembly"].size(), 8u) << "every particle kind";
   EXPECT_EQ(methods["convergence sweep"].size(), 9u) << "every method kind";
