@@ -29,13 +29,7 @@ void check(const blas_int info, const char* routine)
 /// symmetric problem with x = D^-1/2 y, which xSYEVR (MRRR) solves faster than xSYGV.
 bool has_diagonal_mass(const MatrixPair& problem)
 {
-  if (problem.has_identity_mass())
-    return true;
-  for (unsigned int i = 0; i < problem.size(); ++i)
-    for (auto entry = problem.B.begin(i); entry != problem.B.end(i); ++entry)
-      if (entry->column() != i && entry->value() != 0.0)
-        return false;
-  return true;
+  return problem.has_identity_mass() || is_diagonal(problem.B);
 }
 
 Eigenpairs scaled_symmetric_eigenpairs(const MatrixPair& problem, const bool with_vectors)

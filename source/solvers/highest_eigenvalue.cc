@@ -151,15 +151,6 @@ void multiply(const dealii::SparseMatrix<double>& matrix, const double* x, doubl
   }
 }
 
-bool has_diagonal(const dealii::SparseMatrix<double>& matrix)
-{
-  for (unsigned int i = 0; i < matrix.m(); ++i)
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      if (entry->column() != i && entry->value() != 0.0)
-        return false;
-  return true;
-}
-
 RitzValue serial_highest(const MatrixPair& problem, const int restarts)
 {
   const unsigned int n = problem.size();
@@ -170,7 +161,7 @@ RitzValue serial_highest(const MatrixPair& problem, const int restarts)
     const Operator op = [&](const double* x, double* y) { multiply(problem.A, x, y); };
     return largest_ritz_value(n, false, op, nullptr, nullptr, nullptr, n, restarts);
   }
-  if (problem.has_identity_mass() || has_diagonal(problem.B))
+  if (problem.has_identity_mass() || is_diagonal(problem.B))
   {
     // D^-1/2 A D^-1/2 y = lambda y.
     std::vector<double> scale(n, 1.0), scaled(n);
@@ -342,7 +333,7 @@ std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double
 
 bool needs_solves(const MatrixPair& problem)
 {
-  return !problem.has_identity_mass() && (problem.distributed || !has_diagonal(problem.B));
+  return !problem.has_identity_mass() && (problem.distributed || !is_diagonal(problem.B));
 }
 } // namespace
 

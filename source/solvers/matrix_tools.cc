@@ -41,4 +41,12 @@ unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix)
                                                                 : entry->column() - i);
   return width;
 }
+bool is_diagonal(const dealii::SparseMatrix<double>& matrix)
+{
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      if (entry->column() != i && entry->value() != 0.0)
+        return false;
+  return true;
+}
 } // namespace sphfem

@@ -19,4 +19,7 @@ double infinity_norm(const dealii::SparseMatrix<double>& matrix);
 
 /// The largest |i - j| of an entry: small for a bar's DoFs, numbered along it.
 unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix);
+
+/// Whether every nonzero entry lies on the diagonal (a lumped mass).
+bool is_diagonal(const dealii::SparseMatrix<double>& matrix);
 } // namespace sphfem
