@@ -231,14 +231,9 @@ public:
             throw InputError("entry 'Load' = mode: mode " + std::to_string(mode) + " of " +
                              std::to_string(problem.size()) +
                              " unknowns (dense eigenvectors, at most 2500 unknowns)");
+          // Eigenpairs come by increasing real part.
           const Eigenpairs pairs = compute_eigenpairs(problem, true);
-          std::vector<unsigned int> order(pairs.values.size());
-          for (unsigned int k = 0; k < order.size(); ++k)
-            order[k] = k;
-          std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
-            return pairs.values[a].real() < pairs.values[b].real();
-          });
-          const unsigned int k = order[mode - 1];
+          const unsigned int k = mode - 1;
           if (pairs.values[k].imag() != 0.0 || !(pairs.values[k].real() > 0.0))
             return;
           omega_h = std::sqrt(pairs.values[k].real());

@@ -129,13 +129,8 @@ TEST(TimeIntegrator, CentralDifferencesAdvanceADiscreteModeByItsDiscreteAngle)
   unsigned int checked = 0;
   for (const auto& [name, problem] : problems)
   {
+    // Eigenpairs come by increasing real part: mode 3 is the third.
     const Eigenpairs pairs = compute_eigenpairs(problem, true);
-    std::vector<unsigned int> order(pairs.values.size());
-    for (unsigned int k = 0; k < order.size(); ++k)
-      order[k] = k;
-    std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
-      return pairs.values[a].real() < pairs.values[b].real();
-    });
     double largest = 0.0;
     bool real_spectrum = true;
     for (const auto& lambda : pairs.values)
@@ -145,7 +140,7 @@ TEST(TimeIntegrator, CentralDifferencesAdvanceADiscreteModeByItsDiscreteAngle)
     }
     if (!real_spectrum)
       continue;
-    const unsigned int k = order[2];
+    const unsigned int k = 2;
     std::vector<double> mode;
     for (const auto& component : pairs.vectors[k])
       mode.push_back(component.real());
