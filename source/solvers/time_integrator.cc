@@ -1,4 +1,5 @@
 #include <sphfem/core/discrete_problem.h>
+#include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/solvers/shifted_inverse.h>
 #include <sphfem/solvers/time_integrator.h>
 
@@ -9,19 +10,6 @@
 
 namespace sphfem
 {
-namespace
-{
-/// Whether every entry of B lies on its diagonal.
-bool is_diagonal(const dealii::SparseMatrix<double>& matrix)
-{
-  for (unsigned int i = 0; i < matrix.m(); ++i)
-    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
-      if (entry->column() != i && entry->value() != 0.0)
-        return false;
-  return true;
-}
-} // namespace
-
 struct TimeIntegrator::Factorisation
 {
   /// B as the A of a pair with the identity, for its factorisation B - 0 I.
@@ -77,23 +65,32 @@ double TimeIntegrator::time() const
   return n_steps * dt;
 }
 
-void TimeIntegrator::explicit_acceleration(const double t)
+void TimeIntegrator::explicit_acceleration(const double t, const double kick)
 {
-  // work = f(t) - A u, then a = B^-1 work.
   pair.A.vmult(work, u);
-  work *= -1.0;
   if (load)
-  {
     load(t, force);
-    work += force;
-  }
-  if (pair.has_identity_mass())
-    a = work;
-  else if (diagonal_mass.size() > 0)
-    for (unsigned int i = 0; i < a.size(); ++i)
-      a[i] = work[i] / diagonal_mass[i];
-  else
+  if (factorisation->mass_inverse)
+  {
+    work *= -1.0;
+    if (load)
+      work += force;
     factorisation->mass_inverse->vmult(a, work);
+    if (kick != 0.0)
+      v.add(kick, a);
+    return;
+  }
+  // B the identity or diagonal: one pass after the product.
+  const bool diagonal = diagonal_mass.size() > 0;
+  for (unsigned int i = 0; i < a.size(); ++i)
+  {
+    double residual = -work[i];
+    if (load)
+      residual += force[i];
+    a[i] = diagonal ? residual / diagonal_mass[i] : residual;
+    if (kick != 0.0)
+      v[i] += kick * a[i];
+  }
 }
 
 void TimeIntegrator::start(const dealii::Vector<double>& u0, const dealii::Vector<double>& v0)
@@ -103,7 +100,7 @@ void TimeIntegrator::start(const dealii::Vector<double>& u0, const dealii::Vecto
   u = u0;
   v = v0;
   n_steps = 0;
-  explicit_acceleration(0.0);
+  explicit_acceleration(0.0, 0.0);
 }
 
 void TimeIntegrator::step()
@@ -112,39 +109,15 @@ void TimeIntegrator::step()
   if (scheme == TimeScheme::central_difference)
   {
     // Velocity Verlet: u^(n+1) = u^n + dt v^n + dt^2 / 2 a^n, the velocity at the half step
-    // and then at the full one; u^(n+1) - 2 u^n + u^(n-1) = dt^2 a^n. Where B is applied as a
-    // division the vector updates are two passes around the product with A (the same
-    // operations, entry by entry, as v += dt/2 a; u += dt v; a = B^-1 (f - A u); v += dt/2 a),
-    // so that a step costs little more than the product.
+    // and then at the full one; u^(n+1) - 2 u^n + u^(n-1) = dt^2 a^n. The vector updates go in
+    // two passes around the product with A, so that a step costs little more than it.
     const double half = 0.5 * dt;
-    const unsigned int n = u.size();
-    if (factorisation->mass_inverse)
+    for (unsigned int i = 0; i < u.size(); ++i)
     {
-      v.add(half, a);
-      u.add(dt, v);
-      explicit_acceleration(t_next);
-      v.add(half, a);
+      v[i] += half * a[i];
+      u[i] += dt * v[i];
     }
-    else
-    {
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        v[i] += half * a[i];
-        u[i] += dt * v[i];
-      }
-      pair.A.vmult(work, u);
-      if (load)
-        load(t_next, force);
-      const bool diagonal = diagonal_mass.size() > 0;
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        double residual = -work[i];
-        if (load)
-          residual += force[i];
-        a[i] = diagonal ? residual / diagonal_mass[i] : residual;
-        v[i] += half * a[i];
-      }
-    }
+    explicit_acceleration(t_next, half);
   }
   else
   {

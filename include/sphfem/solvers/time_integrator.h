@@ -56,8 +56,8 @@ public:
   bool finite() const;
 
 private:
-  /// a = B^-1 (f(t) - A u).
-  void explicit_acceleration(double t);
+  /// a = B^-1 (f(t) - A u), then v += kick a (in the same pass where B is a division).
+  void explicit_acceleration(double t, double kick);
 
   const MatrixPair& pair;
   TimeScheme scheme;
