@@ -233,13 +233,12 @@ Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
 
 namespace
 {
-/// The pattern of operators whose row i has the neighbours of particle i as columns, for the
-/// rows `has_row` (the others have their diagonal alone, as deal.II keeps it in a square
-/// matrix).
+/// Operators whose gradient components share one pattern: in row i the neighbours of particle
+/// i, for the rows `has_row` (the others have their diagonal alone, as deal.II keeps it in a
+/// square matrix); patterns[0 .. dim - 1] is that pattern, the Laplacian not yet set up.
 template <int dim>
-void neighbour_pattern(const NeighbourList<dim>& neighbours,
-                       const std::vector<bool>& has_row,
-                       dealii::SparsityPattern& pattern)
+ParticleOperators<dim> gradients_on_neighbour_pattern(const NeighbourList<dim>& neighbours,
+                                                      const std::vector<bool>& has_row)
 {
   struct Row
   {
@@ -256,14 +255,19 @@ void neighbour_pattern(const NeighbourList<dim>& neighbours,
       const std::vector<unsigned int>& list = neighbours.of(i);
       rows[i] = {list.data(), list.data() + list.size()};
     }
-  pattern.copy_from(n, n, rows.begin(), rows.end());
+  ParticleOperators<dim> operators;
+  operators.patterns.assign(dim, std::make_shared<dealii::SparsityPattern>());
+  operators.patterns[0]->copy_from(n, n, rows.begin(), rows.end());
+  for (auto& gradient : operators.gradient)
+    gradient.reinit(*operators.patterns[0]);
+  return operators;
 }
 
-/// Writes a particle's coefficients, one per neighbour, into its row of matrices on a
-/// neighbour_pattern(). deal.II keeps the diagonal first in a row, then the other columns in
-/// increasing order: the order of a neighbour list in 2D and 3D, so the values go in as they
-/// are; in 1D the list follows x, and a mirror image's index does not, so a row out of order
-/// finds each value through its column.
+/// Writes a particle's coefficients, one per neighbour, into its row of matrices on the
+/// pattern of gradients_on_neighbour_pattern(). deal.II keeps the diagonal first in a row, then the
+/// other columns in increasing order: the order of a neighbour list in 2D and 3D, so the values go
+/// in as they are; in 1D the list follows x, and a mirror image's index does not, so a row out of
+/// order finds each value through its column.
 class RowWriter
 {
 public:
@@ -297,14 +301,6 @@ private:
   unsigned int row = 0;
   bool in_order = true;
 };
-
-template <int dim>
-ParticleOperators<dim> with_one_pattern()
-{
-  ParticleOperators<dim> operators;
-  operators.patterns.assign(dim + 1, std::make_shared<dealii::SparsityPattern>());
-  return operators;
-}
 } // namespace
 
 template <int dim>
@@ -318,10 +314,9 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
   std::vector<bool> has_row(n);
   for (unsigned int i = 0; i < n; ++i)
     has_row[i] = !particles.is_ghost(i);
-  ParticleOperators<dim> operators = with_one_pattern<dim>();
-  neighbour_pattern(neighbours, has_row, *operators.patterns[0]);
-  for (unsigned int k = 0; k < dim; ++k)
-    operators.gradient[k].reinit(*operators.patterns[0]);
+  ParticleOperators<dim> operators = gradients_on_neighbour_pattern(neighbours, has_row);
+  // The Laplacian's rows have the same columns.
+  operators.patterns.push_back(operators.patterns[0]);
   operators.laplacian.reinit(*operators.patterns[0]);
   RowWriter writer(n);
   for (unsigned int i = 0; i < n; ++i)
@@ -354,11 +349,7 @@ ParticleOperators<dim> assemble_iterated(
     if (!particles.is_ghost(i))
       for (const unsigned int j : neighbours.of(i))
         needed[j] = true;
-  ParticleOperators<dim> operators;
-  operators.patterns.assign(dim, std::make_shared<dealii::SparsityPattern>());
-  neighbour_pattern(neighbours, needed, *operators.patterns[0]);
-  for (unsigned int k = 0; k < dim; ++k)
-    operators.gradient[k].reinit(*operators.patterns[0]);
+  ParticleOperators<dim> operators = gradients_on_neighbour_pattern(neighbours, needed);
   RowWriter writer(n);
   for (unsigned int i = 0; i < n; ++i)
   {

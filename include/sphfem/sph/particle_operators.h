@@ -1,8 +1,8 @@
 #pragma once
 
-#include <sphfem/core/sparse_row_builder.h>
-
 #include <deal.II/base/point.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
 
 #include <Eigen/Dense>
 
