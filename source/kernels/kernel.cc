@@ -1,3 +1,4 @@
+#include <sphfem/core/integer_power.h>
 #include <sphfem/kernels/kernel.h>
 
 #include <deal.II/base/exceptions.h>
@@ -35,6 +36,17 @@ double Kernel::second_derivative(const double r, const double h) const
              : 0.0;
 }
 
+Kernel::Radial Kernel::radial(const double r, const double h) const
+{
+  const double q = r / h;
+  if (!(q < support_factor()))
+    return {0.0, 0.0, 0.0};
+  const double scale = normalisation();
+  const double volume = volume_scale(h);
+  return {scale / volume * shape(q), scale / (volume * h) * shape_first_derivative(q),
+          scale / (volume * h * h) * shape_second_derivative(q)};
+}
+
 namespace
 {
 const double pi = std::acos(-1.0);
@@ -63,7 +75,7 @@ public:
 protected:
   double shape(const double q) const override
   {
-    return q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * std::pow(2.0 - q, 3);
+    return q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * integer_power(2.0 - q, 3);
   }
   double shape_first_derivative(const double q) const override
   {
@@ -101,7 +113,7 @@ private:
     double result = 0.0;
     for (unsigned int k = 1; k <= 3; ++k)
       if (q < k)
-        result += weights[k - 1] * factor[d] * std::pow(k - q, 5 - d);
+        result += weights[k - 1] * factor[d] * integer_power(k - q, 5 - d);
     return result;
   }
 };
@@ -130,16 +142,17 @@ public:
 protected:
   // With s = 1 - q/2: f = s^k P, f' = s^k P' - (k/2) s^(k-1) P,
   // f'' = s^k P'' - k s^(k-1) P' + k (k-1)/4 s^(k-2) P.
-  double shape(const double q) const override { return std::pow(s(q), k) * polynomial(q, 0); }
+  double shape(const double q) const override { return integer_power(s(q), k) * polynomial(q, 0); }
   double shape_first_derivative(const double q) const override
   {
-    return std::pow(s(q), k) * polynomial(q, 1) -
-           0.5 * k * std::pow(s(q), k - 1) * polynomial(q, 0);
+    return integer_power(s(q), k) * polynomial(q, 1) -
+           0.5 * k * integer_power(s(q), k - 1) * polynomial(q, 0);
   }
   double shape_second_derivative(const double q) const override
   {
-    return std::pow(s(q), k) * polynomial(q, 2) - k * std::pow(s(q), k - 1) * polynomial(q, 1) +
-           0.25 * k * (k - 1) * std::pow(s(q), k - 2) * polynomial(q, 0);
+    return integer_power(s(q), k) * polynomial(q, 2) -
+           k * integer_power(s(q), k - 1) * polynomial(q, 1) +
+           0.25 * k * (k - 1) * integer_power(s(q), k - 2) * polynomial(q, 0);
   }
 
 private:
@@ -154,7 +167,7 @@ private:
       double coefficient = p[n];
       for (unsigned int i = 0; i < d; ++i)
         coefficient *= n - i;
-      result += coefficient * std::pow(q, n - d);
+      result += coefficient * integer_power(q, n - d);
     }
     return result;
   }

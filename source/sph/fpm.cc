@@ -13,7 +13,7 @@ ParticleOperators<dim> fpm_operators(const ParticleSet<dim>& particles, const Ke
   return assemble_rows<dim>(particles, kernel, [unknowns](const Neighbourhood<dim>& nb) {
     Eigen::MatrixXd psi(unknowns.size(), nb.size());
     psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
-    return derivative_rows<dim>(solve_moment_system<dim>(nb, psi, unknowns, false), 1);
+    return solve_moment_system<dim>(nb, psi, unknowns, false);
   });
 }
 

@@ -27,15 +27,16 @@ Eigen::MatrixXd mfpm_even_functions(const Neighbourhood<dim>& nb)
 template <int dim>
 Eigen::MatrixXd mfpm_third_order_odd_functions(const Neighbourhood<dim>& nb)
 {
-  const auto first = multi_indices_of_order<dim>(1), third = multi_indices_of_order<dim>(3);
+  static const std::vector<MultiIndex<dim>> first = multi_indices_of_order<dim>(1),
+                                            third = multi_indices_of_order<dim>(3);
   Eigen::MatrixXd psi(first.size() + third.size(), nb.size());
   const Eigen::Matrix<double, Eigen::Dynamic, dim> q = nb.r / nb.h;
   for (unsigned int j = 0; j < nb.size(); ++j)
   {
     const double q_norm = nb.distance[j] / nb.h;
     unsigned int row = 0;
-    for (const auto& alphas : {first, third})
-      for (const auto& alpha : alphas)
+    for (const auto* alphas : {&first, &third})
+      for (const auto& alpha : *alphas)
       {
         double monomial = 1.0;
         for (unsigned int k = 0; k < dim; ++k)

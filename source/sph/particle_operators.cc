@@ -6,7 +6,9 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 namespace sphfem
@@ -58,11 +60,20 @@ Neighbourhood<dim>::Neighbourhood(const unsigned int i,
                                   const ParticleSet<dim>& particles,
                                   const NeighbourList<dim>& neighbours,
                                   const Kernel& kernel)
-  : particle(i)
-  , position(particles.position[i])
-  , h(particles.smoothing_length[i])
-  , index(neighbours.of(i))
 {
+  gather(i, particles, neighbours, kernel);
+}
+
+template <int dim>
+void Neighbourhood<dim>::gather(const unsigned int i,
+                                const ParticleSet<dim>& particles,
+                                const NeighbourList<dim>& neighbours,
+                                const Kernel& kernel)
+{
+  particle = i;
+  position = particles.position[i];
+  h = particles.smoothing_length[i];
+  index = neighbours.of(i);
   const unsigned int n = index.size();
   r.resize(n, dim);
   gradient.resize(n, dim);
@@ -79,9 +90,10 @@ Neighbourhood<dim>::Neighbourhood(const unsigned int i,
       r(j, k) = offset[k];
     distance[j] = dim == 1 ? std::abs(offset[0]) : offset.norm();
     volume[j] = particles.volume[index[j]];
-    value[j] = kernel.value(distance[j], h);
-    radial_first[j] = kernel.first_derivative(distance[j], h);
-    radial_second[j] = kernel.second_derivative(distance[j], h);
+    const Kernel::Radial w = kernel.radial(distance[j], h);
+    value[j] = w.value;
+    radial_first[j] = w.first;
+    radial_second[j] = w.second;
     if constexpr (dim == 1)
     {
       gradient(j, 0) = (offset[0] < 0 ? -1.0 : 1.0) * radial_first[j];
@@ -161,36 +173,47 @@ SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
 }
 
 template <int dim>
-Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
-                                    const Eigen::MatrixXd& psi,
-                                    const std::vector<MultiIndex<dim>>& unknowns,
-                                    const bool difference_form)
+OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
+                                      const Eigen::MatrixXd& psi,
+                                      const std::vector<MultiIndex<dim>>& unknowns,
+                                      const bool difference_form)
 {
   const unsigned int m = unknowns.size();
   const unsigned int n = neighbourhood.size();
   Assert(psi.rows() == m && psi.cols() == n, dealii::ExcDimensionMismatch(psi.rows(), m));
+  Assert(m <= max_moment_unknowns, dealii::ExcIndexRange(m, 0, max_moment_unknowns + 1));
+  // Small matrices without a heap allocation: one particle's system is solved in a few
+  // microseconds, and allocations would cost as much.
+  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_moment_unknowns,
+                                    max_moment_unknowns>;
 
   // The unknowns are scaled to h^|alpha| D^alpha A, so that the moments are those of
-  // q = r / h.
-  const Eigen::Matrix<double, Eigen::Dynamic, dim> q = neighbourhood.r / neighbourhood.h;
-  Eigen::MatrixXd moments(m, m);
-  std::vector<unsigned int> order(m);
+  // q = r / h: columns of `taylor` are the Taylor terms q^alpha / alpha! at the neighbours.
+  unsigned int highest_order = 0;
+  for (const auto& alpha : unknowns)
+    for (unsigned int k = 0; k < dim; ++k)
+      highest_order = std::max(highest_order, alpha[k]);
+  std::array<Eigen::Matrix<double, Eigen::Dynamic, dim>, 4> powers;
+  AssertIndexRange(highest_order, powers.size());
+  powers[0].setOnes(n, dim);
+  if (highest_order > 0)
+    powers[1] = neighbourhood.r / neighbourhood.h;
+  for (unsigned int a = 2; a <= highest_order; ++a)
+    powers[a] = powers[a - 1].cwiseProduct(powers[1]);
+  Eigen::MatrixXd taylor(n, m);
   for (unsigned int p = 0; p < m; ++p)
   {
     double factorial = 1.0;
-    Eigen::ArrayXd monomial = Eigen::ArrayXd::Ones(n);
     for (unsigned int k = 0; k < dim; ++k)
-    {
       for (unsigned int f = 2; f <= unknowns[p][k]; ++f)
         factorial *= f;
-      monomial *= q.col(k).array().unaryExpr(
-          [power = unknowns[p][k]](const double x) { return integer_power(x, power); });
-      order[p] += unknowns[p][k];
-    }
-    const Eigen::VectorXd taylor = monomial / factorial;
-    moments.col(p) = psi * (taylor.array() * neighbourhood.volume.array()).matrix();
+    taylor.col(p) = powers[unknowns[p][0]].col(0) / factorial;
+    for (unsigned int k = 1; k < dim; ++k)
+      taylor.col(p) = taylor.col(p).cwiseProduct(powers[unknowns[p][k]].col(k));
   }
   Eigen::MatrixXd weights = psi * neighbourhood.volume.asDiagonal();
+  // Coefficient-wise products: at these sizes the blocked product's packing costs more.
+  SmallMatrix moments = weights.lazyProduct(taylor);
   for (unsigned int k = 0; k < m; ++k)
   {
     const double row_scale = moments.row(k).cwiseAbs().maxCoeff();
@@ -201,26 +224,47 @@ Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
     }
   }
 
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(moments);
+  const Eigen::PartialPivLU<SmallMatrix> lu(moments);
   const double rcond = lu.rcond();
   if (!(rcond >= minimum_reciprocal_condition))
     throw SingularMomentMatrix(neighbourhood.particle, coordinates(neighbourhood.position), n - 1,
                                rcond);
 
-  Eigen::MatrixXd coefficients = lu.solve(weights);
+  // Only the gradient and the Laplacian are wanted: the rows of the inverse that select
+  // D_k A and sum D_kk A, applied to the weights (d + 1 rows instead of m).
+  const bool has_laplacian = std::any_of(unknowns.begin(), unknowns.end(), [](const auto& alpha) {
+    return std::accumulate(alpha.begin(), alpha.end(), 0u) == 2;
+  });
+  SmallMatrix selection = SmallMatrix::Zero(m, dim + 1);
   for (unsigned int p = 0; p < m; ++p)
-  {
-    coefficients.row(p) /= std::pow(neighbourhood.h, order[p]);
-    if (difference_form)
+    for (unsigned int k = 0; k < dim; ++k)
     {
-      // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i). (Summed along the row of
-      // the matrix in place: the order of the sum is that of the results sphfem has always
-      // given.)
-      coefficients(p, 0) = 0.0;
-      coefficients(p, 0) = -coefficients.row(p).sum();
+      MultiIndex<dim> first{}, second{};
+      first[k] = 1;
+      second[k] = 2;
+      if (unknowns[p] == first)
+        selection(p, k) = 1.0 / neighbourhood.h;
+      else if (unknowns[p] == second)
+        selection(p, dim) = 1.0 / (neighbourhood.h * neighbourhood.h);
     }
+  const SmallMatrix selected_inverse = lu.transpose().solve(selection);
+  const Eigen::MatrixXd rows = selected_inverse.transpose().lazyProduct(weights);
+
+  OperatorRows<dim> result{rows.topRows(dim), has_laplacian
+                                                  ? Eigen::VectorXd(rows.row(dim).transpose())
+                                                  : Eigen::VectorXd()};
+  if (difference_form)
+  {
+    // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i).
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      result.gradient(k, 0) = 0.0;
+      result.gradient(k, 0) = -result.gradient.row(k).sum();
+    }
+    if (has_laplacian)
+      result.laplacian = to_difference_form(result.laplacian);
   }
-  return coefficients;
+  return result;
 }
 
 Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
@@ -319,11 +363,12 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
   operators.patterns.push_back(operators.patterns[0]);
   operators.laplacian.reinit(*operators.patterns[0]);
   RowWriter writer(n);
+  Neighbourhood<dim> neighbourhood;
   for (unsigned int i = 0; i < n; ++i)
   {
     if (!has_row[i])
       continue;
-    const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
+    neighbourhood.gather(i, particles, neighbours, kernel);
     const OperatorRows<dim> rows = rows_of(neighbourhood);
     writer.start(i, neighbourhood.index);
     for (unsigned int k = 0; k < dim; ++k)
@@ -351,11 +396,12 @@ ParticleOperators<dim> assemble_iterated(
         needed[j] = true;
   ParticleOperators<dim> operators = gradients_on_neighbour_pattern(neighbours, needed);
   RowWriter writer(n);
+  Neighbourhood<dim> neighbourhood;
   for (unsigned int i = 0; i < n; ++i)
   {
     if (!needed[i])
       continue;
-    const Neighbourhood<dim> neighbourhood(i, particles, neighbours, kernel);
+    neighbourhood.gather(i, particles, neighbours, kernel);
     const Eigen::Matrix<double, dim, Eigen::Dynamic> rows = gradient_rows_of(neighbourhood);
     writer.start(i, neighbourhood.index);
     for (unsigned int k = 0; k < dim; ++k)
@@ -382,9 +428,9 @@ ParticleOperators<dim> assemble_iterated(
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template std::vector<MultiIndex<dim>> multi_indices_of_order<dim>(unsigned int);                 \
   template struct Neighbourhood<dim>;                                                              \
-  template Eigen::MatrixXd solve_moment_system<dim>(const Neighbourhood<dim>&,                     \
-                                                    const Eigen::MatrixXd&,                        \
-                                                    const std::vector<MultiIndex<dim>>&, bool);    \
+  template OperatorRows<dim> solve_moment_system<dim>(const Neighbourhood<dim>&,                   \
+                                                      const Eigen::MatrixXd&,                      \
+                                                      const std::vector<MultiIndex<dim>>&, bool);  \
   template ParticleOperators<dim> assemble_rows<dim>(const ParticleSet<dim>&, const Kernel&,       \
                                                      const RowsOfNeighbourhood<dim>&);             \
   template ParticleOperators<dim> assemble_iterated<dim>(                                          \

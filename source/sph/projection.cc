@@ -29,7 +29,14 @@ Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>& neighbourho
   {
     // Every monomial (r/h)^alpha, |alpha| = power, times W.
     const Eigen::Matrix<double, Eigen::Dynamic, dim> q = neighbourhood.r / neighbourhood.h;
-    const auto alphas = multi_indices_of_order<dim>(power);
+    // Built once: this runs for every particle.
+    static const std::vector<std::vector<MultiIndex<dim>>> by_order = [] {
+      std::vector<std::vector<MultiIndex<dim>>> orders;
+      for (unsigned int order = 0; order <= max_power; ++order)
+        orders.push_back(multi_indices_of_order<dim>(order));
+      return orders;
+    }();
+    const auto& alphas = by_order.at(power);
     for (unsigned int a = 0; a < alphas.size(); ++a)
     {
       Eigen::ArrayXd monomial = Eigen::ArrayXd::Ones(n);
@@ -107,21 +114,11 @@ Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>& functio
 }
 
 template <int dim>
-OperatorRows<dim> derivative_rows(const Eigen::MatrixXd& rows, const unsigned int first_row)
-{
-  // The first derivatives, then the diagonal of the Hessian.
-  Eigen::VectorXd laplacian = rows.row(first_row + dim).transpose();
-  for (unsigned int k = 1; k < dim; ++k)
-    laplacian += rows.row(first_row + dim + k).transpose();
-  return OperatorRows<dim>{rows.middleRows(first_row, dim), laplacian};
-}
-
-template <int dim>
 OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
                                   const Eigen::MatrixXd& psi,
                                   const std::vector<MultiIndex<dim>>& unknowns)
 {
-  return derivative_rows<dim>(solve_moment_system<dim>(nb, psi, unknowns, true), 0);
+  return solve_moment_system<dim>(nb, psi, unknowns, true);
 }
 
 template <int dim>
@@ -207,7 +204,6 @@ private:
   template std::vector<MultiIndex<dim>> taylor_unknowns<dim>(unsigned int, unsigned int);          \
   template Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>&,               \
                                              const Neighbourhood<dim>&);                           \
-  template OperatorRows<dim> derivative_rows<dim>(const Eigen::MatrixXd&, unsigned int);           \
   template OperatorRows<dim> projection_rows<dim>(                                                 \
       const Neighbourhood<dim>&, const Eigen::MatrixXd&, const std::vector<MultiIndex<dim>>&);     \
   template ParticleOperators<dim> projection_operators(const ParticleSet<dim>&, const Kernel&,     \

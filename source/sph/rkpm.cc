@@ -26,11 +26,9 @@ ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
   };
   if (basis_degree < 2)
     return assemble_iterated<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
-      return Eigen::Matrix<double, dim, Eigen::Dynamic>(rows_of(nb).middleRows(1, dim));
+      return rows_of(nb).gradient;
     });
-  return assemble_rows<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
-    return derivative_rows<dim>(rows_of(nb), 1);
-  });
+  return assemble_rows<dim>(particles, kernel, rows_of);
 }
 
 namespace

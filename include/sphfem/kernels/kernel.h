@@ -23,6 +23,13 @@ public:
   double first_derivative(double r, double h) const;
   double second_derivative(double r, double h) const;
 
+  /// The three at once, for one dispatch per neighbour.
+  struct Radial
+  {
+    double value, first, second;
+  };
+  Radial radial(double r, double h) const;
+
   /// W vanishes for r >= support_factor() h.
   virtual double support_factor() const = 0;
 

@@ -64,9 +64,9 @@ std::vector<MultiIndex<dim>> multi_indices_of_order(unsigned int order);
 template <int dim>
 struct Neighbourhood
 {
-  unsigned int particle;
+  unsigned int particle = 0;
   dealii::Point<dim> position;
-  double h;
+  double h = 0.0;
   std::vector<unsigned int> index;
   Eigen::Matrix<double, Eigen::Dynamic, dim> r;
   Eigen::VectorXd distance, volume, value, radial_first, radial_second;
@@ -78,6 +78,16 @@ struct Neighbourhood
                 const ParticleSet<dim>& particles,
                 const NeighbourList<dim>& neighbours,
                 const Kernel& kernel);
+
+  /// An empty one, to be filled by gather().
+  Neighbourhood() = default;
+
+  /// Becomes the neighbourhood of particle i, reusing the storage it has: the assembly loop
+  /// keeps one and gathers each particle into it.
+  void gather(unsigned int i,
+              const ParticleSet<dim>& particles,
+              const NeighbourList<dim>& neighbours,
+              const Kernel& kernel);
 
   unsigned int size() const { return index.size(); }
 
@@ -106,25 +116,6 @@ public:
 /// row to unit maximum and each unknown D^alpha A by h^|alpha|) falls below this are refused.
 constexpr double minimum_reciprocal_condition = 1e-8;
 
-/// One particle's rows of a projection (moment) system, formulas sections 3 and 9: with the
-/// values psi(k, j) of the projection functions at the neighbours, solves for the unknowns
-/// D^alpha A_i, alpha in `unknowns`,
-///   sum_j w_j psi_k(r_j) V_j = sum_alpha [sum_j r_j^alpha / alpha! psi_k(r_j) V_j] D^alpha A_i
-/// where w_j = A_j - A_i (difference form, orders from 1) or w_j = A_j (orders from 0).
-/// Returns C with D^alpha_k A_i = sum_j C(k, j) A_j over the neighbours; in difference
-/// form the particle's own coefficient makes each row sum to zero. Throws
-/// SingularMomentMatrix below minimum_reciprocal_condition.
-template <int dim>
-Eigen::MatrixXd solve_moment_system(const Neighbourhood<dim>& neighbourhood,
-                                    const Eigen::MatrixXd& psi,
-                                    const std::vector<MultiIndex<dim>>& unknowns,
-                                    bool difference_form);
-
-/// `weights` (one per neighbour, the particle itself first) in difference form: the
-/// particle's own coefficient becomes minus the sum of the others, so that the row applied to
-/// A is sum_j w_j (A_j - A_i) and differentiates a constant exactly to zero.
-Eigen::VectorXd to_difference_form(Eigen::VectorXd weights);
-
 /// The rows of one particle, one coefficient per neighbour: gradient.row(k) and laplacian.
 template <int dim>
 struct OperatorRows
@@ -132,6 +123,29 @@ struct OperatorRows
   Eigen::Matrix<double, dim, Eigen::Dynamic> gradient;
   Eigen::VectorXd laplacian;
 };
+
+/// The most unknowns a moment system may have: D^alpha A up to |alpha| = 3 in 3D, with A_i.
+constexpr unsigned int max_moment_unknowns = 20;
+
+/// One particle's rows of a projection (moment) system, formulas sections 3 and 9: with the
+/// values psi(k, j) of the projection functions at the neighbours, solves for the unknowns
+/// D^alpha A_i, alpha in `unknowns`,
+///   sum_j w_j psi_k(r_j) V_j = sum_alpha [sum_j r_j^alpha / alpha! psi_k(r_j) V_j] D^alpha A_i
+/// where w_j = A_j - A_i (difference form, orders from 1) or w_j = A_j (orders from 0).
+/// Returns the rows of D_k A_i and, if every D_kk A is an unknown, of their sum, the
+/// Laplacian (empty otherwise), one coefficient per neighbour; in difference form the
+/// particle's own coefficient makes each row sum to zero. Throws SingularMomentMatrix below
+/// minimum_reciprocal_condition.
+template <int dim>
+OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
+                                      const Eigen::MatrixXd& psi,
+                                      const std::vector<MultiIndex<dim>>& unknowns,
+                                      bool difference_form);
+
+/// `weights` (one per neighbour, the particle itself first) in difference form: the
+/// particle's own coefficient becomes minus the sum of the others, so that the row applied to
+/// A is sum_j w_j (A_j - A_i) and differentiates a constant exactly to zero.
+Eigen::VectorXd to_difference_form(Eigen::VectorXd weights);
 
 /// What distinguishes one particle kind from another: the rows of one particle from its
 /// neighbourhood.

@@ -13,6 +13,9 @@ namespace sphfem
 /// formulas section 1, and (r/h)^power W is one function.
 struct ProjectionFunction
 {
+  /// The highest power parse() reads (one digit).
+  static constexpr unsigned int max_power = 9;
+
   unsigned int power = 0;
   unsigned int derivative = 0;
   bool signed_power = false;
@@ -41,11 +44,6 @@ std::vector<MultiIndex<dim>> taylor_unknowns(unsigned int lowest_order, unsigned
 template <int dim>
 Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>& functions,
                                   const Neighbourhood<dim>& nb);
-
-/// The gradient and Laplacian rows of solved Taylor unknowns whose first derivatives start at
-/// row `first_row` (0 in difference form, 1 after A_i), the second ones following them.
-template <int dim>
-OperatorRows<dim> derivative_rows(const Eigen::MatrixXd& rows, unsigned int first_row);
 
 /// The projection family of formulas sections 3 and 9 (FPM, MSPH, the seed's proposal): the
 /// Taylor expansion of A_j - A_i about x_i to order m, projected on as many functions as it
