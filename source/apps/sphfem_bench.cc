@@ -173,46 +173,103 @@ double matrix_creator_seconds(const Domain<dim>& domain, const FiniteElementSett
 }
 
 /// deal.II's ArpackSolver for the `n` eigenvalues nearest `shift`, with `factors` (an Eigen
-/// factorisation of A - shift B) as the shifted inverse, as a user would call it.
+/// factorisation of A - shift B) as the shifted inverse, as a user would call it. With
+/// `probe`, then the run that the harness makes to catch missed copies of a repeated
+/// eigenvalue, bare too: ArpackSolver on the inverse deflated by the eigenvectors found
+/// (B-orthonormalised), one value, 12 Arnoldi vectors, tolerance 1e-5, at most 20 restarts,
+/// from a pseudo-random start.
 template <typename Factorisation>
 void bare_arpack(const MatrixPair& problem,
                  const Factorisation& factors,
                  const double shift,
-                 const unsigned int n)
+                 const unsigned int n,
+                 const bool probe)
 {
+  const unsigned int size = problem.size();
   struct Inverse
   {
     const Factorisation& factors;
+    const std::vector<dealii::Vector<double>>& locked;
+    const std::vector<dealii::Vector<double>>& locked_times_mass;
     void vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const
     {
       Eigen::Map<Eigen::VectorXd>(dst.begin(), dst.size()) =
           factors.solve(Eigen::Map<const Eigen::VectorXd>(src.begin(), src.size()));
+      for (std::size_t k = 0; k < locked.size(); ++k)
+        dst.add(-(locked_times_mass[k] * dst), locked[k]);
     }
-  } inverse{factors};
-  const unsigned int size = problem.size();
+  };
+  const auto run = [&](const unsigned int wanted, const Inverse& inverse,
+                       dealii::SolverControl& control, const unsigned int arnoldi_vectors,
+                       const std::function<double(unsigned int)>& start_component) {
+    dealii::ArpackSolver solver(
+        control, dealii::ArpackSolver::AdditionalData(
+                     arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric));
+    solver.set_shift(shift);
+    std::vector<std::complex<double>> values(wanted);
+    std::vector<dealii::Vector<double>> vectors(wanted + 1, dealii::Vector<double>(size));
+    dealii::Vector<double> start(size);
+    for (unsigned int i = 0; i < size; ++i)
+      start[i] = start_component(i);
+    solver.set_initial_vector(start);
+    if (problem.has_identity_mass())
+      solver.solve(problem.A, dealii::IdentityMatrix(size), inverse, values, vectors, wanted);
+    else
+      solver.solve(problem.A, problem.B, inverse, values, vectors, wanted);
+    vectors.resize(wanted);
+    return vectors;
+  };
+  const std::vector<dealii::Vector<double>> none;
   dealii::SolverControl control(1000, 1e-12);
-  dealii::ArpackSolver solver(
-      control, dealii::ArpackSolver::AdditionalData(std::max(2 * n + 2, n + 40),
-                                                    dealii::ArpackSolver::largest_magnitude,
-                                                    problem.symmetric));
-  solver.set_shift(shift);
-  std::vector<std::complex<double>> values(n);
-  std::vector<dealii::Vector<double>> vectors(n + 1, dealii::Vector<double>(size));
-  dealii::Vector<double> start(size);
-  for (unsigned int i = 0; i < size; ++i)
-    start[i] = 1.0 + 0.1 * std::sin(1.3 * i);
-  solver.set_initial_vector(start);
-  if (problem.has_identity_mass())
-    solver.solve(problem.A, dealii::IdentityMatrix(size), inverse, values, vectors, n);
-  else
-    solver.solve(problem.A, problem.B, inverse, values, vectors, n);
+  std::vector<dealii::Vector<double>> found =
+      run(n, Inverse{factors, none, none}, control, std::max(2 * n + 2, n + 40),
+          [](const unsigned int i) { return 1.0 + 0.1 * std::sin(1.3 * i); });
+  if (!probe)
+    return;
+  std::vector<dealii::Vector<double>> locked, locked_times_mass;
+  for (auto& v : found)
+  {
+    for (std::size_t k = 0; k < locked.size(); ++k)
+      v.add(-(locked_times_mass[k] * v), locked[k]);
+    dealii::Vector<double> bv(size);
+    if (problem.has_identity_mass())
+      bv = v;
+    else
+      problem.B.vmult(bv, v);
+    const double norm = std::sqrt(v * bv);
+    v /= norm;
+    bv /= norm;
+    locked.push_back(v);
+    locked_times_mass.push_back(bv);
+  }
+  dealii::SolverControl probe_control(20, 1e-5);
+  try
+  {
+    run(1, Inverse{factors, locked, locked_times_mass}, probe_control, 12,
+        [](const unsigned int i) {
+          // splitmix64 of i, in [-1, 1)
+          std::uint64_t z = i + 0x9e3779b97f4a7c15ull;
+          z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+          z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+          z ^= z >> 31;
+          return double(z >> 11) * 0x1.0p-52 - 1.0;
+        });
+  }
+  catch (const dealii::ExceptionBase&)
+  {
+    // Not converged in its 20 restarts: the harness takes the first run's word then too.
+  }
 }
 
 /// The bare calls behind the 20 lowest modes: the factorisation of A - shift B (a symmetric
 /// pair by CHOLMOD's Cholesky of its lower half; otherwise, B the identity, by UMFPACK's LU
 /// through Eigen with the harness's ordering and without iterative refinement) and deal.II's
-/// ArpackSolver, with the harness's shift, Arnoldi vectors and tolerance, nothing else.
-double bare_arpack_seconds(const MatrixPair& problem, const double shift, const unsigned int n)
+/// ArpackSolver, with the harness's shift, Arnoldi vectors and tolerance, nothing else; with
+/// `probe`, the probe run for missed copies as well (see bare_arpack).
+double bare_arpack_seconds(const MatrixPair& problem,
+                           const double shift,
+                           const unsigned int n,
+                           const bool probe = false)
 {
   return seconds(
       [&] {
@@ -237,14 +294,14 @@ double bare_arpack_seconds(const MatrixPair& problem, const double shift, const 
         if (problem.symmetric)
         {
           const Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> cholesky(shifted);
-          bare_arpack(problem, cholesky, shift, n);
+          bare_arpack(problem, cholesky, shift, n, probe);
           return;
         }
         Eigen::UmfPackLU<Matrix> lu;
         lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
         lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
         lu.compute(shifted);
-        bare_arpack(problem, lu, shift, n);
+        bare_arpack(problem, lu, shift, n, probe);
       },
       1);
 }
@@ -451,8 +508,13 @@ int main(int argc, char** argv)
     {
       const DiscreteProblem<2> problem = method->eigenproblem(square, edge - 1);
       const double k1 = square.exact_spectrum().wavenumber(1), shift = -0.5 * k1 * k1;
-      const double t = seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1);
-      const double bare = bare_arpack_seconds(problem, shift, 20);
+      // Interleaved, the best of two: a run of 10 s varies by 10% from one to the next here.
+      double t = std::numeric_limits<double>::max(), bare = t;
+      for (unsigned int round = 0; round < 2; ++round)
+      {
+        bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
+        t = std::min(t, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
+      }
       table.new_row()
           .add("arpack 2d lowest 20")
           .add(kind)
@@ -517,9 +579,10 @@ int main(int argc, char** argv)
   assembly_case("2D FE_Q(1)", Domain<2>(), 1, quick ? 100 : 1000);
   assembly_case("3D FE_Q(2)", Domain<3>(), 2, quick ? 8 : 29);
 
-  // 6. The 20 lowest modes in 2D and 3D: the bare factorisation and ARPACK calls, the harness
-  // (arpack_eigenpairs: factorisation, ARPACK, the backward-error checks) without and with its
-  // probe for missed copies of repeated eigenvalues, which the bare call does not make.
+  // 6. The 20 lowest modes in 2D and 3D: the harness (arpack_eigenpairs: factorisation,
+  // ARPACK, the backward-error checks, the probe for missed copies of repeated eigenvalues)
+  // against the same factorisation and ARPACK calls made bare, and against the first ARPACK
+  // run alone, which is what the probe costs on top; the harness without its probe too.
   std::cout << "\n20 lowest modes, harness / bare CHOLMOD + ArpackSolver (assembly excluded):\n";
   const auto lowest_case = [&](const std::string& label, auto domain, const unsigned int p,
                                const std::vector<unsigned int>& sizes) {
@@ -536,10 +599,12 @@ int main(int argc, char** argv)
       without_probe.resolve_multiplicities = false;
       // Interleaved, and the best of two where a run takes seconds, so that none of them pays
       // alone for the first touch of its memory or a slow moment of the machine.
-      double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
+      double bare = std::numeric_limits<double>::max(), bare_with_probe = bare, layer = bare,
+             harness = bare;
       for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
       {
         bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
+        bare_with_probe = std::min(bare_with_probe, bare_arpack_seconds(problem, shift, 20, true));
         layer = std::min(layer,
                          seconds([&] { arpack_eigenpairs(problem, 20, shift, without_probe); }, 1));
         harness = std::min(harness, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
@@ -548,6 +613,13 @@ int main(int argc, char** argv)
       times.push_back(harness);
       table.new_row()
           .add("arpack lowest 20")
+          .add(label)
+          .add(problem.size())
+          .add(harness)
+          .add(bare_with_probe)
+          .add(harness / bare_with_probe);
+      table.new_row()
+          .add("arpack lowest 20 against one bare run")
           .add(label)
           .add(problem.size())
           .add(harness)
@@ -561,9 +633,11 @@ int main(int argc, char** argv)
           .add(bare)
           .add(layer / bare);
       std::cout << "  " << std::setw(16) << std::left << label << std::right
-                << " DoFs=" << problem.size() << ": bare " << bare << " s; harness " << harness
-                << " s, ratio " << harness / bare << "; without the probe for missed copies "
-                << layer << " s, ratio " << layer / bare << "\n";
+                << " DoFs=" << problem.size() << ": harness " << harness
+                << " s; bare run and bare probe " << bare_with_probe << " s, ratio "
+                << harness / bare_with_probe << "; against the bare run alone (" << bare << " s) "
+                << harness / bare << "; the harness without its probe " << layer << " s, ratio "
+                << layer / bare << "\n";
     }
     if (dofs.size() > 1)
     {
