@@ -176,8 +176,7 @@ double matrix_creator_seconds(const Domain<dim>& domain, const FiniteElementSett
 /// factorisation of A - shift B) as the shifted inverse, as a user would call it. With
 /// `probe`, then the run that the harness makes to catch missed copies of a repeated
 /// eigenvalue, bare too: ArpackSolver on the inverse deflated by the eigenvectors found
-/// (B-orthonormalised), one value, 12 Arnoldi vectors, tolerance 1e-5, at most 20 restarts,
-/// from a pseudo-random start.
+/// (B-orthonormalised), one value, with the harness's arpack_probe settings and start.
 template <typename Factorisation>
 void bare_arpack(const MatrixPair& problem,
                  const Factorisation& factors,
@@ -201,7 +200,7 @@ void bare_arpack(const MatrixPair& problem,
   };
   const auto run = [&](const unsigned int wanted, const Inverse& inverse,
                        dealii::SolverControl& control, const unsigned int arnoldi_vectors,
-                       const std::function<double(unsigned int)>& start_component) {
+                       const bool scrambled_start) {
     dealii::ArpackSolver solver(
         control, dealii::ArpackSolver::AdditionalData(
                      arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric));
@@ -210,7 +209,7 @@ void bare_arpack(const MatrixPair& problem,
     std::vector<dealii::Vector<double>> vectors(wanted + 1, dealii::Vector<double>(size));
     dealii::Vector<double> start(size);
     for (unsigned int i = 0; i < size; ++i)
-      start[i] = start_component(i);
+      start[i] = arpack_start_component(i, scrambled_start);
     solver.set_initial_vector(start);
     if (problem.has_identity_mass())
       solver.solve(problem.A, dealii::IdentityMatrix(size), inverse, values, vectors, wanted);
@@ -222,8 +221,7 @@ void bare_arpack(const MatrixPair& problem,
   const std::vector<dealii::Vector<double>> none;
   dealii::SolverControl control(1000, 1e-12);
   std::vector<dealii::Vector<double>> found =
-      run(n, Inverse{factors, none, none}, control, std::max(2 * n + 2, n + 40),
-          [](const unsigned int i) { return 1.0 + 0.1 * std::sin(1.3 * i); });
+      run(n, Inverse{factors, none, none}, control, std::max(2 * n + 2, n + 40), false);
   if (!probe)
     return;
   std::vector<dealii::Vector<double>> locked, locked_times_mass;
@@ -242,22 +240,14 @@ void bare_arpack(const MatrixPair& problem,
     locked.push_back(v);
     locked_times_mass.push_back(bv);
   }
-  dealii::SolverControl probe_control(20, 1e-5);
+  dealii::SolverControl probe_control(arpack_probe.restarts, arpack_probe.tolerance);
   try
   {
-    run(1, Inverse{factors, locked, locked_times_mass}, probe_control, 12,
-        [](const unsigned int i) {
-          // splitmix64 of i, in [-1, 1)
-          std::uint64_t z = i + 0x9e3779b97f4a7c15ull;
-          z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-          z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-          z ^= z >> 31;
-          return double(z >> 11) * 0x1.0p-52 - 1.0;
-        });
+    run(1, Inverse{factors, locked, locked_times_mass}, probe_control, arpack_probe.vectors, true);
   }
   catch (const dealii::ExceptionBase&)
   {
-    // Not converged in its 20 restarts: the harness takes the first run's word then too.
+    // Not converged in its restarts: the harness takes the first run's word then too.
   }
 }
 
@@ -508,7 +498,7 @@ int main(int argc, char** argv)
     {
       const DiscreteProblem<2> problem = method->eigenproblem(square, edge - 1);
       const double k1 = square.exact_spectrum().wavenumber(1), shift = -0.5 * k1 * k1;
-      // Interleaved, the best of two: a run of 10 s varies by 10% from one to the next here.
+      // Interleaved, the best of two: a run of 10 s varies by up to 20% from the next here.
       double t = std::numeric_limits<double>::max(), bare = t;
       for (unsigned int round = 0; round < 2; ++round)
       {

@@ -17,23 +17,17 @@ double Kernel::volume_scale(const double h) const
 
 double Kernel::value(const double r, const double h) const
 {
-  const double q = r / h;
-  return q < support_factor() ? normalisation() / volume_scale(h) * shape(q) : 0.0;
+  return radial(r, h).value;
 }
 
 double Kernel::first_derivative(const double r, const double h) const
 {
-  const double q = r / h;
-  return q < support_factor() ? normalisation() / (volume_scale(h) * h) * shape_first_derivative(q)
-                              : 0.0;
+  return radial(r, h).first;
 }
 
 double Kernel::second_derivative(const double r, const double h) const
 {
-  const double q = r / h;
-  return q < support_factor()
-             ? normalisation() / (volume_scale(h) * h * h) * shape_second_derivative(q)
-             : 0.0;
+  return radial(r, h).second;
 }
 
 Kernel::Radial Kernel::radial(const double r, const double h) const

@@ -26,13 +26,23 @@
 
 namespace sphfem
 {
+double arpack_start_component(const unsigned int i, const bool scrambled)
+{
+  if (!scrambled)
+    // No mode is orthogonal to it by symmetry.
+    return 1.0 + 0.1 * std::sin(1.3 * i);
+  // splitmix64 of i, the same on every rank. The smooth start is nearly orthogonal to every
+  // mode that is odd about the middle of a box (the cube's (1, 1, 4)), so that a short
+  // iteration from it converges to a farther eigenvalue and misses the nearer one.
+  std::uint64_t z = i + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return double(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
 namespace
 {
-/// The probe for missed copies of a repeated eigenvalue: Arnoldi vectors and the tolerance on
-/// its one Ritz value, enough from a scrambled start (at most 20 restarts).
-constexpr unsigned int probe_vectors = 12;
-constexpr double probe_tolerance = 1e-5;
-
 /// y = A x or y = B x (`mass`) for whole vectors, the matrices whole or distributed.
 dealii::Vector<double>
 apply(const MatrixPair& problem, const bool mass, const dealii::Vector<double>& x)
@@ -83,25 +93,6 @@ double backward_error(const MatrixPair& problem,
   return residual /
          ((matrix_norm(problem, false) + std::abs(lambda) * matrix_norm(problem, true)) * x_norm);
 }
-/// A start vector that no mode is orthogonal to by symmetry.
-double start_component(const unsigned int i)
-{
-  return 1.0 + 0.1 * std::sin(1.3 * i);
-}
-
-/// A pseudo-random component in [-1, 1) of unknown i (splitmix64 of i), the same on every
-/// rank. The probe for missed copies starts from it: the smooth start above is nearly
-/// orthogonal to every mode that is odd about the middle of a box (the cube's (1, 1, 4)), so
-/// that a short iteration from it converges to a farther eigenvalue and misses the nearer one.
-double scrambled_component(const unsigned int i)
-{
-  std::uint64_t z = i + 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return double(z >> 11) * 0x1.0p-52 - 1.0;
-}
-
 /// P (A - shift B)^-1 with P = I - V (B V)^T, which maps the eigenvectors V found already
 /// (B-orthonormal) to zero and keeps every other eigenpair: a second run then finds copies of a
 /// repeated eigenvalue that the first one missed.
@@ -151,7 +142,7 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
   std::vector<dealii::Vector<double>> vectors(n_wanted + 1, dealii::Vector<double>(n));
   dealii::Vector<double> start(n);
   for (unsigned int i = 0; i < n; ++i)
-    start[i] = scrambled_start ? scrambled_component(i) : start_component(i);
+    start[i] = arpack_start_component(i, scrambled_start);
   solver.set_initial_vector(start);
   if (problem.has_identity_mass())
     solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
@@ -228,7 +219,7 @@ std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
   solver.set_shift(shift);
   Vector start(pair.owned, MPI_COMM_WORLD);
   for (const auto i : pair.owned)
-    start[i] = scrambled_start ? scrambled_component(i) : start_component(i);
+    start[i] = arpack_start_component(i, scrambled_start);
   start.compress(dealii::VectorOperation::insert);
   solver.set_initial_vector(start);
   std::vector<Vector> distributed(n_wanted + 1, Vector(pair.owned, MPI_COMM_WORLD));
@@ -406,9 +397,10 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   const auto run = [&](const unsigned int wanted, const Eigenpairs& found, const bool probe) {
     std::vector<std::complex<double>> values(wanted);
     dealii::SolverControl solver_control =
-        probe ? dealii::SolverControl(20, probe_tolerance) : control(wanted);
+        probe ? dealii::SolverControl(arpack_probe.restarts, arpack_probe.tolerance)
+              : control(wanted);
     const unsigned int vectors_used =
-        probe ? std::min(n - 1, probe_vectors) : arnoldi_vectors(wanted);
+        probe ? std::min(n - 1, arpack_probe.vectors) : arnoldi_vectors(wanted);
     Basis basis, basis_times_mass;
     if (!found.values.empty())
       orthonormal_basis(problem, found, basis, basis_times_mass);

@@ -1,4 +1,3 @@
-#include <sphfem/core/integer_power.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>

@@ -29,6 +29,20 @@ struct ArpackOptions
   bool resolve_multiplicities = true;
 };
 
+/// The probe for missed copies of a repeated eigenvalue (resolve_multiplicities): a short run
+/// of the deflated operator for one Ritz value, enough from a scrambled start.
+struct ArpackProbe
+{
+  unsigned int vectors = 12;
+  unsigned int restarts = 20;
+  double tolerance = 1e-5;
+};
+constexpr ArpackProbe arpack_probe;
+
+/// Component i of the start vector of a run: smooth, 1 + 0.1 sin(1.3 i), for the first;
+/// pseudo-random in [-1, 1) (`scrambled`) for the probe and the deflated runs.
+double arpack_start_component(unsigned int i, bool scrambled);
+
 /// The `n` eigenpairs of A x = lambda B x nearest `shift`, by ARPACK in shift-invert mode
 /// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise; PArpackSolver
 /// under MPI) with A - shift B factorised once (ShiftedInverse; Amesos' MUMPS under MPI); sorted
