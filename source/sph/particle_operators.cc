@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <sstream>
 
 namespace sphfem
 {
@@ -122,156 +120,6 @@ template <int dim>
 Eigen::VectorXd Neighbourhood<dim>::kernel_laplacian() const
 {
   return hessian.leftCols(dim).rowwise().sum();
-}
-
-namespace
-{
-std::string singular_message(const unsigned int particle,
-                             const std::vector<double>& position,
-                             const unsigned int n_neighbours,
-                             const double rcond)
-{
-  std::ostringstream message;
-  message << "particle " << particle << " at ";
-  if (position.size() == 1)
-    message << "x = " << position[0];
-  else
-  {
-    message << "(";
-    for (std::size_t k = 0; k < position.size(); ++k)
-      message << (k == 0 ? "" : ", ") << position[k];
-    message << ")";
-  }
-  message << " with " << n_neighbours
-          << " neighbours: moment matrix singular or ill-conditioned (estimated reciprocal "
-             "condition number "
-          << rcond << " < " << minimum_reciprocal_condition << ")";
-  return message.str();
-}
-
-template <int dim>
-std::vector<double> coordinates(const dealii::Point<dim>& x)
-{
-  std::vector<double> result(dim);
-  for (unsigned int k = 0; k < dim; ++k)
-    result[k] = x[k];
-  return result;
-}
-} // namespace
-
-SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
-                                           const std::vector<double>& position,
-                                           const unsigned int n_neighbours,
-                                           const double reciprocal_condition)
-  : std::runtime_error(singular_message(particle, position, n_neighbours, reciprocal_condition))
-  , particle(particle)
-  , position(position)
-  , n_neighbours(n_neighbours)
-  , reciprocal_condition(reciprocal_condition)
-{
-}
-
-template <int dim>
-OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
-                                      const Eigen::MatrixXd& psi,
-                                      const std::vector<MultiIndex<dim>>& unknowns,
-                                      const bool difference_form)
-{
-  const unsigned int m = unknowns.size();
-  const unsigned int n = neighbourhood.size();
-  Assert(psi.rows() == m && psi.cols() == n, dealii::ExcDimensionMismatch(psi.rows(), m));
-  Assert(m <= max_moment_unknowns, dealii::ExcIndexRange(m, 0, max_moment_unknowns + 1));
-  // Small matrices without a heap allocation: one particle's system is solved in a few
-  // microseconds, and allocations would cost as much.
-  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_moment_unknowns,
-                                    max_moment_unknowns>;
-
-  // The unknowns are scaled to h^|alpha| D^alpha A, so that the moments are those of
-  // q = r / h: columns of `taylor` are the Taylor terms q^alpha / alpha! at the neighbours.
-  unsigned int highest_order = 0;
-  for (const auto& alpha : unknowns)
-    for (unsigned int k = 0; k < dim; ++k)
-      highest_order = std::max(highest_order, alpha[k]);
-  std::array<Eigen::Matrix<double, Eigen::Dynamic, dim>, 4> powers;
-  AssertIndexRange(highest_order, powers.size());
-  powers[0].setOnes(n, dim);
-  if (highest_order > 0)
-    powers[1] = neighbourhood.r / neighbourhood.h;
-  for (unsigned int a = 2; a <= highest_order; ++a)
-    powers[a] = powers[a - 1].cwiseProduct(powers[1]);
-  Eigen::MatrixXd taylor(n, m);
-  for (unsigned int p = 0; p < m; ++p)
-  {
-    double factorial = 1.0;
-    for (unsigned int k = 0; k < dim; ++k)
-      for (unsigned int f = 2; f <= unknowns[p][k]; ++f)
-        factorial *= f;
-    taylor.col(p) = powers[unknowns[p][0]].col(0) / factorial;
-    for (unsigned int k = 1; k < dim; ++k)
-      taylor.col(p) = taylor.col(p).cwiseProduct(powers[unknowns[p][k]].col(k));
-  }
-  Eigen::MatrixXd weights = psi * neighbourhood.volume.asDiagonal();
-  // Coefficient-wise products: at these sizes the blocked product's packing costs more.
-  SmallMatrix moments = weights.lazyProduct(taylor);
-  for (unsigned int k = 0; k < m; ++k)
-  {
-    const double row_scale = moments.row(k).cwiseAbs().maxCoeff();
-    if (row_scale > 0.0)
-    {
-      moments.row(k) /= row_scale;
-      weights.row(k) /= row_scale;
-    }
-  }
-
-  const Eigen::PartialPivLU<SmallMatrix> lu(moments);
-  const double rcond = lu.rcond();
-  if (!(rcond >= minimum_reciprocal_condition))
-    throw SingularMomentMatrix(neighbourhood.particle, coordinates(neighbourhood.position), n - 1,
-                               rcond);
-
-  // Only the gradient and the Laplacian are wanted: the rows of the inverse that select
-  // D_k A and sum D_kk A, applied to the weights (d + 1 rows instead of m).
-  const bool has_laplacian = std::any_of(unknowns.begin(), unknowns.end(), [](const auto& alpha) {
-    return std::accumulate(alpha.begin(), alpha.end(), 0u) == 2;
-  });
-  SmallMatrix selection = SmallMatrix::Zero(m, dim + 1);
-  for (unsigned int p = 0; p < m; ++p)
-    for (unsigned int k = 0; k < dim; ++k)
-    {
-      MultiIndex<dim> first{}, second{};
-      first[k] = 1;
-      second[k] = 2;
-      if (unknowns[p] == first)
-        selection(p, k) = 1.0 / neighbourhood.h;
-      else if (unknowns[p] == second)
-        selection(p, dim) = 1.0 / (neighbourhood.h * neighbourhood.h);
-    }
-  const SmallMatrix selected_inverse = lu.transpose().solve(selection);
-  const Eigen::MatrixXd rows = selected_inverse.transpose().lazyProduct(weights);
-
-  OperatorRows<dim> result{rows.topRows(dim), has_laplacian
-                                                  ? Eigen::VectorXd(rows.row(dim).transpose())
-                                                  : Eigen::VectorXd()};
-  if (difference_form)
-  {
-    // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i).
-    for (unsigned int k = 0; k < dim; ++k)
-    {
-      result.gradient(k, 0) = 0.0;
-      result.gradient(k, 0) = -result.gradient.row(k).sum();
-    }
-    if (has_laplacian)
-      result.laplacian = to_difference_form(result.laplacian);
-  }
-  return result;
-}
-
-Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
-{
-  // Neighbour 0 is the particle itself.
-  weights[0] = 0.0;
-  weights[0] = -weights.sum();
-  return weights;
 }
 
 namespace
@@ -427,9 +275,6 @@ ParticleOperators<dim> assemble_iterated(
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template std::vector<MultiIndex<dim>> multi_indices_of_order<dim>(unsigned int);                 \
   template struct Neighbourhood<dim>;                                                              \
-  template OperatorRows<dim> solve_moment_system<dim>(const Neighbourhood<dim>&,                   \
-                                                      const Eigen::MatrixXd&,                      \
-                                                      const std::vector<MultiIndex<dim>>&, bool);  \
   template ParticleOperators<dim> assemble_rows<dim>(const ParticleSet<dim>&, const Kernel&,       \
                                                      const RowsOfNeighbourhood<dim>&);             \
   template ParticleOperators<dim> assemble_iterated<dim>(                                          \

@@ -89,14 +89,16 @@ void expect_same_csv(
 /// Eigenvalues to 1e-9 relative, except where any backward-stable solver fixes them only to
 /// its round-off eps ||A||: the zero-energy modes (below a tenth of their exact frequency), to
 /// 100 eps lambda_max, and a complex pair a +- i b that two nearly equal real eigenvalues
-/// form, whose b = sqrt(delta) moves by d(delta) / (2 b) when the round-off moves delta by
-/// |lambda| eps lambda_max: to 100 eps lambda_max |lambda| / (2 b).
+/// form in either run: its b = sqrt(delta) moves by at most min(d / (2 b), sqrt(d)) when the
+/// round-off moves delta by d = 100 eps lambda_max |lambda|, b the larger of the two runs' (a
+/// pair real in one run may be complex in the other: a multiple eigenvalue of the cube).
 void expect_same_spectra(const fs::path& serial, const fs::path& parallel)
 {
   const Csv figures = read_csv(serial / "spectrum-summary.csv");
   std::map<std::string, double> lambda_max;
   for (std::size_t row = 0; row < figures.rows.size(); ++row)
     lambda_max[figures.rows[row].at("method")] = std::pow(figures.number(row, "omega_max"), 2);
+  const Csv other = read_csv(parallel / "spectrum.csv");
   expect_same_csv(
       serial / "spectrum.csv", parallel / "spectrum.csv", 1e-9,
       [&](const Csv& csv, std::size_t row, const std::string& column) {
@@ -105,8 +107,14 @@ void expect_same_spectra(const fs::path& serial, const fs::path& parallel)
         double allowed = 0.0;
         if (csv.number(row, "omega_ratio") < 0.1)
           allowed = round_off;
-        if (im != 0.0 && (column == "lambda_re" || column == "lambda_im"))
-          allowed = std::max(allowed, round_off * std::hypot(re, im) / (2 * std::abs(im)));
+        const double b = row < other.rows.size()
+                             ? std::max(std::abs(im), std::abs(other.number(row, "lambda_im")))
+                             : std::abs(im);
+        if (b != 0.0 && (column == "lambda_re" || column == "lambda_im"))
+        {
+          const double moved = round_off * std::hypot(re, im);
+          allowed = std::max(allowed, std::min(moved / (2 * b), std::sqrt(moved)));
+        }
         return allowed;
       });
   expect_same_csv(serial / "spectrum-summary.csv", parallel / "spectrum-summary.csv", 1e-9,

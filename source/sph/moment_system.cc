@@ -1,0 +1,247 @@
+#include <sphfem/sph/particle_operators.h>
+
+#include <Eigen/LU>
+
+#include <array>
+#include <sstream>
+
+namespace sphfem
+{
+namespace
+{
+std::string singular_message(const unsigned int particle,
+                             const std::vector<double>& position,
+                             const unsigned int n_neighbours,
+                             const double rcond)
+{
+  std::ostringstream message;
+  message << "particle " << particle << " at ";
+  if (position.size() == 1)
+    message << "x = " << position[0];
+  else
+  {
+    message << "(";
+    for (std::size_t k = 0; k < position.size(); ++k)
+      message << (k == 0 ? "" : ", ") << position[k];
+    message << ")";
+  }
+  message << " with " << n_neighbours
+          << " neighbours: moment matrix singular or ill-conditioned (estimated reciprocal "
+             "condition number "
+          << rcond << " < " << minimum_reciprocal_condition << ")";
+  return message.str();
+}
+
+template <int dim>
+std::vector<double> coordinates(const dealii::Point<dim>& x)
+{
+  std::vector<double> result(dim);
+  for (unsigned int k = 0; k < dim; ++k)
+    result[k] = x[k];
+  return result;
+}
+} // namespace
+
+SingularMomentMatrix::SingularMomentMatrix(const unsigned int particle,
+                                           const std::vector<double>& position,
+                                           const unsigned int n_neighbours,
+                                           const double reciprocal_condition)
+  : std::runtime_error(singular_message(particle, position, n_neighbours, reciprocal_condition))
+  , particle(particle)
+  , position(position)
+  , n_neighbours(n_neighbours)
+  , reciprocal_condition(reciprocal_condition)
+{
+}
+
+namespace
+{
+/// Small matrices without a heap allocation: one particle's system is solved in a few
+/// microseconds, and allocations would cost as much.
+using SmallMatrix = Eigen::
+    Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_moment_unknowns, max_moment_unknowns>;
+
+/// The rows of the inverse of the moment matrix that select D_k A (columns k < dim) and
+/// sum D_kk A (column dim), divided by each row's scale: with the weights psi_k(r_j) V_j they
+/// give the gradient and the Laplacian. Each row of `moments` is first scaled to unit maximum,
+/// the scale the weights are divided by. Throws SingularMomentMatrix below
+/// minimum_reciprocal_condition.
+template <int dim>
+SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
+                                     SmallMatrix moments,
+                                     const std::vector<MultiIndex<dim>>& unknowns,
+                                     bool& has_laplacian)
+{
+  const unsigned int m = unknowns.size();
+  const double h = neighbourhood.h;
+  std::array<double, max_moment_unknowns> row_scale;
+  for (unsigned int k = 0; k < m; ++k)
+  {
+    row_scale[k] = moments.row(k).cwiseAbs().maxCoeff();
+    if (row_scale[k] > 0.0)
+      moments.row(k) /= row_scale[k];
+    else
+      row_scale[k] = 1.0;
+  }
+
+  const Eigen::PartialPivLU<SmallMatrix> lu(moments);
+  const double rcond = lu.rcond();
+  if (!(rcond >= minimum_reciprocal_condition))
+    throw SingularMomentMatrix(neighbourhood.particle, coordinates(neighbourhood.position),
+                               neighbourhood.size() - 1, rcond);
+
+  // Only the gradient and the Laplacian are wanted: the rows of the inverse that select
+  // D_k A and sum D_kk A (d + 1 rows instead of m).
+  has_laplacian = false;
+  SmallMatrix selection = SmallMatrix::Zero(m, dim + 1);
+  for (unsigned int p = 0; p < m; ++p)
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      MultiIndex<dim> first{}, second{};
+      first[k] = 1;
+      second[k] = 2;
+      if (unknowns[p] == first)
+        selection(p, k) = 1.0 / h;
+      else if (unknowns[p] == second)
+      {
+        selection(p, dim) = 1.0 / (h * h);
+        has_laplacian = true;
+      }
+    }
+  SmallMatrix selected = lu.transpose().solve(selection);
+  for (unsigned int k = 0; k < m; ++k)
+    selected.row(k) /= row_scale[k];
+  return selected;
+}
+
+/// solve_moment_system() for `size` unknowns known at compile time (Eigen::Dynamic: any number
+/// up to max_moment_unknowns): the sums over the neighbours then unroll; the factorisation is
+/// the same for every size.
+template <int dim, int size>
+OperatorRows<dim> solve_moment_system_of_size(const Neighbourhood<dim>& neighbourhood,
+                                              const Eigen::MatrixXd& psi,
+                                              const std::vector<MultiIndex<dim>>& unknowns,
+                                              const bool difference_form)
+{
+  constexpr int capacity = size == Eigen::Dynamic ? max_moment_unknowns : size;
+  using Square = Eigen::Matrix<double, size, size, 0, capacity, capacity>;
+  using Vector = Eigen::Matrix<double, size, 1, 0, capacity, 1>;
+  using Selection = Eigen::Matrix<double, size, dim + 1, 0, capacity, dim + 1>;
+  const unsigned int m = unknowns.size();
+  const unsigned int n = neighbourhood.size();
+  const double h = neighbourhood.h;
+
+  // The unknowns are scaled to h^|alpha| D^alpha A, so that the moments are those of
+  // q = r / h: the Taylor terms are q^alpha / alpha!.
+  constexpr unsigned int max_power = 3;
+  Vector factorial(m);
+  for (unsigned int p = 0; p < m; ++p)
+  {
+    factorial[p] = 1.0;
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      AssertIndexRange(unknowns[p][k], max_power + 1);
+      for (unsigned int f = 2; f <= unknowns[p][k]; ++f)
+        factorial[p] *= f;
+    }
+  }
+
+  // moments(k, p) = sum_j psi_k(r_j) V_j q_j^alpha_p / alpha_p!, one rank-one update per
+  // neighbour.
+  Square moments = Square::Zero(m, m);
+  Vector taylor(m), weight(m);
+  for (unsigned int j = 0; j < n; ++j)
+  {
+    std::array<std::array<double, max_power + 1>, dim> power;
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      power[k][0] = 1.0;
+      power[k][1] = neighbourhood.r(j, k) / h;
+      for (unsigned int a = 2; a <= max_power; ++a)
+        power[k][a] = power[k][a - 1] * power[k][1];
+    }
+    for (unsigned int p = 0; p < m; ++p)
+    {
+      taylor[p] = power[0][unknowns[p][0]] / factorial[p];
+      for (unsigned int k = 1; k < dim; ++k)
+        taylor[p] *= power[k][unknowns[p][k]];
+    }
+    weight = psi.col(j) * neighbourhood.volume[j];
+    moments.noalias() += weight * taylor.transpose();
+  }
+  bool has_laplacian = false;
+  const Selection selected_inverse =
+      selected_rows_of_inverse<dim>(neighbourhood, SmallMatrix(moments), unknowns, has_laplacian);
+  // Row c, neighbour j: V_j sum_k selected_inverse(k, c) psi_k(r_j).
+  OperatorRows<dim> result;
+  result.gradient.resize(dim, n);
+  if (has_laplacian)
+    result.laplacian.resize(n);
+  for (unsigned int j = 0; j < n; ++j)
+  {
+    const Eigen::Matrix<double, dim + 1, 1> row =
+        selected_inverse.transpose() * psi.col(j) * neighbourhood.volume[j];
+    result.gradient.col(j) = row.template head<dim>();
+    if (has_laplacian)
+      result.laplacian[j] = row[dim];
+  }
+  if (difference_form)
+  {
+    // Neighbour 0 is the particle itself: sum_j C_j (A_j - A_i).
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      result.gradient(k, 0) = 0.0;
+      result.gradient(k, 0) = -result.gradient.row(k).sum();
+    }
+    if (has_laplacian)
+      result.laplacian = to_difference_form(result.laplacian);
+  }
+  return result;
+}
+} // namespace
+
+template <int dim>
+OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
+                                      const Eigen::MatrixXd& psi,
+                                      const std::vector<MultiIndex<dim>>& unknowns,
+                                      const bool difference_form)
+{
+  const unsigned int m = unknowns.size();
+  Assert(psi.rows() == m && psi.cols() == neighbourhood.size(),
+         dealii::ExcDimensionMismatch(psi.rows(), m));
+  Assert(m <= max_moment_unknowns, dealii::ExcIndexRange(m, 0, max_moment_unknowns + 1));
+  // The sizes the kinds use: second-order systems with and without A_i, and the third-order
+  // one in 2D; any other size takes the general path.
+  constexpr int second_order = dim + n_symmetric(dim);
+  constexpr int third_order = second_order + multi_index_count(dim, 3);
+  if (m == second_order)
+    return solve_moment_system_of_size<dim, second_order>(neighbourhood, psi, unknowns,
+                                                          difference_form);
+  if (m == second_order + 1)
+    return solve_moment_system_of_size<dim, second_order + 1>(neighbourhood, psi, unknowns,
+                                                              difference_form);
+  if constexpr (dim < 3)
+    if (m == third_order)
+      return solve_moment_system_of_size<dim, third_order>(neighbourhood, psi, unknowns,
+                                                           difference_form);
+  return solve_moment_system_of_size<dim, Eigen::Dynamic>(neighbourhood, psi, unknowns,
+                                                          difference_form);
+}
+
+Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
+{
+  // Neighbour 0 is the particle itself.
+  weights[0] = 0.0;
+  weights[0] = -weights.sum();
+  return weights;
+}
+
+#define SPHFEM_INSTANTIATE(dim)                                                                    \
+  template OperatorRows<dim> solve_moment_system<dim>(const Neighbourhood<dim>&,                   \
+                                                      const Eigen::MatrixXd&,                      \
+                                                      const std::vector<MultiIndex<dim>>&, bool);
+SPHFEM_INSTANTIATE(1)
+SPHFEM_INSTANTIATE(2)
+SPHFEM_INSTANTIATE(3)
+#undef SPHFEM_INSTANTIATE
+} // namespace sphfem
