@@ -1,6 +1,9 @@
 #include <sphfem/solvers/matrix_tools.h>
 
 #include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
@@ -48,5 +51,77 @@ bool is_diagonal(const dealii::SparseMatrix<double>& matrix)
       if (entry->column() != i && entry->value() != 0.0)
         return false;
   return true;
+}
+namespace
+{
+using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+RowMajorMatrix to_eigen(const dealii::SparseMatrix<double>& matrix)
+{
+  std::vector<Eigen::Triplet<double, int>> entries;
+  entries.reserve(matrix.n_nonzero_elements());
+  for (unsigned int i = 0; i < matrix.m(); ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+      entries.emplace_back(i, entry->column(), entry->value());
+  RowMajorMatrix result(matrix.m(), matrix.n());
+  result.setFromTriplets(entries.begin(), entries.end());
+  return result;
+}
+} // namespace
+
+void sum_of_squares(const std::vector<const dealii::SparseMatrix<double>*>& factors,
+                    dealii::SparsityPattern& pattern,
+                    dealii::SparseMatrix<double>& result)
+{
+  Assert(!factors.empty(), dealii::ExcMessage("sum_of_squares needs a factor"));
+  RowMajorMatrix sum;
+  for (const auto* factor : factors)
+  {
+    const RowMajorMatrix a = to_eigen(*factor);
+    RowMajorMatrix square = a * a;
+    if (sum.size() == 0)
+      sum = std::move(square);
+    else
+      sum += square;
+  }
+  sum.makeCompressed();
+
+  // Each row's column indices as the range deal.II builds a pattern from.
+  struct Row
+  {
+    using const_iterator = const int*;
+    const_iterator first, last;
+    const_iterator begin() const { return first; }
+    const_iterator end() const { return last; }
+  };
+  const unsigned int n = sum.rows();
+  std::vector<Row> rows(n);
+  for (unsigned int i = 0; i < n; ++i)
+    rows[i] = {sum.innerIndexPtr() + sum.outerIndexPtr()[i],
+               sum.innerIndexPtr() + sum.outerIndexPtr()[i + 1]};
+  pattern.copy_from(n, sum.cols(), rows.begin(), rows.end());
+  result.reinit(pattern);
+  // deal.II keeps a square matrix's diagonal first in its row, the other columns in increasing
+  // order as Eigen keeps them all.
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const int* column = rows[i].first;
+    const double* value = sum.valuePtr() + sum.outerIndexPtr()[i];
+    for (auto entry = result.begin(i); entry != result.end(i); ++entry)
+    {
+      const int c = entry->column();
+      std::size_t k;
+      if (c == static_cast<int>(i))
+        k = std::lower_bound(rows[i].first, rows[i].last, c) - rows[i].first;
+      else
+      {
+        while (*column != c)
+          ++column;
+        k = column++ - rows[i].first;
+      }
+      // As added to a zero, as a product accumulated into one would be: -0 becomes +0.
+      entry->value() = 0.0 + value[k];
+    }
+  }
 }
 } // namespace sphfem

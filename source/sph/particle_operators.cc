@@ -1,9 +1,8 @@
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/sph/particle_operators.h>
-
-#include <deal.II/lac/vector.h>
 
 #include <algorithm>
 #include <cmath>
@@ -254,21 +253,11 @@ ParticleOperators<dim> assemble_iterated(
     for (unsigned int k = 0; k < dim; ++k)
       writer.write(operators.gradient[k], rows.row(k));
   }
-  // mmult rebuilds the pattern the product is initialised with; every G_k has the same
-  // pattern, so every product has the one of the first.
+  std::vector<const dealii::SparseMatrix<double>*> factors;
+  for (const auto& gradient : operators.gradient)
+    factors.push_back(&gradient);
   operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-  operators.patterns[dim]->copy_from(*operators.patterns[0]);
-  operators.laplacian.reinit(*operators.patterns[dim]);
-  operators.gradient[0].mmult(operators.laplacian, operators.gradient[0]);
-  if (dim > 1)
-  {
-    dealii::SparseMatrix<double> product(*operators.patterns[dim]);
-    for (unsigned int k = 1; k < dim; ++k)
-    {
-      operators.gradient[k].mmult(product, operators.gradient[k], dealii::Vector<double>(), false);
-      operators.laplacian.add(1.0, product);
-    }
-  }
+  sum_of_squares(factors, *operators.patterns[dim], operators.laplacian);
   return operators;
 }
 

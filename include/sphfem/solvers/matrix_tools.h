@@ -6,7 +6,8 @@ namespace dealii
 {
 template <typename number>
 class SparseMatrix;
-}
+class SparsityPattern;
+} // namespace dealii
 
 namespace sphfem
 {
@@ -22,4 +23,11 @@ unsigned int bandwidth(const dealii::SparseMatrix<double>& matrix);
 
 /// Whether every nonzero entry lies on the diagonal (a lumped mass).
 bool is_diagonal(const dealii::SparseMatrix<double>& matrix);
+
+/// sum_k A_k A_k of square matrices of one size, on `pattern`, which this builds: the
+/// structural product of the factors' patterns (entries that are zero by value included), as
+/// deal.II's SparseMatrix::mmult would give it, computed by Eigen's sparse product.
+void sum_of_squares(const std::vector<const dealii::SparseMatrix<double>*>& factors,
+                    dealii::SparsityPattern& pattern,
+                    dealii::SparseMatrix<double>& result);
 } // namespace sphfem
