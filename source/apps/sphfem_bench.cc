@@ -174,9 +174,11 @@ double matrix_creator_seconds(const Domain<dim>& domain, const FiniteElementSett
 
 /// deal.II's ArpackSolver for the `n` eigenvalues nearest `shift`, with `factors` (an Eigen
 /// factorisation of A - shift B) as the shifted inverse, as a user would call it. With
-/// `probe`, then the run that the harness makes to catch missed copies of a repeated
+/// `probe`, then the runs that the harness makes to catch missed copies of a repeated
 /// eigenvalue, bare too: ArpackSolver on the inverse deflated by the eigenvectors found
-/// (B-orthonormalised), one value, with the harness's arpack_probe settings and start.
+/// (B-orthonormalised), one value, with the harness's arpack_probe settings and start, and
+/// where that sees a nearer eigenvalue a full deflated run for the missed ones, up to the
+/// harness's three rounds.
 template <typename Factorisation>
 void bare_arpack(const MatrixPair& problem,
                  const Factorisation& factors,
@@ -200,12 +202,12 @@ void bare_arpack(const MatrixPair& problem,
   };
   const auto run = [&](const unsigned int wanted, const Inverse& inverse,
                        dealii::SolverControl& control, const unsigned int arnoldi_vectors,
-                       const bool scrambled_start) {
+                       const bool scrambled_start, std::vector<std::complex<double>>& values) {
     dealii::ArpackSolver solver(
         control, dealii::ArpackSolver::AdditionalData(
                      arnoldi_vectors, dealii::ArpackSolver::largest_magnitude, problem.symmetric));
     solver.set_shift(shift);
-    std::vector<std::complex<double>> values(wanted);
+    values.assign(wanted, 0.0);
     std::vector<dealii::Vector<double>> vectors(wanted + 1, dealii::Vector<double>(size));
     dealii::Vector<double> start(size);
     for (unsigned int i = 0; i < size; ++i)
@@ -219,35 +221,74 @@ void bare_arpack(const MatrixPair& problem,
     return vectors;
   };
   const std::vector<dealii::Vector<double>> none;
+  const auto full_vectors = [](const unsigned int wanted) {
+    return std::max(2 * wanted + 2, wanted + 40);
+  };
   dealii::SolverControl control(1000, 1e-12);
+  std::vector<std::complex<double>> values;
   std::vector<dealii::Vector<double>> found =
-      run(n, Inverse{factors, none, none}, control, std::max(2 * n + 2, n + 40), false);
+      run(n, Inverse{factors, none, none}, control, full_vectors(n), false, values);
   if (!probe)
     return;
+  // The harness's rounds: a probe of the operator deflated by what was found; where it sees an
+  // eigenvalue nearer the shift than the farthest found, a full deflated run for the missed
+  // copies, then the next round.
+  const auto distance = [shift](const std::complex<double> lambda) {
+    return std::abs(lambda - shift);
+  };
   std::vector<dealii::Vector<double>> locked, locked_times_mass;
-  for (auto& v : found)
+  const auto lock = [&](std::vector<dealii::Vector<double>>& vectors) {
+    for (auto& v : vectors)
+    {
+      for (std::size_t k = 0; k < locked.size(); ++k)
+        v.add(-(locked_times_mass[k] * v), locked[k]);
+      dealii::Vector<double> bv(size);
+      if (problem.has_identity_mass())
+        bv = v;
+      else
+        problem.B.vmult(bv, v);
+      const double norm = std::sqrt(v * bv);
+      v /= norm;
+      bv /= norm;
+      locked.push_back(v);
+      locked_times_mass.push_back(bv);
+    }
+  };
+  lock(found);
+  double farthest = 0.0;
+  for (const auto& lambda : values)
+    farthest = std::max(farthest, distance(lambda));
+  const unsigned int extra = std::min(std::max(4u, n / 4), size - 3 - n);
+  for (unsigned int round = 0; round < 3; ++round)
   {
-    for (std::size_t k = 0; k < locked.size(); ++k)
-      v.add(-(locked_times_mass[k] * v), locked[k]);
-    dealii::Vector<double> bv(size);
-    if (problem.has_identity_mass())
-      bv = v;
-    else
-      problem.B.vmult(bv, v);
-    const double norm = std::sqrt(v * bv);
-    v /= norm;
-    bv /= norm;
-    locked.push_back(v);
-    locked_times_mass.push_back(bv);
-  }
-  dealii::SolverControl probe_control(arpack_probe.restarts, arpack_probe.tolerance);
-  try
-  {
-    run(1, Inverse{factors, locked, locked_times_mass}, probe_control, arpack_probe.vectors, true);
-  }
-  catch (const dealii::ExceptionBase&)
-  {
-    // Not converged in its restarts: the harness takes the first run's word then too.
+    if (extra == 0 || locked.size() + extra + 18 >= size)
+      return;
+    dealii::SolverControl probe_control(arpack_probe.restarts, arpack_probe.tolerance);
+    std::vector<std::complex<double>> probe_values;
+    try
+    {
+      run(1, Inverse{factors, locked, locked_times_mass}, probe_control, arpack_probe.vectors, true,
+          probe_values);
+    }
+    catch (const dealii::ExceptionBase&)
+    {
+      // Not converged in its restarts: the harness takes the first run's word then too.
+      return;
+    }
+    if (!(distance(probe_values.front()) < farthest * (1 - 1e-9)))
+      return;
+    dealii::SolverControl more_control(1000, 1e-12);
+    std::vector<std::complex<double>> more_values;
+    std::vector<dealii::Vector<double>> more =
+        run(extra, Inverse{factors, locked, locked_times_mass}, more_control, full_vectors(extra),
+            false, more_values);
+    std::vector<dealii::Vector<double>> missed;
+    for (std::size_t k = 0; k < more.size(); ++k)
+      if (distance(more_values[k]) < farthest * (1 - 1e-12))
+        missed.push_back(std::move(more[k]));
+    if (missed.empty())
+      return;
+    lock(missed);
   }
 }
 
@@ -255,7 +296,7 @@ void bare_arpack(const MatrixPair& problem,
 /// pair by CHOLMOD's Cholesky of its lower half; otherwise, B the identity, by UMFPACK's LU
 /// through Eigen with the harness's ordering and without iterative refinement) and deal.II's
 /// ArpackSolver, with the harness's shift, Arnoldi vectors and tolerance, nothing else; with
-/// `probe`, the probe run for missed copies as well (see bare_arpack).
+/// `probe`, the runs for missed copies as well (see bare_arpack).
 double bare_arpack_seconds(const MatrixPair& problem,
                            const double shift,
                            const unsigned int n,
