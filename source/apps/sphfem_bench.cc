@@ -272,16 +272,16 @@ void bare_arpack(const MatrixPair& problem,
     }
     catch (const dealii::ExceptionBase&)
     {
-      // Not converged in its restarts: the harness takes the first run's word then too.
-      return;
+      // Not converged in its restarts: the harness then takes the full deflated run's word.
+      probe_values.clear();
     }
-    if (!(distance(probe_values.front()) < farthest * (1 - 1e-9)))
+    if (!probe_values.empty() && !(distance(probe_values.front()) < farthest * (1 - 1e-9)))
       return;
     dealii::SolverControl more_control(1000, 1e-12);
     std::vector<std::complex<double>> more_values;
     std::vector<dealii::Vector<double>> more =
         run(extra, Inverse{factors, locked, locked_times_mass}, more_control, full_vectors(extra),
-            false, more_values);
+            true, more_values);
     std::vector<dealii::Vector<double>> missed;
     for (std::size_t k = 0; k < more.size(); ++k)
       if (distance(more_values[k]) < farthest * (1 - 1e-12))
