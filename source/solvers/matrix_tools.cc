@@ -1,5 +1,6 @@
 #include <sphfem/solvers/matrix_tools.h>
 
+#include <deal.II/base/array_view.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 
@@ -52,6 +53,7 @@ bool is_diagonal(const dealii::SparseMatrix<double>& matrix)
         return false;
   return true;
 }
+
 namespace
 {
 using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
@@ -86,38 +88,31 @@ void sum_of_squares(const std::vector<const dealii::SparseMatrix<double>*>& fact
   }
   sum.makeCompressed();
 
-  // Each row's column indices as the range deal.II builds a pattern from.
-  struct Row
-  {
-    using const_iterator = const int*;
-    const_iterator first, last;
-    const_iterator begin() const { return first; }
-    const_iterator end() const { return last; }
-  };
+  // Each row's column indices, as deal.II builds a pattern from them.
   const unsigned int n = sum.rows();
-  std::vector<Row> rows(n);
+  std::vector<dealii::ArrayView<const int>> rows(n);
   for (unsigned int i = 0; i < n; ++i)
-    rows[i] = {sum.innerIndexPtr() + sum.outerIndexPtr()[i],
-               sum.innerIndexPtr() + sum.outerIndexPtr()[i + 1]};
+    rows[i] = dealii::ArrayView<const int>(sum.innerIndexPtr() + sum.outerIndexPtr()[i],
+                                           sum.outerIndexPtr()[i + 1] - sum.outerIndexPtr()[i]);
   pattern.copy_from(n, sum.cols(), rows.begin(), rows.end());
   result.reinit(pattern);
   // deal.II keeps a square matrix's diagonal first in its row, the other columns in increasing
   // order as Eigen keeps them all.
   for (unsigned int i = 0; i < n; ++i)
   {
-    const int* column = rows[i].first;
+    const int* column = rows[i].begin();
     const double* value = sum.valuePtr() + sum.outerIndexPtr()[i];
     for (auto entry = result.begin(i); entry != result.end(i); ++entry)
     {
       const int c = entry->column();
       std::size_t k;
       if (c == static_cast<int>(i))
-        k = std::lower_bound(rows[i].first, rows[i].last, c) - rows[i].first;
+        k = std::lower_bound(rows[i].begin(), rows[i].end(), c) - rows[i].begin();
       else
       {
         while (*column != c)
           ++column;
-        k = column++ - rows[i].first;
+        k = column++ - rows[i].begin();
       }
       // As added to a zero, as a product accumulated into one would be: -0 becomes +0.
       entry->value() = 0.0 + value[k];

@@ -4,6 +4,8 @@
 #include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/sph/particle_operators.h>
 
+#include <deal.II/base/array_view.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -130,21 +132,11 @@ template <int dim>
 ParticleOperators<dim> gradients_on_neighbour_pattern(const NeighbourList<dim>& neighbours,
                                                       const std::vector<bool>& has_row)
 {
-  struct Row
-  {
-    using const_iterator = const unsigned int*;
-    const_iterator first, last;
-    const_iterator begin() const { return first; }
-    const_iterator end() const { return last; }
-  };
   const unsigned int n = has_row.size();
-  std::vector<Row> rows(n);
+  std::vector<dealii::ArrayView<const unsigned int>> rows(n);
   for (unsigned int i = 0; i < n; ++i)
     if (has_row[i])
-    {
-      const std::vector<unsigned int>& list = neighbours.of(i);
-      rows[i] = {list.data(), list.data() + list.size()};
-    }
+      rows[i] = dealii::make_array_view(neighbours.of(i));
   ParticleOperators<dim> operators;
   operators.patterns.assign(dim, std::make_shared<dealii::SparsityPattern>());
   operators.patterns[0]->copy_from(n, n, rows.begin(), rows.end());
