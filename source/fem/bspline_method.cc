@@ -5,11 +5,10 @@
 #include <sphfem/fem/bspline_basis.h>
 #include <sphfem/fem/spline_bar.h>
 #include <sphfem/fem/spline_box.h>
-#include <sphfem/fem/spline_field_output.h>
+#include <sphfem/fem/spline_eigenproblem.h>
 #include <sphfem/fem/spline_space.h>
 
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <cmath>
 #include <string>
@@ -109,10 +108,15 @@ public:
                                     const unsigned int n,
                                     const bool with_strain = false) const override
   {
-    if constexpr (dim == 1)
-      return bar_eigenproblem(domain, n, with_strain);
-    else
-      return box_eigenproblem(domain, n);
+    std::vector<SplineSpace> spaces;
+    for (unsigned int d = 0; d < dim; ++d)
+      spaces.push_back(spline_space(domain, n, d));
+    // With outlier removal a free face imposes du/dn = 0, which a traction would contradict: it
+    // gets no load, and a study that needs one says so.
+    std::vector<bool> loaded_parts;
+    for (unsigned int part = 0; part < 2 * dim; ++part)
+      loaded_parts.push_back(domain.condition(part) == BoundaryCondition::free && !remove_outliers);
+    return spline_eigenproblem<dim>(spaces, lumped, loaded_parts, with_strain);
   }
 
   StaticSystem<dim> static_system(const Domain<dim>& domain,
@@ -136,65 +140,6 @@ public:
   }
 
 private:
-  DiscreteProblem<1>
-  bar_eigenproblem(const Domain<1>& domain, const unsigned int n, const bool with_strain) const
-  {
-    const SplineSpace space = spline_space(domain, n, 0);
-    DiscreteProblem<1> problem;
-    static_cast<MatrixPair&>(problem) = spline_matrices(space, lumped);
-    for (const double x : space.positions)
-      problem.coordinates.emplace_back(x);
-    // A unit du/dn at a free end loads the functions that do not vanish there.
-    for (unsigned int part = 0; part < 2; ++part)
-    {
-      dealii::Vector<double> load;
-      // With outlier removal a free end imposes u' = 0, which a traction would contradict: it
-      // gets no load, and a study that needs one says so.
-      if (domain.condition(part) == BoundaryCondition::free && !remove_outliers)
-      {
-        load.reinit(space.size);
-        const unsigned int e = part == 0 ? 0 : space.basis.n_elements() - 1;
-        for (const auto& [r, value] :
-             space.evaluate(e, part == 0 ? 0.0 : domain.edge_lengths[0], 0))
-          load[r] = value;
-      }
-      problem.boundary_load.push_back(load);
-    }
-    problem.field_output = make_spline_field_output<1>({space});
-    if (with_strain)
-      add_strain(space, problem);
-    return problem;
-  }
-
-  /// The tensor product of each direction's spline space (tensor_stiffness, tensor_mass).
-  DiscreteProblem<dim> box_eigenproblem(const Domain<dim>& domain, const unsigned int n) const
-  {
-    std::vector<SplineSpace> spaces;
-    std::vector<MatrixPair> factors;
-    for (unsigned int d = 0; d < dim; ++d)
-    {
-      spaces.push_back(spline_space(domain, n, d));
-      factors.push_back(spline_matrices(spaces.back(), lumped));
-    }
-    DiscreteProblem<dim> problem;
-    problem.symmetric = true;
-    problem.patterns = {std::make_shared<dealii::SparsityPattern>(),
-                        std::make_shared<dealii::SparsityPattern>()};
-    tensor_stiffness(factors, *problem.patterns[0], problem.A);
-    tensor_mass(factors, *problem.patterns[1], problem.B);
-    // The first direction's index varies fastest, as in the products.
-    const unsigned int size = problem.A.m();
-    for (unsigned int index = 0; index < size; ++index)
-    {
-      dealii::Point<dim> x;
-      for (unsigned int d = 0, rest = index; d < dim; rest /= spaces[d].size, ++d)
-        x[d] = spaces[d].positions[rest % spaces[d].size];
-      problem.coordinates.push_back(x);
-    }
-    problem.field_output = make_spline_field_output<dim>(spaces);
-    return problem;
-  }
-
   /// Direction d's splines: elements of about the first edge's length, as FE_Q's cells.
   BsplineBasis basis(const Domain<dim>& domain, const unsigned int n, const unsigned int d) const
   {
@@ -217,28 +162,6 @@ private:
   {
     return SplineSpace(basis(domain, n, d), domain.condition(2 * d) == BoundaryCondition::fixed,
                        domain.condition(2 * d + 1) == BoundaryCondition::fixed, remove_outliers);
-  }
-
-  /// u' at the centre of every element, as for FE_Q.
-  static void add_strain(const SplineSpace& space, DiscreteProblem<1>& problem)
-  {
-    const BsplineBasis& basis = space.basis;
-    std::vector<std::vector<std::pair<unsigned int, double>>> rows;
-    dealii::DynamicSparsityPattern dsp(basis.n_elements(), space.size);
-    for (unsigned int e = 0; e < basis.n_elements(); ++e)
-    {
-      const double centre = basis.element_start(e) + 0.5 * basis.element_length();
-      problem.strain_points.emplace_back(centre);
-      rows.push_back(space.evaluate(e, centre, 1));
-      for (const auto& entry : rows.back())
-        dsp.add(e, entry.first);
-    }
-    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-    problem.patterns.back()->copy_from(dsp);
-    problem.strain.reinit(*problem.patterns.back());
-    for (unsigned int e = 0; e < rows.size(); ++e)
-      for (const auto& [r, slope] : rows[e])
-        problem.strain.set(e, r, slope);
   }
 
   unsigned int degree = 2, continuity = 1, n_elements = 100;

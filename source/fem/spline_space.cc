@@ -204,4 +204,18 @@ MatrixPair spline_matrices(const SplineSpace& space, const bool lumped)
     }
   return pair;
 }
+
+std::vector<double> spline_integrals(const SplineSpace& space)
+{
+  const BsplineBasis& basis = space.basis;
+  const dealii::QGauss<1> gauss(basis.degree() + 1);
+  const double h = basis.element_length();
+  std::vector<double> integrals(space.size, 0.0);
+  for (unsigned int e = 0; e < basis.n_elements(); ++e)
+    for (unsigned int q = 0; q < gauss.size(); ++q)
+      for (const auto& [r, value] :
+           space.evaluate(e, basis.element_start(e) + h * gauss.point(q)[0], 0))
+        integrals[r] += h * gauss.weight(q) * value;
+  return integrals;
+}
 } // namespace sphfem

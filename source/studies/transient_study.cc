@@ -179,7 +179,8 @@ public:
                   "stress at the wall is -E v0 / c.");
     declare_entry(prm, "Initial displacement", "0", dealii::Patterns::Anything(),
                   "With 'Load' = initial-value: u at t = 0, an expression in x (x, y, z in 2D "
-                  "and 3D) with the constants pi and L, taken at the unknowns.");
+                  "and 3D) with the constants pi and L, taken at the unknowns (splines: "
+                  "interpolated at the points their coefficients are attached to).");
     declare_entry(prm, "Initial velocity", "0", dealii::Patterns::Anything(),
                   "With 'Load' = initial-value: du/dt at t = 0, as 'Initial displacement'.");
     declare_entry(prm, "Exact displacement", "", dealii::Patterns::Anything(),
@@ -189,8 +190,10 @@ public:
     declare_entry(prm, "Stations", "", dealii::Patterns::Anything(),
                   "Points where u, v and the stress are recorded, separated by ';', each with "
                   "its coordinates separated by spaces (in 1D a position on the bar); the "
-                  "nearest unknown (for u and v) and the nearest point where the method gives "
-                  "the strain (for the stress) are taken. Empty: the centres of the faces x = L "
+                  "nearest unknown (for u and v; the field at the station itself for a method "
+                  "whose unknowns are not point values, such as splines) and the nearest point "
+                  "where the method gives the strain (for the stress) are taken. Empty: the "
+                  "centres of the faces x = L "
                   "and x = 0.");
     declare_entry(prm, "Allow unstable", "false", dealii::Patterns::Bool(),
                   "Run central differences above dt_crit (the run then grows without bound and is "
@@ -404,7 +407,8 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
   setup.spacing = spacing_along_x(problem.coordinates, length);
   omega_h = std::nan("");
 
-  // The unknown and the strain point nearest each station.
+  // The field at each station: at the station itself where the method evaluates its field
+  // anywhere, else the nearest unknown's value; and the nearest strain point.
   const auto nearest = [](const std::vector<dealii::Point<dim>>& candidates,
                           const dealii::Point<dim>& point) {
     unsigned int best = 0;
@@ -414,9 +418,21 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     return best;
   };
   setup.overshoot_station = nearest_to_the_fixed_end(points);
+  std::vector<dealii::Point<dim>> at;
   for (const auto& point : points)
   {
-    setup.station_unknown.push_back(nearest(problem.coordinates, point));
+    if (problem.field_at)
+    {
+      setup.station_weights.push_back(problem.field_at(point));
+      at.push_back(point);
+    }
+    else
+    {
+      const unsigned int i = nearest(problem.coordinates, point);
+      setup.station_weights.push_back({{i, 1.0}});
+      at.push_back(problem.coordinates[i]);
+    }
+    setup.station_x.push_back(at.back()[0]);
     setup.station_strain_point.push_back(nearest(problem.strain_points, point));
   }
 
@@ -426,8 +442,8 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     const FixedFreeBar bar(length);
     const bool step = load == LoadKind::step_stress;
     const double g = end_strain, v0 = impact_velocity;
-    setup.exact_at_unknown = [&problem, bar, step, g, v0](const unsigned int i, const double t) {
-      const double x = problem.coordinates[i][0];
+    setup.exact_at_station = [at, bar, step, g, v0](const unsigned int s, const double t) {
+      const double x = at[s][0];
       return step ? bar.step_load(g, x, t) : bar.impact(v0, x, t);
     };
     setup.exact_strain = [&problem, bar, step, g, v0](const unsigned int p, const double t) {
@@ -493,10 +509,18 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     if (!problem.strain_points.empty())
       problem.strain.vmult(mode_strain, shape);
     const double w = omega_h;
-    setup.exact_at_unknown = [shape, w](const unsigned int i, const double t) {
+    std::vector<double> shape_at_station;
+    for (const auto& weights : setup.station_weights)
+    {
+      double value = 0.0;
+      for (const auto& [j, weight] : weights)
+        value += weight * shape[j];
+      shape_at_station.push_back(value);
+    }
+    setup.exact_at_station = [shape_at_station, w](const unsigned int s, const double t) {
       WaveState state;
-      state.u = std::cos(w * t) * shape[i];
-      state.v = -w * std::sin(w * t) * shape[i];
+      state.u = std::cos(w * t) * shape_at_station[s];
+      state.v = -w * std::sin(w * t) * shape_at_station[s];
       return state;
     };
     setup.exact_strain = [mode_strain, w](const unsigned int p, const double t) {
@@ -510,19 +534,27 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
 
   // Initial values given as expressions, and the exact displacement if given.
   Expressions parsed = expressions(domain);
-  for (unsigned int i = 0; i < n; ++i)
+  if (problem.interpolate)
   {
-    setup.u0[i] = parsed.displacement->value(problem.coordinates[i]);
-    setup.v0[i] = parsed.velocity->value(problem.coordinates[i]);
+    setup.u0 = problem.interpolate(
+        [&](const dealii::Point<dim>& x) { return parsed.displacement->value(x); });
+    setup.v0 =
+        problem.interpolate([&](const dealii::Point<dim>& x) { return parsed.velocity->value(x); });
   }
+  else
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      setup.u0[i] = parsed.displacement->value(problem.coordinates[i]);
+      setup.v0[i] = parsed.velocity->value(problem.coordinates[i]);
+    }
   setup.u_scale = setup.u0.linfty_norm() > 0.0 ? setup.u0.linfty_norm() : 1.0;
   std::shared_ptr<dealii::Function<dim, double>> exact = std::move(parsed.exact);
-  setup.exact_at_unknown = [&problem, exact, none](const unsigned int i, const double t) {
+  setup.exact_at_station = [at, exact, none](const unsigned int s, const double t) {
     WaveState state{none, none, none};
     if (exact)
     {
       exact->set_time(t);
-      state.u = exact->value(problem.coordinates[i]);
+      state.u = exact->value(at[s]);
     }
     return state;
   };

@@ -59,6 +59,35 @@ double step_load(const double g, const double x, const double t)
   return g * u;
 }
 
+/// Linear elements and linear B-splines, both with lumped mass, on `elements` elements (per
+/// edge), labelled fem and spline-p1.
+std::string lumped_linear_methods(const unsigned int elements)
+{
+  const std::string n = std::to_string(elements);
+  return "subsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
+         "  set Number of elements = " +
+         n +
+         "\nend\nsubsection Method spline-p1\n  set Kind = bspline\n  set Degree = 1\n"
+         "  set Mass matrix = lumped\n  set Number of elements = " +
+         n + "\nend\n";
+}
+
+/// Both of lumped_linear_methods(elements) ran `steps` steps and carried the plane wave exactly.
+void expect_exact_plane_wave(const Csv& summary, const double steps, const unsigned int elements)
+{
+  ASSERT_EQ(summary.rows.size(), 2u);
+  for (std::size_t r = 0; r < summary.rows.size(); ++r)
+  {
+    const std::string method = summary.rows[r].at("method");
+    EXPECT_EQ(summary.number(r, "steps"), steps) << method;
+    EXPECT_LT(summary.number(r, "u_error_max"), 1e-12) << method;
+    EXPECT_LT(summary.number(r, "v_error_max"), 1e-12) << method;
+    // The fronts cross the nodes at the steps: the strain at the cells' centres is exact too,
+    // a difference quotient over dx (u's round-off, 1 / dx times over).
+    EXPECT_LT(summary.number(r, "stress_error_max"), elements * 1e-13) << method;
+  }
+}
+
 TEST_F(TransientRun, ImpactBarAsShippedFollowsTheFrontAndStopsClassicalSph)
 {
   const fs::path output = run_parameter_file("impact-bar");
@@ -251,17 +280,13 @@ TEST_F(TransientRun, ModeWhoseEigenvalueIsNotRealIsReportedNotRun)
 TEST_F(TransientRun, LumpedLinearElementsAtCourantOneAreExact)
 {
   // dt = dx: the end displacement is the triangle wave to round-off (formulas section 10).
+  // Linear B-splines with row-sum lumping are the same element, through the spline kind's own
+  // end load and strain rows.
   const Csv summary = run_fixed_free_bar(
-      "fem",
+      "fem, spline-p1",
       "  set Time step unit = absolute\n  set Time step = 0.02\n  set Stations = 1; 0.5; 0.26\n",
-      "subsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
-      "  set Number of elements = 50\nend\n");
-  EXPECT_EQ(summary.number(0, "steps"), 400);
-  EXPECT_LT(summary.number(0, "u_error_max"), 1e-12);
-  EXPECT_LT(summary.number(0, "v_error_max"), 1e-12);
-  // The fronts cross the nodes at the steps: the strain at the cells' centres is exact too, a
-  // difference quotient over dx = L / 50 (u's round-off, fifty times over).
-  EXPECT_LT(summary.number(0, "stress_error_max"), 50 * 1e-13);
+      lumped_linear_methods(50));
+  expect_exact_plane_wave(summary, 400, 50);
 }
 
 TEST_F(TransientRun, LumpedLinearElementsAtCourantOneStopTheImpactingBarExactly)
@@ -355,37 +380,119 @@ TEST_F(TransientRun, SmoothInitialValueConvergesAtEachMethodsSpatialOrder)
   }
 }
 
+TEST_F(TransientRun, SmoothInitialValueConvergesAtPPlusOneForSplines)
+{
+  // The exact first mode of the fixed-free bar released from rest, as above, with the stations
+  // reading the spline's field (not a coefficient) and the initial value interpolated at the
+  // Greville points: at the element boundaries cubic splines converge at p + 1 = 4, the rate
+  // of their interpolant, and quadratic ones at p + 2 = 4, the superconvergence of even degrees
+  // at the knots. (Between the knots the quadratics' error mixes h^3 and h^4 terms.)
+  std::vector<Csv> summaries;
+  for (const unsigned int n : {4u, 8u, 16u})
+  {
+    const std::string elements = std::to_string(n);
+    summaries.push_back(run_fixed_free_bar(
+        "spline-p2, spline-p3",
+        "  set Load = initial-value\n  set Initial displacement = sin(pi * x / 2)\n"
+        "  set Exact displacement = sin(pi * x / 2) * cos(pi * t / 2)\n"
+        "  set Time step unit = absolute\n  set Time step = 0.0001\n  set End time = 4\n"
+        "  set Stations = 1; 0.5; 0.25\n  set Field rows = 0\n",
+        "subsection Method spline-p2\n  set Kind = bspline\n  set Degree = 2\n"
+        "  set Number of elements = " +
+            elements +
+            "\nend\nsubsection Method spline-p3\n  set Kind = bspline\n  set Degree = 3\n"
+            "  set Number of elements = " +
+            elements + "\nend\n"));
+  }
+  const std::map<std::string, double> order{{"spline-p2", 4.0}, {"spline-p3", 4.0}};
+  for (std::size_t r = 0; r < summaries[0].rows.size(); ++r)
+  {
+    const std::string method = summaries[0].rows[r].at("method");
+    for (std::size_t k = 0; k + 1 < summaries.size(); ++k)
+      EXPECT_NEAR(std::log2(summaries[k].number(r, "u_error_l2") /
+                            summaries[k + 1].number(r, "u_error_l2")),
+                  order.at(method), 0.15)
+          << method << ", " << summaries[k].rows[r].at("N") << " unknowns";
+  }
+}
+
 TEST_F(TransientRun, LumpedBilinearElementsCarryThePlaneWaveExactlyOnTheSquare)
 {
   // The square fixed at x = 0, free elsewhere, pulled at x = 1: d'Alembert's plane wave. For a
   // field constant in y, FE_Q(1) with lumped mass and Gauss stiffness is the bar's lumped
-  // element in x, so dt = dx is exact at every station here too.
+  // element in x, so dt = dx is exact at every station here too; so are the tensor-product
+  // linear splines.
   const Csv summary =
-      run_transient("set Dimension = 2\nset Methods = fem\nsubsection Domain\n"
+      run_transient("set Dimension = 2\nset Methods = fem, spline-p1\nsubsection Domain\n"
                     "  set Boundary = left: fixed, right: free, bottom: free, top: free\nend\n"
                     "subsection Study transient\n  set Time step unit = absolute\n"
-                    "  set Time step = 0.05\n  set Stations = 1 0.5; 0.5 0.5; 0.25 1\nend\n"
-                    "subsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
-                    "  set Number of elements = 20\nend\n");
-  EXPECT_EQ(summary.number(0, "steps"), 160);
-  EXPECT_LT(summary.number(0, "u_error_max"), 1e-12);
-  EXPECT_LT(summary.number(0, "stress_error_max"), 1e-12);
+                    "  set Time step = 0.05\n  set Stations = 1 0.5; 0.5 0.5; 0.25 1\nend\n" +
+                    lumped_linear_methods(20));
+  expect_exact_plane_wave(summary, 160, 20);
 }
 
 TEST_F(TransientRun, LumpedTrilinearElementsCarryThePlaneWaveExactlyInTheCube)
 {
   // The same plane wave in 3D: the unit cube fixed at x = 0, free elsewhere, dt = dx.
   const Csv summary = run_transient(
-      "set Dimension = 3\nset Methods = fem\nsubsection Domain\n"
+      "set Dimension = 3\nset Methods = fem, spline-p1\nsubsection Domain\n"
       "  set Boundary = left: fixed, right: free, bottom: free, top: free, front: free, "
       "back: free\nend\n"
       "subsection Study transient\n  set Time step unit = absolute\n"
-      "  set Time step = 0.125\n  set Stations = 1 0.5 0.5; 0.5 0.25 0.75; 0 0.5 0.5\n"
-      "end\nsubsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
-      "  set Number of elements = 8\nend\n");
-  EXPECT_EQ(summary.number(0, "steps"), 64);
-  EXPECT_LT(summary.number(0, "u_error_max"), 1e-12);
-  EXPECT_LT(summary.number(0, "stress_error_max"), 1e-12);
+      "  set Time step = 0.125\n  set Stations = 1 0.5 0.5; 0.5 0.25 0.75; 0 0.5 0.5\nend\n" +
+      lumped_linear_methods(8));
+  expect_exact_plane_wave(summary, 64, 8);
+}
+
+TEST_F(TransientRun, SmoothSplinesOnBoxesCarryTheBarsPlaneWave)
+{
+  // The box fixed at x = 0 and free elsewhere, pulled at x = L: the tensor-product splines'
+  // solution is the bar's in x times the constant in the other directions (their partition of
+  // unity), so every station records what the bar's splines do, to round-off, with their
+  // ringing at the front. Cubic splines, consistent mass, the same time step.
+  const std::string study = "subsection Study transient\n  set Time step unit = absolute\n"
+                            "  set Time step = 0.01\n  set End time = 2\n"
+                            "  set Rows per station = 50\n";
+  const std::string method = "set Methods = spline\nsubsection Method spline\n"
+                             "  set Kind = bspline\n  set Degree = 3\n"
+                             "  set Number of elements = 12\nend\n";
+  std::vector<Csv> histories;
+  for (const std::string& dimension :
+       {std::string("set Dimension = 1\nsubsection Bar\n  set Right end = free\nend\n" + study +
+                    "  set Stations = 1; 0.5; 0\nend\n"),
+        std::string("set Dimension = 2\nsubsection Domain\n  set Edge lengths = 1, 0.5\n"
+                    "  set Boundary = left: fixed, right: free, bottom: free, top: free\nend\n" +
+                    study + "  set Stations = 1 0.25; 0.5 0.1; 0 0.4\nend\n"),
+        std::string("set Dimension = 3\nsubsection Domain\n  set Edge lengths = 1, 0.5, 0.5\n"
+                    "  set Boundary = left: fixed, right: free, bottom: free, top: free, front: "
+                    "free, back: free\nend\n" +
+                    study + "  set Stations = 1 0.25 0.25; 0.5 0.1 0.4; 0 0.4 0.1\nend\n")})
+  {
+    const Csv summary = run_transient(dimension + method);
+    ASSERT_EQ(summary.rows.size(), 1u);
+    EXPECT_EQ(summary.rows[0].at("stable"), "1");
+    histories.push_back(read_csv(work / ("results-" + std::to_string(runs)) / "transient.csv"));
+  }
+  const double g = 0.01;
+  for (std::size_t d = 1; d < histories.size(); ++d)
+  {
+    ASSERT_EQ(histories[d].rows.size(), histories[0].rows.size()) << "dimension " << d + 1;
+    for (std::size_t r = 0; r < histories[0].rows.size(); ++r)
+    {
+      const std::string where = "dimension " + std::to_string(d + 1) + ", row " + std::to_string(r);
+      EXPECT_EQ(histories[d].rows[r].at("t"), histories[0].rows[r].at("t")) << where;
+      EXPECT_NEAR(histories[d].number(r, "u"), histories[0].number(r, "u"), 1e-12 * g) << where;
+      EXPECT_NEAR(histories[d].number(r, "v"), histories[0].number(r, "v"), 1e-10 * g) << where;
+      EXPECT_NEAR(histories[d].number(r, "stress"), histories[0].number(r, "stress"), 1e-10 * g)
+          << where;
+    }
+  }
+  // Not a trivial history: the end moves out to about 2 g L at t = 2 (d'Alembert's peak).
+  double largest = 0.0;
+  for (std::size_t r = 0; r < histories[0].rows.size(); ++r)
+    if (histories[0].rows[r].at("station") == "1")
+      largest = std::max(largest, histories[0].number(r, "u"));
+  EXPECT_NEAR(largest, 2.0 * g, 0.05 * g);
 }
 
 TEST_F(TransientRun, MembraneModeConvergesAtSecondOrderOnTheSquare)

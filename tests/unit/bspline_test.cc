@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -182,8 +183,11 @@ TEST(Bspline, SmoothSplineSpectraHaveABulkAndOutliersAtTheTop)
     EXPECT_NEAR(bulk, expected.bulk_maximum, 1e-6) << "p = " << p;
     EXPECT_NEAR(*std::max_element(ratios.begin(), ratios.end()), expected.top, 1e-6) << "p = " << p;
     EXPECT_EQ(above, expected.above_1_1) << "p = " << p;
-    // Every frequency above the exact one: consistent mass is an upper bound.
-    EXPECT_GT(*std::min_element(ratios.begin(), ratios.end()), 1.0 - 1e-12) << "p = " << p;
+    // Every frequency above the exact one: consistent mass is an upper bound. A backward-stable
+    // solver fixes lambda_1 only to about eps lambda_max, here eps (top N)^2 relative to it.
+    const double round_off =
+        10 * std::numeric_limits<double>::epsilon() * std::pow(expected.top * ratios.size(), 2);
+    EXPECT_GT(*std::min_element(ratios.begin(), ratios.end()), 1.0 - round_off) << "p = " << p;
   }
 }
 /// omega_h / omega of the bar with both ends fixed or both free (the rigid mode aside), in
@@ -287,7 +291,7 @@ std::vector<double> sorted_eigenvalues(const Domain<dim>& domain,
 
 // Formulas section 8's tensor-sum identity: on a box the splines' eigenvalues are the sums of
 // those of each edge, with the edge's end conditions and elements (n L_d / L_1 of them), for
-// consistent and lumped mass, with and without outlier removal.
+// consistent mass, with and without outlier removal.
 template <int dim>
 void expect_tensor_sums(const std::array<double, dim>& lengths,
                         const std::vector<BoundaryCondition>& faces,
@@ -322,13 +326,56 @@ TEST(Bspline, BoxSpectraAreTheSumsOfTheEdgeSpectra)
   using C = BoundaryCondition;
   expect_tensor_sums<2>({{1.0, 0.6}}, {C::fixed, C::free, C::fixed, C::fixed}, 10,
                         {{"Degree", "3"}});
-  expect_tensor_sums<2>({{1.0, 0.6}}, {C::fixed, C::free, C::fixed, C::fixed}, 10,
-                        {{"Degree", "3"}, {"Mass matrix", "lumped"}});
   expect_tensor_sums<2>({{1.0, 1.0}}, {C::fixed, C::fixed, C::free, C::fixed}, 8,
                         {{"Degree", "4"}, {"Outlier removal", "true"}});
   expect_tensor_sums<3>({{1.0, 0.5, 0.75}},
                         {C::fixed, C::fixed, C::free, C::fixed, C::fixed, C::free}, 6,
                         {{"Degree", "2"}});
+}
+
+// Lumped mass on a box changes the mass only: the stiffness stays Galerkin's, and the mass is
+// the product of the edges' lumped masses, diagonal (the row sums of the tensor-product mass
+// before the fixed faces' functions are eliminated). So the tensor-sum identity fails, as for
+// FE_Q with Gauss stiffness and lumped mass (formulas section 8).
+TEST(Bspline, BoxLumpedMassIsTheProductOfTheEdgesLumpedMasses)
+{
+  using C = BoundaryCondition;
+  Domain<2> box;
+  box.edge_lengths = {{1.0, 0.5}};
+  box.conditions = {C::fixed, C::free, C::fixed, C::free};
+  const std::map<std::string, std::string> lumped_entries{{"Degree", "3"},
+                                                          {"Mass matrix", "lumped"}};
+  const DiscreteProblem<2> consistent =
+      create_method<2>("bspline", {{"Degree", "3"}})->eigenproblem(box, 6);
+  const DiscreteProblem<2> lumped =
+      create_method<2>("bspline", lumped_entries)->eigenproblem(box, 6);
+  std::vector<DiscreteProblem<1>> edges;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    Domain<1> edge;
+    edge.edge_lengths[0] = box.edge_lengths[d];
+    edge.conditions = {box.conditions[2 * d], box.conditions[2 * d + 1]};
+    edges.push_back(
+        create_method<1>("bspline", lumped_entries)->eigenproblem(edge, d == 0 ? 6 : 3));
+  }
+  const unsigned int n = consistent.size(), nx = edges[0].size();
+  ASSERT_EQ(lumped.size(), n);
+  ASSERT_EQ(n, nx * edges[1].size());
+  dealii::Vector<double> x(n), kx(n), kx_lumped(n);
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    x[i] = std::sin(1.0 + i);
+    EXPECT_NEAR(lumped.B.el(i, i), edges[0].B.el(i % nx, i % nx) * edges[1].B.el(i / nx, i / nx),
+                1e-15)
+        << "row " << i;
+    for (auto entry = lumped.B.begin(i); entry != lumped.B.end(i); ++entry)
+      if (entry->column() != i)
+        EXPECT_EQ(entry->value(), 0.0) << "row " << i;
+  }
+  consistent.A.vmult(kx, x);
+  lumped.A.vmult(kx_lumped, x);
+  kx_lumped -= kx;
+  EXPECT_LT(kx_lumped.linfty_norm(), 1e-12 * kx.linfty_norm());
 }
 
 TEST(Bspline, RefusesShapesOtherThanBoxes)

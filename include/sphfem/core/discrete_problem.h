@@ -5,8 +5,10 @@
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
 
+#include <functional>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace sphfem
@@ -64,5 +66,11 @@ struct DiscreteProblem : MatrixPair
   dealii::SparseMatrix<double> strain;
   std::vector<dealii::Point<dim>> strain_points;
   std::vector<dealii::Vector<double>> strain_of_boundary_load;
+  /// Where the unknowns are not the field's values at `coordinates` (the coefficients of
+  /// splines): the field at a point of the domain as pairs (unknown, weight), and the unknowns
+  /// of the method's interpolant of a function. Null where the unknowns are point values.
+  std::function<std::vector<std::pair<unsigned int, double>>(const dealii::Point<dim>&)> field_at;
+  std::function<dealii::Vector<double>(const std::function<double(const dealii::Point<dim>&)>&)>
+      interpolate;
 };
 } // namespace sphfem

@@ -25,6 +25,8 @@ public:
   /// (p + 1) + (elements - 1) (p - k).
   unsigned int n_functions() const;
   double element_length() const { return length / elements; }
+  /// L, the right end.
+  double right_end() const { return length; }
   /// The left end of element e.
   double element_start(unsigned int e) const { return e * element_length(); }
 

@@ -42,4 +42,7 @@ struct SplineSpace
 /// int N_i dx (positive, as the B-splines are), combined as the functions are and lumped
 /// again by rows, which away from the end conditions is int B_r dx. A = K, B = M, symmetric.
 MatrixPair spline_matrices(const SplineSpace& space, bool lumped);
+
+/// int B_r dx of every function B_r, by the same quadrature.
+std::vector<double> spline_integrals(const SplineSpace& space);
 } // namespace sphfem

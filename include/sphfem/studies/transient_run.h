@@ -50,12 +50,15 @@ struct TransientSetup
   dealii::Vector<double> load;
   /// What the load's boundary data add to problem->strain u; empty: nothing.
   dealii::Vector<double> strain_offset;
-  /// By station: the nearest unknown and the nearest strain point.
-  std::vector<unsigned int> station_unknown, station_strain_point;
+  /// By station: the field there as pairs (unknown, weight), the station's x, and the nearest
+  /// strain point.
+  std::vector<std::vector<std::pair<unsigned int, double>>> station_weights;
+  std::vector<double> station_x;
+  std::vector<unsigned int> station_strain_point;
   /// Where the stress overshoot is measured: the station nearest x = 0.
   unsigned int overshoot_station = 0;
-  /// The exact u and v at an unknown and the exact strain at a strain point, NaN where unknown.
-  std::function<WaveState(unsigned int unknown, double t)> exact_at_unknown;
+  /// The exact u and v at a station and the exact strain at a strain point, NaN where unknown.
+  std::function<WaveState(unsigned int station, double t)> exact_at_station;
   std::function<double(unsigned int point, double t)> exact_strain;
   /// The errors' units; the energy's, or 0 for the initial energy.
   double u_scale = 1.0, v_scale = 1.0, stress_scale = 1.0, energy_scale = 0.0;
