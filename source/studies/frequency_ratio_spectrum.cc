@@ -420,6 +420,19 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
   return spectrum;
 }
 
+double outlier_threshold(const FrequencyRatioSpectrum& spectrum)
+{
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  if (spectrum.n_modes() < spectrum.total_modes)
+    return none;
+  double bulk_error = none;
+  for (const SpectrumMode& mode : spectrum.modes)
+    if (!mode.spurious && std::isfinite(mode.omega_ratio) && mode.n <= 0.9 * spectrum.total_modes)
+      bulk_error = std::isnan(bulk_error) ? std::abs(mode.omega_ratio - 1.0)
+                                          : std::max(bulk_error, std::abs(mode.omega_ratio - 1.0));
+  return std::isnan(bulk_error) ? none : 1.0 + std::max(0.01, 2.0 * bulk_error);
+}
+
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template FrequencyRatioSpectrum frequency_ratio_spectrum(                                        \
       const ExactSpectrum<dim>&, const std::vector<std::complex<double>>&, unsigned int);          \

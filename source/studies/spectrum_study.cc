@@ -24,6 +24,8 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace sphfem
 {
@@ -39,6 +41,10 @@ struct SpectrumFigures
   /// Fractions of the computed modes with a known exact frequency.
   double within_1_percent = 0.0;
   double within_10_percent = 0.0;
+  /// omega_h / omega above which a mode is an outlier frequency (NaN for a partial spectrum),
+  /// and how many modes are above it.
+  double outlier_threshold = std::numeric_limits<double>::quiet_NaN();
+  unsigned int outliers = 0;
 
   /// Stability limit of the central-difference scheme, 2 / omega_max.
   double critical_time_step() const { return 2.0 / omega_max; }
@@ -67,6 +73,9 @@ struct SpectrumFigures
       accurate_10 += !mode.spurious && error <= 0.1;
     }
     omega_max = wave_speed * std::sqrt(std::isnan(highest) ? largest : highest);
+    outlier_threshold = sphfem::outlier_threshold(spectrum);
+    for (const SpectrumMode& mode : spectrum.modes)
+      outliers += !mode.spurious && mode.omega_ratio > outlier_threshold;
     within_1_percent = double(accurate_1) / known;
     within_10_percent = double(accurate_10) / known;
   }
@@ -149,6 +158,11 @@ public:
         prm, "Target frequency", "0", dealii::Patterns::Double(0.0),
         "arpack: 0 for the lowest modes, or the angular frequency omega (rad/s) whose nearest "
         "modes are wanted; then the mode numbers come from the matched ordering.");
+    declare_entry(
+        prm, "Time step ratios", "", dealii::Patterns::Anything(),
+        "Comma-separated pairs 'a / b' of configuration labels: the summary reports "
+        "dt_crit(a) / dt_crit(b), what a change of method (outlier removal, lumping) gains for "
+        "the explicit time step; empty: none.");
     declare_entry(prm, "Mode shapes", "0", dealii::Patterns::Integer(0, 36),
                   "How many of the first modes of every configuration to write: as VTU for "
                   "ParaView (modes-<label>.vtu, or .pvtu with one piece per rank under MPI) and "
@@ -167,6 +181,15 @@ public:
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
     n_mode_shapes = prm.get_integer("Mode shapes");
+    time_step_ratios.clear();
+    for (const auto& pair : dealii::Utilities::split_string_list(prm.get("Time step ratios")))
+    {
+      const auto labels = dealii::Utilities::split_string_list(pair, '/');
+      if (labels.size() != 2 || labels[0].empty() || labels[1].empty())
+        throw InputError("entry 'Time step ratios': '" + pair +
+                         "' is not a pair of configuration labels 'a / b'");
+      time_step_ratios.emplace_back(labels[0], labels[1]);
+    }
     if (target_frequency > 0.0 && !matched)
       throw InputError(
           "entry 'Target frequency' = " + prm.get("Target frequency") +
@@ -176,6 +199,12 @@ public:
 
   void check(const RunDescription<dim>& run) const override
   {
+    for (const auto& pair : time_step_ratios)
+      for (const std::string& label : {pair.first, pair.second})
+        if (std::none_of(run.methods.begin(), run.methods.end(),
+                         [&](const auto& configuration) { return configuration.label == label; }))
+          throw InputError("entry 'Time step ratios': '" + label +
+                           "' is not a configuration of 'Methods'");
     if (matched && !run.domain.exact_spectrum().has_shapes())
       throw InputError("entry 'Mode ordering' = matched needs the exact mode shapes, and no "
                        "closed form is known for this domain (" +
@@ -358,8 +387,8 @@ private:
       columns.insert(columns.end(), {"mac", "spurious"});
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
-                            "negative_real", "near_zero", "spurious", "within_1pct",
-                            "within_10pct"});
+                            "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
+                            "outliers"});
     const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
     std::ostringstream summary;
     summary << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
@@ -371,7 +400,10 @@ private:
                "fractions of the computed modes within 1% and 10% of exact"
             << (matched ? ", spurious ones not counted"
                         : "; spurious modes are identified in the matched ordering only")
-            << ". Data: [spectrum.csv](spectrum.csv), "
+            << ". Outliers are the frequencies far above the bulk (Cottrell et al. 2006): modes "
+               "whose omega_h / omega - 1 exceeds both 1% and twice the largest error of the "
+               "modes with n / N <= 0.9 (circled in the plot; counted only for a whole "
+               "spectrum). Data: [spectrum.csv](spectrum.csv), "
                "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
     if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
       summary << "No closed form is known for this domain: the exact eigenvalues are the "
@@ -379,8 +411,8 @@ private:
               << " reference values of the literature (omega_ratio is nan beyond them), and the "
                  "ordering is sorted, since there are no exact shapes to match.\n\n";
     summary << "| method | modes | complex | Re(lambda) < 0 | near-zero | spurious | omega_max | "
-               "dt_crit | within 1% | within 10% |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|\n";
+               "dt_crit | within 1% | within 10% | outliers |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|\n";
 
     GnuplotScript plot("spectrum", "Numerical spectra: omega_h / omega against n / N");
     plot.set("set xlabel \"n / N\"").set("set ylabel \"omega_h / omega\"").set("set xrange [0:1]");
@@ -388,6 +420,8 @@ private:
 
     StudyOutput output;
     std::vector<std::string> notes;
+    // gnuplot conditions selecting each configuration's outliers.
+    std::vector<std::string> outlier_rows;
     for (const SpectrumRecord& record : records)
     {
       const FrequencyRatioSpectrum& spectrum = record.spectrum;
@@ -421,6 +455,11 @@ private:
       else
         figures_table.add(std::string());
       figures_table.add(figures.within_1_percent).add(figures.within_10_percent);
+      const bool whole = !std::isnan(figures.outlier_threshold);
+      if (whole)
+        figures_table.add(figures.outliers);
+      else
+        figures_table.add(std::string());
 
       summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
@@ -430,7 +469,13 @@ private:
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
               << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
-              << 100 * figures.within_10_percent << "% |\n";
+              << 100 * figures.within_10_percent << "% | "
+              << (whole ? std::to_string(figures.outliers) : std::string("-")) << " |\n";
+      if (figures.outliers > 0)
+        outlier_rows.push_back("(strcol(\"method\") eq \"" + record.label +
+                               "\" && column(\"omega_ratio\") > " +
+                               csv_number(figures.outlier_threshold) +
+                               (matched ? " && column(\"spurious\") == 0)" : ")"));
       if (record.highest)
       {
         std::ostringstream note;
@@ -458,6 +503,30 @@ private:
           output.plots.push_back(file.name.substr(0, file.name.size() - 3));
       }
     }
+    // Last, so that the methods' curves keep their colours.
+    if (!outlier_rows.empty())
+    {
+      std::string condition = outlier_rows[0];
+      for (std::size_t k = 1; k < outlier_rows.size(); ++k)
+        condition += " || " + outlier_rows[k];
+      plot.curve("spectrum.csv",
+                 "\"n_over_N\":((" + condition + ") ? column(\"omega_ratio\") : 1/0)",
+                 "with points pointtype 6 pointsize 1.6 linewidth 1.5 linecolor rgb \"black\"",
+                 "outliers");
+    }
+    if (!time_step_ratios.empty())
+    {
+      summary << "\n| time step ratio | dt_crit |\n|---|---|\n";
+      const auto dt_crit = [&](const std::string& label) {
+        for (const SpectrumRecord& record : records)
+          if (record.label == label)
+            return record.figures.critical_time_step();
+        return std::numeric_limits<double>::quiet_NaN();
+      };
+      for (const auto& [a, b] : time_step_ratios)
+        summary << "| dt_crit(" << a << ") / dt_crit(" << b << ") | " << std::setprecision(4)
+                << dt_crit(a) / dt_crit(b) << " |\n";
+    }
     for (const auto& note : notes)
       summary << "\n" << note << ".\n";
     if (!records.empty() && !records.front().mode_shape_files.empty())
@@ -479,6 +548,8 @@ private:
   unsigned int n_wanted = 20;
   double target_frequency = 0.0;
   unsigned int n_mode_shapes = 0;
+  /// Pairs (a, b) of labels for dt_crit(a) / dt_crit(b).
+  std::vector<std::pair<std::string, std::string>> time_step_ratios;
 };
 } // namespace
 

@@ -234,6 +234,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "subsection Domain\n  set Shape = L-shape\nend\n"
                 "subsection Study spectrum\n  set Mode ordering = matched\nend\n",
             {"'Mode ordering' = matched needs the exact mode shapes", "use sorted"}},
+        BadInput{"TimeStepRatioOfAnUnknownConfiguration",
+                 "input.prm",
+                 valid_header + valid_method +
+                     "subsection Study spectrum\n  set Time step ratios = fem-p1 / fem-p2\nend\n",
+                 {"'Time step ratios'", "'fem-p2' is not a configuration of 'Methods'"}},
+        BadInput{"TimeStepRatioNotAPair",
+                 "input.prm",
+                 valid_header + valid_method +
+                     "subsection Study spectrum\n  set Time step ratios = fem-p1\nend\n",
+                 {"'Time step ratios'", "'fem-p1' is not a pair of configuration labels"}},
         BadInput{"ParticleSpacingLargerThanAnEdge",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"

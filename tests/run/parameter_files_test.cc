@@ -1,6 +1,8 @@
 #include "run_helpers.h"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace sphfem::testing
 {
@@ -184,10 +186,12 @@ TEST_F(ParameterFileRun, IrregularParticlesKeepSecondOrderOnlyWithTheThirdOrderC
   }
 }
 // Cottrell et al.'s headline at equal unknowns (239): from p = 2 on, more of the smooth
-// splines' modes lie within 1% of exact than FE_Q(p)'s, and p = 1 is FE_Q(1).
+// splines' modes lie within 1% of exact than FE_Q(p)'s, and p = 1 is FE_Q(1); the outliers;
+// and the lowest frequency's rate 2p.
 TEST_F(ParameterFileRun, IgaSpectraSplinesBeatLagrangeElementsAtEqualUnknowns)
 {
-  const Csv summary = read_csv(run_parameter_file("iga-spectra") / "spectrum-summary.csv");
+  const fs::path output = run_parameter_file("iga-spectra");
+  const Csv summary = read_csv(output / "spectrum-summary.csv");
   const auto within_1pct = [&](const std::string& method) {
     const auto rows = rows_where(summary, {{"method", method}});
     EXPECT_EQ(rows.size(), 1u) << method;
@@ -200,6 +204,33 @@ TEST_F(ParameterFileRun, IgaSpectraSplinesBeatLagrangeElementsAtEqualUnknowns)
     const std::string degree = std::to_string(p);
     EXPECT_GT(within_1pct("spline-p" + degree), 1.3 * within_1pct("fe-q" + degree)) << "p = " << p;
   }
+  // The outliers at the top of the splines' spectra; FE_Q's optical branches are no outliers,
+  // however far they rise.
+  const std::map<std::string, std::string> outliers{
+      {"spline-p1", "0"}, {"spline-p2", "0"}, {"spline-p3", "2"}, {"spline-p4", "2"},
+      {"spline-p5", "4"}, {"fe-q1", "0"},     {"fe-q2", "0"},     {"fe-q3", "0"},
+      {"fe-q4", "0"},     {"fe-q5", "0"}};
+  for (const auto& [method, count] : outliers)
+    EXPECT_EQ(summary.rows.at(rows_where(summary, {{"method", method}}).at(0)).at("outliers"),
+              count)
+        << method;
+
+  // Rate 2p for the lowest mode, over the finest doubling whose errors stay clear of round-off
+  // (1e-11): splines up to p = 4, FE_Q(p) up to 3 (FE_Q(4)'s error is 1e-11 already on 8
+  // elements).
+  const Csv frequencies = read_csv(output / "frequency-convergence.csv");
+  for (const auto& [kind, highest] :
+       std::map<std::string, unsigned int>{{"spline-p", 4}, {"fe-q", 3}})
+    for (unsigned int p = 1; p <= highest; ++p)
+    {
+      const std::string method = kind + std::to_string(p);
+      const auto rows = rows_where(frequencies, {{"method", method}, {"mode", "1"}});
+      ASSERT_EQ(rows.size(), 3u) << method;
+      std::size_t k = rows.size() - 1;
+      while (k > 1 && frequencies.number(rows[k], "error") < 1e-11)
+        --k;
+      EXPECT_NEAR(frequencies.number(rows[k], "rate"), 2.0 * p, 0.15) << method;
+    }
 }
 
 // Outlier removal on 200 elements: the plain splines' 2, 2 and 4 modes above 1.1 go (their top
@@ -220,15 +251,32 @@ TEST_F(ParameterFileRun, IgaOutliersGoAndTheTimeStepGrows)
   };
   const std::map<std::string, std::pair<unsigned int, double>> expected = {
       {"p3", {2, 1.15}}, {"p4", {2, 1.5}}, {"p5", {4, 1.9}}};
+  const auto outliers = [&](const std::string& method) {
+    return summary.number(rows_where(summary, {{"method", method}}).at(0), "outliers");
+  };
   for (const auto& [method, outliers_and_growth] : expected)
   {
     EXPECT_EQ(above(method), outliers_and_growth.first) << method;
     EXPECT_EQ(above(method + "-removed"), 0u) << method;
+    // The summary's outliers are those modes.
+    EXPECT_EQ(outliers(method), outliers_and_growth.first) << method;
+    EXPECT_EQ(outliers(method + "-removed"), 0) << method;
     EXPECT_GT(dt_crit(method + "-removed") / dt_crit(method), outliers_and_growth.second) << method;
   }
   // Lumped mass: lower frequencies throughout, and the removal still raises dt_crit.
   EXPECT_GT(dt_crit("p3-lumped"), dt_crit("p3"));
   EXPECT_GT(dt_crit("p3-lumped-removed") / dt_crit("p3-lumped"), 1.15);
+  // The plot circles them.
+  EXPECT_NE(read_text(output / "spectrum.gp").find("title \"outliers\""), std::string::npos);
+  // The summary reports the time step ratios the file asks for, as the summary CSV has them.
+  const std::string report = read_text(output / "summary.md");
+  for (const std::string method : {"p3", "p4", "p5", "p3-lumped"})
+  {
+    std::ostringstream line;
+    line << "| dt_crit(" << method << "-removed) / dt_crit(" << method << ") | "
+         << std::setprecision(4) << dt_crit(method + "-removed") / dt_crit(method) << " |";
+    EXPECT_NE(report.find(line.str()), std::string::npos) << line.str();
+  }
 }
 
 // Tensor-product splines on the fixed square, 529 unknowns each: more modes within 1% than

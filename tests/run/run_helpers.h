@@ -123,13 +123,15 @@ struct Csv
   }
 };
 
+/// The fields of a line, an empty last one included ("a,b," has three).
 inline std::vector<std::string> split(const std::string& line, const char separator = ',')
 {
-  std::vector<std::string> fields;
-  std::istringstream in(line);
-  std::string field;
-  while (std::getline(in, field, separator))
-    fields.push_back(field);
+  std::vector<std::string> fields(1);
+  for (const char c : line)
+    if (c == separator)
+      fields.emplace_back();
+    else
+      fields.back() += c;
   return fields;
 }
 

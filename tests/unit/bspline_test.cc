@@ -158,19 +158,21 @@ TEST(Bspline, C0SplinesHaveTheSpectrumOfFeQ)
   }
 }
 // Maximum-continuity splines on 200 elements of the fixed-fixed bar, consistent mass: the
-// bulk (n/N <= 0.9) converges, a few outliers at the top do not. The reference numbers are
+// bulk (n/N <= 0.9) converges, a few outliers at the top do not. The largest ratio is the
+// next-to-last mode's; the last one, at n = N, is a little lower. The reference numbers are
 // from an independent computation (SciPy's BSpline, Gauss quadrature, LAPACK's dsygv).
 TEST(Bspline, SmoothSplineSpectraHaveABulkAndOutliersAtTheTop)
 {
   struct Expected
   {
     unsigned int degree;
-    double bulk_maximum, top;
+    double bulk_maximum, top, last;
     unsigned int above_1_1;
   };
-  for (const Expected& expected :
-       {Expected{2, 1.0636870, 1.0636870, 0}, Expected{3, 1.0403259, 1.2144249, 2},
-        Expected{4, 1.0295972, 1.5674075, 2}, Expected{5, 1.0211653, 1.9756234, 4}})
+  for (const Expected& expected : {Expected{2, 1.0636870, 1.0636870, 1.0065842, 0},
+                                   Expected{3, 1.0403259, 1.2144249, 1.2083830, 2},
+                                   Expected{4, 1.0295972, 1.5674075, 1.5596480, 2},
+                                   Expected{5, 1.0211653, 1.9756234, 1.9658913, 4}})
   {
     const unsigned int p = expected.degree;
     const std::vector<double> ratios = fixed_fixed_ratios(p, p - 1, 200, false);
@@ -182,6 +184,7 @@ TEST(Bspline, SmoothSplineSpectraHaveABulkAndOutliersAtTheTop)
         std::count_if(ratios.begin(), ratios.end(), [](const double r) { return r > 1.1; });
     EXPECT_NEAR(bulk, expected.bulk_maximum, 1e-6) << "p = " << p;
     EXPECT_NEAR(*std::max_element(ratios.begin(), ratios.end()), expected.top, 1e-6) << "p = " << p;
+    EXPECT_NEAR(ratios.back(), expected.last, 1e-6) << "p = " << p;
     EXPECT_EQ(above, expected.above_1_1) << "p = " << p;
     // Every frequency above the exact one: consistent mass is an upper bound. A backward-stable
     // solver fixes lambda_1 only to about eps lambda_max, here eps (top N)^2 relative to it.
@@ -266,6 +269,37 @@ TEST(Bspline, OutlierRemovalBringsTheTopIntoTheBulk)
           << where;
       EXPECT_GT(plain.omega_max / removed.omega_max, 1.15) << where;
     }
+}
+
+// The outliers the spectrum study reports (frequency_ratio_spectrum.h): on 200 elements of the
+// fixed-fixed bar exactly the 2, 2 and 4 modes above 1.1 of p = 3, 4, 5, none for p = 2, none
+// after outlier removal, none for FE_Q(p) with its optical branches, none for lumped mass.
+TEST(Bspline, OutliersAreTheModesFarAboveTheBulk)
+{
+  const auto outliers = [](const FrequencyRatioSpectrum& spectrum) {
+    const double threshold = outlier_threshold(spectrum);
+    EXPECT_FALSE(std::isnan(threshold));
+    return std::count_if(spectrum.modes.begin(), spectrum.modes.end(),
+                         [&](const SpectrumMode& mode) { return mode.omega_ratio > threshold; });
+  };
+  const auto splines = [](const unsigned int p, const bool lumped, const bool remove) {
+    const SplineSpace space(BsplineBasis(p, p - 1, 200, 1.0), true, true, remove);
+    return frequency_ratio_spectrum(Domain<1>().exact_spectrum(),
+                                    compute_all_eigenvalues(spline_matrices(space, lumped)));
+  };
+  const std::map<unsigned int, long> expected{{2, 0}, {3, 2}, {4, 2}, {5, 4}};
+  for (const auto& [p, count] : expected)
+  {
+    EXPECT_EQ(outliers(splines(p, false, false)), count) << "p = " << p;
+    EXPECT_EQ(outliers(splines(p, false, true)), 0) << "p = " << p << ", removed";
+    EXPECT_EQ(outliers(splines(p, true, false)), 0) << "p = " << p << ", lumped";
+    EXPECT_EQ(outliers(fem_spectrum(Domain<1>(), fe_settings(p, MassMatrix::consistent, 40))), 0)
+        << "FE_Q(" << p << ")";
+  }
+  // A partial spectrum has no top to judge.
+  FrequencyRatioSpectrum partial = splines(3, false, false);
+  partial.modes.resize(20);
+  EXPECT_TRUE(std::isnan(outlier_threshold(partial)));
 }
 
 TEST(Bspline, EndConditionsNeedEnoughFunctions)

@@ -85,4 +85,11 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                  Eigenpairs& eigenpairs,
                                  const ModeMatching& matching,
                                  unsigned int total_modes = 0);
+
+/// The ratio omega_h / omega above which a mode is an outlier frequency (Cottrell, Reali,
+/// Bazilevs and Hughes, CMAME 195 (2006)): its error omega_h / omega - 1 exceeds both 1% and
+/// twice the largest |omega_h / omega - 1| of the bulk, the physical modes with n / N <= 0.9.
+/// Only the top of a spectrum can have them. NaN for a partial spectrum (its top not
+/// computed) or one without a bulk.
+double outlier_threshold(const FrequencyRatioSpectrum& spectrum);
 } // namespace sphfem
