@@ -1,5 +1,6 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/fem/bspline_basis.h>
@@ -20,7 +21,7 @@ namespace
 /// The `bspline` kind: B-splines of degree p and continuity C^k on a uniform open knot vector
 /// (formulas section 11) on the bar, and their tensor products on boxes.
 template <int dim>
-class BsplineMethod : public Method<dim>
+class BsplineMethod : public Method<dim>, public InteriorSymbol<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
@@ -137,6 +138,44 @@ public:
       return spline_derivatives(basis(domain, n, 0), domain, f);
     else
       return spline_box_derivatives<dim>(bases(domain, n), domain, f);
+  }
+
+  /// The smooth splines' single branch: with the interior stencils' Fourier symbols
+  /// K(theta) = K_0 + 2 sum_j K_j cos(j theta) and M(theta) likewise, lambda h^2 =
+  /// sum_d K(theta_d) prod_(e != d) M(theta_e) / prod_e M_B(theta_e), M_B the mass used (formulas
+  /// section 11); dx is the element length h.
+  std::vector<double>
+  interior_symbol(const std::vector<dealii::Tensor<1, dim>>& k_dx) const override
+  {
+    if (continuity + 1 != degree)
+      throw InputError("C^" + std::to_string(continuity) + " splines of degree " +
+                       std::to_string(degree) + " have " + std::to_string(degree - continuity) +
+                       " branches on a uniform mesh, not one symbol: the dispersion study takes "
+                       "the smooth splines, C^(p-1)");
+    const SplineStencil consistent = interior_stencil(degree, false);
+    const SplineStencil used = lumped ? interior_stencil(degree, true) : consistent;
+    const auto symbol_of = [](const std::vector<double>& row, const double theta) {
+      double sum = row[0];
+      for (unsigned int j = 1; j < row.size(); ++j)
+        sum += 2.0 * row[j] * std::cos(j * theta);
+      return sum;
+    };
+    std::vector<double> symbol;
+    for (const auto& k : k_dx)
+    {
+      double lambda = 0.0, mass = 1.0;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        double term = symbol_of(consistent.stiffness, k[d]);
+        for (unsigned int e = 0; e < dim; ++e)
+          if (e != d)
+            term *= symbol_of(consistent.mass, k[e]);
+        lambda += term;
+        mass *= symbol_of(used.mass, k[d]);
+      }
+      symbol.push_back(lambda / mass);
+    }
+    return symbol;
   }
 
 private:

@@ -218,4 +218,22 @@ std::vector<double> spline_integrals(const SplineSpace& space)
         integrals[r] += h * gauss.weight(q) * value;
   return integrals;
 }
+
+SplineStencil interior_stencil(const unsigned int degree, const bool lumped)
+{
+  // 4 (p + 1) unit elements: the middle function's support and its neighbours' lie far from
+  // both ends.
+  const unsigned int elements = 4 * (degree + 1);
+  const SplineSpace space(BsplineBasis(degree, degree - 1, elements, elements), false, false,
+                          false);
+  const MatrixPair matrices = spline_matrices(space, lumped);
+  const unsigned int middle = space.size / 2;
+  SplineStencil stencil;
+  for (unsigned int j = 0; j <= degree; ++j)
+  {
+    stencil.stiffness.push_back(matrices.A.el(middle, middle + j));
+    stencil.mass.push_back(matrices.B.el(middle, middle + j));
+  }
+  return stencil;
+}
 } // namespace sphfem

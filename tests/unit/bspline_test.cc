@@ -1,6 +1,7 @@
 #include "spectrum_helpers.h"
 
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
 #include <sphfem/fem/bspline_basis.h>
 #include <sphfem/fem/spline_bar.h>
@@ -410,6 +411,59 @@ TEST(Bspline, BoxLumpedMassIsTheProductOfTheEdgesLumpedMasses)
   lumped.A.vmult(kx_lumped, x);
   kx_lumped -= kx;
   EXPECT_LT(kx_lumped.linfty_norm(), 1e-12 * kx.linfty_norm());
+}
+
+// The interior symbol the dispersion study draws (formulas section 11): for quadratic splines
+// Cottrell et al.'s closed form, for linear ones FE_Q(1)'s, lumped mass leaves K(theta) alone,
+// and on a square (consistent mass) the symbol is the sum of the edges'.
+TEST(Bspline, InteriorSymbolIsTheSmoothSplinesDispersionRelation)
+{
+  const auto symbol = [](const std::map<std::string, std::string>& entries,
+                         const std::vector<dealii::Tensor<1, 1>>& k) {
+    const auto method = create_method<1>("bspline", entries);
+    return dynamic_cast<const InteriorSymbol<1>&>(*method).interior_symbol(k);
+  };
+  std::vector<dealii::Tensor<1, 1>> k(24);
+  for (unsigned int j = 0; j < k.size(); ++j)
+    k[j][0] = pi * (j + 1) / k.size();
+  const auto quadratic = symbol({{"Degree", "2"}}, k), linear = symbol({{"Degree", "1"}}, k),
+             lumped = symbol({{"Degree", "2"}, {"Mass matrix", "lumped"}}, k);
+  for (unsigned int j = 0; j < k.size(); ++j)
+  {
+    const double c = std::cos(k[j][0]);
+    EXPECT_NEAR(quadratic[j], 20.0 * (1.0 - c) * (2.0 + c) / (16.0 + 13.0 * c + c * c), 1e-13)
+        << "theta = " << k[j][0];
+    EXPECT_NEAR(linear[j], 6.0 * (1.0 - c) / (2.0 + c), 1e-13) << "theta = " << k[j][0];
+    // Lumped, M(theta) = 1 and the quadratics' K(theta) = 2 (1 - cos theta)(2 + cos theta) / 3.
+    EXPECT_NEAR(lumped[j], 2.0 * (1.0 - c) * (2.0 + c) / 3.0, 1e-13) << "theta = " << k[j][0];
+  }
+  const auto square = create_method<2>("bspline", {{"Degree", "3"}});
+  const auto edge = create_method<1>("bspline", {{"Degree", "3"}});
+  std::vector<dealii::Tensor<1, 2>> k2;
+  std::vector<dealii::Tensor<1, 1>> kx, ky;
+  for (const double a : {0.3, 1.1, 2.9})
+    for (const double b : {0.7, 3.1})
+    {
+      k2.push_back(dealii::Tensor<1, 2>({a, b}));
+      kx.push_back(dealii::Tensor<1, 1>({a}));
+      ky.push_back(dealii::Tensor<1, 1>({b}));
+    }
+  const auto sum = dynamic_cast<const InteriorSymbol<2>&>(*square).interior_symbol(k2);
+  const auto x = dynamic_cast<const InteriorSymbol<1>&>(*edge).interior_symbol(kx),
+             y = dynamic_cast<const InteriorSymbol<1>&>(*edge).interior_symbol(ky);
+  for (unsigned int j = 0; j < k2.size(); ++j)
+    EXPECT_NEAR(sum[j], x[j] + y[j], 1e-13 * sum[j]) << j;
+  // C^0 splines have p branches, as FE_Q(p).
+  const auto c0 = create_method<1>("bspline", {{"Degree", "2"}, {"Continuity", "0"}});
+  try
+  {
+    dynamic_cast<const InteriorSymbol<1>&>(*c0).interior_symbol(k);
+    ADD_FAILURE() << "C^0 splines gave one symbol";
+  }
+  catch (const InputError& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("2 branches"), std::string::npos) << error.what();
+  }
 }
 
 TEST(Bspline, RefusesShapesOtherThanBoxes)

@@ -45,4 +45,14 @@ MatrixPair spline_matrices(const SplineSpace& space, bool lumped);
 
 /// int B_r dx of every function B_r, by the same quadrature.
 std::vector<double> spline_integrals(const SplineSpace& space);
+
+/// The interior rows of smooth splines (C^(p-1)) of degree p on a uniform mesh of unit
+/// elements, far from the ends: stiffness[j] = K_(i,i+j) and mass[j] = M_(i,i+j), j = 0..p
+/// (the rows are symmetric), the mass lumped if `lumped`; as the middle function of a long bar
+/// has them.
+struct SplineStencil
+{
+  std::vector<double> stiffness, mass;
+};
+SplineStencil interior_stencil(unsigned int degree, bool lumped);
 } // namespace sphfem
