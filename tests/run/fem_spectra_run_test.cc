@@ -134,5 +134,50 @@ TEST_F(FemSpectraRun, StaticStudyWritesErrors)
   EXPECT_LT(csv.number(0, "error_max"), 1e-13) << "linear elements are nodally exact";
   EXPECT_FALSE(fs::exists(work / "results" / "spectrum.csv"));
 }
+
+// The spline kind through the studies of the static problem, of the operators and of the
+// interior equations, as a user runs them: Galerkin's rates p + 1 in L2 and p in H1, for a
+// Dirichlet and a Neumann end, the L2-projected derivatives at the element corners at least at
+// p and p - 1, and the quadratics' dispersion relation.
+TEST_F(FemSpectraRun, SplinesRunTheStaticConsistencyAndDispersionStudies)
+{
+  write_text(work / "splines.prm",
+             "set Output directory = results\n"
+             "set Study = convergence, operator-consistency, dispersion\n"
+             "set Methods = spline-p2, spline-p3\n"
+             "subsection Study convergence\n  set Resolutions = 8, 16, 32\nend\n"
+             "subsection Study operator-consistency\n  set Resolutions = 8, 16, 32\nend\n"
+             "subsection Method spline-p2\n  set Kind = bspline\n  set Degree = 2\nend\n"
+             "subsection Method spline-p3\n  set Kind = bspline\n  set Degree = 3\nend\n");
+  const RunResult result = sphfem("-q splines.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv convergence = read_csv(work / "results" / "convergence.csv");
+  const Csv consistency = read_csv(work / "results" / "consistency.csv");
+  for (const unsigned int p : {2u, 3u})
+  {
+    const std::string method = "spline-p" + std::to_string(p);
+    for (const std::string case_name : {"dirichlet-dirichlet", "dirichlet-neumann"})
+    {
+      const auto rows = rows_where(convergence, {{"method", method}, {"case", case_name}});
+      ASSERT_EQ(rows.size(), 3u) << method << ", " << case_name;
+      EXPECT_NEAR(convergence.number(rows.back(), "rate_l2"), p + 1.0, 0.1) << method;
+      EXPECT_NEAR(convergence.number(rows.back(), "rate_h1"), p, 0.1) << method;
+    }
+    const auto rows = rows_where(consistency, {{"method", method}});
+    ASSERT_EQ(rows.size(), 3u) << method;
+    EXPECT_GT(consistency.number(rows.back(), "rate_d1_max"), p - 0.1) << method;
+    EXPECT_GT(consistency.number(rows.back(), "rate_d2_max"), p - 1.1) << method;
+  }
+  const Csv dispersion = read_csv(work / "results" / "dispersion.csv");
+  const auto rows = rows_where(dispersion, {{"method", "spline-p2"}});
+  ASSERT_EQ(rows.size(), 48u);
+  for (const auto row : rows)
+  {
+    const double theta = dispersion.number(row, "k_dx"), c = std::cos(theta);
+    EXPECT_NEAR(dispersion.number(row, "omega_ratio"),
+                std::sqrt(20.0 * (1.0 - c) * (2.0 + c) / (16.0 + 13.0 * c + c * c)) / theta, 1e-12)
+        << "k dx = " << theta;
+  }
+}
 } // namespace
 } // namespace sphfem::testing

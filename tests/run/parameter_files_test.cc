@@ -9,25 +9,7 @@ namespace sphfem::testing
 namespace
 {
 /// Runs one of the project's parameter files in the test's working directory.
-class ParameterFileRun : public RunTest
-{
-protected:
-  /// Rows of `csv` whose columns have the given values.
-  static std::vector<std::size_t> rows_where(const Csv& csv,
-                                             const std::map<std::string, std::string>& values)
-  {
-    std::vector<std::size_t> rows;
-    for (std::size_t row = 0; row < csv.rows.size(); ++row)
-    {
-      bool all = true;
-      for (const auto& [column, value] : values)
-        all = all && csv.rows[row].at(column) == value;
-      if (all)
-        rows.push_back(row);
-    }
-    return rows;
-  }
-};
+using ParameterFileRun = RunTest;
 
 const double pi = std::acos(-1.0);
 

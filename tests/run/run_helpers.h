@@ -153,4 +153,20 @@ inline Csv read_csv(const fs::path& path)
   }
   return csv;
 }
+
+/// Rows of `csv` whose columns have the given values.
+inline std::vector<std::size_t> rows_where(const Csv& csv,
+                                           const std::map<std::string, std::string>& values)
+{
+  std::vector<std::size_t> rows;
+  for (std::size_t row = 0; row < csv.rows.size(); ++row)
+  {
+    bool all = true;
+    for (const auto& [column, value] : values)
+      all = all && csv.rows[row].at(column) == value;
+    if (all)
+      rows.push_back(row);
+  }
+  return rows;
+}
 } // namespace sphfem::testing
