@@ -516,7 +516,8 @@ private:
     }
     if (!time_step_ratios.empty())
     {
-      summary << "\n| time step ratio | dt_crit |\n|---|---|\n";
+      summary << "\nRatios of dt_crit, as 'Time step ratios' asks:\n\n| configurations | dt_crit "
+                 "ratio |\n|---|---|\n";
       const auto dt_crit = [&](const std::string& label) {
         for (const SpectrumRecord& record : records)
           if (record.label == label)
