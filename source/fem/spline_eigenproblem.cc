@@ -68,6 +68,7 @@ Entries integrals(const SplineSpace& space)
   return all;
 }
 
+/// By boundary part: int_face B_I dS where `loaded_parts` holds, empty elsewhere.
 template <int dim>
 std::vector<dealii::Vector<double>> boundary_loads(const std::vector<SplineSpace>& spaces,
                                                    const std::vector<bool>& loaded_parts,
@@ -95,6 +96,7 @@ std::vector<dealii::Vector<double>> boundary_loads(const std::vector<SplineSpace
   return loads;
 }
 
+/// DiscreteProblem::strain: du/dx_0 at the centre of every cell, the first direction fastest.
 template <int dim>
 void add_strain(const std::vector<SplineSpace>& spaces, DiscreteProblem<dim>& problem)
 {
@@ -125,6 +127,7 @@ void add_strain(const std::vector<SplineSpace>& spaces, DiscreteProblem<dim>& pr
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
   strain.build(*problem.patterns.back(), problem.strain);
 }
+
 /// The field sum_I u_I B_I at x as pairs (I, B_I(x)).
 template <int dim>
 Entries field_at(const std::vector<SplineSpace>& spaces, const dealii::Point<dim>& x)
