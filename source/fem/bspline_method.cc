@@ -34,8 +34,9 @@ public:
     declare_entry(prm, "Mass matrix", "consistent",
                   dealii::Patterns::Selection("consistent|lumped"),
                   "consistent: Gauss quadrature with p + 1 points (exact; frequencies above "
-                  "exact); lumped: the row sums of the consistent mass on its diagonal (all "
-                  "positive, since B-splines are), the explicit-dynamics choice.");
+                  "exact); lumped: the B-splines' row sums int N_i dx on the diagonal (all "
+                  "positive, since B-splines are; taken before a fixed end's function is "
+                  "eliminated, and on a box their products), the explicit-dynamics choice.");
     declare_entry(prm, "Outlier removal", "false", dealii::Patterns::Bool(),
                   "true: the free-vibration problems impose, besides u = 0, the conditions every "
                   "exact mode satisfies at the ends: u'' = u'''' = ... = 0 at a fixed end, "
@@ -154,28 +155,16 @@ public:
                        "the smooth splines, C^(p-1)");
     const SplineStencil consistent = interior_stencil(degree, false);
     const SplineStencil used = lumped ? interior_stencil(degree, true) : consistent;
-    const auto symbol_of = [](const std::vector<double>& row, const double theta) {
-      double sum = row[0];
-      for (unsigned int j = 1; j < row.size(); ++j)
-        sum += 2.0 * row[j] * std::cos(j * theta);
-      return sum;
+    const auto symbol_of = [](const std::vector<double>& row) {
+      return [row](const double theta) {
+        double sum = row[0];
+        for (unsigned int j = 1; j < row.size(); ++j)
+          sum += 2.0 * row[j] * std::cos(j * theta);
+        return sum;
+      };
     };
-    std::vector<double> symbol;
-    for (const auto& k : k_dx)
-    {
-      double lambda = 0.0, mass = 1.0;
-      for (unsigned int d = 0; d < dim; ++d)
-      {
-        double term = symbol_of(consistent.stiffness, k[d]);
-        for (unsigned int e = 0; e < dim; ++e)
-          if (e != d)
-            term *= symbol_of(consistent.mass, k[e]);
-        lambda += term;
-        mass *= symbol_of(used.mass, k[d]);
-      }
-      symbol.push_back(lambda / mass);
-    }
-    return symbol;
+    return tensor_product_symbol<dim>(k_dx, symbol_of(consistent.stiffness),
+                                      symbol_of(consistent.mass), symbol_of(used.mass));
   }
 
 private:

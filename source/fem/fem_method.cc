@@ -122,23 +122,10 @@ public:
     const auto consistent = [](const double theta) { return (2.0 + std::cos(theta)) / 3.0; };
     const bool lumped_mass = settings.mass_matrix != MassMatrix::consistent;
     const bool lumped_stiffness = settings.mass_matrix == MassMatrix::spectral_element;
-    std::vector<double> symbol;
-    for (const auto& k : k_dx)
-    {
-      double lambda = 0.0, mass = 1.0;
-      for (unsigned int d = 0; d < dim; ++d)
-      {
-        double term = 2.0 - 2.0 * std::cos(k[d]);
-        for (unsigned int e = 0; e < dim; ++e)
-          if (e != d && !lumped_stiffness)
-            term *= consistent(k[e]);
-        lambda += term;
-        if (!lumped_mass)
-          mass *= consistent(k[d]);
-      }
-      symbol.push_back(lambda / mass);
-    }
-    return symbol;
+    return tensor_product_symbol<dim>(
+        k_dx, [](const double theta) { return 2.0 - 2.0 * std::cos(theta); },
+        [&](const double theta) { return lumped_stiffness ? 1.0 : consistent(theta); },
+        [&](const double theta) { return lumped_mass ? 1.0 : consistent(theta); });
   }
 
 private:
