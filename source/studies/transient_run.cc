@@ -75,12 +75,6 @@ integrate(const TransientSetup<dim>& setup, const TimeScheme scheme, const doubl
   const dealii::Vector<double>& u = integrator.displacement();
   const bool has_strain = !problem.strain_points.empty();
   const std::size_t n_stations = setup.station_weights.size();
-  const auto at_station = [&setup](const dealii::Vector<double>& field, const std::size_t s) {
-    double value = 0.0;
-    for (const auto& [j, weight] : setup.station_weights[s])
-      value += weight * field[j];
-    return value;
-  };
 
   TransientResult result;
   result.rows.resize(n_stations);
@@ -128,11 +122,18 @@ integrate(const TransientSetup<dim>& setup, const TimeScheme scheme, const doubl
     for (std::size_t s = 0; s < n_stations; ++s)
     {
       const WaveState exact = setup.exact_at_station(s, t);
-      const double u_s = at_station(u, s), v_s = at_station(integrator.velocity(), s);
+      const double u_s = setup.at_station(u, s), v_s = setup.at_station(integrator.velocity(), s);
       u_error.add(std::abs(u_s - exact.u) / setup.u_scale);
       v_error.add(std::abs(v_s - exact.v) / setup.v_scale);
-      TransientResult::Row values{t,       setup.station_x[s], u_s,          v_s,         exact.u,
-                                  exact.v, std::nan(""),       std::nan(""), std::nan("")};
+      TransientResult::Row values{t,
+                                  setup.station_points[s][0],
+                                  u_s,
+                                  v_s,
+                                  exact.u,
+                                  exact.v,
+                                  std::nan(""),
+                                  std::nan(""),
+                                  std::nan("")};
       if (has_strain)
       {
         const unsigned int p = setup.station_strain_point[s];

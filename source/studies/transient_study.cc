@@ -193,8 +193,7 @@ public:
                   "nearest unknown (for u and v; the field at the station itself for a method "
                   "whose unknowns are not point values, such as splines) and the nearest point "
                   "where the method gives the strain (for the stress) are taken. Empty: the "
-                  "centres of the faces x = L "
-                  "and x = 0.");
+                  "centres of the faces x = L and x = 0.");
     declare_entry(prm, "Allow unstable", "false", dealii::Patterns::Bool(),
                   "Run central differences above dt_crit (the run then grows without bound and is "
                   "reported unstable) instead of refusing the time step.");
@@ -418,23 +417,22 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     return best;
   };
   setup.overshoot_station = nearest_to_the_fixed_end(points);
-  std::vector<dealii::Point<dim>> at;
   for (const auto& point : points)
   {
     if (problem.field_at)
     {
       setup.station_weights.push_back(problem.field_at(point));
-      at.push_back(point);
+      setup.station_points.push_back(point);
     }
     else
     {
       const unsigned int i = nearest(problem.coordinates, point);
       setup.station_weights.push_back({{i, 1.0}});
-      at.push_back(problem.coordinates[i]);
+      setup.station_points.push_back(problem.coordinates[i]);
     }
-    setup.station_x.push_back(at.back()[0]);
     setup.station_strain_point.push_back(nearest(problem.strain_points, point));
   }
+  const std::vector<dealii::Point<dim>>& at = setup.station_points;
 
   const double none = std::nan("");
   if (plane_wave())
@@ -510,13 +508,8 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
       problem.strain.vmult(mode_strain, shape);
     const double w = omega_h;
     std::vector<double> shape_at_station;
-    for (const auto& weights : setup.station_weights)
-    {
-      double value = 0.0;
-      for (const auto& [j, weight] : weights)
-        value += weight * shape[j];
-      shape_at_station.push_back(value);
-    }
+    for (std::size_t s = 0; s < setup.station_weights.size(); ++s)
+      shape_at_station.push_back(setup.at_station(shape, s));
     setup.exact_at_station = [shape_at_station, w](const unsigned int s, const double t) {
       WaveState state;
       state.u = std::cos(w * t) * shape_at_station[s];

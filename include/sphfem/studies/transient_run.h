@@ -50,11 +50,21 @@ struct TransientSetup
   dealii::Vector<double> load;
   /// What the load's boundary data add to problem->strain u; empty: nothing.
   dealii::Vector<double> strain_offset;
-  /// By station: the field there as pairs (unknown, weight), the station's x, and the nearest
-  /// strain point.
+  /// By station: where its field is read (the station itself, or the nearest unknown of a
+  /// method with point values), that field as pairs (unknown, weight), and the nearest strain
+  /// point.
+  std::vector<dealii::Point<dim>> station_points;
   std::vector<std::vector<std::pair<unsigned int, double>>> station_weights;
-  std::vector<double> station_x;
   std::vector<unsigned int> station_strain_point;
+
+  /// The field `u` at station s.
+  double at_station(const dealii::Vector<double>& u, const std::size_t s) const
+  {
+    double value = 0.0;
+    for (const auto& [j, weight] : station_weights[s])
+      value += weight * u[j];
+    return value;
+  }
   /// Where the stress overshoot is measured: the station nearest x = 0.
   unsigned int overshoot_station = 0;
   /// The exact u and v at a station and the exact strain at a strain point, NaN where unknown.
