@@ -5,7 +5,9 @@ namespace sphfem
 const SelectionTable<BoundaryCondition>& boundary_condition_names()
 {
   static const SelectionTable<BoundaryCondition> names{{"fixed", BoundaryCondition::fixed},
-                                                       {"free", BoundaryCondition::free}};
+                                                       {"free", BoundaryCondition::free},
+                                                       {"roller", BoundaryCondition::roller},
+                                                       {"periodic", BoundaryCondition::periodic}};
   return names;
 }
 

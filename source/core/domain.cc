@@ -1,8 +1,10 @@
 #include <sphfem/core/boundary_parts.h>
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/parameter_file.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
@@ -50,6 +52,7 @@ struct BarDefaults
 template <int dim>
 Domain<dim>::Domain()
   : conditions(2 * dim, BoundaryCondition::fixed)
+  , equation(create_equation<dim>("wave"))
 {
   edge_lengths.fill(1.0);
 }
@@ -57,7 +60,13 @@ Domain<dim>::Domain()
 template <int dim>
 double Domain<dim>::wave_speed() const
 {
-  return std::sqrt(tension / density);
+  return equation->reference_speed(*this);
+}
+
+template <int dim>
+unsigned int Domain<dim>::n_components() const
+{
+  return equation->n_components();
 }
 
 template <int dim>
@@ -80,12 +89,86 @@ BoundaryCondition Domain<dim>::condition(const dealii::types::boundary_id part) 
 }
 
 template <int dim>
-bool Domain<dim>::has_rigid_mode() const
+unsigned int Domain<dim>::n_rigid_modes() const
 {
-  for (const BoundaryCondition condition : conditions)
-    if (condition == BoundaryCondition::fixed)
-      return false;
-  return true;
+  return exact_spectrum().n_rigid_modes();
+}
+
+template <int dim>
+std::vector<std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>>
+Domain<dim>::boundary_samples(const unsigned int part) const
+{
+  std::vector<std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>> samples;
+  // A grid of 5 points per direction over [low, high]^dim, the points on the face x_d = value.
+  const auto face_grid = [&](const unsigned int d, const double value, const double low,
+                             const double high, const dealii::Tensor<1, dim>& normal) {
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(5); ++index)
+    {
+      dealii::Point<dim> point;
+      bool on_face = true;
+      for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 5)
+      {
+        point[e] = low + (high - low) * (rest % 5) / 4.0;
+        on_face = on_face && (e != d || rest % 5 == 0);
+      }
+      point[d] = value;
+      if (on_face && contains(point))
+        samples.emplace_back(point, normal);
+    }
+  };
+  switch (shape)
+  {
+  case Shape::box:
+  {
+    const unsigned int d = part / 2;
+    dealii::Tensor<1, dim> normal;
+    normal[d] = part % 2 == 0 ? -1.0 : 1.0;
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3); ++index)
+    {
+      dealii::Point<dim> point;
+      for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 3)
+        point[e] = edge_lengths[e] * (rest % 3) / 2.0;
+      point[d] = part % 2 == 0 ? 0.0 : edge_lengths[d];
+      samples.emplace_back(point, normal);
+    }
+    break;
+  }
+  case Shape::l_shape:
+    // The faces of the cube (-a, a)^d where they bound the L-shape, and the faces of the
+    // removed quadrant x > 0, y < 0 (z > 0) inside it.
+    for (unsigned int d = 0; d < dim; ++d)
+      for (const double side : {-1.0, 1.0})
+      {
+        dealii::Tensor<1, dim> normal;
+        normal[d] = side;
+        face_grid(d, side * size, -size, size, normal);
+        const double removed_side = d == 1 ? -1.0 : 1.0;
+        if (side == removed_side)
+        {
+          // The face x_d = 0 of the removed quadrant, its normal pointing into it.
+          for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(2); ++index)
+          {
+            dealii::Point<dim> point;
+            for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 2)
+              point[e] = (e == 1 ? -1.0 : 1.0) * size * (rest % 2 == 0 ? 0.25 : 0.75);
+            point[d] = 0.0;
+            samples.emplace_back(point, normal);
+          }
+        }
+      }
+    break;
+  case Shape::ball:
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3); ++index)
+    {
+      dealii::Tensor<1, dim> direction;
+      for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 3)
+        direction[e] = double(rest % 3) - 1.0 + 0.1 * (e + 1);
+      direction /= direction.norm();
+      samples.emplace_back(dealii::Point<dim>(radius * direction), direction);
+    }
+    break;
+  }
+  return samples;
 }
 
 template <int dim>
@@ -167,7 +250,7 @@ std::string Domain<dim>::description() const
   std::ostringstream text;
   if (dim == 1)
   {
-    text << "Bar of length " << edge_lengths[0] << ", EA = " << tension << ", rho_L = " << density
+    text << "Bar of length " << edge_lengths[0] << ", " << equation->material_description(*this)
          << ", " << boundary_description();
     return text.str();
   }
@@ -186,7 +269,7 @@ std::string Domain<dim>::description() const
     text << (dim == 2 ? "Disc" : "Ball") << " of radius " << radius;
     break;
   }
-  text << ", T = " << tension << ", rho = " << density << ", boundary " << boundary_description();
+  text << ", " << equation->material_description(*this) << ", boundary " << boundary_description();
   return text.str();
 }
 
@@ -200,6 +283,9 @@ std::string Domain<dim>::geometry_key() const
     key << ' ' << length;
   for (const BoundaryCondition condition : conditions)
     key << ' ' << static_cast<int>(condition);
+  key << ' ' << equation->name() << ' ' << tension << ' ' << density;
+  for (const auto& [name, value] : equation->expression_constants())
+    key << ' ' << name << ' ' << value;
   return key.str();
 }
 
@@ -209,26 +295,7 @@ const ExactSpectrum<dim>& Domain<dim>::exact_spectrum() const
   if (!spectrum || spectrum_key != geometry_key())
   {
     spectrum_key = geometry_key();
-    switch (shape)
-    {
-    case Shape::box:
-    {
-      std::array<std::array<BoundaryCondition, 2>, dim> faces;
-      for (unsigned int d = 0; d < dim; ++d)
-        faces[d] = {{conditions[2 * d], conditions[2 * d + 1]}};
-      spectrum = std::make_shared<ExactSpectrum<dim>>(ExactSpectrum<dim>::box(edge_lengths, faces));
-      break;
-    }
-    case Shape::ball:
-      spectrum =
-          std::make_shared<ExactSpectrum<dim>>(ExactSpectrum<dim>::ball(radius, conditions[0]));
-      break;
-    case Shape::l_shape:
-      spectrum = std::make_shared<ExactSpectrum<dim>>(
-          dim == 2 && conditions[0] == BoundaryCondition::fixed ? ExactSpectrum<dim>::l_shape(size)
-                                                                : ExactSpectrum<dim>::unknown());
-      break;
-    }
+    spectrum = std::make_shared<ExactSpectrum<dim>>(equation->exact_spectrum(*this));
   }
   return *spectrum;
 }
@@ -299,16 +366,38 @@ std::vector<dealii::Point<dim>> Domain<dim>::sample_points() const
 template <int dim>
 std::map<std::string, double> Domain<dim>::expression_constants() const
 {
-  return {{"pi", dealii::numbers::PI},
-          {"L", characteristic_length()},
-          {"T", tension},
-          {"EA", tension},
-          {"rho", density}};
+  std::map<std::string, double> constants = {{"pi", dealii::numbers::PI},
+                                             {"L", characteristic_length()},
+                                             {"T", tension},
+                                             {"EA", tension},
+                                             {"rho", density}};
+  for (const auto& [name, value] : equation->expression_constants())
+    constants[name] = value;
+  return constants;
 }
+
+namespace
+{
+std::string equation_subsection(const std::string& name)
+{
+  return "Equation " + name;
+}
+} // namespace
 
 template <int dim>
 void Domain<dim>::declare_parameters(dealii::ParameterHandler& prm)
 {
+  declare_entry(prm, "Equation", "wave",
+                dealii::Patterns::Selection(EquationRegistry<dim>::selection()),
+                "The equation of motion of the field every method discretises, its material "
+                "entries in 'subsection Equation <name>':" +
+                    EquationRegistry<dim>::documentation());
+  for (const auto& [name, equation] : EquationRegistry<dim>::entries())
+  {
+    prm.enter_subsection(equation_subsection(name));
+    equation.declare_parameters(prm);
+    prm.leave_subsection();
+  }
   if (dim == 1)
   {
     prm.enter_subsection("Bar");
@@ -320,9 +409,9 @@ void Domain<dim>::declare_parameters(dealii::ParameterHandler& prm)
     declare_entry(prm, "Linear density", BarDefaults::linear_density, PositiveDouble(),
                   "Mass per unit length rho_L; the wave speed is c = sqrt(EA / rho_L).");
     const char* end_documentation =
-        "Condition at this end during free vibration: fixed (u = 0, the unknown is eliminated) "
-        "or free (zero end force). A free-free bar has a rigid-body mode, which spectra report "
-        "and skip.";
+        "Condition at this end during free vibration: fixed (u = 0, the unknown is eliminated), "
+        "free (zero end force) or periodic (both ends: a ring, its two end nodes merged). A "
+        "free-free bar has a rigid-body mode, which spectra report and skip.";
     declare_entry(prm, "Left end", BarDefaults::end, boundary_condition_names().pattern(),
                   end_documentation);
     declare_entry(prm, "Right end", BarDefaults::end, boundary_condition_names().pattern(),
@@ -353,14 +442,18 @@ void Domain<dim>::declare_parameters(dealii::ParameterHandler& prm)
     declare_entry(prm, "Radius", DomainDefaults::radius, PositiveDouble(), "ball: the radius R.");
   }
   declare_entry(prm, "Boundary", DomainDefaults::boundary, dealii::Patterns::Anything(),
-                "Condition of the boundary during free vibration, fixed (u = 0, its unknowns "
-                "eliminated) or free (zero traction): one condition for the whole boundary, or "
-                "for a box per face, 'part: condition' separated by commas, e.g. 'left: fixed, "
-                "right: free' (faces not named are fixed). The parts of a box are " +
+                "Condition of the boundary during free vibration: fixed (u = 0, its unknowns "
+                "eliminated), free (zero traction), roller (elasticity: u . n = 0 and zero "
+                "tangential traction, the normal component eliminated) or periodic (a box's "
+                "opposite faces both periodic: their unknowns merged). One condition for the "
+                "whole boundary, or for a box per face, 'part: condition' separated by commas, "
+                "e.g. 'left: fixed, right: free' (faces not named are fixed). The parts of a box "
+                "are " +
                     faces +
                     " (x = 0, x = L_1, y = 0, y = L_2, z = 0, z = L_3); the L-shape and the "
-                    "ball have one part, boundary. A body free everywhere has a rigid-body "
-                    "mode, which spectra report and skip.");
+                    "ball have one part, boundary. The rigid-body modes the boundary leaves "
+                    "(a scalar field's constant; a solid's translations and rotations) are "
+                    "counted, reported and skipped by spectra.");
   declare_entry(prm, "Tension", DomainDefaults::tension, PositiveDouble(),
                 "T of -T lap u = rho omega^2 u (the axial stiffness EA of a bar).");
   declare_entry(prm, "Density", DomainDefaults::density, PositiveDouble(),
@@ -386,10 +479,69 @@ changed_entries(dealii::ParameterHandler& prm,
 }
 } // namespace
 
+namespace
+{
+/// InputError unless each face of a box is periodic exactly when its opposite face is, and
+/// nothing but a box has a periodic part.
+template <int dim>
+void check_periodic_pairs(const Domain<dim>& domain, const std::string& entry)
+{
+  for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+  {
+    if (domain.condition(part) != BoundaryCondition::periodic)
+      continue;
+    if (domain.shape != Shape::box)
+      throw InputError("entry '" + entry +
+                       "': periodic identifies opposite faces of a box; this domain's boundary "
+                       "is one curved part");
+    const unsigned int opposite = part ^ 1u;
+    if (domain.condition(opposite) != BoundaryCondition::periodic)
+      throw InputError("entry '" + entry + "': part '" + domain.boundary_part_name(part) +
+                       "' is periodic but its opposite face '" +
+                       domain.boundary_part_name(opposite) + "' is " +
+                       to_string(domain.condition(opposite)) + ": a periodic pair needs both");
+  }
+}
+
+/// Reads `set Equation` and its subsection; InputError for material entries of another
+/// equation, which would otherwise be ignored.
+template <int dim>
+std::shared_ptr<const Equation<dim>> read_equation(dealii::ParameterHandler& prm)
+{
+  const std::string name = prm.get("Equation");
+  for (const auto& [other, entry] : EquationRegistry<dim>::entries())
+    if (other != name)
+    {
+      const auto changed = entries_changed_from_defaults(prm, {equation_subsection(other)});
+      if (!changed.empty())
+        throw InputError("entry " + changed.front() + " belongs to the " + other +
+                         " equation, and 'Equation' is " + name);
+    }
+  std::shared_ptr<Equation<dim>> equation = EquationRegistry<dim>::find(name)->create();
+  prm.enter_subsection(equation_subsection(name));
+  try
+  {
+    equation->parse_parameters(prm);
+  }
+  catch (const InputError& error)
+  {
+    throw InputError("subsection '" + equation_subsection(name) + "': " + error.what());
+  }
+  prm.leave_subsection();
+  return equation;
+}
+} // namespace
+
 template <int dim>
 Domain<dim> Domain<dim>::from_parameters(dealii::ParameterHandler& prm)
 {
   Domain<dim> domain;
+  domain.equation = read_equation<dim>(prm);
+  const auto checked = [](Domain<dim> read, const std::string& boundary_entry) {
+    check_periodic_pairs(read, boundary_entry);
+    read.equation->check(read);
+    return read;
+  };
   std::vector<std::pair<std::string, std::string>> domain_defaults = {
       {"Shape", DomainDefaults::shape},
       {"Edge lengths", DomainDefaults::edge_lengths},
@@ -418,7 +570,7 @@ Domain<dim> Domain<dim>::from_parameters(dealii::ParameterHandler& prm)
       domain.conditions = {boundary_condition_names().value(prm.get("Left end")),
                            boundary_condition_names().value(prm.get("Right end"))};
       prm.leave_subsection();
-      return domain;
+      return checked(domain, "Bar/Left end");
     }
   }
 
@@ -439,6 +591,7 @@ Domain<dim> Domain<dim>::from_parameters(dealii::ParameterHandler& prm)
   }
   domain.tension = prm.get_double("Tension");
   domain.density = prm.get_double("Density");
+  const std::string tension = prm.get("Tension");
   const std::string boundary = prm.get("Boundary");
   prm.leave_subsection();
 
@@ -464,7 +617,12 @@ Domain<dim> Domain<dim>::from_parameters(dealii::ParameterHandler& prm)
     parts.push_back(domain.boundary_part_name(part));
   domain.conditions = parse_boundary_parts("Domain/Boundary", boundary, parts,
                                            boundary_condition_names(), BoundaryCondition::fixed);
-  return domain;
+  if (domain.equation->name() != "wave" && tension != DomainDefaults::tension)
+    throw InputError("entry 'Domain/Tension' = " + tension +
+                     " is the wave equation's material, and 'Equation' is " +
+                     domain.equation->name() + ": give its material in subsection 'Equation " +
+                     domain.equation->name() + "'");
+  return checked(domain, "Domain/Boundary");
 }
 
 template class Domain<1>;

@@ -114,23 +114,74 @@ void check_gradient(const dealii::Function<dim, double>& f,
 {
   const double step = 1e-3 * domain.characteristic_length();
   const char* const names[] = {"x", "y", "z"};
+  const bool vector = f.n_components > 1;
   for (const dealii::Point<dim>& x : domain.sample_points())
-    for (unsigned int d = 0; d < dim; ++d)
+    for (unsigned int a = 0; a < f.n_components; ++a)
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const auto at = [&](const double offset) {
+          return f.value(x + offset * dealii::Point<dim>::unit_vector(d), a);
+        };
+        const double difference =
+            (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
+        const double given = gradient.value(x, a * dim + d);
+        if (std::abs(given - difference) > 1e-6 * (1 + std::abs(difference)))
+        {
+          std::ostringstream message;
+          message << "entry '" << gradient_entry << "' is not the "
+                  << (dim == 1 ? "derivative" : "gradient") << " of '" << f_entry << "': at "
+                  << (dim == 1 ? "x = " : "(") << x << (dim == 1 ? "" : ")") << " it";
+          if (vector)
+            message << "s component " << a * dim + d + 1 << " (d u_" << names[a] << " / d"
+                    << names[d] << ")";
+          else if (dim > 1)
+            message << "s d/d" << names[d] << " component";
+          message << " is " << given << ", the derivative is " << difference;
+          throw InputError(message.str());
+        }
+      }
+}
+
+template <int dim>
+void check_load(const dealii::Function<dim, double>& load,
+                const dealii::Function<dim, double>& gradient,
+                const std::function<double(unsigned int, unsigned int, unsigned int, unsigned int)>&
+                    coefficient,
+                const double scale,
+                const Domain<dim>& domain,
+                const std::string& load_entry,
+                const std::string& gradient_entry)
+{
+  const unsigned int n = load.n_components;
+  const double step = 1e-3 * domain.characteristic_length();
+  const char* const names[] = {"x", "y", "z"};
+  // sigma_aj over the scale at a point, from the gradient.
+  const auto stress = [&](const dealii::Point<dim>& x, const unsigned int a, const unsigned int j) {
+    double sigma = 0.0;
+    for (unsigned int b = 0; b < n; ++b)
+      for (unsigned int l = 0; l < dim; ++l)
+        sigma += coefficient(a, j, b, l) * gradient.value(x, b * dim + l);
+    return sigma;
+  };
+  for (const dealii::Point<dim>& x : domain.sample_points())
+    for (unsigned int a = 0; a < n; ++a)
     {
-      const auto at = [&](const double offset) {
-        return f.value(x + offset * dealii::Point<dim>::unit_vector(d));
-      };
-      const double difference =
-          (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
-      const double given = gradient.value(x, d);
-      if (std::abs(given - difference) > 1e-6 * (1 + std::abs(difference)))
+      double divergence = 0.0, size = 0.0;
+      for (unsigned int j = 0; j < dim; ++j)
+      {
+        const auto at = [&](const double offset) {
+          return stress(x + offset * dealii::Point<dim>::unit_vector(j), a, j);
+        };
+        divergence += (8 * (at(step) - at(-step)) - (at(2 * step) - at(-2 * step))) / (12 * step);
+        size += std::abs(at(0.0)) / domain.characteristic_length();
+      }
+      const double expected = -scale * divergence, given = load.value(x, a);
+      if (std::abs(given - expected) > 1e-5 * (std::abs(expected) + scale * size))
       {
         std::ostringstream message;
-        message << "entry '" << gradient_entry << "' is not the "
-                << (dim == 1 ? "derivative" : "gradient") << " of '" << f_entry << "': at "
-                << (dim == 1 ? "x = " : "(") << x << (dim == 1 ? "" : ")") << " it"
-                << (dim == 1 ? "" : std::string("s d/d") + names[d] + " component") << " is "
-                << given << ", the derivative is " << difference;
+        message << "entry '" << load_entry << "' is not -div sigma of '" << gradient_entry
+                << "': at (" << x << ") its " << names[a] << " component is " << given
+                << ", -div sigma is " << expected;
         throw InputError(message.str());
       }
     }
@@ -171,6 +222,10 @@ void check_divergence(const dealii::Function<dim, double>& field,
   template void check_gradient(const dealii::Function<dim, double>&,                               \
                                const dealii::Function<dim, double>&, const Domain<dim>&,           \
                                const std::string&, const std::string&);                            \
+  template void check_load(                                                                        \
+      const dealii::Function<dim, double>&, const dealii::Function<dim, double>&,                  \
+      const std::function<double(unsigned int, unsigned int, unsigned int, unsigned int)>&,        \
+      double, const Domain<dim>&, const std::string&, const std::string&);                         \
   template void check_divergence(const dealii::Function<dim, double>&,                             \
                                  const dealii::Function<dim, double>&, const Domain<dim>&,         \
                                  const std::string&, const std::string&);

@@ -270,6 +270,21 @@ bool ends_with(const std::string& text, const std::string& suffix)
 }
 } // namespace
 
+std::vector<std::string> entries_changed_from_defaults(const dealii::ParameterHandler& prm,
+                                                       const std::vector<std::string>& path)
+{
+  const json declared = json::parse(declared_parameters_as_json(prm));
+  const json* node = declared_node(declared, path);
+  std::vector<std::string> changed;
+  if (node == nullptr)
+    return changed;
+  for (const auto& [name, child] : node->items())
+    if (is_entry(child) && child.contains("default_value") &&
+        child["value"] != child["default_value"])
+      changed.push_back("'" + path_name(path, name) + "'");
+  return changed;
+}
+
 std::string declared_parameters_as_json(const dealii::ParameterHandler& prm)
 {
   std::ostringstream out;

@@ -1,3 +1,4 @@
+#include <sphfem/core/equation.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/registry.h>
 #include <sphfem/core/study.h>
@@ -61,4 +62,7 @@ template class Registry<Method<3>>;
 template class Registry<Study<1>>;
 template class Registry<Study<2>>;
 template class Registry<Study<3>>;
+template class Registry<Equation<1>>;
+template class Registry<Equation<2>>;
+template class Registry<Equation<3>>;
 } // namespace sphfem

@@ -1,5 +1,6 @@
 #include <sphfem/core/boundary_parts.h>
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/expression.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
@@ -18,7 +19,8 @@ namespace
 const SelectionTable<BoundaryKind>& boundary_kind_names()
 {
   static const SelectionTable<BoundaryKind> names{{"dirichlet", BoundaryKind::dirichlet},
-                                                  {"neumann", BoundaryKind::neumann}};
+                                                  {"neumann", BoundaryKind::neumann},
+                                                  {"roller", BoundaryKind::roller}};
   return names;
 }
 
@@ -47,6 +49,56 @@ struct Defaults
   }
 };
 
+/// The defaults of elasticity: every component u_a = phi = prod_i sin(pi x_i), whose body
+/// force is f_a = -(mu lap phi + (lambda + mu) d_a div u) = d mu pi^2 phi + (lambda + mu)
+/// (pi^2 phi - sum_(b != a) d_a d_b phi).
+template <int dim>
+struct ElasticDefaults
+{
+  static std::string phi() { return Defaults<dim>::exact_solution(); }
+
+  /// d_a d_b phi for a != b.
+  static std::string mixed(const unsigned int a, const unsigned int b)
+  {
+    const char* const x[] = {"x", "y", "z"};
+    std::string product = "pi^2";
+    for (unsigned int d = 0; d < dim; ++d)
+      product += std::string("*") + (d == a || d == b ? "cos" : "sin") + "(pi*" + x[d] + ")";
+    return product;
+  }
+
+  static std::string load()
+  {
+    std::string text;
+    for (unsigned int a = 0; a < dim; ++a)
+    {
+      std::string others;
+      for (unsigned int b = 0; b < dim; ++b)
+        if (b != a)
+          others += " - " + mixed(a, b);
+      text += (a ? "; " : "") + std::to_string(dim) + "*mu*pi^2*" + phi() +
+              " + (lambda + mu)*(pi^2*" + phi() + others + ")";
+    }
+    return text;
+  }
+
+  static std::string exact_solution()
+  {
+    std::string text;
+    for (unsigned int a = 0; a < dim; ++a)
+      text += (a ? "; " : "") + phi();
+    return text;
+  }
+
+  static std::string exact_gradient()
+  {
+    std::string text;
+    for (unsigned int a = 0; a < dim; ++a)
+      text += (a ? "; " : "") + Defaults<dim>::exact_gradient();
+    return text;
+  }
+};
+
 const char* gradient_entry(const int dim)
 {
   return dim == 1 ? "Exact derivative" : "Exact gradient";
@@ -54,10 +106,13 @@ const char* gradient_entry(const int dim)
 } // namespace
 
 template <int dim>
-StaticProblem<dim>::StaticProblem()
-  : load(Defaults<dim>::load())
-  , exact_solution(Defaults<dim>::exact_solution())
-  , exact_gradient(Defaults<dim>::exact_gradient())
+StaticProblem<dim>::StaticProblem(const unsigned int n_components)
+  : n_components(n_components)
+  , load(n_components == 1 ? Defaults<dim>::load() : ElasticDefaults<dim>::load())
+  , exact_solution(n_components == 1 ? Defaults<dim>::exact_solution()
+                                     : ElasticDefaults<dim>::exact_solution())
+  , exact_gradient(n_components == 1 ? Defaults<dim>::exact_gradient()
+                                     : ElasticDefaults<dim>::exact_gradient())
   , boundary(2 * dim)
 {
 }
@@ -78,14 +133,14 @@ template <int dim>
 std::unique_ptr<dealii::Function<dim, double>>
 StaticProblem<dim>::make_load(const Domain<dim>& domain) const
 {
-  return parse_expression(load, domain, "Static problem/Load");
+  return parse_expression(load, domain, "Static problem/Load", n_components);
 }
 
 template <int dim>
 std::unique_ptr<dealii::Function<dim, double>>
 StaticProblem<dim>::make_exact_solution(const Domain<dim>& domain) const
 {
-  return parse_expression(exact_solution, domain, "Static problem/Exact solution");
+  return parse_expression(exact_solution, domain, "Static problem/Exact solution", n_components);
 }
 
 template <int dim>
@@ -93,7 +148,7 @@ std::unique_ptr<dealii::Function<dim, double>>
 StaticProblem<dim>::make_exact_gradient(const Domain<dim>& domain) const
 {
   return parse_expression(exact_gradient, domain,
-                          std::string("Static problem/") + gradient_entry(dim), dim);
+                          std::string("Static problem/") + gradient_entry(dim), dim * n_components);
 }
 
 template <int dim>
@@ -143,10 +198,15 @@ void StaticProblem<dim>::declare_parameters(dealii::ParameterHandler& prm)
   const std::string variables = dim == 1 ? "x" : dim == 2 ? "x, y" : "x, y, z";
   declare_entry(prm, "Load", Defaults<dim>::load(), dealii::Patterns::Anything(),
                 std::string(dim == 1 ? "Distributed axial load f(x) of -EA u'' = f"
-                                     : "Load f of -T lap u = f") +
+                                     : "Load f of -T lap u = f (elasticity: the body force f of "
+                                       "-div sigma = f, one expression per component separated "
+                                       "by ';', checked against the exact gradient)") +
                     ", in muparser syntax; it may use " + variables +
                     ", pi, L (the bar length, the first edge of a box, the half side of an "
-                    "L-shape, the radius of a ball), T (also EA) and rho.");
+                    "L-shape, the radius of a ball), T (also EA) and rho, and for elasticity "
+                    "E, nu, lambda and mu. With 'Equation = elasticity', the three expressions "
+                    "left at these defaults mean every component sin(pi x) sin(pi y) (sin(pi "
+                    "z)) with its body force.");
   declare_entry(prm, "Exact solution", Defaults<dim>::exact_solution(),
                 dealii::Patterns::Anything(),
                 "Exact displacement u, against which errors are measured; same syntax.");
@@ -174,13 +234,19 @@ void StaticProblem<dim>::declare_parameters(dealii::ParameterHandler& prm)
                   dealii::Patterns::Anything(),
                   "The gradient of the exact solution, its " + std::to_string(dim) +
                       " components separated by ';' (checked against it): the neumann data "
-                      "du/dn come from it.");
+                      "du/dn come from it. Elasticity: " +
+                      std::to_string(dim * dim) +
+                      " components, du_x/dx, du_x/dy, ..., du_y/dx, ...: the tractions sigma . "
+                      "n come from it.");
     declare_entry(prm, "Boundary conditions", "dirichlet", dealii::Patterns::Anything(),
                   "dirichlet prescribes u (the exact solution) on a part of the boundary, "
                   "neumann its normal derivative du/dn (from the exact gradient; T du/dn is the "
-                  "traction): one kind for the whole boundary, or per part of a box 'part: "
-                  "kind', e.g. 'right: neumann, top: neumann' (parts not named are dirichlet). "
-                  "At least one part must be dirichlet.");
+                  "traction; for elasticity the traction sigma . n), roller (elasticity, a "
+                  "box face) the normal component of u and the tangential traction: one kind "
+                  "for the whole boundary, or per part of a box 'part: kind', e.g. 'right: "
+                  "neumann, top: neumann' (parts not named are dirichlet). The conditions must "
+                  "hold every rigid-body motion (a scalar field: at least one part dirichlet); "
+                  "a periodic part of the domain stays periodic whatever its kind here.");
   }
   prm.leave_subsection();
 }
@@ -189,11 +255,19 @@ template <int dim>
 StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler& prm,
                                                        const Domain<dim>& domain)
 {
-  StaticProblem problem;
+  const unsigned int n_components = domain.n_components();
+  StaticProblem problem(n_components);
   prm.enter_subsection("Static problem");
-  problem.load = prm.get("Load");
-  problem.exact_solution = prm.get("Exact solution");
-  problem.exact_gradient = prm.get(gradient_entry(dim));
+  // The scalar defaults stand for the elastic ones where the field is a displacement.
+  const bool scalar_defaults = prm.get("Load") == Defaults<dim>::load() &&
+                               prm.get("Exact solution") == Defaults<dim>::exact_solution() &&
+                               prm.get(gradient_entry(dim)) == Defaults<dim>::exact_gradient();
+  if (n_components == 1 || !scalar_defaults)
+  {
+    problem.load = prm.get("Load");
+    problem.exact_solution = prm.get("Exact solution");
+    problem.exact_gradient = prm.get(gradient_entry(dim));
+  }
   if (dim == 1)
   {
     const auto end_value = [&](const std::string& end, const double x) {
@@ -219,10 +293,18 @@ StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler&
   }
   prm.leave_subsection();
 
+  if (n_components > 1)
+    problem.check_elastic_boundary(domain);
   bool has_dirichlet = false;
   for (const BoundaryDatum& datum : problem.boundary)
     has_dirichlet = has_dirichlet || datum.kind == BoundaryKind::dirichlet;
-  if (!has_dirichlet)
+  for (unsigned int part = 0; part < problem.boundary.size(); ++part)
+    if (n_components == 1 && problem.boundary[part].kind == BoundaryKind::roller)
+      throw InputError("entry 'Static problem/Boundary conditions': part '" +
+                       domain.boundary_part_name(part) +
+                       "' is a roller, which holds the normal component of a displacement; "
+                       "the wave equation's field is a scalar: use dirichlet or neumann");
+  if (!has_dirichlet && n_components == 1)
     throw InputError(
         dim == 1 ? "entries 'Static problem/Left condition' and 'Static problem/Right "
                    "condition' are both neumann: the solution is then not unique (any "
@@ -236,7 +318,49 @@ StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler&
   if (dim > 1 && problem.case_name() == "mixed")
     check_gradient(*u, *gradient, domain, "Static problem/Exact solution",
                    "Static problem/Exact gradient");
+  if (n_components > 1)
+  {
+    const Equation<dim>& equation = *domain.equation;
+    check_gradient(*u, *gradient, domain, "Static problem/Exact solution",
+                   "Static problem/Exact gradient");
+    check_load(
+        *problem.make_load(domain), *gradient,
+        [&](unsigned int a, unsigned int j, unsigned int b, unsigned int l) {
+          return equation.stiffness_coefficient(a, j, b, l);
+        },
+        equation.stiffness_scale(domain), domain, "Static problem/Load",
+        "Static problem/Exact gradient");
+  }
   return problem;
+}
+
+template <int dim>
+void StaticProblem<dim>::check_elastic_boundary(const Domain<dim>& domain) const
+{
+  const std::string entry = "entry 'Static problem/Boundary conditions'";
+  Domain<dim> held = domain;
+  for (unsigned int part = 0; part < boundary.size(); ++part)
+  {
+    if (domain.condition(part) == BoundaryCondition::periodic)
+      continue;
+    const BoundaryKind kind = boundary[part].kind;
+    if (kind == BoundaryKind::neumann && domain.condition(part) == BoundaryCondition::fixed)
+      throw InputError(entry + ": part '" + domain.boundary_part_name(part) +
+                       "' carries a traction, but 'Domain/Boundary' fixes it: a fixed face "
+                       "takes a displacement (dirichlet), not a traction");
+    if (kind == BoundaryKind::roller && domain.shape != Shape::box)
+      throw InputError(entry + ": a roller of the static problem is a box face; this domain's "
+                               "boundary is curved");
+    held.conditions[part] = kind == BoundaryKind::dirichlet ? BoundaryCondition::fixed
+                            : kind == BoundaryKind::roller  ? BoundaryCondition::roller
+                                                            : BoundaryCondition::free;
+  }
+  const unsigned int n_rigid = domain.equation->n_rigid_modes(held);
+  if (n_rigid > 0)
+    throw InputError(entry + " leaves the body " + std::to_string(n_rigid) +
+                     " rigid-body motion(s) (translations, rotations) it does not hold: the "
+                     "static solution is then not unique; make enough parts dirichlet or "
+                     "roller");
 }
 
 namespace error_norms
@@ -249,6 +373,20 @@ double nodal_max(const std::vector<dealii::Point<dim>>& points,
   double error = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i)
     error = std::max(error, std::abs(values[i] - exact.value(points[i])));
+  return error;
+}
+
+template <int dim>
+double nodal_max(const std::vector<dealii::Point<dim>>& points,
+                 const std::vector<unsigned int>& components,
+                 const std::vector<double>& values,
+                 const dealii::Function<dim, double>& exact)
+{
+  if (components.empty())
+    return nodal_max(points, values, exact);
+  double error = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    error = std::max(error, std::abs(values[i] - exact.value(points[i], components[i])));
   return error;
 }
 
@@ -273,6 +411,9 @@ double weighted_l2(const std::vector<dealii::Point<dim>>& points,
   template double error_norms::nodal_max(const std::vector<dealii::Point<dim>>&,                   \
                                          const std::vector<double>&,                               \
                                          const dealii::Function<dim, double>&);                    \
+  template double error_norms::nodal_max(                                                          \
+      const std::vector<dealii::Point<dim>>&, const std::vector<unsigned int>&,                    \
+      const std::vector<double>&, const dealii::Function<dim, double>&);                           \
   template double error_norms::weighted_l2(const std::vector<dealii::Point<dim>>&,                 \
                                            const std::vector<double>&, const std::vector<double>&, \
                                            const dealii::Function<dim, double>&);

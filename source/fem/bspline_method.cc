@@ -1,4 +1,5 @@
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/method.h>
@@ -75,6 +76,15 @@ public:
     if (domain.shape != Shape::box)
       throw InputError("the bspline kind discretises the bar and boxes (tensor-product "
                        "splines), not this domain's shape");
+    if (domain.n_components() > 1)
+      throw InputError("the bspline kind discretises the scalar wave equation; with 'Equation "
+                       "= " +
+                       domain.equation->name() + "' use the fem kind");
+    for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+      if (domain.condition(part) == BoundaryCondition::periodic)
+        throw InputError("part '" + domain.boundary_part_name(part) +
+                         "' of 'Domain/Boundary' is periodic, which the bspline kind does not "
+                         "take (fixed or free faces only); use the fem kind");
     domain.check_resolution(n_elements, "Number of elements");
     check_resolution(domain, n_elements, "Number of elements");
   }

@@ -9,10 +9,12 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/quadrature.h>
 #include <deal.II/dofs/dof_handler.h>
-#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
 
+#include <map>
 #include <memory>
 #include <set>
 #include <vector>
@@ -26,13 +28,25 @@ struct FiniteElementModel<dim>::Implementation
                  const FiniteElementSettings& settings,
                  bool may_distribute);
 
-  /// The DoFs that stay when the DoFs on the boundary parts `eliminated` are removed, numbered
-  /// 0, 1, ... in DoF order; under MPI each rank owns a contiguous block of them.
+  /// How the unknowns of a problem come from the DoFs: a DoF that no constraint holds is a free
+  /// unknown, numbered 0, 1, ... in DoF order (under MPI each rank owns a contiguous block of
+  /// them); a DoF held to a value (on a fixed part, the normal component on a roller face) is
+  /// eliminated, its value prescribed; a DoF tied to others (its periodic image, the normal
+  /// component on a curved roller) is a combination of free unknowns plus a value. The
+  /// matrices on the free unknowns are then C^T K C, never a penalty.
   struct Elimination
   {
     /// Free number of each locally relevant DoF (by its position in relevant_dofs), or
-    /// numbers::invalid_dof_index for an eliminated one.
+    /// numbers::invalid_dof_index for one that is held or tied.
     std::vector<dealii::types::global_dof_index> free_index;
+    /// The tied DoFs among the locally relevant ones (by position), each a list of
+    /// (free number, weight).
+    std::map<unsigned int, std::vector<std::pair<dealii::types::global_dof_index, double>>> ties;
+    /// The prescribed value of every held or tied locally relevant DoF with a nonzero one.
+    std::map<dealii::types::global_dof_index, double> prescribed;
+    /// Whether every tie is one free unknown with weight 1 (periodic images), so that a
+    /// diagonal mass matrix stays diagonal.
+    bool keeps_diagonal = true;
     dealii::IndexSet owned_free;
     dealii::IndexSet relevant_free;
     dealii::types::global_dof_index n_free = 0;
@@ -46,11 +60,28 @@ struct FiniteElementModel<dim>::Implementation
     }
   };
 
-  Elimination eliminate(const std::set<dealii::types::boundary_id>& eliminated) const;
+  /// The unknowns left by `constraints` (closed, on the locally relevant DoFs).
+  Elimination eliminate(const dealii::AffineConstraints<double>& constraints) const;
+
+  /// The constraints of free vibration: every component zero on a fixed part, the normal
+  /// component on a roller (a box face by its component, a curved part by deal.II's
+  /// no-normal-flux constraints), each periodic face tied to its opposite one.
+  dealii::AffineConstraints<double> vibration_constraints() const;
+
+  /// Ties each DoF of a periodic face to its image on the opposite face (after the held
+  /// values, as deal.II's step-45 orders them; `constraints` is then closed by the caller).
+  void add_periodic_ties(dealii::AffineConstraints<double>& constraints) const;
 
   /// The support point of every DoF in `dofs`, in their order, on every rank.
   std::vector<dealii::Point<dim>>
   support_points(const std::vector<dealii::types::global_dof_index>& dofs) const;
+
+  /// The component of every DoF in `dofs`, in their order.
+  std::vector<unsigned int>
+  components_of(const std::vector<dealii::types::global_dof_index>& dofs) const;
+
+  /// The mask of the component normal to face `part` of a box.
+  dealii::ComponentMask normal_component(unsigned int part) const;
 
   /// Gauss quadrature exact for K and M on affine cells.
   dealii::Quadrature<dim> gauss() const;
@@ -63,8 +94,11 @@ struct FiniteElementModel<dim>::Implementation
   const FiniteElementSettings settings;
   /// A parallel::distributed::Triangulation, the DoFs owned by the ranks.
   const bool distributed;
+  /// The field's components (1, or dim for elasticity).
+  const unsigned int n_components;
   std::unique_ptr<dealii::Triangulation<dim>> triangulation;
-  const dealii::FE_Q<dim> fe;
+  /// FE_Q(p), or FESystem(FE_Q(p), dim) for a displacement.
+  std::unique_ptr<const dealii::FiniteElement<dim>> fe;
   std::unique_ptr<const dealii::Mapping<dim>> mapping;
   dealii::DoFHandler<dim> dof_handler;
   dealii::IndexSet owned_dofs;

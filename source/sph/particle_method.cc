@@ -1,5 +1,6 @@
 #include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/parallel.h>
@@ -190,6 +191,14 @@ bool ParticleMethod<dim>::resolution_is_the_mesh_s(const Domain<dim>& domain) co
 template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
+  if (domain.n_components() > 1)
+    throw InputError("the particle kinds discretise the scalar wave equation; with 'Equation = " +
+                     domain.equation->name() + "' use the fem kind");
+  for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+    if (domain.condition(part) == BoundaryCondition::periodic)
+      throw InputError("part '" + domain.boundary_part_name(part) +
+                       "' of 'Domain/Boundary' is periodic, which the particle kinds do not "
+                       "take (fixed or free parts only); use the fem kind");
   if (domain.shape != Shape::box && settings.boundary_treatment == BoundaryTreatment::mirror)
     throw InputError("entry 'Boundary treatment' = mirror: ghost particles are reflected "
                      "across the flat faces of a box, and this domain is the " +

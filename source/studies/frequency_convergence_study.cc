@@ -153,12 +153,13 @@ private:
                                      const Domain<dim>& domain,
                                      const DiscreteProblem<dim>& problem) const
   {
-    const bool rigid = exact.has_rigid_mode();
-    const unsigned int total = problem.size() - (rigid ? 1 : 0);
+    const unsigned int n_rigid = exact.n_rigid_modes();
+    const unsigned int total = problem.size() - n_rigid;
     if (dim == 1)
     {
       Eigenpairs pairs = compute_eigenpairs(problem, true);
-      return matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, ModeMatching());
+      return matched_frequency_ratio_spectrum(exact, problem.coordinates, problem.components, pairs,
+                                              ModeMatching());
     }
     Eigenpairs pairs;
     if (problem.size() > largest_dense_problem)
@@ -173,7 +174,7 @@ private:
     else
     {
       pairs = compute_eigenpairs(problem, exact.has_shapes());
-      const unsigned int window = std::max(2 * n_modes, identified_modes) + (rigid ? 1 : 0);
+      const unsigned int window = std::max(2 * n_modes, identified_modes) + n_rigid;
       if (pairs.values.size() > window)
       {
         pairs.values.resize(window);
@@ -183,7 +184,8 @@ private:
     }
     if (!exact.has_shapes())
       return frequency_ratio_spectrum(exact, pairs.values, total);
-    return matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, ModeMatching(),
+    return matched_frequency_ratio_spectrum(exact, problem.coordinates, problem.components, pairs,
+                                            ModeMatching(),
                                             pairs.values.size() < problem.size() ? total : 0);
   }
 

@@ -123,17 +123,14 @@ frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                          const unsigned int total_modes)
 {
   FrequencyRatioSpectrum spectrum;
-  std::size_t first = 0;
-  if (exact.has_rigid_mode() && !eigenvalues.empty())
-  {
-    spectrum.has_rigid_mode = true;
-    spectrum.rigid_mode_lambda = eigenvalues[0];
-    first = 1;
-  }
+  const std::size_t first = std::min<std::size_t>(exact.n_rigid_modes(), eigenvalues.size());
+  spectrum.rigid_mode_lambdas.assign(eigenvalues.begin(), eigenvalues.begin() + first);
   for (std::size_t i = first; i < eigenvalues.size(); ++i)
   {
     const unsigned int n = i - first + 1;
-    spectrum.modes.push_back({n, eigenvalues[i], omega_ratio(eigenvalues[i], exact.wavenumber(n))});
+    SpectrumMode mode{n, eigenvalues[i], omega_ratio(eigenvalues[i], exact.wavenumber(n))};
+    mode.branch = exact.branch(n);
+    spectrum.modes.push_back(mode);
     spectrum.eigenpair_of_mode.push_back(i);
   }
   spectrum.total_modes = total_modes > 0 ? total_modes : spectrum.modes.size();
@@ -144,6 +141,7 @@ template <int dim>
 FrequencyRatioSpectrum
 matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                  const std::vector<dealii::Point<dim>>& coordinates,
+                                 const std::vector<unsigned int>& components,
                                  Eigenpairs& eigenpairs,
                                  const ModeMatching& matching,
                                  const unsigned int total_modes)
@@ -152,15 +150,18 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
               dealii::ExcMessage("matched ordering needs the exact mode shapes"));
   const unsigned int n_points = coordinates.size();
   const unsigned int n_computed = eigenpairs.values.size();
-  const unsigned int n_total =
-      total_modes > 0 ? total_modes : (exact.has_rigid_mode() ? n_computed - 1 : n_computed);
+  const unsigned int n_rigid = exact.n_rigid_modes();
+  const unsigned int n_total = total_modes > 0 ? total_modes : n_computed - n_rigid;
+  // The unknowns are the components at the points: a grid has this many points.
+  const unsigned int n_components =
+      components.empty() ? 1 : *std::max_element(components.begin(), components.end()) + 1;
 
   // The candidate clusters: all of them, or for a partial spectrum those from half to twice
   // the wavenumbers found, with a margin of a few clusters on either side; `resolved` says
   // which modes of a candidate the unknowns resolve, where not all.
   std::vector<ExactCluster> clusters;
   std::map<std::size_t, std::vector<bool>> resolved;
-  bool with_rigid = exact.has_rigid_mode();
+  bool with_rigid = n_rigid > 0;
   if (n_computed < n_total)
   {
     double k_low = std::numeric_limits<double>::max(), k_high = 0.0;
@@ -213,8 +214,8 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
       }
       volume *= std::max(high - low, std::numeric_limits<double>::min());
     }
-    const double nyquist =
-        1.1 * std::sqrt(double(dim)) * dealii::numbers::PI * std::pow(n_points / volume, 1.0 / dim);
+    const double nyquist = 1.1 * std::sqrt(double(dim)) * dealii::numbers::PI *
+                           std::pow(n_points / n_components / volume, 1.0 / dim);
     // On a box with its unknowns on grid lines, a mode of higher 1D mode number along a
     // direction than the unknowns have distinct coordinates there is an alias of a lower one,
     // not a candidate.
@@ -253,26 +254,38 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
       phi(i, k) = eigenpairs.vectors[k][i];
   phi.colwise().normalize();
   std::vector<Eigen::MatrixXd> blocks;
+  // The branch of every column of every block.
+  std::vector<std::vector<std::string>> block_branches;
   if (with_rigid)
-    blocks.push_back(exact.rigid_mode_shape(coordinates));
+  {
+    blocks.push_back(exact.rigid_mode_shapes(coordinates, components));
+    block_branches.emplace_back(n_rigid, "rigid");
+  }
   // How many computed modes each block can take: its modes the unknowns resolve.
-  std::vector<unsigned int> capacity(with_rigid ? 1 : 0, 1);
+  std::vector<unsigned int> capacity(with_rigid ? 1 : 0, n_rigid);
   for (std::size_t c = 0; c < clusters.size(); ++c)
   {
-    const Eigen::MatrixXd shapes = exact.shapes(clusters[c], coordinates);
+    const Eigen::MatrixXd shapes = exact.shapes(clusters[c], coordinates, components);
+    const std::vector<std::string> branches = exact.branches(clusters[c]);
     const auto mask = resolved.find(c);
     if (mask == resolved.end())
     {
       blocks.push_back(shapes);
+      block_branches.push_back(branches);
       capacity.push_back(clusters[c].multiplicity);
       continue;
     }
     Eigen::MatrixXd kept(shapes.rows(), std::count(mask->second.begin(), mask->second.end(), true));
+    std::vector<std::string> kept_branches;
     for (Eigen::Index j = 0, column = 0; j < shapes.cols(); ++j)
       if (mask->second[j])
+      {
         kept.col(column++) = shapes.col(j);
+        kept_branches.push_back(branches[j]);
+      }
     capacity.push_back(kept.cols());
     blocks.push_back(std::move(kept));
+    block_branches.push_back(std::move(kept_branches));
   }
   unsigned int n_columns = 0;
   std::vector<unsigned int> first_column;
@@ -307,8 +320,12 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
   }
 
   // score(k, b): the share of mode k in the span of block b, computed a batch of columns at a
-  // time (in 1D all at once, the product the bar's numbers have always come from).
+  // time (in 1D all at once, the product the bar's numbers have always come from); with
+  // branches, the column of block b most like mode k.
   Eigen::MatrixXd score(n_computed, blocks.size());
+  const bool with_branches = exact.has_branches();
+  Eigen::MatrixXi best_column =
+      Eigen::MatrixXi::Zero(with_branches ? n_computed : 0, with_branches ? blocks.size() : 0);
   const Eigen::Index batch = dim == 1 ? std::max<Eigen::Index>(n_columns, 1) : 512;
   for (std::size_t b = 0; b < blocks.size();)
   {
@@ -321,9 +338,14 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
         (phi.adjoint() * psi.middleCols(first_column[b], width).cast<std::complex<double>>())
             .cwiseAbs2();
     for (std::size_t c = b; c < end; ++c)
-      score.col(c) = mac_columns.middleCols(first_column[c] - first_column[b], blocks[c].cols())
-                         .rowwise()
-                         .sum();
+    {
+      const auto block_columns =
+          mac_columns.middleCols(first_column[c] - first_column[b], blocks[c].cols());
+      score.col(c) = block_columns.rowwise().sum();
+      if (with_branches)
+        for (unsigned int k = 0; k < n_computed; ++k)
+          block_columns.row(k).maxCoeff(&best_column(k, c));
+    }
     b = end;
   }
 
@@ -347,15 +369,22 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
         }
   }
 
-  // The rigid mode is the computed mode most like a constant.
-  int rigid = -1;
+  // The rigid-body modes are the computed modes most like a rigid motion (for a scalar field
+  // the constant).
+  std::vector<bool> rigid(n_computed, false);
   if (with_rigid)
   {
-    Eigen::Index row;
-    score.col(0).maxCoeff(&row);
-    rigid = row;
-    spectrum.has_rigid_mode = true;
-    spectrum.rigid_mode_lambda = eigenpairs.values[rigid];
+    std::vector<unsigned int> by_score(n_computed);
+    std::iota(by_score.begin(), by_score.end(), 0);
+    std::stable_sort(by_score.begin(), by_score.end(),
+                     [&](unsigned int a, unsigned int b) { return score(a, 0) > score(b, 0); });
+    by_score.resize(std::min(n_rigid, n_computed));
+    std::sort(by_score.begin(), by_score.end());
+    for (const unsigned int k : by_score)
+    {
+      rigid[k] = true;
+      spectrum.rigid_mode_lambdas.push_back(eigenpairs.values[k]);
+    }
   }
 
   // Claims on clusters in decreasing score: the best matches keep the numbers.
@@ -373,7 +402,7 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
   std::vector<Claim> physical, spurious;
   for (const unsigned int k : order)
   {
-    if (static_cast<int>(k) == rigid)
+    if (rigid[k])
       continue;
     unsigned int b = best[k];
     // A mode most like the constant (not the rigid one) is compared with the nearest cluster.
@@ -387,6 +416,8 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
     const std::complex<double> lambda = eigenpairs.values[k];
     SpectrumMode mode{cluster.first_mode, lambda, omega_ratio(lambda, cluster.wavenumber),
                       score(k, b), false};
+    if (with_branches)
+      mode.branch = block_branches[b][best_column(k, b)];
     const bool zero_energy =
         lambda.real() < 0.0 || mode.omega_ratio < matching.spurious_frequency_ratio;
     if (best[k] < first_cluster || taken[b] == capacity[b] || mode.mac < matching.minimum_mac ||
@@ -437,8 +468,8 @@ double outlier_threshold(const FrequencyRatioSpectrum& spectrum)
   template FrequencyRatioSpectrum frequency_ratio_spectrum(                                        \
       const ExactSpectrum<dim>&, const std::vector<std::complex<double>>&, unsigned int);          \
   template FrequencyRatioSpectrum matched_frequency_ratio_spectrum(                                \
-      const ExactSpectrum<dim>&, const std::vector<dealii::Point<dim>>&, Eigenpairs&,              \
-      const ModeMatching&, unsigned int);
+      const ExactSpectrum<dim>&, const std::vector<dealii::Point<dim>>&,                           \
+      const std::vector<unsigned int>&, Eigenpairs&, const ModeMatching&, unsigned int);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

@@ -250,9 +250,10 @@ private:
     if (!partial)
     {
       pairs = compute_eigenpairs(problem, with_vectors);
-      record.spectrum =
-          matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates, pairs, matching)
-                  : frequency_ratio_spectrum(exact, pairs.values);
+      record.spectrum = matched
+                            ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
+                                                               problem.components, pairs, matching)
+                            : frequency_ratio_spectrum(exact, pairs.values);
     }
     else
     {
@@ -264,18 +265,19 @@ private:
                             : exact.wavenumber(1);
       const double shift =
           target_frequency > 0.0 ? std::pow(target_frequency / c, 2) : -0.5 * k1 * k1;
-      const bool rigid = exact.has_rigid_mode();
-      const unsigned int total = problem.size() - (rigid ? 1 : 0);
-      const unsigned int wanted = std::min(n_wanted + (rigid ? 1 : 0), problem.size() - 3);
+      const unsigned int n_rigid = exact.n_rigid_modes();
+      const unsigned int total = problem.size() - n_rigid;
+      const unsigned int wanted = std::min(n_wanted + n_rigid, problem.size() - 3);
       // Lanczos from one start vector resolves a repeated eigenvalue only through round-off,
       // and in 3D may return fewer copies than its multiplicity (a 6-fold one of the cube):
       // half again as many modes are computed and the wanted ones kept.
       const unsigned int computed =
           dim == 1 ? wanted : std::min(wanted + std::max(5u, wanted / 2), problem.size() - 3);
       pairs = nearest(arpack_eigenpairs(problem, computed, shift), shift, wanted);
-      record.spectrum = matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
-                                                                   pairs, matching, total)
-                                : frequency_ratio_spectrum(exact, pairs.values, total);
+      record.spectrum =
+          matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates, problem.components,
+                                                     pairs, matching, total)
+                  : frequency_ratio_spectrum(exact, pairs.values, total);
       record.highest = highest_eigenvalue(problem);
       highest = std::abs(record.highest->value);
     }
@@ -359,8 +361,16 @@ private:
          << record.figures.counts.near_zero << " near-zero";
     if (matched)
       line << ", " << record.figures.spurious << " spurious";
-    if (spectrum.has_rigid_mode)
-      line << "; rigid-body mode lambda = " << spectrum.rigid_mode_lambda.real() << " skipped";
+    const auto& rigid = spectrum.rigid_mode_lambdas;
+    if (rigid.size() == 1)
+      line << "; rigid-body mode lambda = " << rigid[0].real() << " skipped";
+    else if (!rigid.empty())
+    {
+      double largest = 0.0;
+      for (const auto& lambda : rigid)
+        largest = std::max(largest, std::abs(lambda));
+      line << "; " << rigid.size() << " rigid-body modes, |lambda| <= " << largest << ", skipped";
+    }
     return line.str();
   }
 
@@ -381,10 +391,13 @@ private:
   StudyOutput render(const RunDescription<dim>& run,
                      const std::vector<SpectrumRecord>& records) const
   {
+    const bool with_branches = run.domain.exact_spectrum().has_branches();
     std::vector<std::string> columns = {"method",      "n",         "N",        "n_over_N",
                                         "omega_ratio", "lambda_re", "lambda_im"};
     if (matched)
       columns.insert(columns.end(), {"mac", "spurious"});
+    if (with_branches)
+      columns.push_back("branch");
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
                             "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
@@ -438,6 +451,8 @@ private:
             .add(mode.lambda.imag());
         if (matched)
           table.add(mode.mac).add(static_cast<unsigned int>(mode.spurious));
+        if (with_branches)
+          table.add(mode.branch);
       }
 
       const SpectrumFigures& figures = record.figures;

@@ -670,7 +670,7 @@ TEST(Bspline, MatchedOrderingNamesTheOutliersModesSpurious)
             ->eigenproblem(square, removal ? 14 : 12);
     Eigenpairs pairs = compute_eigenpairs(problem, true);
     const FrequencyRatioSpectrum spectrum = matched_frequency_ratio_spectrum(
-        square.exact_spectrum(), problem.coordinates, pairs, ModeMatching());
+        square.exact_spectrum(), problem.coordinates, problem.components, pairs, ModeMatching());
     unsigned int spurious = 0;
     for (const auto& mode : spectrum.modes)
       if (mode.spurious)

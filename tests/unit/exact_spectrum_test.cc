@@ -306,7 +306,7 @@ TEST(ExactSpectrum, AllFreeBoxHasRigidModeAndThenTheLongestHalfWave)
                   {1, 1, 1, 1});
   EXPECT_EQ(box.lowest(1)[0].first_mode, 1u);
   const auto points = random_points_in_box<3>(lengths, 10, 0.0, 1);
-  const Eigen::MatrixXd rigid = box.rigid_mode_shape(points);
+  const Eigen::MatrixXd rigid = box.rigid_mode_shapes(points);
   EXPECT_EQ(rigid.cols(), 1);
   EXPECT_TRUE(rigid.isOnes(0.0));
   // The first mode varies along z only.

@@ -174,7 +174,7 @@ TEST(FemSpectrum, FreeEndsGiveLinearClosedFormsAtTheirWavenumbers)
     for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
     {
       const auto spectrum = fem_spectrum(bar, fe_settings(1, mass, n_elements));
-      EXPECT_EQ(spectrum.has_rigid_mode, bar.has_rigid_mode());
+      EXPECT_EQ(spectrum.has_rigid_modes(), bar.has_rigid_mode());
       // Every node is an unknown but the fixed one; the rigid mode is not counted.
       EXPECT_EQ(spectrum.n_modes(), n_elements) << bar.boundary_description();
       for (const auto& mode : spectrum.modes)
@@ -217,8 +217,8 @@ TEST(FemSpectrum, FreeFreeSkipsItsRigidModeAndRecoversExactFrequencies)
   for (const unsigned int n_elements : {16u, 32u, 64u})
   {
     const auto spectrum = fem_spectrum(bar, fe_settings(2, MassMatrix::lumped, n_elements));
-    ASSERT_TRUE(spectrum.has_rigid_mode);
-    EXPECT_LT(std::abs(spectrum.rigid_mode_lambda), 1e-9);
+    ASSERT_TRUE(spectrum.has_rigid_modes());
+    EXPECT_LT(std::abs(spectrum.rigid_mode_lambdas[0]), 1e-9);
     EXPECT_EQ(spectrum.n_modes(), 2 * n_elements) << "all 2 n_e + 1 DoFs but the rigid mode";
     errors.emplace_back();
     for (unsigned int n = 1; n <= 4; ++n)

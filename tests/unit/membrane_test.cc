@@ -170,7 +170,7 @@ std::vector<double> matched_ratios(const Domain<dim>& domain,
   const DiscreteProblem<dim> problem = FiniteElementModel<dim>(domain, s).eigenproblem();
   Eigenpairs pairs = compute_eigenpairs(problem, true);
   const auto spectrum = matched_frequency_ratio_spectrum(
-      domain.exact_spectrum(), problem.coordinates, pairs, ModeMatching());
+      domain.exact_spectrum(), problem.coordinates, problem.components, pairs, ModeMatching());
   std::vector<double> ratios;
   for (const unsigned int n : modes)
   {
@@ -281,8 +281,9 @@ TEST(Membrane, RepeatedEigenvaluesOfTheCubeAreAllFoundByArpack)
   const auto problem =
       FiniteElementModel<3>(cube, settings(1, MassMatrix::consistent, 12)).eigenproblem();
   Eigenpairs pairs = arpack_eigenpairs(problem, 20, -15.0);
-  const auto spectrum = matched_frequency_ratio_spectrum(cube.exact_spectrum(), problem.coordinates,
-                                                         pairs, ModeMatching(), problem.size());
+  const auto spectrum =
+      matched_frequency_ratio_spectrum(cube.exact_spectrum(), problem.coordinates,
+                                       problem.components, pairs, ModeMatching(), problem.size());
   std::vector<unsigned int> numbers;
   for (const auto& mode : spectrum.modes)
   {
@@ -303,7 +304,7 @@ TEST(Membrane, LumpedMassSharesDiscreteEigenvaluesAcrossExactModesWithoutSpuriou
       FiniteElementModel<2>(square, settings(1, MassMatrix::lumped, 24)).eigenproblem();
   Eigenpairs pairs = compute_eigenpairs(problem, true);
   const auto spectrum = matched_frequency_ratio_spectrum(
-      square.exact_spectrum(), problem.coordinates, pairs, ModeMatching());
+      square.exact_spectrum(), problem.coordinates, problem.components, pairs, ModeMatching());
   ASSERT_EQ(spectrum.n_modes(), 23u * 23u);
   for (const auto& mode : spectrum.modes)
   {

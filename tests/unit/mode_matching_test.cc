@@ -18,8 +18,8 @@ const double pi = std::acos(-1.0);
 FrequencyRatioSpectrum matched(const Domain<1>& bar, const DiscreteProblem<1>& problem)
 {
   Eigenpairs pairs = compute_eigenpairs(problem, true);
-  return matched_frequency_ratio_spectrum(bar.exact_spectrum(), problem.coordinates, pairs,
-                                          ModeMatching());
+  return matched_frequency_ratio_spectrum(bar.exact_spectrum(), problem.coordinates,
+                                          problem.components, pairs, ModeMatching());
 }
 
 TEST(ModeMatching, ExactShapesHaveTheBoundaryConditions)
@@ -87,8 +87,8 @@ TEST(ModeMatching, FreeFreeRigidModeIsFoundByItsShape)
   const auto spectrum = matched(
       bar,
       FiniteElementModel<1>(bar, testing::fe_settings(1, MassMatrix::lumped, 20)).eigenproblem());
-  EXPECT_TRUE(spectrum.has_rigid_mode);
-  EXPECT_LT(std::abs(spectrum.rigid_mode_lambda), 1e-9);
+  EXPECT_TRUE(spectrum.has_rigid_modes());
+  EXPECT_LT(std::abs(spectrum.rigid_mode_lambdas[0]), 1e-9);
   EXPECT_EQ(spectrum.n_modes(), 20u);
   for (unsigned int n = 1; n <= 20; ++n)
   {

@@ -79,7 +79,7 @@ TEST(ParticleSpectrum, BoundaryConditionsFixTheNumberOfModes)
   EXPECT_EQ(modes(bar_with(BoundaryCondition::free, BoundaryCondition::fixed)).n_modes(), 39u);
   const auto free_free = modes(bar_with(BoundaryCondition::free, BoundaryCondition::free));
   EXPECT_EQ(free_free.n_modes(), 38u) << "39 unknowns, the rigid mode not counted";
-  EXPECT_LT(std::abs(free_free.rigid_mode_lambda), 1e-8)
+  EXPECT_LT(std::abs(free_free.rigid_mode_lambdas[0]), 1e-8)
       << "difference form: constants cost nothing";
 }
 

@@ -46,7 +46,7 @@ inline double exact_shape(const Domain<1>& bar, const unsigned int n, const doub
 {
   const ExactSpectrum<1>& exact = bar.exact_spectrum();
   if (n == 0)
-    return exact.rigid_mode_shape({dealii::Point<1>(x)})(0, 0);
+    return exact.rigid_mode_shapes({dealii::Point<1>(x)})(0, 0);
   return exact.shapes(exact.lowest(n).back(), {dealii::Point<1>(x)})(0, 0);
 }
 

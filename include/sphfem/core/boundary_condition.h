@@ -6,15 +6,20 @@
 
 namespace sphfem
 {
-/// How a part of the boundary is held during free vibration: fixed (u = 0, Dirichlet; its
-/// unknowns are eliminated) or free (zero traction, Neumann).
+/// How a part of the boundary is held during free vibration.
 enum class BoundaryCondition
 {
+  /// u = 0 (Dirichlet): its unknowns are eliminated.
   fixed,
-  free
+  /// Zero traction (Neumann).
+  free,
+  /// u . n = 0 and zero tangential traction: the normal component is eliminated (elasticity).
+  roller,
+  /// Identified with the opposite face of a box: the two faces' unknowns are merged.
+  periodic
 };
 
-/// "fixed" or "free".
+/// "fixed", "free", "roller" or "periodic".
 std::string to_string(BoundaryCondition condition);
 
 /// The names of the entries that choose a BoundaryCondition.

@@ -42,13 +42,23 @@ struct MatrixPair
 };
 
 /// What every method hands the harness: the matrices with lambda = (omega / c)^2 (for
-/// elements A = K / T and B = M / rho; for collocation A = -D2 and B = identity), and where
-/// its unknowns are.
+/// elements A = K / (rho c^2) and B = M / rho, rho c^2 the equation's stiffness scale, T or
+/// mu; for collocation A = -D2 and B = identity), and where its unknowns are. An unknown is a
+/// component of the field at a point: (coordinates[i], component(i)).
 template <int dim>
 struct DiscreteProblem : MatrixPair
 {
   /// Position of each unknown, in the order of the rows of A, on every rank.
   std::vector<dealii::Point<dim>> coordinates;
+  /// The components of the field (1 for the wave equation, dim for a displacement), and the
+  /// component of each unknown (empty: every unknown is component 0).
+  unsigned int n_components = 1;
+  std::vector<unsigned int> components;
+
+  unsigned int component(const std::size_t unknown) const
+  {
+    return components.empty() ? 0 : components[unknown];
+  }
   /// Writes fields given at the unknowns (mode shapes) for ParaView; null if the method has
   /// no such output.
   std::shared_ptr<const FieldOutput<dim>> field_output;

@@ -28,6 +28,11 @@ std::vector<std::string> top_level_subsections(const std::string& filename);
 /// entry. Empty if `message` is not that message.
 std::string unconvertible_value_message(const std::string& message, const std::string& filename);
 
+/// The entries of the subsection at `path` (subsection names from the top level) whose values
+/// differ from their defaults, as 'path/entry'; empty if there is no such subsection.
+std::vector<std::string> entries_changed_from_defaults(const dealii::ParameterHandler& prm,
+                                                       const std::vector<std::string>& path);
+
 /// The entries of `prm` as an annotated JSON tree (deal.II's ParameterHandler::JSON style).
 std::string declared_parameters_as_json(const dealii::ParameterHandler& prm);
 } // namespace sphfem

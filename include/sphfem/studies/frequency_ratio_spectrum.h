@@ -4,6 +4,7 @@
 
 #include <complex>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace sphfem
@@ -23,6 +24,9 @@ struct SpectrumMode
   double mac = std::numeric_limits<double>::quiet_NaN();
   /// Not identified with an exact mode of its own (matched ordering only).
   bool spurious = false;
+  /// The branch of the exact mode it is compared with (P, S, S0, A1, ...); empty for the
+  /// scalar wave.
+  std::string branch = {};
 };
 
 /// omega_h / omega_n for every mode of a discretisation (seed section 4, Figure 3).
@@ -34,21 +38,20 @@ struct FrequencyRatioSpectrum
   unsigned int total_modes = 0;
   /// Whether modes were matched to exact shapes (and `spurious` means anything).
   bool matched = false;
-  /// A free body's rigid-body mode: reported here, not in modes.
-  bool has_rigid_mode = false;
-  std::complex<double> rigid_mode_lambda;
-  /// For a partial spectrum in the matched ordering, the position in `eigenpairs` of each
-  /// mode (to find its eigenvector); in the sorted ordering mode k is eigenpair k (+1 after a
-  /// rigid mode).
+  /// The eigenvalues of the body's rigid-body modes: reported here, not in modes.
+  std::vector<std::complex<double>> rigid_mode_lambdas;
+  /// The position in the eigenpairs of each mode (to find its eigenvector); in the sorted
+  /// ordering mode k is eigenpair k plus the number of rigid modes.
   std::vector<unsigned int> eigenpair_of_mode;
 
   unsigned int n_modes() const { return modes.size(); }
+  bool has_rigid_modes() const { return !rigid_mode_lambdas.empty(); }
 };
 
 /// The seed's reading: mode n is the n-th eigenvalue in increasing real part (after the
-/// rigid mode of a free body), compared with the n-th exact eigenvalue counted with its
+/// rigid-body modes of a free body), compared with the n-th exact eigenvalue counted with its
 /// multiplicity. `eigenvalues` are all of them, or the lowest ones of a discretisation with
-/// `total_modes` modes (0: as many as eigenvalues, the rigid one aside).
+/// `total_modes` modes (0: as many as eigenvalues, the rigid ones aside).
 template <int dim>
 FrequencyRatioSpectrum
 frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
@@ -67,9 +70,11 @@ struct ModeMatching
 
 /// Each computed mode identified with a cluster of exact modes of equal eigenvalue (a single
 /// mode in 1D) by its eigenvector: the cluster of largest |P phi|^2 / |phi|^2, P the
-/// orthogonal projection onto the span of the cluster's shapes taken at the unknowns'
-/// coordinates (for a single shape psi the modal assurance criterion |phi^H psi|^2 / (|phi|^2
-/// |psi|^2)). A cluster of multiplicity m takes the m modes most like it; its modes are
+/// orthogonal projection onto the span of the cluster's shapes taken at the unknowns
+/// (coordinates[i], components[i]; components empty for a scalar field), over all components
+/// at once (for a single shape psi the modal assurance criterion |phi^H psi|^2 / (|phi|^2
+/// |psi|^2)). The rigid-body modes are the computed modes most in the span of the exact
+/// rigid motions. A cluster of multiplicity m takes the m modes most like it; its modes are
 /// numbered by increasing Re(lambda). The others, those resembling no cluster and the
 /// zero-energy ones are spurious: listed after the physical modes, in increasing Re(lambda),
 /// compared with the cluster they resemble most. For a partial spectrum (fewer eigenpairs than
@@ -82,6 +87,7 @@ template <int dim>
 FrequencyRatioSpectrum
 matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
                                  const std::vector<dealii::Point<dim>>& coordinates,
+                                 const std::vector<unsigned int>& components,
                                  Eigenpairs& eigenpairs,
                                  const ModeMatching& matching,
                                  unsigned int total_modes = 0);

@@ -1,0 +1,203 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/exact_spectrum.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/parameter_declaration.h>
+#include <sphfem/core/selection_table.h>
+#include <sphfem/equations/elasticity_equation.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace sphfem
+{
+namespace
+{
+const SelectionTable<PlaneState>& plane_state_names()
+{
+  static const SelectionTable<PlaneState> names{{"strain", PlaneState::strain},
+                                                {"stress", PlaneState::stress}};
+  return names;
+}
+
+/// A number as the terminal prints it: six significant digits.
+std::string general(const double value)
+{
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+} // namespace
+
+template <int dim>
+void ElasticityEquation<dim>::declare_parameters(dealii::ParameterHandler& prm)
+{
+  declare_entry(prm, "Young's modulus", "1", PositiveDouble(),
+                "E of the isotropic material; the density is Domain/Density.");
+  declare_entry(prm, "Poisson's ratio", "0.3", dealii::Patterns::Double(),
+                "nu, in (-1, 0.5): mu = E / (2 (1 + nu)), lambda = E nu / ((1 + nu)(1 - 2 "
+                "nu)). nu = 0.5 is incompressible, which needs a mixed formulation.");
+  declare_entry(prm, "Plane", "strain", plane_state_names().pattern(),
+                "2D only: strain (a slice of a long body, eps_zz = 0) or stress (a thin plate, "
+                "sigma_zz = 0, lambda replaced by 2 lambda mu / (lambda + 2 mu)).");
+}
+
+template <int dim>
+void ElasticityEquation<dim>::parse_parameters(dealii::ParameterHandler& prm)
+{
+  const PlaneState state = plane_state_names().value(prm.get("Plane"));
+  if (dim != 2 && state == PlaneState::stress)
+    throw InputError("entry 'Plane' = stress: plane stress is a 2D idealisation (a thin "
+                     "plate); in " +
+                     std::to_string(dim) + "D the body is the whole solid: remove the entry");
+  try
+  {
+    set_material(prm.get_double("Young's modulus"), prm.get_double("Poisson's ratio"), state);
+  }
+  catch (const InputError& error)
+  {
+    throw InputError("entry 'Poisson's ratio' = " + prm.get("Poisson's ratio") + ": " +
+                     error.what());
+  }
+}
+
+template <int dim>
+void ElasticityEquation<dim>::set_material(const double youngs_modulus,
+                                           const double poissons_ratio,
+                                           const PlaneState plane_state)
+{
+  if (poissons_ratio == 0.5)
+    throw InputError("nu = 0.5 is incompressible: the displacement formulation locks (lambda "
+                     "is infinite) and needs a mixed formulation with a pressure unknown; "
+                     "give nu < 0.5");
+  if (!(poissons_ratio > -1.0 && poissons_ratio < 0.5))
+    throw InputError("a stable isotropic material has -1 < nu < 0.5");
+  young = youngs_modulus;
+  poisson = poissons_ratio;
+  plane = plane_state;
+  shear_modulus = young / (2.0 * (1.0 + poisson));
+  first_lame = young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
+  if (dim == 2 && plane == PlaneState::stress)
+    first_lame = 2.0 * first_lame * shear_modulus / (first_lame + 2.0 * shear_modulus);
+}
+
+template <int dim>
+std::string ElasticityEquation<dim>::component_name(const unsigned int component) const
+{
+  return std::string("u_") + "xyz"[component];
+}
+
+template <int dim>
+void ElasticityEquation<dim>::check(const Domain<dim>& domain) const
+{
+  if (dim == 1)
+    throw InputError("entry 'Equation' = elasticity: a 1D elastic body is the bar, which the "
+                     "wave equation already is (EA u'' = rho_L u_tt): use 'set Equation = "
+                     "wave' with subsection Bar");
+  (void)domain;
+}
+
+template <int dim>
+std::string ElasticityEquation<dim>::material_description(const Domain<dim>& domain) const
+{
+  const double c_s = this->reference_speed(domain);
+  return "E = " + general(young) + ", nu = " + general(poisson) +
+         ", rho = " + general(domain.density) +
+         (dim == 2 ? plane == PlaneState::strain ? ", plane strain" : ", plane stress" : "") +
+         " (lambda = " + general(first_lame) + ", mu = " + general(shear_modulus) +
+         ", c_P = " + general(speed_ratio() * c_s) + ", c_S = " + general(c_s) + ")";
+}
+
+template <int dim>
+std::map<std::string, double> ElasticityEquation<dim>::expression_constants() const
+{
+  return {{"E", young}, {"nu", poisson}, {"lambda", first_lame}, {"mu", shear_modulus}};
+}
+
+template <int dim>
+double ElasticityEquation<dim>::stiffness_coefficient(const unsigned int a,
+                                                      const unsigned int j,
+                                                      const unsigned int b,
+                                                      const unsigned int l) const
+{
+  // C_ajbl / mu = (lambda / mu) delta_aj delta_bl + delta_ab delta_jl + delta_al delta_jb.
+  return (a == j && b == l ? first_lame / shear_modulus : 0.0) + (a == b && j == l ? 1.0 : 0.0) +
+         (a == l && j == b ? 1.0 : 0.0);
+}
+
+template <int dim>
+std::vector<std::vector<double>>
+ElasticityEquation<dim>::rigid_motions(const dealii::Point<dim>& x) const
+{
+  std::vector<std::vector<double>> motions;
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    motions.emplace_back(dim, 0.0);
+    motions.back()[d] = 1.0;
+  }
+  // The rotations w x x, one per pair of axes (one in 2D, three in 3D).
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = a + 1; b < dim; ++b)
+    {
+      motions.emplace_back(dim, 0.0);
+      motions.back()[a] = -x[b];
+      motions.back()[b] = x[a];
+    }
+  return motions;
+}
+
+template <int dim>
+double ElasticityEquation<dim>::speed_ratio() const
+{
+  return std::sqrt((first_lame + 2.0 * shear_modulus) / shear_modulus);
+}
+
+template <int dim>
+ExactSpectrum<dim> ElasticityEquation<dim>::exact_spectrum(const Domain<dim>& domain) const
+{
+  if (domain.shape == Shape::box)
+  {
+    std::array<bool, dim> periodic;
+    bool separable = true;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const BoundaryCondition lower = domain.conditions[2 * d],
+                              upper = domain.conditions[2 * d + 1];
+      periodic[d] = lower == BoundaryCondition::periodic;
+      separable = separable && lower == upper &&
+                  (lower == BoundaryCondition::roller || lower == BoundaryCondition::periodic);
+    }
+    if (separable)
+      return ExactSpectrum<dim>::elastic_box(domain.edge_lengths, periodic, speed_ratio());
+    if (dim == 2 && domain.conditions[0] == BoundaryCondition::periodic &&
+        domain.conditions[2] == BoundaryCondition::free &&
+        domain.conditions[3] == BoundaryCondition::free)
+      return ExactSpectrum<dim>::lamb_strip(domain.edge_lengths[0], domain.edge_lengths[1],
+                                            speed_ratio());
+  }
+  return ExactSpectrum<dim>::unknown(this->n_rigid_modes(domain));
+}
+
+template <int dim>
+std::shared_ptr<const Equation<dim>>
+make_elasticity(const double youngs_modulus, const double poissons_ratio, const PlaneState plane)
+{
+  auto equation = std::make_shared<ElasticityEquation<dim>>();
+  equation->set_material(youngs_modulus, poissons_ratio, plane);
+  return equation;
+}
+
+template class ElasticityEquation<1>;
+template class ElasticityEquation<2>;
+template class ElasticityEquation<3>;
+template std::shared_ptr<const Equation<1>> make_elasticity<1>(double, double, PlaneState);
+template std::shared_ptr<const Equation<2>> make_elasticity<2>(double, double, PlaneState);
+template std::shared_ptr<const Equation<3>> make_elasticity<3>(double, double, PlaneState);
+
+SPHFEM_REGISTER_EQUATION(ElasticityEquation,
+                         "elasticity",
+                         "linear isotropic elasticity rho u_tt = div sigma (2D plane strain or "
+                         "plane stress, 3D); material in subsection 'Equation elasticity' and "
+                         "Domain/Density")
+} // namespace sphfem
