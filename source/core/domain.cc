@@ -102,7 +102,7 @@ Domain<dim>::boundary_samples(const unsigned int part) const
   // A grid of 5 points per direction over [low, high]^dim, the points on the face x_d = value.
   const auto face_grid = [&](const unsigned int d, const double value, const double low,
                              const double high, const dealii::Tensor<1, dim>& normal) {
-    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(5); ++index)
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(5u); ++index)
     {
       dealii::Point<dim> point;
       bool on_face = true;
@@ -123,7 +123,7 @@ Domain<dim>::boundary_samples(const unsigned int part) const
     const unsigned int d = part / 2;
     dealii::Tensor<1, dim> normal;
     normal[d] = part % 2 == 0 ? -1.0 : 1.0;
-    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3); ++index)
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3u); ++index)
     {
       dealii::Point<dim> point;
       for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 3)
@@ -146,7 +146,7 @@ Domain<dim>::boundary_samples(const unsigned int part) const
         if (side == removed_side)
         {
           // The face x_d = 0 of the removed quadrant, its normal pointing into it.
-          for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(2); ++index)
+          for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(2u); ++index)
           {
             dealii::Point<dim> point;
             for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 2)
@@ -158,7 +158,7 @@ Domain<dim>::boundary_samples(const unsigned int part) const
       }
     break;
   case Shape::ball:
-    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3); ++index)
+    for (unsigned int index = 0; index < dealii::Utilities::fixed_power<dim>(3u); ++index)
     {
       dealii::Tensor<1, dim> direction;
       for (unsigned int e = 0, rest = index; e < dim; ++e, rest /= 3)
