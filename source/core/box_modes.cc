@@ -372,6 +372,7 @@ public:
   }
 
   double modes_per_scalar_mode() const override { return dim; }
+  double largest_speed_ratio() const override { return speed_ratio; }
 
   unsigned int n_rigid_modes() const override
   {

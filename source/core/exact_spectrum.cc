@@ -251,6 +251,12 @@ bool ExactSpectrum<dim>::has_branches() const
 }
 
 template <int dim>
+double ExactSpectrum<dim>::largest_speed_ratio() const
+{
+  return implementation->family ? implementation->family->largest_speed_ratio() : 1.0;
+}
+
+template <int dim>
 unsigned int ExactSpectrum<dim>::n_known_modes() const
 {
   if (implementation->is_infinite())

@@ -198,6 +198,7 @@ public:
 
   double volume() const override { return length * thickness; }
   double modes_per_scalar_mode() const override { return 2.0; }
+  double largest_speed_ratio() const override { return speed_ratio; }
   unsigned int n_rigid_modes() const override { return 2; }
 
   Eigen::MatrixXd rigid_mode_shapes(const std::vector<dealii::Point<dim>>& points,

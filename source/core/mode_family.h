@@ -81,6 +81,10 @@ public:
   /// Modes per wavenumber shell relative to one scalar field (for the same estimate).
   virtual double modes_per_scalar_mode() const { return 1.0; }
 
+  /// The largest ratio of a mode's wavenumber omega / c to its spatial wavenumber: 1 for the
+  /// scalar wave, c_P / c_S for elasticity.
+  virtual double largest_speed_ratio() const { return 1.0; }
+
   /// The rigid-body modes: how many, and their shapes (one column each).
   virtual unsigned int n_rigid_modes() const = 0;
   virtual Eigen::MatrixXd rigid_mode_shapes(const std::vector<dealii::Point<dim>>& points,

@@ -312,9 +312,10 @@ StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler&
                  : "entry 'Static problem/Boundary conditions' makes the whole boundary neumann: "
                    "the solution is then not unique (any constant may be added); make at least "
                    "one part dirichlet");
-  problem.make_load(domain);
+  // The solution first: a user writes it before its load.
   const auto u = problem.make_exact_solution(domain);
   const auto gradient = problem.make_exact_gradient(domain);
+  problem.make_load(domain);
   if (dim > 1 && problem.case_name() == "mixed")
     check_gradient(*u, *gradient, domain, "Static problem/Exact solution",
                    "Static problem/Exact gradient");

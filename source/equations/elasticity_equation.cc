@@ -7,6 +7,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -145,6 +146,39 @@ ElasticityEquation<dim>::rigid_motions(const dealii::Point<dim>& x) const
       motions.back()[b] = x[a];
     }
   return motions;
+}
+
+template <int dim>
+std::vector<std::string> ElasticityEquation<dim>::derived_quantity_names() const
+{
+  if (dim == 2)
+    return {"sigma_xx", "sigma_yy", "sigma_xy", "sigma_zz", "von_mises"};
+  return {"sigma_xx", "sigma_yy", "sigma_zz", "sigma_xy", "sigma_yz", "sigma_xz", "von_mises"};
+}
+
+template <int dim>
+std::vector<double> ElasticityEquation<dim>::derived_quantities(
+    const std::vector<dealii::Tensor<1, dim>>& gradient) const
+{
+  // sigma = lambda tr(eps) I + 2 mu eps, completed by the out-of-plane stress of plane strain
+  // (nu (sigma_xx + sigma_yy), with the true lambda) or of plane stress (zero).
+  double trace = 0.0;
+  for (unsigned int d = 0; d < dim; ++d)
+    trace += gradient[d][d];
+  std::array<std::array<double, 3>, 3> sigma{};
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = 0; b < dim; ++b)
+      sigma[a][b] =
+          shear_modulus * (gradient[a][b] + gradient[b][a]) + (a == b ? first_lame * trace : 0.0);
+  if (dim == 2 && plane == PlaneState::strain)
+    sigma[2][2] = poisson * (sigma[0][0] + sigma[1][1]);
+  const double von_mises = std::sqrt(
+      0.5 * (std::pow(sigma[0][0] - sigma[1][1], 2) + std::pow(sigma[1][1] - sigma[2][2], 2) +
+             std::pow(sigma[2][2] - sigma[0][0], 2)) +
+      3.0 * (sigma[0][1] * sigma[0][1] + sigma[1][2] * sigma[1][2] + sigma[0][2] * sigma[0][2]));
+  if (dim == 2)
+    return {sigma[0][0], sigma[1][1], sigma[0][1], sigma[2][2], von_mises};
+  return {sigma[0][0], sigma[1][1], sigma[2][2], sigma[0][1], sigma[1][2], sigma[0][2], von_mises};
 }
 
 template <int dim>

@@ -203,8 +203,10 @@ private:
                                  "are known for this domain)")
         << "; error = |omega_h / omega - 1|. "
            "Unknowns per wavelength for 1%: the wavelength 2 pi / k_n of the highest mode n up to "
-           "which every mode is within 1% of exact, over the mean spacing (V / N)^(1/d) of the N "
-           "unknowns, at the finest resolution: what a method needs to resolve a wave to 1% (<= "
+           "which every mode is within 1% of exact (for elasticity k = omega / c_S, the shear "
+           "wave's), over the mean spacing (V / N)^(1/d) of the N points (the unknowns over the "
+           "field's components), at the finest resolution: what a method needs to resolve a wave "
+           "to 1% (<= "
            "where every mode compared was within 1%: in 2D and 3D above 400 unknowns only the "
            "lowest max(3 Modes + 30, 100) are). "
            "Data: [frequency-convergence.csv](frequency-convergence.csv), "
@@ -226,8 +228,11 @@ private:
       {
         // Unknowns per wavelength: the wavelength 2 pi / k over the mean spacing (V / N)^(1/d).
         const unsigned int within = record.within[k];
+        // The points carry n_components unknowns each; 2 pi / k is the shortest wavelength at
+        // the frequency (elasticity: the shear wave's).
+        const double n_points = double(record.n_unknowns[k]) / run.domain.n_components();
         unknowns_per_wavelength = within > 0 ? 2 * M_PI / exact.wavenumber(within) *
-                                                   std::pow(record.n_unknowns[k], 1.0 / dim) /
+                                                   std::pow(n_points, 1.0 / dim) /
                                                    std::pow(run.domain.measure(), 1.0 / dim)
                                              : std::numeric_limits<double>::quiet_NaN();
         accuracy.new_row()

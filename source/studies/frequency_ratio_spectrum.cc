@@ -215,7 +215,8 @@ matched_frequency_ratio_spectrum(const ExactSpectrum<dim>& exact,
       volume *= std::max(high - low, std::numeric_limits<double>::min());
     }
     const double nyquist = 1.1 * std::sqrt(double(dim)) * dealii::numbers::PI *
-                           std::pow(n_points / n_components / volume, 1.0 / dim);
+                           std::pow(n_points / n_components / volume, 1.0 / dim) *
+                           exact.largest_speed_ratio();
     // On a box with its unknowns on grid lines, a mode of higher 1D mode number along a
     // direction than the unknowns have distinct coordinates there is an alias of a lower one,
     // not a candidate.

@@ -81,6 +81,18 @@ struct SpectrumFigures
   }
 };
 
+/// The first letters of the branches of a spectrum's physical modes (P and S of an elastic
+/// box, S and A of the Rayleigh-Lamb families), in order of appearance.
+std::vector<std::string> branch_groups(const FrequencyRatioSpectrum& spectrum)
+{
+  std::vector<std::string> groups;
+  for (const SpectrumMode& mode : spectrum.modes)
+    if (!mode.spurious && !mode.branch.empty() &&
+        std::find(groups.begin(), groups.end(), mode.branch.substr(0, 1)) == groups.end())
+      groups.push_back(mode.branch.substr(0, 1));
+  return groups;
+}
+
 /// Which modes a spectrum is computed for.
 enum class EigenSolver
 {
@@ -331,8 +343,8 @@ private:
       std::ostringstream name;
       name << "mode_" << mode.n;
       std::ostringstream caption;
-      caption << "mode " << mode.n << ", omega_h / omega = " << std::fixed << std::setprecision(4)
-              << mode.omega_ratio;
+      caption << "mode " << mode.n << (mode.branch.empty() ? "" : " (" + mode.branch + ")")
+              << ", omega_h / omega = " << std::fixed << std::setprecision(4) << mode.omega_ratio;
       Field field{name.str(), {}, caption.str()};
       for (const auto& value : vector)
         field.values.push_back(largest != 0.0 ? value.real() / largest : 0.0);
@@ -341,8 +353,14 @@ private:
     std::vector<ResultFile> files;
     if (problem.field_output)
       files = problem.field_output->vtu("modes-" + label, fields);
-    const auto sheet = contact_sheet<dim>("modes-" + label, label + ": the first mode shapes",
-                                          problem.coordinates, fields);
+    std::vector<ResultFile> sheet;
+    if constexpr (dim > 1)
+      if (problem.n_components > 1)
+        sheet = deformed_sheet<dim>("modes-" + label, label + ": the first mode shapes",
+                                    problem.coordinates, problem.components, fields);
+    if (sheet.empty())
+      sheet = contact_sheet<dim>("modes-" + label, label + ": the first mode shapes",
+                                 problem.coordinates, fields);
     files.insert(files.end(), sheet.begin(), sheet.end());
     return files;
   }
@@ -504,12 +522,21 @@ private:
         notes.push_back(note.str());
       }
 
-      plot.curve("spectrum.csv",
-                 GnuplotScript::rows_of(record.label, "n_over_N",
-                                        matched ? "(column(\"spurious\") == 0 ? "
-                                                  "column(\"omega_ratio\") : 1/0)"
-                                                : "column(\"omega_ratio\")"),
-                 "with lines linewidth 2", record.label);
+      const std::string physical = matched ? "(column(\"spurious\") == 0 ? "
+                                             "column(\"omega_ratio\") : 1/0)"
+                                           : "column(\"omega_ratio\")";
+      if (!with_branches)
+        plot.curve("spectrum.csv", GnuplotScript::rows_of(record.label, "n_over_N", physical),
+                   "with lines linewidth 2", record.label);
+      else
+        // One set of points per branch (P and S; the Rayleigh-Lamb families S and A): the
+        // branches interleave in n, so that a line through one would be cut at the other's.
+        for (const std::string& group : branch_groups(spectrum))
+          plot.curve("spectrum.csv",
+                     GnuplotScript::rows_of(record.label, "n_over_N",
+                                            "(strcol(\"branch\")[1:1] eq \"" + group + "\" ? " +
+                                                physical + " : 1/0)"),
+                     "with points pointtype 7 pointsize 0.4", record.label + " " + group);
 
       for (const ResultFile& file : record.mode_shape_files)
       {
@@ -528,6 +555,28 @@ private:
                  "\"n_over_N\":((" + condition + ") ? column(\"omega_ratio\") : 1/0)",
                  "with points pointtype 6 pointsize 1.6 linewidth 1.5 linecolor rgb \"black\"",
                  "outliers");
+    }
+    if (with_branches)
+    {
+      summary << "\nBy branch (P and S waves; the symmetric S and antisymmetric A families of "
+                 "Rayleigh-Lamb modes), the physical modes and their fractions within 1% and "
+                 "10% of exact:\n\n| method | branch | modes | within 1% | within 10% |\n"
+                 "|---|---|---|---|---|\n";
+      for (const SpectrumRecord& record : records)
+        for (const std::string& group : branch_groups(record.spectrum))
+        {
+          unsigned int count = 0, within_1 = 0, within_10 = 0;
+          for (const SpectrumMode& mode : record.spectrum.modes)
+            if (!mode.spurious && mode.branch.substr(0, 1) == group)
+            {
+              ++count;
+              within_1 += std::abs(mode.omega_ratio - 1.0) <= 0.01;
+              within_10 += std::abs(mode.omega_ratio - 1.0) <= 0.1;
+            }
+          summary << "| " << record.label << " | " << group << " | " << count << " | "
+                  << std::setprecision(3) << 100.0 * within_1 / count << "% | "
+                  << 100.0 * within_10 / count << "% |\n";
+        }
     }
     if (!time_step_ratios.empty())
     {

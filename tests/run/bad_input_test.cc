@@ -10,6 +10,9 @@ const std::string valid_method = "subsection Method fem-p1\n"
                                  "end\n";
 const std::string valid_header = "set Output directory = results\n"
                                  "set Methods = fem-p1\n";
+/// An elastic square on rollers, with valid_method.
+const std::string elastic_header = "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                                   "subsection Domain\n  set Boundary = roller\nend\n";
 /// A transient run of valid_method on a fixed-free bar.
 const std::string transient_header = valid_header + "set Study = transient\n"
                                                     "subsection Bar\n  set Right end = free\nend\n";
@@ -352,6 +355,91 @@ INSTANTIATE_TEST_SUITE_P(
                      "cos(pi * s)\nend\n" +
                      valid_method,
                  {"'Exact displacement'", "not a function of x, t"}},
+        BadInput{"PoissonsRatioOutsideTheStableRange",
+                 "input.prm",
+                 elastic_header +
+                     "subsection Equation elasticity\n  set Poisson's ratio = 0.6\n"
+                     "end\n" +
+                     valid_method,
+                 {"'Poisson's ratio' = 0.6", "-1 < nu < 0.5"}},
+        BadInput{"PoissonsRatioOneHalfNeedsAMixedFormulation",
+                 "input.prm",
+                 elastic_header +
+                     "subsection Equation elasticity\n  set Poisson's ratio = 0.5\n"
+                     "end\n" +
+                     valid_method,
+                 {"'Poisson's ratio' = 0.5", "incompressible", "mixed formulation"}},
+        BadInput{"PlaneStressInThreeDimensions",
+                 "input.prm",
+                 "set Dimension = 3\nset Equation = elasticity\n" + valid_header +
+                     "subsection Equation elasticity\n  set Plane = stress\nend\n" + valid_method,
+                 {"'Plane' = stress", "plane stress is a 2D idealisation"}},
+        BadInput{"ElasticityInOneDimension",
+                 "input.prm",
+                 "set Equation = elasticity\n" + valid_header + valid_method,
+                 {"'Equation' = elasticity", "a 1D elastic body is the bar"}},
+        BadInput{"RollerOfTheScalarWave",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header +
+                     "subsection Domain\n  set Boundary = left: roller\nend\n" + valid_method,
+                 {"part 'left' is a roller", "the wave equation's field is a scalar"}},
+        BadInput{"PeriodicFaceWithoutItsPair",
+                 "input.prm",
+                 elastic_header.substr(0, elastic_header.find("subsection Domain")) +
+                     "subsection Domain\n  set Boundary = left: periodic, right: free\nend\n" +
+                     valid_method,
+                 {"part 'left' is periodic but its opposite face 'right' is free"}},
+        BadInput{"PeriodicBall",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header +
+                     "subsection Domain\n  set Shape = ball\n  set Boundary = periodic\nend\n" +
+                     valid_method,
+                 {"periodic identifies opposite faces of a box"}},
+        BadInput{"ElasticStaticProblemWithRigidModes",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                     "subsection Domain\n  set Boundary = free\nend\n"
+                     "subsection Static problem\n  set Boundary conditions = neumann\nend\n" +
+                     valid_method,
+                 {"'Static problem/Boundary conditions' leaves the body 3 rigid-body motion"}},
+        BadInput{"TractionOnAFixedFace",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                     "subsection Static problem\n  set Boundary conditions = right: neumann\n"
+                     "end\n" +
+                     valid_method,
+                 {"part 'right' carries a traction", "'Domain/Boundary' fixes it"}},
+        BadInput{"VectorExpressionWithTooFewComponents",
+                 "input.prm",
+                 elastic_header + "subsection Static problem\n  set Exact solution = x\nend\n" +
+                     valid_method,
+                 {"'Static problem/Exact solution' = 'x' has 1 expressions, not 2"}},
+        BadInput{"ElasticLoadNotTheDivergenceOfTheStress",
+                 "input.prm",
+                 elastic_header +
+                     "subsection Static problem\n  set Exact solution = x^2; 0\n"
+                     "  set Exact gradient = 2*x; 0; 0; 0\n  set Load = 0; 0\nend\n" +
+                     valid_method,
+                 {"'Static problem/Load' is not -div sigma of 'Static problem/Exact gradient'"}},
+        BadInput{"ElasticMaterialWithTheWaveEquation",
+                 "input.prm",
+                 "set Dimension = 2\n" + valid_header +
+                     "subsection Equation elasticity\n  set Young's modulus = 3\nend\n" +
+                     valid_method,
+                 {"'Equation elasticity/Young's modulus' belongs to the elasticity equation",
+                  "'Equation' is wave"}},
+        BadInput{"TensionWithElasticity",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                     "subsection Domain\n  set Boundary = roller\n  set Tension = 2\nend\n" +
+                     valid_method,
+                 {"'Domain/Tension' = 2 is the wave equation's material"}},
+        BadInput{"ParticleKindWithElasticity",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = cspm\nsubsection Domain\n  set Boundary = roller\nend\n"
+                 "subsection Method cspm\n  set Kind = cspm\nend\n",
+                 {"subsection 'Method cspm'", "the particle kinds discretise the scalar wave"}},
         BadInput{"TransientOutputTimeAfterTheEnd",
                  "input.prm",
                  transient_header +

@@ -81,6 +81,8 @@ void expect_same_csv(
         continue;
       }
       const double v = std::stod(y);
+      if (std::isnan(u) && std::isnan(v))
+        continue;
       EXPECT_LE(std::abs(u - v), std::max(relative * std::abs(u), absolute(a, row, column)))
           << serial.filename() << " row " << row << ", " << column << ": " << x << " against " << y;
     }
@@ -270,6 +272,19 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialEigenvaluesOfTheCube)
   // One VTU piece per rank and the record that joins them.
   for (const std::string file_name : {"modes-q1-0.vtu", "modes-q1-1.vtu", "modes-q1.pvtu"})
     EXPECT_TRUE(fs::exists(parallel / file_name)) << file_name;
+}
+
+TEST_F(MpiRun, TwoRanksGiveTheSerialElasticSpectraOfTheRollerCube)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // elastic-roller-cube.prm's spectrum: FESystem(FE_Q(p), 3) on a p4est mesh, rollers by
+  // their normal components, the same modes and branches to 1e-9.
+  const std::string file =
+      read_text(source_dir / "parameter-files/elastic-roller-cube.prm") + "set Study = spectrum\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(file, "serial", "parallel"), "");
+  expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
 }
 } // namespace
 } // namespace sphfem::testing

@@ -3,6 +3,7 @@
 #include <sphfem/core/registry.h>
 
 #include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
 
 #include <map>
 #include <memory>
@@ -68,6 +69,16 @@ public:
   /// stress over rho c^2 is sigma_aj = sum_bl C(a, j, b, l) d_l u_b.
   virtual double
   stiffness_coefficient(unsigned int a, unsigned int j, unsigned int b, unsigned int l) const = 0;
+
+  /// Quantities derived from the field's gradient for output (elasticity: the stress
+  /// components and von Mises' stress), their names, and their values at a point where
+  /// gradient[c] is the gradient of component c. None for the wave equation.
+  virtual std::vector<std::string> derived_quantity_names() const { return {}; }
+  virtual std::vector<double>
+  derived_quantities(const std::vector<dealii::Tensor<1, dim>>& /*gradient*/) const
+  {
+    return {};
+  }
 
   /// A basis of the motions without strain, each as its n_components() values at x: the
   /// constant of a scalar field, translations and rotations of a solid.

@@ -97,6 +97,11 @@ public:
   /// Whether the modes carry branch labels (elasticity).
   bool has_branches() const;
 
+  /// The largest ratio of a mode's wavenumber omega / c to the wavenumber of its shape in
+  /// space: 1 for the scalar wave, c_P / c_S for elasticity. A grid resolving shapes up to
+  /// a spatial wavenumber resolves modes up to this times it.
+  double largest_speed_ratio() const;
+
   /// How many modes are known: infinitely many (the largest unsigned int) except for the
   /// L-shape (5) and an unknown spectrum (0).
   unsigned int n_known_modes() const;

@@ -41,6 +41,11 @@ public:
                                unsigned int b,
                                unsigned int l) const override;
   std::vector<std::vector<double>> rigid_motions(const dealii::Point<dim>& x) const override;
+  /// sigma_xx, sigma_yy, sigma_xy and sigma_zz (plane strain's, zero in plane stress) in 2D;
+  /// the six components in 3D; and von Mises' equivalent stress.
+  std::vector<std::string> derived_quantity_names() const override;
+  std::vector<double>
+  derived_quantities(const std::vector<dealii::Tensor<1, dim>>& gradient) const override;
   ExactSpectrum<dim> exact_spectrum(const Domain<dim>& domain) const override;
 
   /// The Lame parameters of the model (lambda of plane stress where that is chosen).

@@ -19,4 +19,16 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
                                       const std::string& title,
                                       const std::vector<dealii::Point<dim>>& points,
                                       const std::vector<Field>& fields);
+/// Displacements at the unknowns (points[i], components[i]) drawn as the deformed body, one
+/// panel per field (dim >= 2): a tensor grid of nodes as its deformed grid lines over the
+/// undeformed ones in grey, any other set as displaced points over the points at rest; in 3D
+/// the layer of nodes nearest the mid-plane z = const, displaced in its plane. Each field is
+/// scaled to a largest displacement of a tenth of the body. Returns `name`.csv (the rows x, y
+/// and each field's deformed x, y; a grid in two blocks of lines) and `name`.gp.
+template <int dim>
+std::vector<ResultFile> deformed_sheet(const std::string& name,
+                                       const std::string& title,
+                                       const std::vector<dealii::Point<dim>>& points,
+                                       const std::vector<unsigned int>& components,
+                                       const std::vector<Field>& fields);
 } // namespace sphfem
