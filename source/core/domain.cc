@@ -371,6 +371,10 @@ std::map<std::string, double> Domain<dim>::expression_constants() const
                                              {"T", tension},
                                              {"EA", tension},
                                              {"rho", density}};
+  // The other edges of a box, L_2 and L_3 (a plate's thickness, say).
+  if (shape == Shape::box)
+    for (unsigned int d = 1; d < dim; ++d)
+      constants["L_" + std::to_string(d + 1)] = edge_lengths[d];
   for (const auto& [name, value] : equation->expression_constants())
     constants[name] = value;
   return constants;

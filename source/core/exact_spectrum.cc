@@ -224,6 +224,17 @@ ExactSpectrum<dim> ExactSpectrum<dim>::l_shape(const double size)
 }
 
 template <int dim>
+ExactSpectrum<dim> ExactSpectrum<dim>::reference(const std::vector<double>& wavenumbers,
+                                                 const unsigned int n_rigid_modes)
+{
+  auto implementation = std::make_unique<Implementation>();
+  implementation->listed_rigid_modes = n_rigid_modes;
+  for (const double wavenumber : wavenumbers)
+    implementation->add_listed_cluster(wavenumber);
+  return ExactSpectrum(std::move(implementation));
+}
+
+template <int dim>
 ExactSpectrum<dim> ExactSpectrum<dim>::unknown(const unsigned int n_rigid_modes)
 {
   auto implementation = std::make_unique<Implementation>();

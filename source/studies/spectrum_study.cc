@@ -1,4 +1,5 @@
 #include <sphfem/core/exact_spectrum.h>
+#include <sphfem/core/expression.h>
 #include <sphfem/core/field_output.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
@@ -15,6 +16,7 @@
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 #include <sphfem/studies/mode_shape_output.h>
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
@@ -93,6 +95,14 @@ std::vector<std::string> branch_groups(const FrequencyRatioSpectrum& spectrum)
   return groups;
 }
 
+/// A number as the terminal prints it: six significant digits.
+std::string general(const double value)
+{
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 /// Which modes a spectrum is computed for.
 enum class EigenSolver
 {
@@ -115,6 +125,28 @@ const SelectionTable<bool>& ordering_names()
   static const SelectionTable<bool> names{{"sorted", false}, {"matched", true}};
   return names;
 }
+
+/// Where no closed form is known: the lowest frequencies of one configuration refined until
+/// they settle, which the others are compared with.
+struct ReferenceRecord
+{
+  std::string label;
+  struct Level
+  {
+    unsigned int resolution;
+    unsigned int unknowns;
+    std::vector<double> wavenumbers;
+    /// From the third resolution on: each wavenumber extrapolated (Richardson) with the rate
+    /// it shows over the last three, and that rate (of the first mode); empty, NaN before.
+    std::vector<double> extrapolated;
+    double rate = std::numeric_limits<double>::quiet_NaN();
+    /// The largest relative change of the extrapolated wavenumbers from the level before (NaN
+    /// until there are two).
+    double change = std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<Level> levels;
+  bool converged = false;
+};
 
 /// One configuration's spectrum, as the study computed it.
 struct SpectrumRecord
@@ -175,6 +207,29 @@ public:
         "Comma-separated pairs 'a / b' of configuration labels: the summary reports "
         "dt_crit(a) / dt_crit(b), what a change of method (outlier removal, lumping) gains for "
         "the explicit time step; empty: none.");
+    declare_entry(
+        prm, "Reference configuration", "", dealii::Patterns::Anything(),
+        "For a domain without a closed form (a cantilever, say): the label of a configuration "
+        "that is refined, its resolution doubled from its own, its lowest 'Reference modes' "
+        "frequencies extrapolated from the last three resolutions (Richardson, with the rate "
+        "each shows: a corner singularity lowers it below 2p), until the extrapolated ones "
+        "change by less than 'Reference tolerance' (relative) from one resolution to the next; "
+        "every configuration is then compared with them (sorted ordering), and "
+        "spectrum-reference.csv lists each resolution. Empty: none.");
+    declare_entry(prm, "Reference modes", "6", dealii::Patterns::Integer(1, 200),
+                  "How many of the lowest frequencies the reference converges.");
+    declare_entry(prm, "Reference tolerance", "1e-6", PositiveDouble(),
+                  "The relative change of every reference frequency between two resolutions "
+                  "below which the reference has converged.");
+    declare_entry(prm, "Reference unknowns", "2000000", dealii::Patterns::Integer(1000),
+                  "The largest problem the reference is refined to; a reference not converged "
+                  "by then is used as it is, with a warning and its last change reported.");
+    declare_entry(
+        prm, "Frequency estimates", "", dealii::Patterns::Anything(),
+        "Estimates of the lowest angular frequency omega_1 (rad/s) printed beside the reference "
+        "or the exact one in the summary, 'name: expression' separated by ';', each an "
+        "expression of the constants (pi, L, L_2, L_3, rho, T or E, nu, lambda, mu), e.g. "
+        "'Euler-Bernoulli: (1.8751/L)^2*L_2*sqrt(E/(12*rho*(1-nu^2)))'. Empty: none.");
     declare_entry(prm, "Mode shapes", "0", dealii::Patterns::Integer(0, 36),
                   "How many of the first modes of every configuration to write: as VTU for "
                   "ParaView (modes-<label>.vtu, or .pvtu with one piece per rank under MPI) and "
@@ -193,6 +248,20 @@ public:
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
     n_mode_shapes = prm.get_integer("Mode shapes");
+    reference_label = dealii::Utilities::trim(prm.get("Reference configuration"));
+    reference_modes = prm.get_integer("Reference modes");
+    reference_tolerance = prm.get_double("Reference tolerance");
+    reference_unknowns = prm.get_integer("Reference unknowns");
+    estimates.clear();
+    for (const auto& item :
+         dealii::Utilities::split_string_list(prm.get("Frequency estimates"), ';'))
+    {
+      const auto colon = item.find(':');
+      if (colon == std::string::npos || dealii::Utilities::trim(item.substr(0, colon)).empty())
+        throw InputError("entry 'Frequency estimates': '" + item + "' is not 'name: expression'");
+      estimates.emplace_back(dealii::Utilities::trim(item.substr(0, colon)),
+                             dealii::Utilities::trim(item.substr(colon + 1)));
+    }
     time_step_ratios.clear();
     for (const auto& pair : dealii::Utilities::split_string_list(prm.get("Time step ratios")))
     {
@@ -217,6 +286,24 @@ public:
                          [&](const auto& configuration) { return configuration.label == label; }))
           throw InputError("entry 'Time step ratios': '" + label +
                            "' is not a configuration of 'Methods'");
+    if (!reference_label.empty())
+    {
+      if (std::none_of(run.methods.begin(), run.methods.end(), [&](const auto& configuration) {
+            return configuration.label == reference_label;
+          }))
+        throw InputError("entry 'Reference configuration': '" + reference_label +
+                         "' is not a configuration of 'Methods'");
+      if (run.domain.exact_spectrum().n_known_modes() > 0)
+        throw InputError("entry 'Reference configuration' = " + reference_label +
+                         ": this domain has exact frequencies (" + run.domain.description() +
+                         "); a reference is for a domain without a closed form");
+      if (matched)
+        throw InputError("entry 'Reference configuration' = " + reference_label +
+                         " compares with frequencies, not shapes: it needs 'Mode ordering = "
+                         "sorted'");
+    }
+    for (const auto& [name, expression] : estimates)
+      parse_expression(expression, run.domain, "Frequency estimates/" + name);
     if (matched && !run.domain.exact_spectrum().has_shapes())
       throw InputError("entry 'Mode ordering' = matched needs the exact mode shapes, and no "
                        "closed form is known for this domain (" +
@@ -225,27 +312,125 @@ public:
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
+    std::optional<ReferenceRecord> reference;
+    std::optional<ExactSpectrum<dim>> reference_spectrum;
+    if (!reference_label.empty())
+    {
+      for (const auto& configuration : run.methods)
+        if (configuration.label == reference_label)
+          reference = for_configuration(
+              run, configuration, [&] { return converge_reference(run, configuration, log); });
+      const auto& finest = reference->levels.back();
+      reference_spectrum = ExactSpectrum<dim>::reference(
+          finest.extrapolated.empty() ? finest.wavenumbers : finest.extrapolated,
+          run.domain.exact_spectrum().n_rigid_modes());
+    }
+    const ExactSpectrum<dim>& exact =
+        reference_spectrum ? *reference_spectrum : run.domain.exact_spectrum();
     std::vector<SpectrumRecord> records;
     log.begin("spectrum", run.methods.size());
     for (const auto& configuration : run.methods)
     {
-      records.push_back(
-          for_configuration(run, configuration, [&] { return compute(run, configuration, log); }));
+      records.push_back(for_configuration(run, configuration,
+                                          [&] { return compute(run, configuration, exact, log); }));
       log.step_done(progress_line(records.back()));
       for (const auto& warning : warnings(records.back()))
         log.warning(warning);
     }
-    return render(run, records);
+    return render(run, exact, records, reference);
   }
 
 private:
+  /// The lowest `reference_modes` wavenumbers of the configuration at its resolution, doubled
+  /// until they change by less than the tolerance or the problem would outgrow the limit.
+  ReferenceRecord converge_reference(const RunDescription<dim>& run,
+                                     const MethodConfiguration<dim>& configuration,
+                                     RunLog& log) const
+  {
+    const Domain<dim>& domain = run.domain;
+    const unsigned int n_rigid = domain.exact_spectrum().n_rigid_modes();
+    ReferenceRecord reference{configuration.label, {}, false};
+    const double k = dealii::numbers::PI / domain.characteristic_length();
+    for (unsigned int n = configuration.method->resolution(domain);; n *= 2)
+    {
+      run.check_resolution(n, "Reference configuration");
+      const DiscreteProblem<dim> problem = [&] {
+        const auto timing = log.stage("spectrum/reference " + configuration.label + "/assemble");
+        return configuration.method->eigenproblem(domain, n);
+      }();
+      const auto timing = log.stage("spectrum/reference " + configuration.label + "/eigenvalues");
+      const unsigned int wanted = reference_modes + n_rigid;
+      const Eigenpairs pairs =
+          problem.size() <= largest_dense_problem
+              ? compute_eigenpairs(problem, false)
+              : arpack_eigenpairs(problem, std::min(wanted, problem.size() - 3), -0.5 * k * k);
+      ReferenceRecord::Level level;
+      level.resolution = n;
+      level.unknowns = problem.size();
+      for (unsigned int m = n_rigid; m < std::min<std::size_t>(wanted, pairs.values.size()); ++m)
+        level.wavenumbers.push_back(std::sqrt(std::max(pairs.values[m].real(), 0.0)));
+      // Richardson extrapolation with each mode's observed ratio of successive differences:
+      // a corner singularity (a clamped face meeting a free one) slows uniform refinement to
+      // a rate below 2p, which the ratio measures.
+      const std::size_t levels = reference.levels.size();
+      if (levels >= 2)
+      {
+        const auto& coarse = reference.levels[levels - 2].wavenumbers;
+        const auto& middle = reference.levels[levels - 1].wavenumbers;
+        for (std::size_t m = 0; m < level.wavenumbers.size(); ++m)
+        {
+          const double near = middle[m] - level.wavenumbers[m], far = coarse[m] - middle[m];
+          const double ratio = near != 0.0 ? far / near : 0.0;
+          level.extrapolated.push_back(ratio > 1.0 ? level.wavenumbers[m] - near / (ratio - 1.0)
+                                                   : level.wavenumbers[m]);
+          if (m == 0 && ratio > 1.0)
+            level.rate = std::log2(ratio);
+        }
+        const auto& previous = reference.levels.back().extrapolated;
+        if (!previous.empty())
+        {
+          level.change = 0.0;
+          for (std::size_t m = 0; m < std::min(previous.size(), level.extrapolated.size()); ++m)
+            level.change =
+                std::max(level.change, std::abs(level.extrapolated[m] / previous[m] - 1.0));
+        }
+      }
+      reference.levels.push_back(level);
+      std::ostringstream line;
+      line << "reference " << configuration.label << " at resolution " << n << ", "
+           << problem.size() << " unknowns: omega_1 = " << std::setprecision(10)
+           << domain.wave_speed() * level.wavenumbers.front() << " rad/s";
+      if (!level.extrapolated.empty())
+        line << ", extrapolated " << domain.wave_speed() * level.extrapolated.front()
+             << std::setprecision(3) << " (rate " << level.rate << ")";
+      if (std::isfinite(level.change))
+        line << ", change " << std::setprecision(3) << level.change;
+      log.message(line.str());
+      if (level.change < reference_tolerance)
+      {
+        reference.converged = true;
+        return reference;
+      }
+      if (problem.size() * std::pow(2.0, dim) > reference_unknowns)
+      {
+        log.warning("the reference " + configuration.label + " stops at " +
+                    std::to_string(problem.size()) +
+                    " unknowns ('Reference unknowns'), its last "
+                    "change " +
+                    (std::isfinite(level.change) ? general(level.change) : "unknown") +
+                    " above 'Reference tolerance'");
+        return reference;
+      }
+    }
+  }
+
   SpectrumRecord compute(const RunDescription<dim>& run,
                          const MethodConfiguration<dim>& configuration,
+                         const ExactSpectrum<dim>& exact,
                          RunLog& log) const
   {
     const std::string stage = "spectrum/" + configuration.label;
     const Domain<dim>& domain = run.domain;
-    const ExactSpectrum<dim>& exact = domain.exact_spectrum();
     const DiscreteProblem<dim> problem = [&] {
       const auto timing = log.stage(stage + "/assemble");
       return configuration.method->eigenproblem(domain, configuration.method->resolution(domain));
@@ -407,9 +592,11 @@ private:
   }
 
   StudyOutput render(const RunDescription<dim>& run,
-                     const std::vector<SpectrumRecord>& records) const
+                     const ExactSpectrum<dim>& exact,
+                     const std::vector<SpectrumRecord>& records,
+                     const std::optional<ReferenceRecord>& reference) const
   {
-    const bool with_branches = run.domain.exact_spectrum().has_branches();
+    const bool with_branches = exact.has_branches();
     std::vector<std::string> columns = {"method",      "n",         "N",        "n_over_N",
                                         "omega_ratio", "lambda_re", "lambda_im"};
     if (matched)
@@ -420,7 +607,6 @@ private:
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
                             "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
                             "outliers"});
-    const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
     std::ostringstream summary;
     summary << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
             << "First what decides whether a time integrator can use the operator: the complex "
@@ -436,11 +622,15 @@ private:
                "modes with n / N <= 0.9 (circled in the plot; counted only for a whole "
                "spectrum). Data: [spectrum.csv](spectrum.csv), "
                "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
-    if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
+    if (reference)
+      summary << reference_section(run, *reference);
+    else if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
       summary << "No closed form is known for this domain: the exact eigenvalues are the "
               << exact.n_known_modes()
               << " reference values of the literature (omega_ratio is nan beyond them), and the "
                  "ordering is sorted, since there are no exact shapes to match.\n\n";
+    if (!estimates.empty())
+      summary << estimates_section(run, exact);
     summary << "| method | modes | complex | Re(lambda) < 0 | near-zero | spurious | omega_max | "
                "dt_crit | within 1% | within 10% | outliers |\n"
             << "|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -602,12 +792,94 @@ private:
     output.files.insert(output.files.begin(), {{"spectrum.csv", table.str()},
                                                {"spectrum-summary.csv", figures_table.str()},
                                                {plot.file_name(), plot.str()}});
+    if (reference)
+    {
+      CsvTable levels(
+          {"method", "resolution", "N", "mode", "omega", "omega_extrapolated", "change"});
+      for (const auto& level : reference->levels)
+        for (std::size_t m = 0; m < level.wavenumbers.size(); ++m)
+          levels.new_row()
+              .add(reference->label)
+              .add(level.resolution)
+              .add(level.unknowns)
+              .add(static_cast<unsigned int>(m + 1))
+              .add(run.domain.wave_speed() * level.wavenumbers[m])
+              .add(m < level.extrapolated.size() ? run.domain.wave_speed() * level.extrapolated[m]
+                                                 : std::numeric_limits<double>::quiet_NaN())
+              .add(level.change);
+      output.files.push_back({"spectrum-reference.csv", levels.str()});
+    }
     output.plots.insert(output.plots.begin(), plot.name());
     output.summary = summary.str();
     return output;
   }
 
+  /// The reference's table in the summary.
+  std::string reference_section(const RunDescription<dim>& run,
+                                const ReferenceRecord& reference) const
+  {
+    const double c = run.domain.wave_speed();
+    std::ostringstream text;
+    const auto shown = [](const double value, const int digits) {
+      std::ostringstream number;
+      number << std::setprecision(digits) << value;
+      return std::isfinite(value) ? number.str() : std::string("-");
+    };
+    text << "No closed form is known for this domain: every configuration is compared with '"
+         << reference.label << "' refined, its resolution doubled, and its lowest "
+         << reference_modes
+         << " frequencies extrapolated (Richardson, each with the ratio of its last two "
+            "differences, whose log2 is its observed rate) until the extrapolated ones change by "
+            "less than "
+         << reference_tolerance << " between two resolutions"
+         << (reference.converged ? "" : " (not reached: the last change is in the table)")
+         << "; the sorted ordering. Data: [spectrum-reference.csv](spectrum-reference.csv).\n\n"
+         << "| resolution | unknowns | omega_1 (rad/s) | extrapolated omega_1 | rate of omega_1 | "
+            "T_1 = 2 pi / omega_1 | extrapolated omega_"
+         << reference_modes << " | largest change |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& level : reference.levels)
+    {
+      const bool extrapolated = !level.extrapolated.empty();
+      const double omega_1 =
+          c * (extrapolated ? level.extrapolated.front() : level.wavenumbers.front());
+      text << "| " << level.resolution << " | " << level.unknowns << " | "
+           << shown(c * level.wavenumbers.front(), 10) << " | "
+           << (extrapolated ? shown(omega_1, 10) : "-") << " | " << shown(level.rate, 3) << " | "
+           << shown(2 * dealii::numbers::PI / omega_1, 10) << " | "
+           << (extrapolated ? shown(c * level.extrapolated.back(), 10) : "-") << " | "
+           << shown(level.change, 3) << " |\n";
+    }
+    return text.str() + "\n";
+  }
+
+  /// The estimates of omega_1 beside the reference or exact one.
+  std::string estimates_section(const RunDescription<dim>& run,
+                                const ExactSpectrum<dim>& exact) const
+  {
+    const double omega_1 = run.domain.wave_speed() * exact.wavenumber(1);
+    std::ostringstream text;
+    text << "Estimates of omega_1 beside the " << (reference_label.empty() ? "exact" : "reference")
+         << " " << std::setprecision(10) << omega_1
+         << " rad/s:\n\n| estimate | omega_1 (rad/s) | T_1 = 2 pi / omega_1 | over the "
+         << (reference_label.empty() ? "exact" : "reference") << " |\n|---|---|---|---|\n";
+    for (const auto& [name, expression] : estimates)
+    {
+      const double omega = parse_expression(expression, run.domain, "Frequency estimates/" + name)
+                               ->value(run.domain.sample_points().front());
+      text << "| " << name << " | " << std::setprecision(10) << omega << " | "
+           << 2 * dealii::numbers::PI / omega << " | " << std::setprecision(6) << omega / omega_1
+           << " |\n";
+    }
+    return text.str() + "\n";
+  }
+
   bool matched = false;
+  std::string reference_label;
+  unsigned int reference_modes = 6;
+  double reference_tolerance = 1e-6;
+  unsigned int reference_unknowns = 2000000;
+  /// Pairs (name, expression) of estimates of omega_1.
+  std::vector<std::pair<std::string, std::string>> estimates;
   ModeMatching matching;
   EigenSolver solver = EigenSolver::automatic;
   unsigned int n_wanted = 20;

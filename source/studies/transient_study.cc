@@ -1,5 +1,7 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
+#include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/expression.h>
 #include <sphfem/core/field_output.h>
 #include <sphfem/core/input_error.h>
@@ -11,6 +13,7 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
+#include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/time_integrator.h>
@@ -20,6 +23,7 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/function.h>
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
@@ -162,7 +166,9 @@ public:
                   "strain'); impact: the body moving with the velocity -v0 (see 'Impact "
                   "velocity') strikes a rigid wall at x = 0 at t = 0, the contact lasting until "
                   "t = 2 L / c (later the body is held at the wall); both on a body fixed at x = "
-                  "0 and free elsewhere, against d'Alembert's solution. mode: the "
+                  "0 and free elsewhere (elasticity: the roller strip, fixed or on a roller at x "
+                  "= 0, on rollers at the faces normal to y and z, free at x = L, which carries a "
+                  "P wave at c_P), against d'Alembert's solution. mode: the "
                   "configuration's own discrete mode 'Mode' (by increasing omega_h, largest "
                   "value 1) released from rest, against cos(omega_h t) times it, with the period "
                   "each scheme predicts and the one measured. initial-value: 'Initial "
@@ -172,21 +178,32 @@ public:
                   "With 'Load' = mode: which discrete mode (at most 2500 unknowns: the "
                   "eigenvectors are dense LAPACK's).");
     declare_entry(prm, "End strain", "0.01", PositiveDouble(),
-                  "With 'Load' = step-stress: g = sigma_0 / E (sigma_0 / T on a membrane): the "
-                  "end x = L is pulled with the stress sigma_0 from t = 0.");
+                  "With 'Load' = step-stress: g = sigma_0 / E (sigma_0 / T on a membrane, sigma_0 "
+                  "/ (lambda + 2 mu) on an elastic roller strip: the strain behind the P wave's "
+                  "front): the end x = L is pulled with the stress sigma_0 from t = 0.");
     declare_entry(prm, "Impact velocity", "0.01", PositiveDouble(),
                   "With 'Load' = impact: v0 / c, the speed of the body towards the wall; the "
                   "stress at the wall is -E v0 / c.");
     declare_entry(prm, "Initial displacement", "0", dealii::Patterns::Anything(),
                   "With 'Load' = initial-value: u at t = 0, an expression in x (x, y, z in 2D "
                   "and 3D) with the constants pi and L, taken at the unknowns (splines: "
-                  "interpolated at the points their coefficients are attached to).");
+                  "interpolated at the points their coefficients are attached to); for "
+                  "elasticity one expression per component, separated by ';'.");
     declare_entry(prm, "Initial velocity", "0", dealii::Patterns::Anything(),
                   "With 'Load' = initial-value: du/dt at t = 0, as 'Initial displacement'.");
     declare_entry(prm, "Exact displacement", "", dealii::Patterns::Anything(),
                   "With 'Load' = initial-value: the exact u, an expression in x (x, y, z) and t "
-                  "(in units of L / c, with c = 1), against which the errors are measured; "
-                  "empty: none.");
+                  "(in units of L / c, with c = 1; for elasticity one per component), against "
+                  "which the errors are measured; empty: none.");
+    declare_entry(prm, "Station component", "x", dealii::Patterns::Selection("x|y|z"),
+                  "Elasticity: the component of the displacement (and of the velocity) the "
+                  "stations record, such as y for the tip of a cantilever; the strain is always "
+                  "du_x / dx. Not used for the scalar wave.");
+    declare_entry(prm, "Compare with the lowest mode", "false", dealii::Patterns::Bool(),
+                  "With 'Load' = initial-value: also compute each configuration's own lowest "
+                  "deformation mode (ARPACK, as the spectrum study does) and report 2 pi / "
+                  "omega_1 beside the period of u measured at the first station (from its zero "
+                  "crossings).");
     declare_entry(prm, "Stations", "", dealii::Patterns::Anything(),
                   "Points where u, v and the stress are recorded, separated by ';', each with "
                   "its coordinates separated by spaces (in 1D a position on the bar); the "
@@ -227,6 +244,8 @@ public:
     initial_velocity = prm.get("Initial velocity");
     exact_displacement = prm.get("Exact displacement");
     station_text = prm.get("Stations");
+    station_component = std::string("xyz").find(prm.get("Station component"));
+    compare_with_lowest_mode = prm.get_bool("Compare with the lowest mode");
     allow_unstable = prm.get_bool("Allow unstable");
     rows_per_station = prm.get_integer("Rows per station");
     field_rows = prm.get_integer("Field rows");
@@ -241,15 +260,26 @@ public:
       throw InputError("entry 'End time' = " + general(end_time) +
                        ": the run must last a positive time (in units of L / c)");
     const Domain<dim>& domain = run.domain;
+    // A plane wave along x: a scalar field fixed at x = 0 and free elsewhere; a displacement
+    // fixed or on a roller at x = 0, on rollers across (no lateral strain) and free at x = L.
+    const bool vector = domain.n_components() > 1;
     bool pulled_bar = domain.shape == Shape::box &&
-                      domain.condition(0) == BoundaryCondition::fixed &&
+                      (domain.condition(0) == BoundaryCondition::fixed ||
+                       (vector && domain.condition(0) == BoundaryCondition::roller)) &&
                       domain.condition(1) == BoundaryCondition::free;
     for (unsigned int part = 2; part < 2 * dim; ++part)
-      pulled_bar = pulled_bar && domain.condition(part) == BoundaryCondition::free;
+      pulled_bar = pulled_bar && domain.condition(part) ==
+                                     (vector ? BoundaryCondition::roller : BoundaryCondition::free);
     if (plane_wave() && !pulled_bar)
       throw InputError("entry 'Load' = " + load_names().name(load) +
-                       ": it needs a box fixed at x = 0 and free elsewhere (the domain is " +
-                       domain.description() + ")");
+                       (vector ? ": it needs the roller strip, a box fixed or on a roller at x = "
+                                 "0, on rollers at the faces normal to y and z and free at x = L"
+                               : ": it needs a box fixed at x = 0 and free elsewhere") +
+                       " (the domain is " + domain.description() + ")");
+    if (station_component >= domain.n_components() && vector)
+      throw InputError("entry 'Station component' = " + std::string(1, "xyz"[station_component]) +
+                       ": the displacement has " + std::to_string(domain.n_components()) +
+                       " components");
     for (const double time_step : time_steps)
       if (!absolute_time_step && time_step > 1.0 && !allow_unstable &&
           std::count(schemes.begin(), schemes.end(), TimeScheme::central_difference) > 0)
@@ -304,11 +334,12 @@ private:
   };
   Expressions expressions(const Domain<dim>& domain) const
   {
+    const unsigned int n = domain.n_components();
     Expressions parsed;
-    parsed.displacement = parse_expression(initial_displacement, domain, "Initial displacement");
-    parsed.velocity = parse_expression(initial_velocity, domain, "Initial velocity");
+    parsed.displacement = parse_expression(initial_displacement, domain, "Initial displacement", n);
+    parsed.velocity = parse_expression(initial_velocity, domain, "Initial velocity", n);
     if (!dealii::Utilities::trim(exact_displacement).empty())
-      parsed.exact = parse_expression(exact_displacement, domain, "Exact displacement", 1, true);
+      parsed.exact = parse_expression(exact_displacement, domain, "Exact displacement", n, true);
     return parsed;
   }
 
@@ -380,6 +411,9 @@ private:
   std::string initial_velocity = "0";
   std::string exact_displacement;
   std::string station_text;
+  /// The displacement's component the stations record.
+  unsigned int station_component = 0;
+  bool compare_with_lowest_mode = false;
   bool allow_unstable = false;
   unsigned int rows_per_station = 400;
   unsigned int field_rows = 200;
@@ -417,6 +451,17 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     return best;
   };
   setup.overshoot_station = nearest_to_the_fixed_end(points);
+  // A displacement's stations record one of its components: the nearest unknown of it.
+  const unsigned int component = problem.n_components > 1 ? station_component : 0;
+  const auto nearest_of_component = [&](const dealii::Point<dim>& point) {
+    unsigned int best = n;
+    for (unsigned int i = 0; i < n; ++i)
+      if (problem.component(i) == component &&
+          (best == n ||
+           problem.coordinates[i].distance(point) < problem.coordinates[best].distance(point)))
+        best = i;
+    return best;
+  };
   for (const auto& point : points)
   {
     if (problem.field_at)
@@ -426,7 +471,11 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     }
     else
     {
-      const unsigned int i = nearest(problem.coordinates, point);
+      const unsigned int i = problem.n_components > 1 ? nearest_of_component(point)
+                                                      : nearest(problem.coordinates, point);
+      if (i == n)
+        throw InputError("entry 'Station component': no unknown holds that component (the "
+                         "boundary holds it everywhere)");
       setup.station_weights.push_back({{i, 1.0}});
       setup.station_points.push_back(problem.coordinates[i]);
     }
@@ -440,21 +489,27 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     const FixedFreeBar bar(length);
     const bool step = load == LoadKind::step_stress;
     const double g = end_strain, v0 = impact_velocity;
-    setup.exact_at_station = [at, bar, step, g, v0](const unsigned int s, const double t) {
-      const double x = at[s][0];
-      return step ? bar.step_load(g, x, t) : bar.impact(v0, x, t);
+    // The plane wave travels at r = c_L / c (elasticity: the P wave's c_P / c_S); its strain
+    // g needs the stress g r^2 (rho c^2 units: (lambda + 2 mu) / mu).
+    const double r = domain.equation->longitudinal_speed_ratio();
+    const auto exact = [bar, step, g, v0, r](const double x, const double t) {
+      WaveState state = step ? bar.step_load(g, x, r * t) : bar.impact(v0, x, r * t);
+      state.v *= r;
+      return state;
     };
-    setup.exact_strain = [&problem, bar, step, g, v0](const unsigned int p, const double t) {
-      const double x = problem.strain_points[p][0];
-      return (step ? bar.step_load(g, x, t) : bar.impact(v0, x, t)).strain;
+    setup.exact_at_station = [at, exact](const unsigned int s, const double t) {
+      return exact(at[s][0], t);
     };
-    // The front reaches the middle of the bar at t = L / 2.
-    if (end_time >= 0.5 * length)
-      setup.front_time = 0.5 * length;
+    setup.exact_strain = [&problem, exact](const unsigned int p, const double t) {
+      return exact(problem.strain_points[p][0], t).strain;
+    };
+    // The front reaches the middle of the bar at t = L / (2 r).
+    if (end_time >= 0.5 * length / r)
+      setup.front_time = 0.5 * length / r;
     if (step)
     {
       setup.load = problem.boundary_load[1];
-      setup.load *= g;
+      setup.load *= g * (r * r);
       if (problem.strain_of_boundary_load.size() > 1 &&
           problem.strain_of_boundary_load[1].size() > 0)
       {
@@ -462,7 +517,7 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
         setup.strain_offset *= g;
       }
       setup.u_scale = 2.0 * g * length;
-      setup.v_scale = g;
+      setup.v_scale = g * r;
       setup.stress_scale = 2.0 * g;
       // The load's work on the uniform strain g x: the energy's scale in every method's units.
       double work = 0.0;
@@ -473,9 +528,10 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
     }
     else
     {
-      std::fill(setup.v0.begin(), setup.v0.end(), -v0);
+      for (unsigned int i = 0; i < n; ++i)
+        setup.v0[i] = problem.component(i) == 0 ? -v0 * r : 0.0;
       setup.u_scale = v0 * length;
-      setup.v_scale = v0;
+      setup.v_scale = v0 * r;
       setup.stress_scale = v0;
       setup.front_behind = -v0;
       setup.front_ahead_at_small_x = false;
@@ -537,17 +593,28 @@ TransientSetup<dim> TransientStudy<dim>::setup_of(const DiscreteProblem<dim>& pr
   else
     for (unsigned int i = 0; i < n; ++i)
     {
-      setup.u0[i] = parsed.displacement->value(problem.coordinates[i]);
-      setup.v0[i] = parsed.velocity->value(problem.coordinates[i]);
+      setup.u0[i] = parsed.displacement->value(problem.coordinates[i], problem.component(i));
+      setup.v0[i] = parsed.velocity->value(problem.coordinates[i], problem.component(i));
     }
   setup.u_scale = setup.u0.linfty_norm() > 0.0 ? setup.u0.linfty_norm() : 1.0;
+  // The period of u at the first station, from its zero crossings.
+  if (compare_with_lowest_mode && !setup.station_weights.empty() &&
+      !setup.station_weights[0].empty())
+  {
+    setup.measure_period = true;
+    setup.largest_component =
+        std::max_element(
+            setup.station_weights[0].begin(), setup.station_weights[0].end(),
+            [](const auto& a, const auto& b) { return std::abs(a.second) < std::abs(b.second); })
+            ->first;
+  }
   std::shared_ptr<dealii::Function<dim, double>> exact = std::move(parsed.exact);
-  setup.exact_at_station = [at, exact, none](const unsigned int s, const double t) {
+  setup.exact_at_station = [at, exact, none, component](const unsigned int s, const double t) {
     WaveState state{none, none, none};
     if (exact)
     {
       exact->set_time(t);
-      state.u = exact->value(at[s]);
+      state.u = exact->value(at[s], component);
     }
     return state;
   };
@@ -582,13 +649,15 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
                           "stable",
                           "omega_h",
                           "period_predicted",
-                          "period_measured"});
+                          "period_measured",
+                          "period_lowest_mode"});
   // transient-field.csv: a block per run (gnuplot's index), a scan per instant.
   std::ostringstream field_table;
   field_table << "run,method,scheme,t,x,stress\n";
   std::vector<std::string> field_titles;
   std::vector<ResultFile> snapshot_files;
   std::vector<std::string> snapshot_plots;
+  std::vector<std::string> period_notes;
 
   // The units of the plotted displacement and stress: g L and g (step), v0 L and v0 (impact).
   const double u_unit = load == LoadKind::step_stress ? end_strain * length
@@ -670,6 +739,20 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
       return highest_eigenvalue(problem);
     }();
     const double dt_crit = 2.0 / std::sqrt(std::abs(highest.value));
+    // The configuration's own lowest deformation mode, when asked for: its period 2 pi /
+    // omega_1 beside the one measured.
+    double period_lowest_mode = std::nan("");
+    if (load == LoadKind::initial_value && compare_with_lowest_mode)
+    {
+      const auto timing = log.stage("transient/" + configuration.label + "/lowest mode");
+      const unsigned int n_rigid = domain.exact_spectrum().n_rigid_modes();
+      const double k = dealii::numbers::PI / domain.characteristic_length();
+      const Eigenpairs lowest = for_configuration(run, configuration, [&] {
+        return arpack_eigenpairs(problem, std::min(n_rigid + 4, problem.size() - 3), -0.5 * k * k);
+      });
+      if (lowest.values.size() > n_rigid && lowest.values[n_rigid].real() > 0.0)
+        period_lowest_mode = 2.0 * pi / std::sqrt(lowest.values[n_rigid].real());
+    }
     double omega_h = std::nan("");
     const TransientSetup<dim> setup = for_configuration(
         run, configuration, [&] { return setup_of(problem, domain, points, omega_h); });
@@ -778,11 +861,18 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
         dealii::DataOutBase::write_pvd_record(pvd, series);
         snapshot_files.push_back({"transient-" + std::to_string(run_number) + ".pvd", pvd.str()});
         const std::string sheet = "transient-snapshots-" + std::to_string(run_number);
-        for (auto& file :
-             contact_sheet(sheet,
-                           title + ": u / " + general(scale) + " (colours clipped at 1)" +
-                               (stable ? "" : ", stopped: unstable"),
-                           problem.coordinates, panels))
+        std::vector<ResultFile> sheet_files;
+        if constexpr (dim > 1)
+          if (problem.n_components > 1)
+            sheet_files = deformed_sheet(sheet, title + (stable ? "" : ", stopped: unstable"),
+                                         problem.coordinates, problem.components, panels);
+        if (sheet_files.empty())
+          sheet_files =
+              contact_sheet(sheet,
+                            title + ": u / " + general(scale) + " (colours clipped at 1)" +
+                                (stable ? "" : ", stopped: unstable"),
+                            problem.coordinates, panels);
+        for (auto& file : sheet_files)
           snapshot_files.push_back(std::move(file));
         snapshot_plots.push_back(sheet);
       }
@@ -807,7 +897,16 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
           .add(stable ? 1u : 0u)
           .add(omega_h)
           .add(period_predicted)
-          .add(stable ? result.period_measured : none);
+          .add(stable ? result.period_measured : none)
+          .add(period_lowest_mode);
+      if (std::isfinite(period_lowest_mode))
+        period_notes.push_back(configuration.label + ", " + scheme_name +
+                               ": the period of u at "
+                               "station 1 is " +
+                               (stable ? general(result.period_measured) : std::string("-")) +
+                               ", 2 pi / omega_1 of its lowest mode " +
+                               general(period_lowest_mode) + " (relative difference " +
+                               general(result.period_measured / period_lowest_mode - 1.0) + ")");
       const auto shown = [&](const double value) {
         return stable && std::isfinite(value) ? general(value) : std::string("-");
       };
@@ -876,6 +975,8 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
     output.files.push_back(std::move(file));
   for (const auto& name : snapshot_plots)
     output.plots.push_back(name);
+  for (const auto& note : period_notes)
+    summary << "\n" << note << ".\n";
   output.summary = summary.str();
   return output;
 }

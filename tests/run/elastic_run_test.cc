@@ -105,3 +105,89 @@ TEST_F(ElasticRun, StaticManufacturedSolutionConvergesAtPPlusOneAndP)
 }
 } // namespace
 } // namespace sphfem::testing
+
+namespace sphfem::testing
+{
+namespace
+{
+TEST_F(ElasticRun, RollerStripCarriesThePWaveExactlyAtCourantOneInCP)
+{
+  // nu = 1/3: c_P = 2 c_S. One cell across the strip, rollers on its long faces and at x = 0,
+  // the end x = L pulled from t = 0: the P wave is the bar's, at c_P (formulas section 10), and
+  // lumped FE_Q(1) at dt = dx / c_P carries it to round-off over two periods (4 L / c_P each).
+  write_text(work / "strip.prm",
+             "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+             "set Study = transient\nset Methods = fem\n"
+             "subsection Equation elasticity\n  set Poisson's ratio = 0.333333333333333333\nend\n"
+             "subsection Domain\n  set Edge lengths = 1, 0.02\n"
+             "  set Boundary = left: roller, right: free, bottom: roller, top: roller\nend\n"
+             "subsection Study transient\n  set Time step unit = absolute\n"
+             "  set Time step = 0.01\n  set End time = 4\n"
+             "  set Stations = 1 0.01; 0.5 0.01; 0.26 0.01\nend\n"
+             "subsection Method fem\n  set Kind = fem\n  set Mass matrix = lumped\n"
+             "  set Number of elements = 50\nend\n");
+  const RunResult result = sphfem("-q strip.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv summary = read_csv(work / "results/transient-summary.csv");
+  ASSERT_EQ(summary.rows.size(), 1u);
+  EXPECT_EQ(summary.number(0, "steps"), 400);
+  EXPECT_NEAR(summary.number(0, "dt") / summary.number(0, "dt_crit"), 1.0, 1e-3);
+  EXPECT_LT(summary.number(0, "u_error_max"), 1e-12);
+  EXPECT_LT(summary.number(0, "v_error_max"), 1e-12);
+  EXPECT_LT(summary.number(0, "stress_error_max"), 50 * 1e-13);
+  // The exact column is d'Alembert's with c_P = 2: the end displacement peaks at 2 g L when
+  // the wave returns, t = 2 L / c_P = 1.
+  const Csv history = read_csv(work / "results/transient.csv");
+  double peak = 0.0;
+  for (std::size_t r = 0; r < history.rows.size(); ++r)
+    if (history.rows[r].at("station") == "1" && std::abs(history.number(r, "t") - 1.0) < 1e-9)
+      peak = history.number(r, "u_exact");
+  EXPECT_NEAR(peak, 2 * 0.01, 1e-15);
+}
+
+TEST_F(ElasticRun, CantileverTipPeriodIsThatOfItsOwnLowestMode)
+{
+  // The shipped oscillating plate with a coarser reference (its extrapolated frequencies
+  // settled to 1e-4 instead of 1e-6).
+  write_text(work / "plate.prm",
+             read_text(source_dir / "parameter-files/elastic-cantilever.prm") +
+                 "subsection Study spectrum\n  set Reference tolerance = 1e-4\nend\n");
+  const RunResult result = sphfem("-q plate.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const fs::path output = work / "output/elastic-cantilever";
+  // The tip released with the first beam mode's velocity profile at V_f = 0.001: its period is
+  // 2 pi / omega_1 of the same discretisation to 1e-4.
+  const Csv transient = read_csv(output / "transient-summary.csv");
+  ASSERT_EQ(transient.rows.size(), 3u);
+  for (std::size_t r = 0; r < transient.rows.size(); ++r)
+    EXPECT_NEAR(transient.number(r, "period_measured") / transient.number(r, "period_lowest_mode"),
+                1.0, 1e-4)
+        << transient.rows[r].at("method");
+  // The reference: uniform refinement converges at the rate of the clamped corners'
+  // singularity (well below 2p = 6), and its extrapolation settles; the thin-plate estimate
+  // lies 0.5% above it, the Timoshenko correction within 0.3%.
+  const Csv levels = read_csv(output / "spectrum-reference.csv");
+  const auto first = rows_where(levels, {{"mode", "1"}});
+  ASSERT_GE(first.size(), 4u);
+  const double omega_1 = levels.number(first.back(), "omega_extrapolated");
+  const double d1 = levels.number(first[first.size() - 3], "omega") -
+                    levels.number(first[first.size() - 2], "omega");
+  const double d2 =
+      levels.number(first[first.size() - 2], "omega") - levels.number(first.back(), "omega");
+  EXPECT_NEAR(std::log2(d1 / d2), 1.3, 0.1) << "the singular rate";
+  EXPECT_LT(levels.number(first.back(), "change"), 1e-4);
+  const double e = 2e6, nu = 0.3975, rho = 1000, length = 0.2, thickness = 0.02;
+  const double k = 1.8751 / length;
+  const double euler_bernoulli =
+      k * k * std::sqrt(e * thickness * thickness / (12 * rho * (1 - nu * nu)));
+  EXPECT_NEAR(euler_bernoulli / omega_1, 1.0047, 5e-4);
+  EXPECT_NEAR(2 * std::acos(-1.0) / euler_bernoulli, 0.2540, 1e-4) << "T of the issue";
+  const std::string report = read_text(output / "summary.md");
+  EXPECT_NE(report.find("| Timoshenko |"), std::string::npos);
+  // The first mode matches the reference to the discretisation's error: FE_Q(3) best.
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  const auto q3 = rows_where(spectrum, {{"method", "q3"}, {"n", "1"}});
+  EXPECT_NEAR(spectrum.number(q3.at(0), "omega_ratio"), 1.0, 2e-3);
+}
+} // namespace
+} // namespace sphfem::testing

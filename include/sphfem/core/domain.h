@@ -133,8 +133,9 @@ public:
   /// 1D; a grid of 5^d points in the bounding box, those inside the domain, otherwise.
   std::vector<dealii::Point<dim>> sample_points() const;
 
-  /// The constants an expression may use: pi, L, T, EA (= T) and rho, and the equation's own
-  /// (E, nu, lambda and mu for elasticity).
+  /// The constants an expression may use: pi, L, T, EA (= T) and rho, for a box in 2D and 3D
+  /// its other edges L_2 and L_3, and the equation's own (E, nu, lambda and mu for
+  /// elasticity).
   std::map<std::string, double> expression_constants() const;
 
   /// Declares `Equation`, `subsection Equation <name>` of every equation, `subsection Domain`

@@ -62,6 +62,10 @@ public:
   /// Constants of the material that expressions may use (elasticity: E, nu, lambda, mu).
   virtual std::map<std::string, double> expression_constants() const { return {}; }
 
+  /// The speed of a plane wave whose displacement is along its direction, over the reference
+  /// speed: 1 for the wave equation, c_P / c_S for elasticity.
+  virtual double longitudinal_speed_ratio() const { return 1.0; }
+
   /// The material for the terminal and the summary, e.g. "T = 1, rho = 1".
   virtual std::string material_description(const Domain<dim>& domain) const = 0;
 

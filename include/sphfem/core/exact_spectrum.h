@@ -78,6 +78,11 @@ public:
   /// Henrici and Moler (1967) and Betcke and Trefethen (2005) scaled by 1 / a^2, no shapes.
   static ExactSpectrum l_shape(double size);
 
+  /// Reference wavenumbers with no closed form behind them (a converged discretisation's, for
+  /// example), each a mode of its own, no shapes.
+  static ExactSpectrum reference(const std::vector<double>& wavenumbers,
+                                 unsigned int n_rigid_modes = 0);
+
   /// No exact spectrum at all (for example a free L-shape or a cantilever): no modes, no
   /// shapes, only the number of rigid-body modes the boundary leaves.
   static ExactSpectrum unknown(unsigned int n_rigid_modes = 0);

@@ -34,6 +34,7 @@ public:
   std::string component_name(unsigned int component) const override;
   void check(const Domain<dim>& domain) const override;
   double stiffness_scale(const Domain<dim>&) const override { return shear_modulus; }
+  double longitudinal_speed_ratio() const override { return speed_ratio(); }
   std::string material_description(const Domain<dim>& domain) const override;
   std::map<std::string, double> expression_constants() const override;
   double stiffness_coefficient(unsigned int a,
