@@ -265,13 +265,13 @@ TEST_F(ParticlesRun, DispersionIsTheOneInTheReadme)
           << method << j;
   EXPECT_GT(std::abs(ratio.at("fe-q1 diagonal")[47] / ratio.at("fe-q1 axis")[47] - 1.0), 0.05);
   EXPECT_GT(1.0 - ratio.at("fe-q1-lumped diagonal")[47] / ratio.at("fe-q1-lumped axis")[47], 0.1);
-  // Every row of the summary's table is in the README, as it is.
+  // Every row of the summary's table is in doc/results.md, as it is.
   const std::string summary = read_text(output / "summary.md");
-  const std::string readme = read_text(source_dir / "README.md");
+  const std::string results = read_text(source_dir / "doc" / "results.md");
   std::istringstream lines(summary.substr(summary.find("| method | direction |")));
   unsigned int n_rows = 0;
   for (std::string line; std::getline(lines, line) && line.rfind("|", 0) == 0; ++n_rows)
-    EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "not in README.md: " << line;
+    EXPECT_NE(results.find(line + "\n"), std::string::npos) << "not in doc/results.md: " << line;
   EXPECT_EQ(n_rows, 2u + 20u);
 }
 
@@ -400,14 +400,14 @@ TEST_F(ParticlesRun, StabilityMapIsTheOneInTheReadme)
         EXPECT_EQ(map.number(row, "negative_real"), 87);
     }
   }
-  // Every row of the map in the summary is in the README, as it is.
+  // Every row of the map in the summary is in doc/results.md, as it is.
   const std::string summary = read_text(output / "summary.md");
-  const std::string readme = read_text(source_dir / "README.md");
+  const std::string results = read_text(source_dir / "doc" / "results.md");
   std::istringstream lines(summary.substr(summary.find("| method | kernel | boundary |")));
   unsigned int n_rows = 0;
   for (std::string line; std::getline(lines, line) && line.rfind("|", 0) == 0;)
   {
-    EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "not in README.md: " << line;
+    EXPECT_NE(results.find(line + "\n"), std::string::npos) << "not in doc/results.md: " << line;
     ++n_rows;
   }
   EXPECT_EQ(n_rows, 2u + 8u * 3u * 2u);

@@ -13,7 +13,7 @@ using namespace sphfem::testing;
 const double pi = std::acos(-1.0);
 
 /// Observed orders of every operator kind for sin(pi x) on uniform particles, cubic spline,
-/// h = 2 dx: the figures the README's table of method kinds reports.
+/// h = 2 dx: the figures of the table of observed orders in doc/method-kinds.md.
 struct OrderCase
 {
   OperatorCase kind;
