@@ -33,7 +33,7 @@ struct FiniteElementModel<dim>::Implementation
   /// them); a DoF held to a value (on a fixed part, the normal component on a roller face) is
   /// eliminated, its value prescribed; a DoF tied to others (its periodic image, the normal
   /// component on a curved roller) is a combination of free unknowns plus a value. The
-  /// matrices on the free unknowns are then C^T K C, never a penalty.
+  /// matrices on the free unknowns are then C^T K C, never a penalty (formulas section 13).
   struct Elimination
   {
     /// Free number of each locally relevant DoF (by its position in relevant_dofs), or
