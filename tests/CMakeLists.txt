@@ -23,7 +23,9 @@ endif()
 # the files it writes. They only start the program, so they need neither deal.II nor MPI.
 file(GLOB RUN_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/run/*.cc")
 add_executable(sphfem-run-tests ${RUN_TEST_SOURCES})
-target_link_libraries(sphfem-run-tests GTest::gtest_main nlohmann_json::nlohmann_json)
+# zlib reads the VTU files the runs write back.
+find_package(ZLIB REQUIRED)
+target_link_libraries(sphfem-run-tests GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_features(sphfem-run-tests PRIVATE cxx_std_17)
 target_compile_definitions(sphfem-run-tests PRIVATE
   SPHFEM_EXECUTABLE="$<TARGET_FILE:sphfem>"

@@ -16,6 +16,7 @@
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/method.h>
 #include <sphfem/core/static_problem.h>
+#include <sphfem/equations/elasticity_equation.h>
 #include <sphfem/fem/finite_element_model.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/run_record.h>
@@ -34,9 +35,13 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/arpack_solver.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/identity_matrix.h>
 #include <deal.II/lac/lapack_templates.h>
 #include <deal.II/lac/sparse_matrix.h>
@@ -367,7 +372,6 @@ double process_seconds(const std::string& program,
       },
       repeats);
 }
-} // namespace
 
 /// The operator assembly of every particle kind on `domain` at each resolution (intervals
 /// along the first edge): seconds per particle, particles per second, the fitted exponent.
@@ -418,36 +422,23 @@ void assembly_rates(CsvTable& table,
   }
 }
 
-int main(int argc, char** argv)
+/// What every benchmark writes to and how large it runs.
+struct Bench
 {
-  // Each line as soon as it is measured, also into a pipe or a file.
-  std::cout << std::unitbuf;
-  bool quick = false;
-  std::string output = "benchmarks.csv";
-  for (int k = 1; k < argc; ++k)
-  {
-    const std::string argument = argv[k];
-    if (argument == "--quick")
-      quick = true;
-    else if (argument == "--exit")
-      // The floor of the start-up measurement: the libraries loaded, nothing done.
-      return 0;
-    else if (argument == "--output" && k + 1 < argc)
-      output = argv[++k];
-    else
-    {
-      std::cerr << "usage: sphfem-bench [--quick] [--output FILE]\n";
-      return 2;
-    }
-  }
+  CsvTable& table;
+  bool quick;
+  /// This program's path, for the start-up benchmark.
+  std::string program;
+};
 
-  CsvTable table({"benchmark", "method", "N", "seconds", "per_unit", "ratio"});
-  std::cout << "sphfem-bench on " << machine() << "\n" << std::setprecision(4);
+/// Operator assembly per particle, every particle kind, on the bar and on the square's
+/// lattice; the cost should grow like N (the target for the corrected kinds in 2D:
+/// 5e5 particles per second per core, exponent at most 1.05).
+void particle_assembly(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
   const Domain<1> bar;
-
-  // 1. Operator assembly per particle, every particle kind, on the bar and on the square's
-  // lattice; the cost should grow like N (the target for the corrected kinds in 2D:
-  // 5e5 particles per second per core, exponent at most 1.05).
   std::cout << "\noperator assembly (gradient and Laplacian), per particle:\n";
   assembly_rates<1>(table, "assembly", bar,
                     quick ? std::vector<unsigned int>{999, 9999}
@@ -457,8 +448,14 @@ int main(int argc, char** argv)
   assembly_rates<2>(table, "assembly 2d", square,
                     quick ? std::vector<unsigned int>{31, 99}
                           : std::vector<unsigned int>{31, 99, 316, 499});
+}
 
-  // 2. The whole dense harness against the bare LAPACK call on the same matrix.
+/// The whole dense harness against the bare LAPACK call on the same matrix.
+void dense_spectrum(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   const std::vector<unsigned int> dense_sizes =
       quick ? std::vector<unsigned int>{200, 400}
             : std::vector<unsigned int>{500, 1000, 2000, 4000};
@@ -489,8 +486,14 @@ int main(int argc, char** argv)
                 << " N=" << problem.size() << ": " << harness << " s, " << driver << " " << bare
                 << " s, ratio " << harness / bare << "\n";
     }
+}
 
-  // 3. ARPACK: the 20 lowest modes.
+/// ARPACK: the 20 lowest modes.
+void arpack_bar(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   const std::vector<double> arpack_sizes =
       quick ? std::vector<double>{1e4} : std::vector<double>{1e4, 1e5, 1e6};
   std::cout << "\nARPACK, 20 lowest modes (assembly excluded):\n";
@@ -530,9 +533,15 @@ int main(int argc, char** argv)
       std::cout << "  " << kind << " exponent " << exponent << "\n";
     }
   }
+}
 
-  // 3b. ARPACK on the square: the 20 lowest modes of MFPM and CSPM (real spectra) on a lattice
-  // of up to 2.5e5 particles, against a target of 60 s.
+/// ARPACK on the square: the 20 lowest modes of MFPM and CSPM (real spectra) on a lattice
+/// of up to 2.5e5 particles, against a target of 60 s.
+void arpack_particles_2d(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<2> square;
   std::cout << "\nARPACK in 2D, 20 lowest modes of the fixed square (assembly excluded):\n";
   for (const std::string kind : {"mfpm", "cspm"})
   {
@@ -561,8 +570,14 @@ int main(int argc, char** argv)
                 << bare << " s, ratio " << t / bare << "\n";
     }
   }
+}
 
-  // 4. A convergence sweep of every method: both static cases, 16 to 65536 intervals.
+/// A convergence sweep of every method: both static cases, 16 to 65536 intervals.
+void convergence_sweep(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   std::cout << "\nconvergence sweep, dirichlet-dirichlet and dirichlet-neumann, 16 .. "
             << (quick ? 256 : 65536) << " intervals:\n";
   const StaticProblem<1> seed;
@@ -585,9 +600,14 @@ int main(int argc, char** argv)
         .add(std::nan(""));
     std::cout << "  " << std::setw(16) << std::left << name << std::right << " " << t << " s\n";
   }
+}
 
-  // 5. Assembly of K and M in 2D and 3D: sphfem's (one pass, fixed DoFs eliminated, with the
-  // element bound and the coordinates) against deal.II's MatrixCreator on the same mesh.
+/// Assembly of K and M in 2D and 3D: sphfem's (one pass, fixed DoFs eliminated, with the
+/// element bound and the coordinates) against deal.II's MatrixCreator on the same mesh.
+void fe_assembly(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
   std::cout << "\nassembly of K and M, sphfem / deal.II MatrixCreator (same mesh and rule):\n";
   const auto assembly_case = [&](const std::string& label, auto domain, const unsigned int p,
                                  const unsigned int cells) {
@@ -612,9 +632,15 @@ int main(int argc, char** argv)
   };
   assembly_case("2D FE_Q(1)", Domain<2>(), 1, quick ? 100 : 1000);
   assembly_case("3D FE_Q(2)", Domain<3>(), 2, quick ? 8 : 29);
+}
 
-  // 5b. The same for B-splines against FE_Q of the same degree at about equal unknowns: the
-  // bspline kind's eigenproblem (assembly, end conditions, coordinates) against the fem kind's.
+/// The same for B-splines against FE_Q of the same degree at about equal unknowns: the
+/// bspline kind's eigenproblem (assembly, end conditions, coordinates) against the fem kind's.
+void spline_assembly(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   std::cout << "\nassembly of K and M, B-splines / FE_Q(p) at about equal unknowns:\n";
   const auto spline_case = [&](const std::string& label, auto domain, const unsigned int p,
                                const unsigned int spline_elements, const unsigned int fe_cells) {
@@ -638,11 +664,16 @@ int main(int argc, char** argv)
   spline_case("1D p = 3", bar, 3, quick ? 3000 : 300000, quick ? 1000 : 100000);
   spline_case("2D p = 2", Domain<2>(), 2, quick ? 100 : 500, quick ? 50 : 250);
   spline_case("3D p = 2", Domain<3>(), 2, quick ? 10 : 40, quick ? 5 : 20);
+}
 
-  // 6. The 20 lowest modes in 2D and 3D: the harness (arpack_eigenpairs: factorisation,
-  // ARPACK, the backward-error checks, the probe for missed copies of repeated eigenvalues)
-  // against the same factorisation and ARPACK calls made bare, and against the first ARPACK
-  // run alone, which is what the probe costs on top; the harness without its probe too.
+/// The 20 lowest modes in 2D and 3D: the harness (arpack_eigenpairs: factorisation,
+/// ARPACK, the backward-error checks, the probe for missed copies of repeated eigenvalues)
+/// against the same factorisation and ARPACK calls made bare, and against the first ARPACK
+/// run alone, which is what the probe costs on top; the harness without its probe too.
+void lowest_modes(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
   std::cout << "\n20 lowest modes, harness / bare CHOLMOD + ArpackSolver (assembly excluded):\n";
   const auto lowest_case = [&](const std::string& label, auto domain, const unsigned int p,
                                const std::vector<unsigned int>& sizes) {
@@ -716,8 +747,14 @@ int main(int argc, char** argv)
               quick ? std::vector<unsigned int>{100} : std::vector<unsigned int>{250, 500, 1000});
   lowest_case("3D FE_Q(2)", Domain<3>(), 2,
               quick ? std::vector<unsigned int>{8} : std::vector<unsigned int>{12, 20, 29});
+}
 
-  // 7. The highest eigenvalue (dt_crit) of 1e5 DoFs: the time, and whether it was pinned down.
+/// The highest eigenvalue (dt_crit) of 1e5 DoFs: the time, and whether it was pinned down.
+void highest_eigenvalue_case(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   std::cout << "\nhighest eigenvalue of 1e5 DoFs (assembly excluded):\n";
   const auto highest_case = [&](const std::string& label, const auto& problem) {
     HighestEigenvalue highest;
@@ -765,10 +802,16 @@ int main(int argc, char** argv)
     highest_case("3D FE_Q(2) " + mass_matrix_names().name(mass),
                  FiniteElementModel<3>(Domain<3>(), settings).eigenproblem());
   }
+}
 
-  // 7b. Explicit time integration: the whole central-difference step against the bare product
-  // with A on the same matrix, in this process (target: at most 1.3). dt from Gershgorin's
-  // bound, inside the stable range.
+/// Explicit time integration: the whole central-difference step against the bare product
+/// with A on the same matrix, in this process (target: at most 1.3). dt from Gershgorin's
+/// bound, inside the stable range.
+void central_difference(Bench& bench)
+{
+  CsvTable& table = bench.table;
+  const bool quick = bench.quick;
+  const Domain<1> bar;
   std::cout << "\ncentral differences, one step / the bare product with A:\n";
   const auto transient_case = [&](const std::string& label, const auto& problem,
                                   const unsigned int steps) {
@@ -812,14 +855,16 @@ int main(int argc, char** argv)
     transient_case("2D FE_Q(1) lumped membrane",
                    FiniteElementModel<2>(Domain<2>(), settings).eigenproblem(), quick ? 100 : 1000);
   }
+}
 
-  // 8. Start-up: whole sphfem processes against this program loading the same libraries and
-  // exiting at once.
+/// Start-up: whole sphfem processes against this program loading the same libraries and
+/// exiting at once.
+void start_up(Bench& bench)
+{
+  CsvTable& table = bench.table;
   {
-    char self[4096] = {};
-    const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
-    const std::string bench = length > 0 ? std::string(self, length) : argv[0];
-    const std::string sphfem = bench.substr(0, bench.rfind('/') + 1) + "sphfem";
+    const std::string& self = bench.program;
+    const std::string sphfem = self.substr(0, self.rfind('/') + 1) + "sphfem";
     char directory[] = "/tmp/sphfem-bench-XXXXXX";
     if (mkdtemp(directory) != nullptr)
     {
@@ -828,7 +873,7 @@ int main(int argc, char** argv)
                           << "set Overwrite = true\nset Methods = fem\n"
                           << "subsection Method fem\n  set Kind = fem\n"
                           << "  set Number of elements = 10\nend\n";
-      const double floor = process_seconds(bench, {"--exit"});
+      const double floor = process_seconds(self, {"--exit"});
       std::cout << "\nstart-up, whole processes / loading the libraries (" << floor << " s):\n";
       for (const auto& [label, arguments] :
            std::vector<std::pair<std::string, std::vector<std::string>>>{
@@ -842,6 +887,275 @@ int main(int argc, char** argv)
       std::filesystem::remove_all(directory);
     }
   }
+}
+
+/// The unit box on rollers with linear elasticity (E = 1, nu = 0.3, rho = 1).
+template <int dim>
+Domain<dim> elastic_roller_box()
+{
+  Domain<dim> domain;
+  domain.conditions.assign(2 * dim, BoundaryCondition::roller);
+  domain.equation = make_elasticity<dim>(1.0, 0.3);
+  return domain;
+}
+
+/// The elastic K and M as deal.II's step-8 assembles them on the same mesh, with the same
+/// Gauss rule: FEValues per cell, the loop over i, j and the quadrature points, the rollers'
+/// normal components as constraints, distribute_local_to_global into the global matrices
+/// (the DoFs, the pattern and the constraints included).
+template <int dim>
+double
+step_8_seconds(const Domain<dim>& domain, const unsigned int degree, const unsigned int cells)
+{
+  dealii::Triangulation<dim> triangulation;
+  domain.make_mesh(triangulation, cells);
+  const dealii::FESystem<dim> fe(dealii::FE_Q<dim>(degree), dim);
+  const auto& elasticity = static_cast<const ElasticityEquation<dim>&>(*domain.equation);
+  const double lambda = elasticity.lame_lambda(), mu = elasticity.lame_mu(), rho = domain.density;
+  return seconds(
+      [&] {
+        dealii::DoFHandler<dim> dof_handler(triangulation);
+        dof_handler.distribute_dofs(fe);
+        dealii::AffineConstraints<double> constraints;
+        for (unsigned int part = 0; part < 2 * dim; ++part)
+        {
+          std::vector<bool> normal(dim, false);
+          normal[part / 2] = true;
+          dealii::DoFTools::make_zero_boundary_constraints(dof_handler, part, constraints,
+                                                           dealii::ComponentMask(normal));
+        }
+        constraints.close();
+        dealii::DynamicSparsityPattern dsp(dof_handler.n_dofs());
+        dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+        dealii::SparsityPattern pattern;
+        pattern.copy_from(dsp);
+        dealii::SparseMatrix<double> stiffness(pattern), mass(pattern);
+        const dealii::QGauss<dim> quadrature(degree + 1);
+        dealii::FEValues<dim> values(fe, quadrature,
+                                     dealii::update_values | dealii::update_gradients |
+                                         dealii::update_JxW_values);
+        const unsigned int n = fe.n_dofs_per_cell();
+        dealii::FullMatrix<double> cell_stiffness(n, n), cell_mass(n, n);
+        std::vector<dealii::types::global_dof_index> dofs(n);
+        for (const auto& cell : dof_handler.active_cell_iterators())
+        {
+          cell_stiffness = 0;
+          cell_mass = 0;
+          values.reinit(cell);
+          for (unsigned int i = 0; i < n; ++i)
+          {
+            const unsigned int a = fe.system_to_component_index(i).first;
+            for (unsigned int j = 0; j < n; ++j)
+            {
+              const unsigned int b = fe.system_to_component_index(j).first;
+              for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                const auto& grad_i = values.shape_grad(i, q);
+                const auto& grad_j = values.shape_grad(j, q);
+                cell_stiffness(i, j) +=
+                    (grad_i[a] * grad_j[b] * lambda + grad_i[b] * grad_j[a] * mu +
+                     (a == b ? grad_i * grad_j * mu : 0.0)) *
+                    values.JxW(q);
+                if (a == b)
+                  cell_mass(i, j) +=
+                      rho * values.shape_value(i, q) * values.shape_value(j, q) * values.JxW(q);
+              }
+            }
+          }
+          cell->get_dof_indices(dofs);
+          constraints.distribute_local_to_global(cell_stiffness, dofs, stiffness);
+          constraints.distribute_local_to_global(cell_mass, dofs, mass);
+        }
+      },
+      3);
+}
+
+/// Assembly of the elastic K and M (the whole eigenproblem: the elimination of the rollers'
+/// normal components, the element bound, the coordinates and components) against a
+/// step-8-style FEValues loop on the same mesh (target: at most 1.0).
+void elastic_assembly(Bench& bench)
+{
+  std::cout << "\nelastic K and M, sphfem's eigenproblem / a step-8-style FEValues loop:\n";
+  const auto assembly_case = [&](const std::string& label, const auto& domain, const unsigned int p,
+                                 const unsigned int cells) {
+    FiniteElementSettings settings;
+    settings.degree = p;
+    settings.resolution = cells;
+    using Model = FiniteElementModel<std::decay_t<decltype(domain)>::dimension>;
+    const Model model(domain, settings);
+    const double ours = seconds([&] { model.eigenproblem(); }, 3);
+    const double reference = step_8_seconds(domain, p, cells);
+    bench.table.new_row()
+        .add("elastic assembly K and M")
+        .add(label)
+        .add(static_cast<unsigned int>(model.n_dofs()))
+        .add(ours)
+        .add(reference)
+        .add(ours / reference);
+    std::cout << "  " << std::setw(16) << std::left << label << std::right
+              << " DoFs=" << model.n_dofs() << ": " << ours << " s, step-8 loop " << reference
+              << " s, ratio " << ours / reference << "\n";
+  };
+  assembly_case("2D FE_Q(1)", elastic_roller_box<2>(), 1, bench.quick ? 50 : 500);
+  assembly_case("3D FE_Q(2)", elastic_roller_box<3>(), 2, bench.quick ? 4 : 12);
+}
+
+/// The 20 lowest modes of elasticity on the roller box against the scalar membrane on the same
+/// mesh (target: at most 3 times its time), and the harness without its probe for missed
+/// copies against the same CHOLMOD and ArpackSolver calls made bare (target: at most 1.10),
+/// the probe's cost beside it.
+void elastic_lowest_modes(Bench& bench)
+{
+  std::cout << "\n20 lowest modes, elasticity on the roller box / the scalar membrane on the same "
+               "mesh; elastic harness / bare CHOLMOD + ArpackSolver (assembly excluded):\n";
+  const auto lowest_case = [&](const std::string& label, const auto& elastic, const unsigned int p,
+                               const unsigned int cells) {
+    constexpr int dim = std::decay_t<decltype(elastic)>::dimension;
+    FiniteElementSettings settings;
+    settings.degree = p;
+    settings.resolution = cells;
+    const Domain<dim> membrane;
+    const auto scalar_problem = FiniteElementModel<dim>(membrane, settings).eigenproblem();
+    const auto elastic_problem = FiniteElementModel<dim>(elastic, settings).eigenproblem();
+    const auto shift_of = [](const Domain<dim>& domain) {
+      const double k1 = domain.exact_spectrum().wavenumber(1);
+      return -0.5 * k1 * k1;
+    };
+    ArpackOptions without_probe;
+    without_probe.resolve_multiplicities = false;
+    const double scalar =
+        seconds([&] { arpack_eigenpairs(scalar_problem, 20, shift_of(membrane)); }, 1);
+    // The bare calls on the membrane too: what the factorisation itself costs on one
+    // component against dim.
+    const double scalar_bare = bare_arpack_seconds(scalar_problem, shift_of(membrane), 20);
+    double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
+    for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
+    {
+      bare = std::min(bare, bare_arpack_seconds(elastic_problem, shift_of(elastic), 20));
+      layer = std::min(
+          layer,
+          seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic), without_probe); },
+                  1));
+      harness = std::min(
+          harness, seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
+    }
+    bench.table.new_row()
+        .add("elastic lowest 20 over scalar")
+        .add(label)
+        .add(elastic_problem.size())
+        .add(harness)
+        .add(scalar)
+        .add(harness / scalar);
+    bench.table.new_row()
+        .add("elastic lowest 20 bare over scalar bare")
+        .add(label)
+        .add(elastic_problem.size())
+        .add(bare)
+        .add(scalar_bare)
+        .add(bare / scalar_bare);
+    bench.table.new_row()
+        .add("elastic lowest 20 without probe")
+        .add(label)
+        .add(elastic_problem.size())
+        .add(layer)
+        .add(bare)
+        .add(layer / bare);
+    bench.table.new_row()
+        .add("elastic lowest 20 probe")
+        .add(label)
+        .add(elastic_problem.size())
+        .add(harness - layer)
+        .add(harness)
+        .add((harness - layer) / harness);
+    std::cout << "  " << std::setw(16) << std::left << label << std::right
+              << " elastic DoFs=" << elastic_problem.size() << ": " << harness
+              << " s, the membrane's " << scalar_problem.size() << " DoFs " << scalar
+              << " s, ratio " << harness / scalar << " (the bare calls " << bare << " s and "
+              << scalar_bare << " s, ratio " << bare / scalar_bare << "); without the probe "
+              << layer << " s, bare " << bare << " s, ratio " << layer / bare << "; the probe "
+              << harness - layer << " s\n";
+  };
+  lowest_case("2D FE_Q(1)", elastic_roller_box<2>(), 1, bench.quick ? 50 : 707);
+  lowest_case("3D FE_Q(2)", elastic_roller_box<3>(), 2, bench.quick ? 4 : 20);
+}
+
+/// Every benchmark by the name --only takes, in the order they run.
+const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>>& benchmarks()
+{
+  static const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>> all = {
+      {"particle-assembly",
+       "operator assembly per particle, every particle kind, on the bar and the square",
+       &particle_assembly},
+      {"dense-spectrum", "the dense harness against the bare LAPACK call", &dense_spectrum},
+      {"arpack-bar", "ARPACK, the 20 lowest modes of the bar", &arpack_bar},
+      {"arpack-particles-2d", "ARPACK, the 20 lowest modes of particle kinds on the square",
+       &arpack_particles_2d},
+      {"convergence-sweep", "a convergence sweep of every 1D method", &convergence_sweep},
+      {"fe-assembly", "assembly of K and M against MatrixCreator", &fe_assembly},
+      {"spline-assembly", "B-spline assembly against FE_Q at equal unknowns", &spline_assembly},
+      {"lowest-modes", "the 20 lowest modes in 2D and 3D against the bare calls", &lowest_modes},
+      {"elastic-assembly", "elastic K and M against a step-8-style loop", &elastic_assembly},
+      {"elastic-lowest-modes",
+       "elasticity's 20 lowest modes against the membrane's and the bare calls",
+       &elastic_lowest_modes},
+      {"highest-eigenvalue", "the highest eigenvalue (dt_crit) of 1e5 DoFs",
+       &highest_eigenvalue_case},
+      {"central-difference", "explicit time steps against the bare product", &central_difference},
+      {"start-up", "start-up of whole processes against loading the libraries", &start_up},
+  };
+  return all;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  // Each line as soon as it is measured, also into a pipe or a file.
+  std::cout << std::unitbuf;
+  bool quick = false;
+  std::string output = "benchmarks.csv";
+  std::vector<std::string> only;
+  const auto usage = [] {
+    std::cerr << "usage: sphfem-bench [--quick] [--only NAME[,NAME...]] [--output FILE]\n"
+                 "benchmarks:\n";
+    for (const auto& [name, description, run] : benchmarks())
+      std::cerr << "  " << std::setw(22) << std::left << name << description << "\n";
+    return 2;
+  };
+  for (int k = 1; k < argc; ++k)
+  {
+    const std::string argument = argv[k];
+    if (argument == "--quick")
+      quick = true;
+    else if (argument == "--exit")
+      // The floor of the start-up measurement: the libraries loaded, nothing done.
+      return 0;
+    else if (argument == "--output" && k + 1 < argc)
+      output = argv[++k];
+    else if (argument == "--only" && k + 1 < argc)
+    {
+      for (const auto& name : dealii::Utilities::split_string_list(argv[++k]))
+      {
+        if (std::none_of(benchmarks().begin(), benchmarks().end(),
+                         [&](const auto& entry) { return std::get<0>(entry) == name; }))
+        {
+          std::cerr << "sphfem-bench: no benchmark '" << name << "'\n";
+          return usage();
+        }
+        only.push_back(name);
+      }
+    }
+    else
+      return usage();
+  }
+
+  CsvTable table({"benchmark", "method", "N", "seconds", "per_unit", "ratio"});
+  std::cout << "sphfem-bench on " << machine() << "\n" << std::setprecision(4);
+  char self[4096] = {};
+  const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  Bench bench{table, quick, length > 0 ? std::string(self, length) : std::string(argv[0])};
+  for (const auto& [name, description, run] : benchmarks())
+    if (only.empty() || std::find(only.begin(), only.end(), name) != only.end())
+      run(bench);
 
   std::ofstream(output) << table.str();
   std::cout << "\nwrote " << output << "\n";

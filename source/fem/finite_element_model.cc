@@ -256,16 +256,20 @@ template <int dim>
 std::vector<dealii::Point<dim>> FiniteElementModel<dim>::Implementation::support_points(
     const std::vector<dealii::types::global_dof_index>& dofs) const
 {
-  std::map<dealii::types::global_dof_index, dealii::Point<dim>> points;
-  dealii::DoFTools::map_dofs_to_support_points(*mapping, dof_handler, points);
   if (!distributed)
   {
+    // Every DoF's point in one vector: a map of a million entries costs more than the
+    // assembly of a bilinear mesh.
+    std::vector<dealii::Point<dim>> all(dof_handler.n_dofs());
+    dealii::DoFTools::map_dofs_to_support_points(*mapping, dof_handler, all);
     std::vector<dealii::Point<dim>> result;
     result.reserve(dofs.size());
     for (const auto dof : dofs)
-      result.push_back(points.at(dof));
+      result.push_back(all[dof]);
     return result;
   }
+  std::map<dealii::types::global_dof_index, dealii::Point<dim>> points;
+  dealii::DoFTools::map_dofs_to_support_points(*mapping, dof_handler, points);
   // Every rank knows the points of the DoFs it owns.
   std::vector<AtDof<dealii::Point<dim>>> owned;
   for (const auto& [dof, point] : points)
@@ -288,9 +292,24 @@ std::vector<unsigned int> FiniteElementModel<dim>::Implementation::components_of
 {
   if (n_components == 1)
     return std::vector<unsigned int>(dofs.size(), 0);
+  std::vector<dealii::types::global_dof_index> cell_dofs(fe->n_dofs_per_cell());
+  if (!distributed)
+  {
+    std::vector<unsigned int> component(dof_handler.n_dofs());
+    for (const auto& cell : dof_handler.active_cell_iterators())
+    {
+      cell->get_dof_indices(cell_dofs);
+      for (unsigned int i = 0; i < cell_dofs.size(); ++i)
+        component[cell_dofs[i]] = fe->system_to_component_index(i).first;
+    }
+    std::vector<unsigned int> result;
+    result.reserve(dofs.size());
+    for (const auto dof : dofs)
+      result.push_back(component[dof]);
+    return result;
+  }
   // Every rank knows the components of the DoFs of its cells; the owners tell the others.
   std::vector<AtDof<unsigned int>> owned;
-  std::vector<dealii::types::global_dof_index> cell_dofs(fe->n_dofs_per_cell());
   for (const auto& cell : dof_handler.active_cell_iterators())
     if (cell->is_locally_owned())
     {
@@ -300,14 +319,8 @@ std::vector<unsigned int> FiniteElementModel<dim>::Implementation::components_of
           owned.push_back({cell_dofs[i], fe->system_to_component_index(i).first});
     }
   std::map<dealii::types::global_dof_index, unsigned int> all;
-  if (distributed)
-  {
-    for (const auto& block : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, owned))
-      for (const auto& entry : block)
-        all[entry.dof] = entry.value;
-  }
-  else
-    for (const auto& entry : owned)
+  for (const auto& block : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, owned))
+    for (const auto& entry : block)
       all[entry.dof] = entry.value;
   std::vector<unsigned int> result;
   result.reserve(dofs.size());

@@ -1,4 +1,5 @@
 #include "run_helpers.h"
+#include "vtu_reader.h"
 
 #include <cmath>
 
@@ -53,10 +54,31 @@ TEST_F(ElasticRun, RollerSquareHasItsPAndSBranchesAndConvergesAtTwiceTheDegree)
        std::map<std::string, double>{{"q1", 1}, {"q2", 2}, {"q3", 3}, {"q1-lumped", 1}})
     for (const std::string mode : {"1", "6"})
       EXPECT_NEAR(finest_rate(frequencies, method, mode), 2 * p, 0.1) << method << ", " << mode;
-  // The mode shapes: a vector field with the stresses in ParaView, the deformed grid drawn.
+  // The mode shapes in ParaView's terms: one vector field per mode, the first the exact
+  // S(1, 1) (u_x = sin(pi x) cos(pi y) = -u_y with x and y swapped) at every vertex of the
+  // file, with von Mises' stress beside it.
   const std::string vtu = read_text(output / "modes-q2.vtu");
   EXPECT_NE(vtu.find("Name=\"mode_1\" NumberOfComponents=\"3\""), std::string::npos);
-  EXPECT_NE(vtu.find("Name=\"mode_1_von_mises\""), std::string::npos);
+  const std::vector<double> points = vtu_array(vtu, ""), mode = vtu_array(vtu, "mode_1"),
+                            von_mises = vtu_array(vtu, "mode_1_von_mises");
+  ASSERT_EQ(mode.size(), points.size());
+  ASSERT_EQ(von_mises.size(), points.size() / 3);
+  double product = 0.0, norm_h = 0.0, norm = 0.0;
+  for (std::size_t k = 0; 3 * k < points.size(); ++k)
+  {
+    const double x = points[3 * k], y = points[3 * k + 1];
+    const double exact[] = {std::sin(pi * x) * std::cos(pi * y),
+                            -std::cos(pi * x) * std::sin(pi * y)};
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      product += mode[3 * k + c] * exact[c];
+      norm_h += mode[3 * k + c] * mode[3 * k + c];
+      norm += exact[c] * exact[c];
+    }
+    EXPECT_EQ(mode[3 * k + 2], 0.0) << "no out-of-plane component";
+    EXPECT_GE(von_mises[k], 0.0);
+  }
+  EXPECT_GT(product * product / (norm_h * norm), 0.9999) << "the MAC with the exact shape";
   const std::string sheet = read_text(output / "modes-q2.gp");
   EXPECT_NE(sheet.find("mode 1 (S), omega_h / omega = "), std::string::npos);
   EXPECT_NE(sheet.find("with lines"), std::string::npos) << "the grid lines";

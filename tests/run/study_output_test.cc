@@ -110,7 +110,14 @@ TEST_F(StudyOutputRun, InterruptLeavesNoPartialResults)
     execl(SPHFEM_EXECUTABLE, SPHFEM_EXECUTABLE, "long.prm", static_cast<char*>(nullptr));
     _exit(98);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The interrupt comes after the first configuration's progress line, with three more to
+  // go: mid-run on any machine, however fast.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (read_text(work / "stdout.txt").find("[spectrum 1/4") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_NE(read_text(work / "stdout.txt").find("[spectrum 1/4"), std::string::npos)
+      << "no progress line within two minutes";
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
