@@ -1,6 +1,6 @@
 #include <sphfem/fem/spline_box.h>
 #include <sphfem/fem/spline_field_output.h>
-#include <sphfem/particles/particle_field_output.h>
+#include <sphfem/output/point_cloud_output.h>
 
 #include <array>
 
@@ -32,7 +32,7 @@ class SplineFieldOutput : public FieldOutput<dim>
 public:
   explicit SplineFieldOutput(std::vector<SplineSpace> spaces)
     : spaces(std::move(spaces))
-    , points(make_particle_field_output<dim>(element_corners<dim>(bases_of(this->spaces))))
+    , points(make_point_cloud_output<dim>(element_corners<dim>(bases_of(this->spaces))))
   {
   }
 

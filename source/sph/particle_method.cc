@@ -10,7 +10,7 @@
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/clipped_lattice.h>
 #include <sphfem/particles/mesh_node_particles.h>
-#include <sphfem/particles/particle_field_output.h>
+#include <sphfem/output/point_cloud_output.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/sph/particle_method.h>
@@ -724,7 +724,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
   for (const unsigned int i : kept)
     problem.coordinates.push_back(set.position[i]);
   problem.symmetric = false;
-  problem.field_output = make_particle_field_output<dim>(problem.coordinates);
+  problem.field_output = make_point_cloud_output<dim>(problem.coordinates);
 
   // The load of du/dn = 1 on each free part: the eliminated values gain G_BB^-1 d, d the data
   // of their rows n . G u = d, and L_KB carries them to the kept rows (formulas section 10);
@@ -873,7 +873,7 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
       evaluated.values.push_back(solution[u]);
     evaluated.n_unknowns = set.size();
     evaluated.spacing = set.spacing[0];
-    evaluated.field_output = make_particle_field_output<dim>(set.position);
+    evaluated.field_output = make_point_cloud_output<dim>(set.position);
     evaluated.error_max = error_norms::nodal_max(evaluated.coordinates, evaluated.values, *exact);
     evaluated.error_l2 =
         error_norms::weighted_l2(evaluated.coordinates, evaluated.values, set.volume, *exact);
