@@ -59,16 +59,56 @@ add_custom_target(sphfem-revision
   BYPRODUCTS ${SPHFEM_REVISION_SOURCE}
   COMMENT "Recording the sphfem version and git revision")
 
-# The library is everything under source/ but the applications in source/apps/.
-file(GLOB_RECURSE SPHFEM_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/source/*/*.cc")
-list(FILTER SPHFEM_SOURCES EXCLUDE REGEX "/source/apps/")
+# The modules are layers that the linker checks (lethe's library per module): each is also
+# linked on its own as a shared library against the modules below it only, with
+# --no-undefined, so that a call from a module into one above it (an include the wrong way)
+# fails the build. The programs link one shared library of every module's objects, which loads
+# as fast as one library does (the modules linked separately would double the start-up: the
+# dynamic loader resolves their deal.II symbols once per library). Shared, so that every method
+# kind's, study's and equation's self-registration is linked into every program.
+set(SPHFEM_MODULES core equations kernels particles output solvers sph fem studies driver)
+set(SPHFEM_MODULE_DEPENDENCIES_core)
+set(SPHFEM_MODULE_DEPENDENCIES_equations core)
+set(SPHFEM_MODULE_DEPENDENCIES_kernels core)
+set(SPHFEM_MODULE_DEPENDENCIES_particles core)
+set(SPHFEM_MODULE_DEPENDENCIES_output core)
+set(SPHFEM_MODULE_DEPENDENCIES_solvers core)
+set(SPHFEM_MODULE_DEPENDENCIES_sph core kernels particles output solvers)
+set(SPHFEM_MODULE_DEPENDENCIES_fem core output solvers)
+set(SPHFEM_MODULE_DEPENDENCIES_studies core kernels output solvers)
+set(SPHFEM_MODULE_DEPENDENCIES_driver core output)
+set(SPHFEM_OBJECTS)
+foreach(module ${SPHFEM_MODULES})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/source/${module}/*.cc")
+  if(module STREQUAL "core")
+    list(APPEND sources ${SPHFEM_REVISION_SOURCE})
+  endif()
+  add_library(sphfem-${module}-objects OBJECT ${sources})
+  set_target_properties(sphfem-${module}-objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(sphfem-${module}-objects PUBLIC "${CMAKE_SOURCE_DIR}/include")
+  target_include_directories(sphfem-${module}-objects PRIVATE "${CHOLMOD_INCLUDE_DIR}")
+  target_link_libraries(sphfem-${module}-objects Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_compile_features(sphfem-${module}-objects PUBLIC cxx_std_17)
+  # deal_ii_setup_target uses the plain signature, so every call here does too.
+  deal_ii_setup_target(sphfem-${module}-objects)
+  list(APPEND SPHFEM_OBJECTS $<TARGET_OBJECTS:sphfem-${module}-objects>)
 
-# Shared, so that every method kind's self-registration is linked into every program.
-add_library(sphfem-library SHARED ${SPHFEM_SOURCES} ${SPHFEM_REVISION_SOURCE})
-add_dependencies(sphfem-library sphfem-revision)
+  # The layer check.
+  add_library(sphfem-layer-${module} SHARED $<TARGET_OBJECTS:sphfem-${module}-objects>)
+  set(dependencies)
+  foreach(dependency ${SPHFEM_MODULE_DEPENDENCIES_${module}})
+    list(APPEND dependencies sphfem-layer-${dependency})
+  endforeach()
+  target_link_libraries(sphfem-layer-${module} ${dependencies} Eigen3::Eigen
+                        nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY})
+  target_link_options(sphfem-layer-${module} PRIVATE "LINKER:--no-undefined")
+  deal_ii_setup_target(sphfem-layer-${module})
+endforeach()
+add_dependencies(sphfem-core-objects sphfem-revision)
+
+add_library(sphfem-library SHARED ${SPHFEM_OBJECTS})
 set_target_properties(sphfem-library PROPERTIES OUTPUT_NAME sphfem)
 target_include_directories(sphfem-library PUBLIC "${CMAKE_SOURCE_DIR}/include")
-# deal_ii_setup_target uses the plain signature, so every call here does too.
 target_include_directories(sphfem-library PRIVATE "${CHOLMOD_INCLUDE_DIR}")
 target_link_libraries(sphfem-library Eigen3::Eigen nlohmann_json::nlohmann_json
                       ${CHOLMOD_LIBRARY})
