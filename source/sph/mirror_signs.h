@@ -1,0 +1,34 @@
+#pragma once
+
+// The signs of the mirror ghosts across the faces of a box, which the particle kinds' operators
+// and problems share; not a public header.
+
+#include <sphfem/core/domain.h>
+
+#include <array>
+
+namespace sphfem::mirror
+{
+/// The ghosts' signs per face of a box: -1 (odd) where `is_held` (u given: fixed or
+/// Dirichlet), +1 (even) elsewhere. Other domains have one boundary part and no mirror.
+template <int dim, typename Predicate>
+inline std::array<double, 2 * dim> mirror_signs(const Domain<dim>& domain, Predicate is_held)
+{
+  std::array<double, 2 * dim> sign;
+  sign.fill(1.0);
+  if (domain.shape == Shape::box)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      sign[face] = is_held(face) ? -1.0 : 1.0;
+  return sign;
+}
+
+/// The ghosts' signs for the spectrum: odd across the fixed faces.
+template <int dim>
+inline std::array<double, 2 * dim> fixed_face_signs(const Domain<dim>& domain)
+{
+  return mirror_signs<dim>(domain, [&](const unsigned int face) {
+    return domain.condition(face) == BoundaryCondition::fixed;
+  });
+}
+
+} // namespace sphfem::mirror
