@@ -102,6 +102,19 @@ double fitted_exponent(const std::vector<double>& n, const std::vector<double>& 
   return (m * sxy - sx * sy) / (m * sxx - sx * sx);
 }
 
+/// One row of benchmarks.csv: what was measured, of which method or case, its size, seconds,
+/// seconds per unit (or a second time) and the ratio.
+void add_row(CsvTable& table,
+             const std::string& benchmark,
+             const std::string& method,
+             const unsigned int n,
+             const double seconds,
+             const double per_unit,
+             const double ratio)
+{
+  table.new_row().add(benchmark).add(method).add(n).add(seconds).add(per_unit).add(ratio);
+}
+
 /// The bare LAPACK call the harness makes for `problem`, on dense copies made beforehand.
 std::function<void()> bare_lapack(const MatrixPair& problem, const std::string& driver)
 {
@@ -401,23 +414,11 @@ void assembly_rates(CsvTable& table,
           seconds([&] { particles_method.operators(particles, domain); }, size >= 1e5 ? 2 : 3);
       sizes.push_back(size);
       times.push_back(t);
-      table.new_row()
-          .add(benchmark)
-          .add(name)
-          .add(static_cast<unsigned int>(size))
-          .add(t)
-          .add(t / size)
-          .add(std::nan(""));
+      add_row(table, benchmark, name, static_cast<unsigned int>(size), t, t / size, std::nan(""));
       std::cout << "  N=" << size << ": " << 1e6 * t / size << " us (" << size / t << "/s)";
     }
     const double exponent = fitted_exponent(sizes, times);
-    table.new_row()
-        .add(benchmark + " exponent")
-        .add(name)
-        .add(0u)
-        .add(std::nan(""))
-        .add(std::nan(""))
-        .add(exponent);
+    add_row(table, benchmark + " exponent", name, 0u, std::nan(""), std::nan(""), exponent);
     std::cout << "  exponent " << exponent << "\n";
   }
 }
@@ -475,13 +476,7 @@ void dense_spectrum(Bench& bench)
       const unsigned int repeats = n >= 2000 ? 1 : 3;
       const double harness = seconds([&] { compute_all_eigenvalues(problem); }, repeats);
       const double bare = seconds(bare_lapack(problem, driver), repeats);
-      table.new_row()
-          .add("dense spectrum")
-          .add(label)
-          .add(problem.size())
-          .add(harness)
-          .add(bare)
-          .add(harness / bare);
+      add_row(table, "dense spectrum", label, problem.size(), harness, bare, harness / bare);
       std::cout << "  " << std::setw(16) << std::left << label << std::right
                 << " N=" << problem.size() << ": " << harness << " s, " << driver << " " << bare
                 << " s, ratio " << harness / bare << "\n";
@@ -510,26 +505,14 @@ void arpack_bar(Bench& bench)
           },
           1);
       times.push_back(t);
-      table.new_row()
-          .add("arpack lowest 20")
-          .add(kind)
-          .add(problem.size())
-          .add(t)
-          .add(t / n)
-          .add(std::nan(""));
+      add_row(table, "arpack lowest 20", kind, problem.size(), t, t / n, std::nan(""));
       std::cout << "  " << std::setw(16) << std::left << kind << std::right
                 << " N=" << problem.size() << ": " << t << " s\n";
     }
     if (times.size() > 1)
     {
       const double exponent = fitted_exponent(arpack_sizes, times);
-      table.new_row()
-          .add("arpack exponent")
-          .add(kind)
-          .add(0u)
-          .add(std::nan(""))
-          .add(std::nan(""))
-          .add(exponent);
+      add_row(table, "arpack exponent", kind, 0u, std::nan(""), std::nan(""), exponent);
       std::cout << "  " << kind << " exponent " << exponent << "\n";
     }
   }
@@ -558,13 +541,7 @@ void arpack_particles_2d(Bench& bench)
         bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
         t = std::min(t, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
       }
-      table.new_row()
-          .add("arpack 2d lowest 20")
-          .add(kind)
-          .add(problem.size())
-          .add(t)
-          .add(bare)
-          .add(t / bare);
+      add_row(table, "arpack 2d lowest 20", kind, problem.size(), t, bare, t / bare);
       std::cout << "  " << std::setw(16) << std::left << kind << std::right
                 << " N=" << problem.size() << ": " << t << " s, bare UMFPACK + ArpackSolver "
                 << bare << " s, ratio " << t / bare << "\n";
@@ -591,13 +568,7 @@ void convergence_sweep(Bench& bench)
               solve_static(*method, bar, seed.with_case(name, bar), n);
         },
         1);
-    table.new_row()
-        .add("convergence sweep")
-        .add(name)
-        .add(quick ? 256u : 65536u)
-        .add(t)
-        .add(std::nan(""))
-        .add(std::nan(""));
+    add_row(table, "convergence sweep", name, quick ? 256u : 65536u, t, std::nan(""), std::nan(""));
     std::cout << "  " << std::setw(16) << std::left << name << std::right << " " << t << " s\n";
   }
 }
@@ -619,13 +590,8 @@ void fe_assembly(Bench& bench)
     // The best of three each: the first call of a process pays for touching fresh memory.
     const double ours = seconds([&] { model.eigenproblem(); }, 3);
     const double reference = matrix_creator_seconds(domain, settings);
-    table.new_row()
-        .add("assembly K and M")
-        .add(label)
-        .add(static_cast<unsigned int>(model.n_dofs()))
-        .add(ours)
-        .add(reference)
-        .add(ours / reference);
+    add_row(table, "assembly K and M", label, static_cast<unsigned int>(model.n_dofs()), ours,
+            reference, ours / reference);
     std::cout << "  " << std::setw(16) << std::left << label << std::right
               << " DoFs=" << model.n_dofs() << ": " << ours << " s, MatrixCreator " << reference
               << " s, ratio " << ours / reference << "\n";
@@ -650,13 +616,7 @@ void spline_assembly(Bench& bench)
     const unsigned int unknowns = spline->eigenproblem(domain, spline_elements).size();
     const double ours = seconds([&] { spline->eigenproblem(domain, spline_elements); }, 3);
     const double reference = seconds([&] { fe->eigenproblem(domain, fe_cells); }, 3);
-    table.new_row()
-        .add("assembly splines")
-        .add(label)
-        .add(unknowns)
-        .add(ours)
-        .add(reference)
-        .add(ours / reference);
+    add_row(table, "assembly splines", label, unknowns, ours, reference, ours / reference);
     std::cout << "  " << std::setw(16) << std::left << label << std::right
               << " unknowns=" << unknowns << ": " << ours << " s, FE_Q(" << p << ") " << reference
               << " s, ratio " << ours / reference << "\n";
@@ -702,27 +662,12 @@ void lowest_modes(Bench& bench)
       }
       dofs.push_back(problem.size());
       times.push_back(harness);
-      table.new_row()
-          .add("arpack lowest 20")
-          .add(label)
-          .add(problem.size())
-          .add(harness)
-          .add(bare_with_probe)
-          .add(harness / bare_with_probe);
-      table.new_row()
-          .add("arpack lowest 20 against one bare run")
-          .add(label)
-          .add(problem.size())
-          .add(harness)
-          .add(bare)
-          .add(harness / bare);
-      table.new_row()
-          .add("arpack lowest 20 without probe")
-          .add(label)
-          .add(problem.size())
-          .add(layer)
-          .add(bare)
-          .add(layer / bare);
+      add_row(table, "arpack lowest 20", label, problem.size(), harness, bare_with_probe,
+              harness / bare_with_probe);
+      add_row(table, "arpack lowest 20 against one bare run", label, problem.size(), harness, bare,
+              harness / bare);
+      add_row(table, "arpack lowest 20 without probe", label, problem.size(), layer, bare,
+              layer / bare);
       std::cout << "  " << std::setw(16) << std::left << label << std::right
                 << " DoFs=" << problem.size() << ": harness " << harness
                 << " s; bare run and bare probe " << bare_with_probe << " s, ratio "
@@ -733,13 +678,7 @@ void lowest_modes(Bench& bench)
     if (dofs.size() > 1)
     {
       const double exponent = fitted_exponent(dofs, times);
-      table.new_row()
-          .add("arpack exponent")
-          .add(label)
-          .add(0u)
-          .add(std::nan(""))
-          .add(std::nan(""))
-          .add(exponent);
+      add_row(table, "arpack exponent", label, 0u, std::nan(""), std::nan(""), exponent);
       std::cout << "  " << label << " exponent " << exponent << "\n";
     }
   };
@@ -760,13 +699,8 @@ void highest_eigenvalue_case(Bench& bench)
     HighestEigenvalue highest;
     const double t = seconds([&] { highest = highest_eigenvalue(problem); }, 1);
     const double relative = highest.error_bound / std::abs(highest.value);
-    table.new_row()
-        .add("highest eigenvalue")
-        .add(label)
-        .add(problem.size())
-        .add(t)
-        .add(relative)
-        .add(highest.converged ? 1.0 : 0.0);
+    add_row(table, "highest eigenvalue", label, problem.size(), t, relative,
+            highest.converged ? 1.0 : 0.0);
     std::cout << "  " << std::setw(24) << std::left << label << std::right << " " << t
               << " s, relative error bound " << relative
               << (highest.converged ? "" : " (not pinned down to 1e-7: reported with its bound)")
@@ -834,13 +768,7 @@ void central_difference(Bench& bench)
             problem.A.vmult(product, u0);
         },
         1);
-    table.new_row()
-        .add("central difference steps")
-        .add(label)
-        .add(n)
-        .add(whole)
-        .add(whole / steps)
-        .add(whole / bare);
+    add_row(table, "central difference steps", label, n, whole, whole / steps, whole / bare);
     std::cout << "  " << std::setw(32) << std::left << label << std::right << " N=" << n << ", "
               << steps << " steps: " << whole << " s (" << steps / whole
               << " steps/s), bare products " << bare << " s, ratio " << whole / bare << "\n";
@@ -880,7 +808,7 @@ void start_up(Bench& bench)
                {"sphfem --version", {"--version"}}, {"a tiny run", {"-q", tiny}}})
       {
         const double t = process_seconds(sphfem, arguments);
-        table.new_row().add("start-up").add(label).add(0u).add(t).add(floor).add(t / floor);
+        add_row(table, "start-up", label, 0u, t, floor, t / floor);
         std::cout << "  " << std::setw(16) << std::left << label << std::right << " " << t
                   << " s, ratio " << t / floor << "\n";
       }
@@ -985,13 +913,8 @@ void elastic_assembly(Bench& bench)
     const Model model(domain, settings);
     const double ours = seconds([&] { model.eigenproblem(); }, 3);
     const double reference = step_8_seconds(domain, p, cells);
-    bench.table.new_row()
-        .add("elastic assembly K and M")
-        .add(label)
-        .add(static_cast<unsigned int>(model.n_dofs()))
-        .add(ours)
-        .add(reference)
-        .add(ours / reference);
+    add_row(bench.table, "elastic assembly K and M", label,
+            static_cast<unsigned int>(model.n_dofs()), ours, reference, ours / reference);
     std::cout << "  " << std::setw(16) << std::left << label << std::right
               << " DoFs=" << model.n_dofs() << ": " << ours << " s, step-8 loop " << reference
               << " s, ratio " << ours / reference << "\n";
@@ -1039,34 +962,14 @@ void elastic_lowest_modes(Bench& bench)
       harness = std::min(
           harness, seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
     }
-    bench.table.new_row()
-        .add("elastic lowest 20 over scalar")
-        .add(label)
-        .add(elastic_problem.size())
-        .add(harness)
-        .add(scalar)
-        .add(harness / scalar);
-    bench.table.new_row()
-        .add("elastic lowest 20 bare over scalar bare")
-        .add(label)
-        .add(elastic_problem.size())
-        .add(bare)
-        .add(scalar_bare)
-        .add(bare / scalar_bare);
-    bench.table.new_row()
-        .add("elastic lowest 20 without probe")
-        .add(label)
-        .add(elastic_problem.size())
-        .add(layer)
-        .add(bare)
-        .add(layer / bare);
-    bench.table.new_row()
-        .add("elastic lowest 20 probe")
-        .add(label)
-        .add(elastic_problem.size())
-        .add(harness - layer)
-        .add(harness)
-        .add((harness - layer) / harness);
+    add_row(bench.table, "elastic lowest 20 over scalar", label, elastic_problem.size(), harness,
+            scalar, harness / scalar);
+    add_row(bench.table, "elastic lowest 20 bare over scalar bare", label, elastic_problem.size(),
+            bare, scalar_bare, bare / scalar_bare);
+    add_row(bench.table, "elastic lowest 20 without probe", label, elastic_problem.size(), layer,
+            bare, layer / bare);
+    add_row(bench.table, "elastic lowest 20 probe", label, elastic_problem.size(), harness - layer,
+            harness, (harness - layer) / harness);
     std::cout << "  " << std::setw(16) << std::left << label << std::right
               << " elastic DoFs=" << elastic_problem.size() << ": " << harness
               << " s, the membrane's " << scalar_problem.size() << " DoFs " << scalar

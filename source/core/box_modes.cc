@@ -85,19 +85,53 @@ bool within_grid(const std::array<DirectionIndices, dim>& directions,
   return true;
 }
 
+/// What the scalar and the elastic box share: the edges, each direction's indices, which
+/// modes a grid resolves, the volume.
+template <int dim>
+class BoxGeometry : public ModeFamily<dim>
+{
+public:
+  explicit BoxGeometry(const std::array<double, dim>& lengths)
+    : lengths(lengths)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      AssertThrow(lengths[d] > 0.0, dealii::ExcMessage("a box needs positive side lengths"));
+  }
+
+  std::vector<bool> resolved_by(const ModeGroup<dim>& group,
+                                const std::array<unsigned int, dim>& counts) const override
+  {
+    std::vector<bool> resolved(group.multiplicity);
+    for (unsigned int column = 0; column < group.multiplicity; ++column)
+      resolved[column] = within_grid<dim>(directions, group.indices, counts, column == 0);
+    return resolved;
+  }
+
+  double volume() const override
+  {
+    double product = 1.0;
+    for (const double length : lengths)
+      product *= length;
+    return product;
+  }
+
+protected:
+  std::array<double, dim> lengths;
+  std::array<DirectionIndices, dim> directions;
+};
+
 /// The scalar wave -lap u = lambda u on [0, L_1] x ... x [0, L_d] (formulas section 8).
 template <int dim>
-class BoxModes : public ModeFamily<dim>
+class BoxModes : public BoxGeometry<dim>
 {
 public:
   BoxModes(const std::array<double, dim>& lengths,
            const std::array<std::array<BoundaryCondition, 2>, dim>& conditions)
-    : lengths(lengths)
+    : BoxGeometry<dim>(lengths)
     , conditions(conditions)
   {
     for (unsigned int d = 0; d < dim; ++d)
     {
-      AssertThrow(lengths[d] > 0.0, dealii::ExcMessage("a box needs positive side lengths"));
       const bool periodic = conditions[d][0] == BoundaryCondition::periodic;
       AssertThrow(periodic == (conditions[d][1] == BoundaryCondition::periodic),
                   dealii::ExcMessage("a periodic direction has both faces periodic"));
@@ -179,23 +213,6 @@ public:
     }
   }
 
-  std::vector<bool> resolved_by(const ModeGroup<dim>& group,
-                                const std::array<unsigned int, dim>& counts) const override
-  {
-    std::vector<bool> resolved(group.multiplicity);
-    for (unsigned int column = 0; column < group.multiplicity; ++column)
-      resolved[column] = within_grid<dim>(directions, group.indices, counts, column == 0);
-    return resolved;
-  }
-
-  double volume() const override
-  {
-    double product = 1.0;
-    for (const double length : lengths)
-      product *= length;
-    return product;
-  }
-
   unsigned int n_rigid_modes() const override { return rigid ? 1 : 0; }
 
   Eigen::MatrixXd rigid_mode_shapes(const std::vector<dealii::Point<dim>>& points,
@@ -226,9 +243,9 @@ private:
     return false;
   }
 
-  std::array<double, dim> lengths;
+  using BoxGeometry<dim>::lengths;
+  using BoxGeometry<dim>::directions;
   std::array<std::array<BoundaryCondition, 2>, dim> conditions;
-  std::array<DirectionIndices, dim> directions;
   bool rigid = true;
 };
 
@@ -239,21 +256,18 @@ private:
 /// a periodic component); b || k is the P mode (lambda = (c_P / c_S)^2 |k|^2), every b
 /// orthogonal to k in the span of the components that do not vanish an S mode (|k|^2).
 template <int dim>
-class ElasticBoxModes : public ModeFamily<dim>
+class ElasticBoxModes : public BoxGeometry<dim>
 {
 public:
   ElasticBoxModes(const std::array<double, dim>& lengths,
                   const std::array<bool, dim>& periodic,
                   const double speed_ratio)
-    : lengths(lengths)
+    : BoxGeometry<dim>(lengths)
     , periodic(periodic)
     , speed_ratio(speed_ratio)
   {
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      AssertThrow(lengths[d] > 0.0, dealii::ExcMessage("a box needs positive side lengths"));
       directions[d] = {periodic[d], 0};
-    }
     AssertThrow(speed_ratio > 1.0, dealii::ExcMessage("c_P exceeds c_S in a stable solid"));
   }
 
@@ -354,23 +368,6 @@ public:
     }
   }
 
-  std::vector<bool> resolved_by(const ModeGroup<dim>& group,
-                                const std::array<unsigned int, dim>& counts) const override
-  {
-    std::vector<bool> resolved(group.multiplicity);
-    for (unsigned int column = 0; column < group.multiplicity; ++column)
-      resolved[column] = within_grid<dim>(directions, group.indices, counts, column == 0);
-    return resolved;
-  }
-
-  double volume() const override
-  {
-    double product = 1.0;
-    for (const double length : lengths)
-      product *= length;
-    return product;
-  }
-
   double modes_per_scalar_mode() const override { return dim; }
   double largest_speed_ratio() const override { return speed_ratio; }
 
@@ -397,10 +394,10 @@ public:
   }
 
 private:
-  std::array<double, dim> lengths;
+  using BoxGeometry<dim>::lengths;
+  using BoxGeometry<dim>::directions;
   std::array<bool, dim> periodic;
   double speed_ratio;
-  std::array<DirectionIndices, dim> directions;
 };
 } // namespace
 

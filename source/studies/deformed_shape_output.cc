@@ -163,9 +163,6 @@ std::vector<ResultFile> deformed_sheet(const std::string& name,
     for (const unsigned int k : drawn)
       row(k);
 
-  const unsigned int n_panels = std::max<std::size_t>(fields.size(), 1);
-  const unsigned int n_columns = std::min(3u, n_panels);
-  const unsigned int n_rows = (n_panels + n_columns - 1) / n_columns;
   const double margin = 0.15 * size;
   const double aspect =
       (ys.back() - ys.front() + 2 * margin) / (xs.back() - xs.front() + 2 * margin);
@@ -181,31 +178,21 @@ std::vector<ResultFile> deformed_sheet(const std::string& name,
          << "set xrange [" << xs.front() - margin << ":" << xs.back() + margin << "]\n"
          << "set yrange [" << ys.front() - margin << ":" << ys.back() + margin << "]\n"
          << "unset key\nunset tics\nunset border\n";
-  const auto draw = [&](std::ostream& out, const std::string& terminal) {
-    out << "\n"
-        << terminal << "\nset output '" << name
-        << (terminal.find("svg") != std::string::npos ? ".svg" : ".png") << "'\n"
-        << "set multiplot layout " << n_rows << "," << n_columns << " title \"" << title
-        << "\" noenhanced\n";
-    for (std::size_t f = 0; f < fields.size(); ++f)
-    {
-      const std::string columns = std::to_string(3 + 2 * f) + ":" + std::to_string(4 + 2 * f);
-      out << "set title \"" << (fields[f].caption.empty() ? fields[f].name : fields[f].caption)
-          << "\" noenhanced\n";
-      if (grid)
-        out << "plot '" << name << ".csv' using 1:2 with lines linecolor rgb \"#c8c8c8\", "
-            << "'' using " << columns << " with lines linewidth 1 linecolor rgb \"#b2182b\"\n";
-      else
-        out << "plot '" << name << ".csv' using 1:2 with points pointtype 7 pointsize 0.3 "
-            << "linecolor rgb \"#c8c8c8\", '' using " << columns
-            << " with points pointtype 7 pointsize 0.35 linecolor rgb \"#b2182b\"\n";
-    }
-    out << "unset multiplot\n";
-  };
-  const std::string size_text =
-      std::to_string(n_columns * panel_width) + "," + std::to_string(n_rows * panel_height + 40);
-  draw(script, "set terminal svg size " + size_text + " dynamic noenhanced font \"sans,10\"");
-  draw(script, "set terminal pngcairo size " + size_text + " noenhanced font \"sans,9\"");
+  std::vector<std::pair<std::string, std::string>> panels;
+  for (std::size_t f = 0; f < fields.size(); ++f)
+  {
+    const std::string columns = std::to_string(3 + 2 * f) + ":" + std::to_string(4 + 2 * f);
+    std::ostringstream plot;
+    if (grid)
+      plot << "plot '" << name << ".csv' using 1:2 with lines linecolor rgb \"#c8c8c8\", "
+           << "'' using " << columns << " with lines linewidth 1 linecolor rgb \"#b2182b\"\n";
+    else
+      plot << "plot '" << name << ".csv' using 1:2 with points pointtype 7 pointsize 0.3 "
+           << "linecolor rgb \"#c8c8c8\", '' using " << columns
+           << " with points pointtype 7 pointsize 0.35 linecolor rgb \"#b2182b\"\n";
+    panels.emplace_back(fields[f].caption.empty() ? fields[f].name : fields[f].caption, plot.str());
+  }
+  script << sheet_panels(name, title, panels, panel_width, panel_height);
   return {{name + ".csv", data.str()}, {name + ".gp", script.str()}};
 }
 

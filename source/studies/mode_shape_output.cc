@@ -70,9 +70,6 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
       table.add(field.values[i]);
   }
 
-  const unsigned int n_panels = std::max<std::size_t>(fields.size(), 1);
-  const unsigned int n_columns = std::min(3u, n_panels);
-  const unsigned int n_rows = (n_panels + n_columns - 1) / n_columns;
   const unsigned int panel_width = 320, panel_height = dim == 1 ? 220 : 300;
   // Square markers about as wide as the spacing of the points, so that they tile the panel.
   const double marker =
@@ -106,30 +103,47 @@ std::vector<ResultFile> contact_sheet(const std::string& name,
   }
   else
     script << "set grid\nunset key\nset yrange [-1.1:1.1]\n";
-  const auto draw = [&](std::ostream& out, const std::string& terminal) {
+  std::vector<std::pair<std::string, std::string>> panels;
+  for (const Field& field : fields)
+  {
+    std::ostringstream plot;
+    if (dim == 1)
+      plot << "plot '" << name << ".csv' using \"x\":\"" << field.name
+           << "\" with lines linewidth 2\n";
+    else
+      plot << "plot '" << name << ".csv' using \"x\":\"y\":\"" << field.name
+           << "\" with points pointtype 5 pointsize " << marker << " palette\n";
+    panels.emplace_back(field.caption.empty() ? field.name : field.caption, plot.str());
+  }
+  script << sheet_panels(name, title, panels, panel_width, panel_height);
+  return {{name + ".csv", table.str()}, {name + ".gp", script.str()}};
+}
+
+std::string sheet_panels(const std::string& name,
+                         const std::string& title,
+                         const std::vector<std::pair<std::string, std::string>>& panels,
+                         const unsigned int panel_width,
+                         const unsigned int panel_height)
+{
+  const unsigned int n_panels = std::max<std::size_t>(panels.size(), 1);
+  const unsigned int n_columns = std::min(3u, n_panels);
+  const unsigned int n_rows = (n_panels + n_columns - 1) / n_columns;
+  std::ostringstream out;
+  const auto draw = [&](const std::string& terminal) {
     out << "\n"
         << terminal << "\nset output '" << name
         << (terminal.find("svg") != std::string::npos ? ".svg" : ".png") << "'\n"
         << "set multiplot layout " << n_rows << "," << n_columns << " title \"" << title
         << "\" noenhanced\n";
-    for (const Field& field : fields)
-    {
-      out << "set title \"" << (field.caption.empty() ? field.name : field.caption)
-          << "\" noenhanced\n";
-      if (dim == 1)
-        out << "plot '" << name << ".csv' using \"x\":\"" << field.name
-            << "\" with lines linewidth 2\n";
-      else
-        out << "plot '" << name << ".csv' using \"x\":\"y\":\"" << field.name
-            << "\" with points pointtype 5 pointsize " << marker << " palette\n";
-    }
+    for (const auto& [panel_title, plot] : panels)
+      out << "set title \"" << panel_title << "\" noenhanced\n" << plot;
     out << "unset multiplot\n";
   };
   const std::string size =
       std::to_string(n_columns * panel_width) + "," + std::to_string(n_rows * panel_height + 40);
-  draw(script, "set terminal svg size " + size + " dynamic noenhanced font \"sans,10\"");
-  draw(script, "set terminal pngcairo size " + size + " noenhanced font \"sans,9\"");
-  return {{name + ".csv", table.str()}, {name + ".gp", script.str()}};
+  draw("set terminal svg size " + size + " dynamic noenhanced font \"sans,10\"");
+  draw("set terminal pngcairo size " + size + " noenhanced font \"sans,9\"");
+  return out.str();
 }
 
 template std::vector<ResultFile> contact_sheet(const std::string&,

@@ -6,6 +6,7 @@
 #include <deal.II/base/point.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sphfem
@@ -14,6 +15,15 @@ namespace sphfem
 /// in 1D, coloured points in 2D, and in 3D the points near the mid-plane z = const of the
 /// domain. Returns `name`.csv (x[, y, z] and one column per field, the points thinned to at
 /// most 40000) and the gnuplot script `name`.gp that renders `name`.svg and `name`.png.
+/// The panels of a contact sheet for gnuplot: for its SVG and its PNG terminal a multiplot of
+/// `panels` (each a title and its plot command, three to a row) of the given size each, titled
+/// `title`, written to `name`.svg and `name`.png.
+std::string sheet_panels(const std::string& name,
+                         const std::string& title,
+                         const std::vector<std::pair<std::string, std::string>>& panels,
+                         unsigned int panel_width,
+                         unsigned int panel_height);
+
 template <int dim>
 std::vector<ResultFile> contact_sheet(const std::string& name,
                                       const std::string& title,
