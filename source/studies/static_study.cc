@@ -68,8 +68,10 @@ public:
     CsvTable table({"method", "case", "N", "h", "error_max", "error_l2"});
     std::ostringstream summary;
     summary << "## Static problem, " << run.static_problem.case_name() << "\n\n"
-            << (dim == 1 ? "-EA u'' = " : "-T lap u = ") << run.static_problem.load
-            << " against u = " << run.static_problem.exact_solution
+            << (run.static_problem.n_components > 1 ? "-div sigma = "
+                : dim == 1                          ? "-EA u'' = "
+                                                    : "-T lap u = ")
+            << run.static_problem.load << " against u = " << run.static_problem.exact_solution
             << ", each method at its own resolution. Data: [static.csv](static.csv).\n\n"
             << "| method | N | h | max nodal error | L2 error | H1 error |\n"
             << "|---|---|---|---|---|---|\n";
@@ -92,7 +94,10 @@ public:
       {
         std::vector<Field> fields = {{"u", solution.values}, {"error", {}}};
         for (std::size_t i = 0; i < solution.values.size(); ++i)
-          fields[1].values.push_back(solution.values[i] - exact->value(solution.coordinates[i]));
+          fields[1].values.push_back(
+              solution.values[i] -
+              exact->value(solution.coordinates[i],
+                           solution.components.empty() ? 0 : solution.components[i]));
         const std::string name = "static-" + record.label;
         if (solution.field_output)
           for (const auto& file : solution.field_output->vtu(name, fields))
@@ -112,10 +117,17 @@ public:
           field.caption = caption.str();
           field.name += "_scaled";
         }
-        for (const auto& file :
-             contact_sheet<dim>(name, record.label + ": u_h and its error, each scaled to 1",
-                                solution.coordinates, fields))
-          output.files.push_back(file);
+        std::vector<ResultFile> sheet;
+        if constexpr (dim > 1)
+          if (!solution.components.empty())
+            sheet = deformed_sheet<dim>(name,
+                                        record.label + ": u_h and its error as displacements, "
+                                                       "each drawn to a tenth of the body",
+                                        solution.coordinates, solution.components, fields);
+        if (sheet.empty())
+          sheet = contact_sheet<dim>(name, record.label + ": u_h and its error, each scaled to 1",
+                                     solution.coordinates, fields);
+        output.files.insert(output.files.end(), sheet.begin(), sheet.end());
         output.plots.push_back(name);
       }
     }
@@ -131,6 +143,7 @@ private:
 
 SPHFEM_REGISTER_STUDY(StaticStudy,
                       "static",
-                      "the static problem -T lap u = f (-EA u'' = f) solved once per method; "
+                      "the static problem -T lap u = f (-EA u'' = f, -div sigma = f) solved once "
+                      "per method; "
                       "errors in static.csv")
 } // namespace sphfem

@@ -125,6 +125,44 @@ TEST_F(ElasticRun, StaticManufacturedSolutionConvergesAtPPlusOneAndP)
           << method << ", " << case_name;
     }
 }
+TEST_F(ElasticRun, StaticSolutionFilesHoldTheDisplacementAndItsErrorComponentByComponent)
+{
+  // The shipped manufactured solution once, FE_Q(2) on an 8 x 8 mesh, its fields written.
+  write_text(work / "static.prm",
+             read_text(source_dir / "parameter-files/elastic-static.prm") +
+                 "set Study = static\nset Methods = q2\nset Output directory = results\n"
+                 "subsection Study static\n  set Write solutions = true\nend\n"
+                 "subsection Method q2\n  set Number of elements = 8\nend\n");
+  const RunResult result = sphfem("-q static.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv table = read_csv(work / "results/static.csv");
+  ASSERT_EQ(table.rows.size(), 1u);
+  const double error_max = table.number(0, "error_max");
+  EXPECT_GT(error_max, 0.0);
+  EXPECT_LT(error_max, 1e-3);
+  // u_h against the exact (sin(pi x) cos(pi y / 2), x^2 y + sin(pi y)) at every vertex, and
+  // the error field is u_h - u of the same component: its largest entry is the table's.
+  const std::string vtu = read_text(work / "results/static-q2.vtu");
+  const std::vector<double> points = vtu_array(vtu, ""), u = vtu_array(vtu, "u"),
+                            error = vtu_array(vtu, "error");
+  ASSERT_EQ(u.size(), points.size());
+  ASSERT_EQ(error.size(), points.size());
+  double largest_error = 0.0;
+  for (std::size_t k = 0; 3 * k < points.size(); ++k)
+  {
+    const double x = points[3 * k], y = points[3 * k + 1];
+    const double exact[] = {std::sin(pi * x) * std::cos(pi * y / 2), x * x * y + std::sin(pi * y)};
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      EXPECT_NEAR(error[3 * k + c], u[3 * k + c] - exact[c], 1e-6) << "vertex " << k;
+      largest_error = std::max(largest_error, std::abs(error[3 * k + c]));
+    }
+  }
+  EXPECT_NEAR(largest_error, error_max, 1e-6 * error_max + 1e-7);
+  const std::string sheet = read_text(work / "results/static-q2.gp");
+  EXPECT_NE(sheet.find("as displacements"), std::string::npos) << "drawn as the deformed body";
+  EXPECT_NE(read_text(work / "results/summary.md").find("-div sigma = "), std::string::npos);
+}
 } // namespace
 } // namespace sphfem::testing
 
