@@ -1,6 +1,7 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/number_text.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/selection_table.h>
 #include <sphfem/equations/elasticity_equation.h>
@@ -22,13 +23,6 @@ const SelectionTable<PlaneState>& plane_state_names()
   return names;
 }
 
-/// A number as the terminal prints it: six significant digits.
-std::string general(const double value)
-{
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 } // namespace
 
 template <int dim>
@@ -103,11 +97,11 @@ template <int dim>
 std::string ElasticityEquation<dim>::material_description(const Domain<dim>& domain) const
 {
   const double c_s = this->reference_speed(domain);
-  return "E = " + general(young) + ", nu = " + general(poisson) +
-         ", rho = " + general(domain.density) +
+  return "E = " + printed(young) + ", nu = " + printed(poisson) +
+         ", rho = " + printed(domain.density) +
          (dim == 2 ? plane == PlaneState::strain ? ", plane strain" : ", plane stress" : "") +
-         " (lambda = " + general(first_lame) + ", mu = " + general(shear_modulus) +
-         ", c_P = " + general(speed_ratio() * c_s) + ", c_S = " + general(c_s) + ")";
+         " (lambda = " + printed(first_lame) + ", mu = " + printed(shear_modulus) +
+         ", c_P = " + printed(speed_ratio() * c_s) + ", c_S = " + printed(c_s) + ")";
 }
 
 template <int dim>

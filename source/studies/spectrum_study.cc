@@ -2,6 +2,7 @@
 #include <sphfem/core/expression.h>
 #include <sphfem/core/field_output.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/number_text.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
@@ -93,14 +94,6 @@ std::vector<std::string> branch_groups(const FrequencyRatioSpectrum& spectrum)
         std::find(groups.begin(), groups.end(), mode.branch.substr(0, 1)) == groups.end())
       groups.push_back(mode.branch.substr(0, 1));
   return groups;
-}
-
-/// A number as the terminal prints it: six significant digits.
-std::string general(const double value)
-{
-  std::ostringstream text;
-  text << value;
-  return text.str();
 }
 
 /// Which modes a spectrum is computed for.
@@ -417,7 +410,7 @@ private:
                     std::to_string(problem.size()) +
                     " unknowns ('Reference unknowns'), its last "
                     "change " +
-                    (std::isfinite(level.change) ? general(level.change) : "unknown") +
+                    (std::isfinite(level.change) ? printed(level.change) : "unknown") +
                     " above 'Reference tolerance'");
         return reference;
       }
