@@ -286,5 +286,24 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialElasticSpectraOfTheRollerCube)
   expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
                   [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
 }
+
+TEST_F(MpiRun, TwoRanksGiveTheSerialLambModesOfThePeriodicStrip)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // elastic-lamb-strip.prm's FE_Q(2) strip: its periodic faces matched across the ranks of a
+  // p4est mesh (add_periodicity), its two translations skipped, its lowest Lamb modes the
+  // serial ones.
+  const std::string file = read_text(source_dir / "parameter-files/elastic-lamb-strip.prm") +
+                           "set Study = spectrum\nset Methods = q2\n"
+                           "subsection Study spectrum\n  set Eigen solver = arpack\n"
+                           "  set Number of modes = 12\n  set Mode shapes = 0\nend\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(file, "serial", "parallel"), "");
+  const Csv spectrum = read_csv(work / "parallel/spectrum.csv");
+  ASSERT_EQ(spectrum.rows.size(), 12u);
+  EXPECT_EQ(spectrum.rows[0].at("branch"), "A0");
+  expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
+}
 } // namespace
 } // namespace sphfem::testing

@@ -311,6 +311,14 @@ TEST(ElasticFiniteElements, FreeBodiesHaveTheirRigidModesAtZero)
   EXPECT_EQ(zeros(elastic_box<2>({1.0, 1.0}, {BC::periodic, BC::periodic, BC::free, BC::free}), 4),
             2u);
   EXPECT_EQ(zeros(elastic_box<2>({1.0, 1.0}, {BC::roller, BC::free, BC::free, BC::free}), 4), 1u);
+  // A disc on a roller still turns about its centre: the rotation (-y, x) is tangent at every
+  // boundary node, so the curved normal constraints keep it. Free, it has all three.
+  Domain<2> disc = elastic_box<2>({1.0, 1.0}, {BC::roller});
+  disc.shape = Shape::ball;
+  EXPECT_EQ(disc.n_rigid_modes(), 1u);
+  EXPECT_EQ(zeros(disc, 2), 1u);
+  disc.conditions = {BC::free};
+  EXPECT_EQ(zeros(disc, 2), 3u);
 }
 
 TEST(ElasticFiniteElements, RollerSquareConvergesAtTwiceTheDegreeOnBothBranches)
@@ -561,12 +569,14 @@ TEST(PeriodicBoxes, ScalarAndElasticSpectraAreThePureInteriorOnes)
 TEST(ElasticFiniteElements, BilinearRollerBoxSeparatesIntoTwoByTwoBlocks)
 {
   // The tensor-sum identity does not hold for elasticity (its K couples the components), but
-  // on a uniform roller box FESystem(FE_Q(1), 2) keeps each pair of sampled waves
+  // on a uniform roller box FESystem(FE_Q(1), 2), with any of the three mass matrices (and
+  // Gauss-Lobatto stiffness for spectral elements), keeps each pair of sampled waves
   // (sin(m pi x) cos(n pi y), 0) and (0, cos(m pi x) sin(n pi y)) invariant: K and M map their
   // span into itself, so the spectrum is the union of 2 x 2 eigenproblems, one per (m, n).
   const Domain<2> box = elastic_box<2>({1.0, 1.5}, std::vector<BC>(4, BC::roller));
   const unsigned int n = 4; // cells along x; 6 along y
-  for (const MassMatrix mass : {MassMatrix::consistent, MassMatrix::lumped})
+  for (const MassMatrix mass :
+       {MassMatrix::consistent, MassMatrix::lumped, MassMatrix::spectral_element})
   {
     const DiscreteProblem<2> problem =
         FiniteElementModel<2>(box, testing::fe_settings(1, mass, n)).eigenproblem();
