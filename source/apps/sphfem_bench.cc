@@ -30,6 +30,7 @@
 #include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -590,11 +591,20 @@ void fe_assembly(Bench& bench)
     // The best of three each: the first call of a process pays for touching fresh memory.
     const double ours = seconds([&] { model.eigenproblem(); }, 3);
     const double reference = matrix_creator_seconds(domain, settings);
-    add_row(table, "assembly K and M", label, static_cast<unsigned int>(model.n_dofs()), ours,
-            reference, ours / reference);
-    std::cout << "  " << std::setw(16) << std::left << label << std::right
-              << " DoFs=" << model.n_dofs() << ": " << ours << " s, MatrixCreator " << reference
-              << " s, ratio " << ours / reference << "\n";
+    // MatrixCreator runs on every thread deal.II may use, sphfem's assembly on one: both
+    // references, so that neither hides the other.
+    const unsigned int threads = dealii::MultithreadInfo::n_threads();
+    dealii::MultithreadInfo::set_thread_limit(1);
+    const double one_thread = matrix_creator_seconds(domain, settings);
+    dealii::MultithreadInfo::set_thread_limit(threads);
+    const auto n = static_cast<unsigned int>(model.n_dofs());
+    add_row(table, "assembly K and M", label, n, ours, reference, ours / reference);
+    add_row(table, "assembly K and M, MatrixCreator on one thread", label, n, ours, one_thread,
+            ours / one_thread);
+    std::cout << "  " << std::setw(16) << std::left << label << std::right << " DoFs=" << n << ": "
+              << ours << " s, MatrixCreator " << reference << " s on " << threads
+              << " threads (ratio " << ours / reference << "), " << one_thread
+              << " s on one (ratio " << ours / one_thread << ")\n";
   };
   assembly_case("2D FE_Q(1)", Domain<2>(), 1, quick ? 100 : 1000);
   assembly_case("3D FE_Q(2)", Domain<3>(), 2, quick ? 8 : 29);

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -210,6 +211,7 @@ inline double element_eigenvalue_bound(const dealii::FullMatrix<double>& K,
 /// 3D the cell matrices themselves are formed once. (A bar forms every cell's matrices, which
 /// keeps its results bitwise those it has always had; a curved cell is never reused, and of a
 /// perturbed mesh only the bounds are kept.)
+template <int dim>
 class CellCache
 {
 public:
@@ -220,31 +222,44 @@ public:
   };
 
   /// The cell's vertices relative to its first one, to 1e-12 of its diameter, and its size.
+  using Shape = std::array<long long, ((1u << dim) - 1) * dim + 1>;
+
   template <typename Cell>
-  static std::vector<long long> shape_of(const Cell& cell)
+  static Shape shape_of(const Cell& cell)
   {
-    std::vector<long long> key;
-    const double scale = 1e12 / cell->diameter();
+    Shape key;
+    const double diameter = cell->diameter();
+    const double scale = 1e12 / diameter;
+    unsigned int k = 0;
     for (unsigned int v = 1; v < cell->n_vertices(); ++v)
-      for (unsigned int d = 0; d < Cell::AccessorType::dimension; ++d)
-        key.push_back(std::llround((cell->vertex(v)[d] - cell->vertex(0)[d]) * scale));
-    key.push_back(std::llround(std::log(cell->diameter()) * 1e12));
+      for (unsigned int d = 0; d < dim; ++d)
+        key[k++] = std::llround((cell->vertex(v)[d] - cell->vertex(0)[d]) * scale);
+    key[k] = std::llround(std::log(diameter) * 1e12);
     return key;
   }
 
-  /// The entry of a cell of this shape, or null.
-  const Entry* find(const std::vector<long long>& shape) const
+  /// The entry of a cell of this shape, or null. A mesh's cells come in runs of one shape:
+  /// the last one found is asked first.
+  const Entry* find(const Shape& shape) const
   {
+    if (last != nullptr && last->first == shape)
+      return &last->second;
     const auto found = known.find(shape);
-    return found == known.end() ? nullptr : &found->second;
+    if (found == known.end())
+      return nullptr;
+    last = &*found;
+    return &found->second;
   }
 
-  const Entry& insert(const std::vector<long long>& shape, Entry entry)
+  const Entry& insert(const Shape& shape, Entry entry)
   {
-    return known[shape] = std::move(entry);
+    auto& inserted = *known.insert_or_assign(shape, std::move(entry)).first;
+    last = &inserted;
+    return inserted.second;
   }
 
 private:
-  std::map<std::vector<long long>, Entry> known;
+  std::map<Shape, Entry> known;
+  mutable const std::pair<const Shape, Entry>* last = nullptr;
 };
 } // namespace sphfem

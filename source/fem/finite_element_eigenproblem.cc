@@ -39,13 +39,13 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem(const bool with_strai
   CellMatrices<dim> cell_matrices(fem);
   std::vector<double> row_values;
 
-  CellCache cache;
+  CellCache<dim> cache;
   double element_bound = 0.0;
   const bool curved = fem.domain.shape == Shape::ball;
   // A perturbed mesh has as many shapes as cells: only their bounds are kept.
   const bool reuse_matrices = dim > 1 && !curved && fem.settings.node_perturbation == 0.0;
   // The cell's stiffness and mass matrices and its element bound.
-  const auto contribution = [&](const auto& cell) -> const CellCache::Entry* {
+  const auto contribution = [&](const auto& cell) -> const typename CellCache<dim>::Entry* {
     if (curved)
     {
       cell_matrices.compute(cell);
@@ -54,8 +54,8 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem(const bool with_strai
                    element_eigenvalue_bound(cell_matrices.stiffness, cell_matrices.mass, diagonal));
       return nullptr;
     }
-    const auto shape = CellCache::shape_of(cell);
-    const CellCache::Entry* known = cache.find(shape);
+    const auto shape = CellCache<dim>::shape_of(cell);
+    const typename CellCache<dim>::Entry* known = cache.find(shape);
     if (known == nullptr)
     {
       cell_matrices.compute(cell);
@@ -71,7 +71,7 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem(const bool with_strai
   };
   const auto add_cell = [&](const auto& cell, auto& A, auto& B) {
     cell_unknowns(cell);
-    const CellCache::Entry* const known = contribution(cell);
+    const typename CellCache<dim>::Entry* const known = contribution(cell);
     add_cell_matrix(A, unknowns, known ? known->stiffness : cell_matrices.stiffness, false,
                     row_values);
     add_cell_matrix(B, unknowns, known ? known->mass : cell_matrices.mass, diagonal_pattern,
