@@ -1,4 +1,3 @@
-#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
 #include <sphfem/core/field_output.h>
@@ -7,12 +6,11 @@
 #include "cell_matrices.h"
 #include "finite_element_assembly.h"
 #include "finite_element_model_implementation.h"
+#include "free_matrix_assembly.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/trilinos_sparsity_pattern.h>
 
 #include <algorithm>
 #include <array>
@@ -31,9 +29,10 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem(const bool with_strai
 
   std::vector<dealii::types::global_dof_index> dofs(dofs_per_cell);
   CellUnknowns unknowns;
-  const auto cell_unknowns = [&](const auto& cell) {
+  const auto cell_unknowns = [&](const auto& cell) -> const CellUnknowns& {
     cell->get_dof_indices(dofs);
     unknowns.reinit(dofs, elimination, fem.relevant_dofs);
+    return unknowns;
   };
 
   CellMatrices<dim> cell_matrices(fem);
@@ -82,59 +81,11 @@ DiscreteProblem<dim> FiniteElementModel<dim>::eigenproblem(const bool with_strai
   DiscreteProblem<dim> problem;
   problem.symmetric = true;
 
-  if (!fem.distributed)
-  {
-    dealii::DynamicSparsityPattern dsp(elimination.n_free), diagonal_dsp(elimination.n_free);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-    {
-      cell_unknowns(cell);
-      add_cell_pattern(dsp, unknowns);
-    }
-    for (dealii::types::global_dof_index i = 0; i < elimination.n_free; ++i)
-      diagonal_dsp.add(i, i);
-    // K and a consistent M share one pattern.
-    problem.patterns = {std::make_shared<dealii::SparsityPattern>()};
-    problem.patterns[0]->copy_from(dsp);
-    if (diagonal_pattern)
-    {
-      problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-      problem.patterns[1]->copy_from(diagonal_dsp);
-    }
-    else
-      problem.patterns.push_back(problem.patterns[0]);
-    problem.A.reinit(*problem.patterns[0]);
-    problem.B.reinit(*problem.patterns[1]);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      add_cell(cell, problem.A, problem.B);
-  }
-  else
-  {
-    auto matrices = std::make_shared<DistributedMatrixPair>();
-    matrices->owned = elimination.owned_free;
-    dealii::TrilinosWrappers::SparsityPattern pattern(
-        elimination.owned_free, elimination.owned_free, elimination.relevant_free, MPI_COMM_WORLD),
-        diagonal_only(elimination.owned_free, elimination.owned_free, elimination.relevant_free,
-                      MPI_COMM_WORLD);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-      {
-        cell_unknowns(cell);
-        add_cell_pattern(pattern, unknowns);
-        for (const auto i : unknowns.numbers)
-          diagonal_only.add(i, i);
-      }
-    pattern.compress();
-    diagonal_only.compress();
-    matrices->A.reinit(pattern);
-    matrices->B.reinit(diagonal_pattern ? diagonal_only : pattern);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        add_cell(cell, matrices->A, matrices->B);
-    matrices->A.compress(dealii::VectorOperation::add);
-    matrices->B.compress(dealii::VectorOperation::add);
+  assemble_on_free_unknowns<dim>(fem, elimination,
+                                 diagonal_pattern ? MassPattern::diagonal : MassPattern::shared,
+                                 1.0, cell_unknowns, add_cell, problem);
+  if (fem.distributed)
     element_bound = dealii::Utilities::MPI::max(element_bound, MPI_COMM_WORLD);
-    problem.distributed = matrices;
-  }
   problem.eigenvalue_bound = element_bound;
 
   // The load of a unit datum on each free part: for a scalar field du/dn = 1, r_i = int_part

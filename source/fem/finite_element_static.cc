@@ -1,4 +1,3 @@
-#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
 #include <sphfem/core/field_output.h>
@@ -6,13 +5,12 @@
 #include "cell_matrices.h"
 #include "finite_element_assembly.h"
 #include "finite_element_model_implementation.h"
+#include "free_matrix_assembly.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <map>
@@ -205,9 +203,10 @@ StaticSystem<dim> FiniteElementModel<dim>::static_system(const StaticProblem<dim
   CellUnknowns unknowns;
   std::vector<double> row_values;
   dealii::Vector<double> cell_prescribed(dofs_per_cell), cell_lift(dofs_per_cell);
-  const auto cell_unknowns = [&](const auto& cell) {
+  const auto cell_unknowns = [&](const auto& cell) -> const CellUnknowns& {
     cell->get_dof_indices(dofs);
     unknowns.reinit(dofs, elimination, fem.relevant_dofs);
+    return unknowns;
   };
   const auto add_cell = [&](const auto& cell, auto& matrix) {
     cell_unknowns(cell);
@@ -236,45 +235,14 @@ StaticSystem<dim> FiniteElementModel<dim>::static_system(const StaticProblem<dim
     }
   };
 
-  if (!fem.distributed)
+  assemble_on_free_unknowns<dim>(
+      fem, elimination, MassPattern::none, T, cell_unknowns,
+      [&](const auto& cell, auto& A, auto&) { add_cell(cell, A); }, system.system);
+  if (fem.distributed)
   {
-    dealii::DynamicSparsityPattern dsp(elimination.n_free);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-    {
-      cell_unknowns(cell);
-      add_cell_pattern(dsp, unknowns);
-    }
-    system.system.patterns = {std::make_shared<dealii::SparsityPattern>()};
-    system.system.patterns[0]->copy_from(dsp);
-    system.system.A.reinit(*system.system.patterns[0]);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      add_cell(cell, system.system.A);
-    system.system.A *= T;
-  }
-  else
-  {
-    auto matrices = std::make_shared<DistributedMatrixPair>();
-    matrices->owned = elimination.owned_free;
-    matrices->identity_mass = true;
-    dealii::TrilinosWrappers::SparsityPattern pattern(
-        elimination.owned_free, elimination.owned_free, elimination.relevant_free, MPI_COMM_WORLD);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-      {
-        cell_unknowns(cell);
-        add_cell_pattern(pattern, unknowns);
-      }
-    pattern.compress();
-    matrices->A.reinit(pattern);
-    for (const auto& cell : fem.dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        add_cell(cell, matrices->A);
-    matrices->A.compress(dealii::VectorOperation::add);
-    matrices->A *= T;
     // Every rank added its cells' loads; the right-hand side is whole on every rank.
     dealii::Utilities::MPI::sum(rhs, MPI_COMM_WORLD, rhs);
     dealii::Utilities::MPI::sum(lifted, MPI_COMM_WORLD, lifted);
-    system.system.distributed = matrices;
   }
   rhs.add(-T, lifted);
   system.rhs = std::move(rhs);
