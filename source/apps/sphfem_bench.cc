@@ -599,7 +599,7 @@ void fe_assembly(Bench& bench)
     dealii::MultithreadInfo::set_thread_limit(threads);
     const auto n = static_cast<unsigned int>(model.n_dofs());
     add_row(table, "assembly K and M", label, n, ours, reference, ours / reference);
-    add_row(table, "assembly K and M, MatrixCreator on one thread", label, n, ours, one_thread,
+    add_row(table, "assembly K and M against one thread", label, n, ours, one_thread,
             ours / one_thread);
     std::cout << "  " << std::setw(16) << std::left << label << std::right << " DoFs=" << n << ": "
               << ours << " s, MatrixCreator " << reference << " s on " << threads

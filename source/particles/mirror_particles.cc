@@ -6,14 +6,19 @@ namespace sphfem
 {
 namespace
 {
-/// The reflection of p across face f of the box.
+/// The image of p across face f of the box: its reflection, or where the direction is
+/// periodic its translate to beyond the opposite face.
 template <int dim>
-dealii::Point<dim> reflected(dealii::Point<dim> p,
-                             const unsigned int face,
-                             const std::array<double, dim>& edge_lengths)
+dealii::Point<dim> image(dealii::Point<dim> p,
+                         const unsigned int face,
+                         const std::array<double, dim>& edge_lengths,
+                         const bool periodic)
 {
   const unsigned int k = face / 2;
-  p[k] = face % 2 == 0 ? -p[k] : 2 * edge_lengths[k] - p[k];
+  if (periodic)
+    p[k] += face % 2 == 0 ? edge_lengths[k] : -edge_lengths[k];
+  else
+    p[k] = face % 2 == 0 ? -p[k] : 2 * edge_lengths[k] - p[k];
   return p;
 }
 } // namespace
@@ -22,12 +27,19 @@ template <int dim>
 MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
                                       const std::array<double, dim>& edge_lengths_,
                                       const std::array<double, 2 * dim>& face_sign_,
-                                      const double layer)
+                                      const double layer,
+                                      const std::array<bool, dim>& periodic_,
+                                      const bool mirror_faces)
   : extended(real)
   , n_real_particles(real.size())
   , edge_lengths(edge_lengths_)
   , face_sign(face_sign_)
+  , periodic(periodic_)
 {
+  for (unsigned int k = 0; k < dim; ++k)
+    AssertThrow(!periodic[k] || layer < edge_lengths[k],
+                dealii::ExcMessage("a periodic image reaches across the box only once: the "
+                                   "layer must be shorter than the edge"));
   int n_choices = 1; // per axis: no reflection, across the lower face, across the upper face
   for (unsigned int k = 0; k < dim; ++k)
     n_choices *= 3;
@@ -45,11 +57,16 @@ MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
         const unsigned int face = 2 * k + (rest % 3 == 1 ? 0 : 1);
         const double distance =
             face % 2 == 0 ? real.position[i][k] : edge_lengths[k] - real.position[i][k];
-        // A particle on the face is its own image.
-        within = distance > 1e-12 * edge_lengths[k] && distance < layer;
-        position = reflected<dim>(position, face, edge_lengths);
+        if (periodic[k])
+          // The particles on a lower periodic face have their images on the upper one.
+          within = distance < layer;
+        else
+          // A particle on the face is its own mirror image.
+          within = mirror_faces && distance > 1e-12 * edge_lengths[k] && distance < layer;
+        position = image<dim>(position, face, edge_lengths, periodic[k]);
         faces |= 1u << face;
-        product *= face_sign[face];
+        if (!periodic[k])
+          product *= face_sign[face];
       }
       if (!within)
         continue;
@@ -114,8 +131,10 @@ dealii::Vector<double> MirrorExtension<dim>::ghost_offsets(
     for (unsigned int face = 0; face < 2 * dim; ++face)
       if (reflected_faces[g] & (1u << face))
       {
-        constant = face_sign[face] * constant + offset(face, p);
-        p = reflected<dim>(p, face, edge_lengths);
+        const bool translated = periodic[face / 2];
+        if (!translated)
+          constant = face_sign[face] * constant + offset(face, p);
+        p = image<dim>(p, face, edge_lengths, translated);
       }
     values[n_real_particles + g] = constant;
   }

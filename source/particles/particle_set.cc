@@ -139,6 +139,34 @@ void ParticleSet<dim>::perturb_interior(const double fraction, const unsigned in
 }
 
 template <int dim>
+void ParticleSet<dim>::make_periodic(const std::array<bool, dim>& periodic,
+                                     const bool half_boundary_volumes)
+{
+  unsigned int upper = 0, both = 0;
+  for (unsigned int k = 0; k < dim; ++k)
+    if (periodic[k])
+    {
+      upper |= 1u << (2 * k + 1);
+      both |= 3u << (2 * k);
+    }
+  if (upper == 0)
+    return;
+  std::vector<unsigned int> kept;
+  for (unsigned int i = 0; i < size(); ++i)
+    if ((faces[i] & upper) == 0)
+      kept.push_back(i);
+  *this = subset(kept);
+  for (unsigned int i = 0; i < size(); ++i)
+  {
+    if (half_boundary_volumes)
+      for (unsigned int k = 0; k < dim; ++k)
+        if (periodic[k] && (faces[i] & (1u << (2 * k))))
+          volume[i] *= 2.0;
+    faces[i] &= ~both;
+  }
+}
+
+template <int dim>
 ParticleSet<dim> ParticleSet<dim>::subset(const std::vector<unsigned int>& indices) const
 {
   ParticleSet part;
@@ -147,7 +175,8 @@ ParticleSet<dim> ParticleSet<dim>::subset(const std::vector<unsigned int>& indic
   {
     part.position.push_back(position[i]);
     part.volume.push_back(volume[i]);
-    part.smoothing_length.push_back(smoothing_length[i]);
+    if (!smoothing_length.empty())
+      part.smoothing_length.push_back(smoothing_length[i]);
     part.faces.push_back(faces[i]);
     if (!normals.empty())
       part.normals.push_back(normals[i]);

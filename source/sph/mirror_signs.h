@@ -1,7 +1,7 @@
 #pragma once
 
-// The signs of the mirror ghosts across the faces of a box, which the particle kinds' operators
-// and problems share; not a public header.
+// The signs of the mirror ghosts across the faces of a box and its periodic directions, which the
+// particle kinds' operators and problems share; not a public header.
 
 #include <sphfem/core/domain.h>
 
@@ -29,6 +29,17 @@ inline std::array<double, 2 * dim> fixed_face_signs(const Domain<dim>& domain)
   return mirror_signs<dim>(domain, [&](const unsigned int face) {
     return domain.condition(face) == BoundaryCondition::fixed;
   });
+}
+
+/// The directions of a box whose two faces are periodic.
+template <int dim>
+inline std::array<bool, dim> periodic_axes(const Domain<dim>& domain)
+{
+  std::array<bool, dim> periodic{};
+  if (domain.shape == Shape::box)
+    for (unsigned int k = 0; k < dim; ++k)
+      periodic[k] = domain.condition(2 * k) == BoundaryCondition::periodic;
+  return periodic;
 }
 
 } // namespace sphfem::mirror

@@ -144,15 +144,18 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
   const auto kernel = create_kernel(settings.kernel, dim);
   const auto build = [&](const ParticleSet<dim>& set) {
     Assembled result;
-    if (settings.boundary_treatment == BoundaryTreatment::truncated)
+    const std::array<bool, dim> periodic = mirror::periodic_axes(domain);
+    const bool mirror_faces = settings.boundary_treatment == BoundaryTreatment::mirror;
+    if (!mirror_faces && std::none_of(periodic.begin(), periodic.end(), [](bool p) { return p; }))
     {
       result.operators = assemble(set, *kernel);
       return result;
     }
     const double largest_h =
         *std::max_element(set.smoothing_length.begin(), set.smoothing_length.end());
-    result.extension = std::make_unique<MirrorExtension<dim>>(
-        set, domain.edge_lengths, face_sign, 2 * kernel->support_factor() * largest_h);
+    const double layer = 2 * kernel->support_factor() * largest_h;
+    result.extension = std::make_unique<MirrorExtension<dim>>(set, domain.edge_lengths, face_sign,
+                                                              layer, periodic, mirror_faces);
     result.on_extension = assemble(result.extension->particles(), *kernel);
     for (unsigned int k = 0; k <= dim; ++k)
       result.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());

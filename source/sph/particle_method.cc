@@ -88,7 +88,9 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                            : "11",
                 dealii::Patterns::Integer(3),
                 "Particles along the bar, or along the first edge of a box, both boundary "
-                "particles included; the other edges of a box get as many as keep the spacing. "
+                "particles included; the other edges of a box get as many as keep the spacing "
+                "(across a periodic pair of faces those of the upper face, images of the "
+                "lower face's, drop out). "
                 "On an L-shape (odd): along each edge of the cube (-a, a)^d whose lattice is "
                 "clipped to the domain; a ball takes 'Mesh resolution'.");
   declare_entry(prm, "Particle distribution", "uniform", distribution_names().pattern(),
@@ -167,9 +169,18 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
                      domain.equation->name() + "' use the fem kind");
   for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
     if (domain.condition(part) == BoundaryCondition::periodic)
-      throw InputError("part '" + domain.boundary_part_name(part) +
-                       "' of 'Domain/Boundary' is periodic, which the particle kinds do not "
-                       "take (fixed or free parts only); use the fem kind");
+    {
+      const std::string periodic_part =
+          "part '" + domain.boundary_part_name(part) + "' of 'Domain/Boundary' is periodic, ";
+      if (settings.distribution != ParticleDistribution::uniform)
+        throw InputError(periodic_part +
+                         "which the particle kinds take on a uniform lattice "
+                         "only, and 'Particle distribution' is " +
+                         distribution_names().name(settings.distribution));
+      if (parallel::n_ranks() > 1)
+        throw InputError(periodic_part + "which the particle kinds take on one MPI rank only; "
+                                         "use the fem kind under mpirun");
+    }
   if (domain.shape != Shape::box && settings.boundary_treatment == BoundaryTreatment::mirror)
     throw InputError("entry 'Boundary treatment' = mirror: ghost particles are reflected "
                      "across the flat faces of a box, and this domain is the " +
@@ -224,6 +235,24 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
               << " particles along the first edge are needed";
       throw InputError(message.str());
     }
+  // A periodic image comes from within one edge: the layer of two kernel supports that
+  // the images fill (the reach of an iterated operator) must be shorter than the edge.
+  const auto periodic = mirror::periodic_axes(domain);
+  double largest_spacing = 0.0;
+  for (unsigned int k = 0; k < dim; ++k)
+    largest_spacing = std::max(largest_spacing, domain.edge_lengths[k] / (counts[k] - 1));
+  const double layer = 2 * create_kernel(settings.kernel, dim)->support_factor() *
+                       settings.smoothing_length_ratio * largest_spacing;
+  for (unsigned int k = 0; k < dim; ++k)
+    if (periodic[k] && !(layer < domain.edge_lengths[k]))
+    {
+      std::ostringstream message;
+      message << given << ": the periodic edge " << k + 1 << " of the box ("
+              << domain.edge_lengths[k] << ") is not longer than two kernel supports (" << layer
+              << " with 'Smoothing length ratio' " << settings.smoothing_length_ratio
+              << "), from within which its images come; use more particles or a smaller ratio";
+      throw InputError(message.str());
+    }
 }
 
 template <int dim>
@@ -259,7 +288,11 @@ ParticleSet<dim> ParticleMethod<dim>::particles(const Domain<dim>& domain,
                                                 const unsigned int intervals) const
 {
   if (settings.distribution != ParticleDistribution::mesh_nodes && domain.shape == Shape::box)
-    return settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+  {
+    ParticleSet<dim> lattice = settings.make_particles<dim>(domain.edge_lengths, intervals + 1);
+    lattice.make_periodic(mirror::periodic_axes(domain), settings.half_end_volumes);
+    return lattice;
+  }
   if constexpr (dim > 1)
     if (settings.distribution != ParticleDistribution::mesh_nodes)
     {

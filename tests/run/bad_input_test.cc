@@ -389,6 +389,23 @@ INSTANTIATE_TEST_SUITE_P(
                      "subsection Domain\n  set Boundary = left: periodic, right: free\nend\n" +
                      valid_method,
                  {"part 'left' is periodic but its opposite face 'right' is free"}},
+        BadInput{"PeriodicPerturbedParticles",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = p\n"
+                 "subsection Domain\n  set Boundary = periodic\nend\n"
+                 "subsection Method p\n  set Kind = cspm\n"
+                 "  set Particle distribution = perturbed\nend\n",
+                 {"part 'left' of 'Domain/Boundary' is periodic, which the particle kinds take "
+                  "on a uniform lattice only, and 'Particle distribution' is perturbed"}},
+        BadInput{"PeriodicEdgeWithinTwoKernelSupports",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = p\n"
+                 "subsection Domain\n  set Boundary = left: periodic, right: periodic, bottom: "
+                 "fixed, top: fixed\nend\n"
+                 "subsection Method p\n  set Kind = cspm\n  set Number of particles = 5\n"
+                 "  set Smoothing length ratio = 1.5\nend\n",
+                 {"entry 'Number of particles' = 5: the periodic edge 1 of the box (1) is not "
+                  "longer than two kernel supports (1.5 with 'Smoothing length ratio' 1.5)"}},
         BadInput{"PeriodicBall",
                  "input.prm",
                  "set Dimension = 2\n" + valid_header +

@@ -697,6 +697,75 @@ TEST(InteriorSymbol, IsTheSpectrumOnTheBoxWithMirrorParticlesAndForLinearElement
   expect_spectrum_is_the_sampled_symbol<3>(6);
 }
 
+/// Every kind's eigenvalues on the periodic unit box of n - 1 spacings per edge, and its
+/// interior symbol at the lattice's wave vectors k dx = 2 pi (m_1, ..., m_d) / (n - 1),
+/// m_k = 0 .. n - 2, over dx^2; both sorted.
+template <int dim>
+void expect_periodic_spectrum_is_the_symbol(const unsigned int n)
+{
+  Domain<dim> torus;
+  torus.conditions.assign(2 * dim, BoundaryCondition::periodic);
+  const double dx = 1.0 / (n - 1);
+  std::vector<dealii::Tensor<1, dim>> k_dx;
+  unsigned int total = 1;
+  for (unsigned int d = 0; d < dim; ++d)
+    total *= n - 1;
+  for (unsigned int index = 0; index < total; ++index)
+  {
+    dealii::Tensor<1, dim> k;
+    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= n - 1)
+      k[d] = 2 * pi * (rest % (n - 1)) * dx;
+    k_dx.push_back(k);
+  }
+  const std::vector<std::map<std::string, std::string>> configurations = {
+      {{"Kind", "sph-brookshaw"}},
+      {{"Kind", "sph-classical"}},
+      {{"Kind", "sph-classical"}, {"Second derivative", "direct"}},
+      {{"Kind", "cspm"}, {"Kernel", "wendland-c2"}},
+      {{"Kind", "fpm"}},
+      {{"Kind", "rkpm"}},
+      {{"Kind", "mfpm"}},
+      {{"Kind", "mfpm-corrected"}, {"Smoothing length ratio", "2"}},
+      {{"Kind", "projection"}},
+      // The mirror treatment of the other faces has nothing to mirror on a torus.
+      {{"Kind", "cspm"}, {"Boundary treatment", "mirror"}}};
+  for (auto entries : configurations)
+  {
+    const std::string kind = entries.at("Kind");
+    entries.erase("Kind");
+    entries["Number of particles"] = std::to_string(n);
+    const auto method = create_method<dim>(kind, entries);
+    const DiscreteProblem<dim> problem = method->eigenproblem(torus, n - 1);
+    ASSERT_EQ(problem.size(), total) << kind;
+    std::vector<double> computed,
+        sampled = dynamic_cast<const InteriorSymbol<dim>&>(*method).interior_symbol(k_dx);
+    for (const auto& lambda : compute_all_eigenvalues(problem))
+    {
+      EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda) + 1e-9) << kind;
+      computed.push_back(lambda.real());
+    }
+    for (double& lambda : sampled)
+      lambda /= dx * dx;
+    std::sort(computed.begin(), computed.end());
+    std::sort(sampled.begin(), sampled.end());
+    const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
+    for (std::size_t i = 0; i < sampled.size(); ++i)
+      ASSERT_NEAR(computed[i], sampled[i], 1e-10 * scale)
+          << method->description(torus) << ", eigenvalue " << i;
+  }
+}
+
+// On a periodic lattice every particle is an interior one and every row a translate of every
+// other: the plane waves e^{i k . x} diagonalise each kind's operator, whatever it does at a
+// boundary, and its eigenvalues are its interior symbol at the lattice's wave vectors, the
+// zero of the constant included.
+TEST(InteriorSymbol, IsTheSpectrumOfEveryKindOnThePeriodicBox)
+{
+  expect_periodic_spectrum_is_the_symbol<1>(21);
+  expect_periodic_spectrum_is_the_symbol<2>(13);
+  expect_periodic_spectrum_is_the_symbol<3>(10);
+}
+
 // Long waves are exact: omega_h / omega -> 1 as k dx -> 0 along the axis and the diagonal, at
 // second order, for every kind that differentiates quadratics exactly in the interior;
 // Brookshaw's lattice sum of r r^T W' / |r| is not the identity its integral is, so its long

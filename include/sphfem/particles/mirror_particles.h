@@ -21,16 +21,22 @@ namespace sphfem
 /// own image and has no ghost across it. An operator assembled on the extended set and folded
 /// onto the real particles is the operator applied to the extended field; with `layer` two
 /// supports wide the ghosts that a real particle sees have complete neighbourhoods themselves,
-/// so that an iterated operator (div grad) folds correctly too.
+/// so that an iterated operator (div grad) folds correctly too. In a periodic direction the
+/// ghosts are the particles within `layer` of one face translated by the edge to beyond the
+/// other, with the sign +1: the periodic images.
 template <int dim>
 class MirrorExtension
 {
 public:
-  /// `face_sign[f]` is -1 or +1 for face f of the box [0, L_1] x ... x [0, L_d].
+  /// `face_sign[f]` is -1 or +1 for face f of the box [0, L_1] x ... x [0, L_d]; the
+  /// directions with `periodic[k]` have images instead (`layer` shorter than their edge), and
+  /// the other faces have mirror ghosts only with `mirror_faces`.
   MirrorExtension(const ParticleSet<dim>& real,
                   const std::array<double, dim>& edge_lengths,
                   const std::array<double, 2 * dim>& face_sign,
-                  double layer);
+                  double layer,
+                  const std::array<bool, dim>& periodic = {},
+                  bool mirror_faces = true);
 
   /// The real particles, with their indices, followed by the ghosts (volume and smoothing
   /// length of their source, on no face).
@@ -60,7 +66,8 @@ private:
   unsigned int n_real_particles;
   std::array<double, dim> edge_lengths;
   std::array<double, 2 * dim> face_sign;
-  /// Per ghost: its source, its sign, and the faces it was reflected across (bit f).
+  std::array<bool, dim> periodic;
+  /// Per ghost: its source, its sign, and the faces it was imaged across (bit f).
   std::vector<unsigned int> source;
   std::vector<double> sign;
   std::vector<unsigned int> reflected_faces;

@@ -66,6 +66,12 @@ struct ParticleSet
   /// most `fraction`, of the spacing (fixed `seed`), volumes unchanged.
   void perturb_interior(double fraction, unsigned int seed);
 
+  /// Identifies the two faces of each direction k with `periodic[k]` (of a lattice on the box
+  /// [0, L_1] x ... x [0, L_d]): the particles on the upper face, images of those on the lower
+  /// one, leave, and no particle lies on either face any more (nor has its volume halved
+  /// there, as `half_boundary_volumes` did).
+  void make_periodic(const std::array<bool, dim>& periodic, bool half_boundary_volumes);
+
   /// The particles `indices`, in that order, with every attribute (the spacing kept).
   ParticleSet subset(const std::vector<unsigned int>& indices) const;
 
