@@ -192,6 +192,16 @@ Eigenpairs compute_eigenpairs(const MatrixPair& problem, const bool with_vectors
   return pairs;
 }
 
+DenseCost dense_cost(const unsigned int n, const bool symmetric, const bool with_vectors)
+{
+  const double n2 = double(n) * n;
+  // A and B, and with the vectors LAPACK's real ones and the complex ones returned.
+  const double bytes = (with_vectors ? 40.0 : 16.0) * n2;
+  const double flops =
+      (symmetric ? (with_vectors ? 9.0 : 4.0) : (with_vectors ? 25.0 : 10.0)) * n2 * n;
+  return {bytes, flops};
+}
+
 std::vector<std::complex<double>> compute_all_eigenvalues(const MatrixPair& problem)
 {
   return compute_eigenpairs(problem, false).values;

@@ -187,6 +187,20 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
                      domain.description());
   if (dim > 1 && settings.distribution == ParticleDistribution::graded)
     throw InputError(graded_on_the_bar_only);
+  // A support many times the body's size makes every particle every other's neighbour and,
+  // far enough, a kernel that underflows to zero: no operator left to study.
+  const unsigned int intervals = std::max(resolution(domain), 1u);
+  const double support_in_spacings =
+      create_kernel(settings.kernel, dim)->support_factor() * settings.smoothing_length_ratio;
+  if (!(support_in_spacings <= 10.0 * intervals))
+  {
+    std::ostringstream message;
+    message << "entry 'Smoothing length ratio' = " << settings.smoothing_length_ratio
+            << ": the kernel's support, " << support_in_spacings
+            << " particle spacings, is more than ten times the " << intervals
+            << " spacings across the body";
+    throw InputError(message.str());
+  }
   if (settings.mesh_resolution == 0 && domain.shape == Shape::ball)
     throw InputError("entry 'Mesh resolution' = 0: the refinements of a ball must be given");
   check_resolution(domain, resolution(domain),

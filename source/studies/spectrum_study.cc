@@ -30,6 +30,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 namespace sphfem
 {
 namespace
@@ -183,10 +185,13 @@ public:
         "zero-energy mode.");
     declare_entry(
         prm, "Eigen solver", "auto", eigen_solver_names().pattern(),
-        "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns); arpack: "
-        "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
-        "factorisation, and the highest one for dt_crit by ARPACK's Lanczos or Arnoldi "
-        "iteration in regular mode; auto: dense up to " +
+        "dense: every eigenvalue by LAPACK (O(N^3), up to a few thousand unknowns; above " +
+            std::to_string(largest_dense_problem) +
+            " the log gives its memory and time, and one larger than the machine's memory is "
+            "refused); arpack: "
+            "'Number of modes' of them by ARPACK in shift-invert mode with a sparse direct "
+            "factorisation, and the highest one for dt_crit by ARPACK's Lanczos or Arnoldi "
+            "iteration in regular mode; auto: dense up to " +
             std::to_string(largest_dense_problem) + " unknowns, arpack above.");
     declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
                   "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
@@ -417,6 +422,34 @@ private:
     }
   }
 
+  /// Before a dense solve larger than `auto` would make: its size, memory and time in the log,
+  /// or an InputError if it cannot fit in this machine's memory.
+  static void announce_dense_solve(const std::string& label,
+                                   const MatrixPair& problem,
+                                   const bool with_vectors,
+                                   RunLog& log)
+  {
+    const unsigned int n = problem.size();
+    if (n <= largest_dense_problem)
+      return;
+    const DenseCost cost = dense_cost(n, problem.symmetric, with_vectors);
+    const double gib = cost.bytes / (1024.0 * 1024.0 * 1024.0);
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    std::ostringstream size;
+    size << std::setprecision(3) << "the dense eigenproblem of '" << label << "' has " << n
+         << " unknowns and needs " << gib << " GiB";
+    if (cost.bytes > memory)
+      throw InputError(size.str() + ", more than this machine's " +
+                       printed(memory / (1024.0 * 1024.0 * 1024.0)) +
+                       " GiB; set 'Eigen solver = arpack' in 'subsection Study spectrum'");
+    // A rate such as two cores sustain in LAPACK's blocked kernels: an order of magnitude.
+    const double flops_per_second = 1e10;
+    std::ostringstream line;
+    line << std::setprecision(2) << size.str() << " and about " << cost.flops / flops_per_second
+         << " s (" << cost.flops << " flops at 1e10 per second)";
+    log.message(line.str());
+  }
+
   SpectrumRecord compute(const RunDescription<dim>& run,
                          const MethodConfiguration<dim>& configuration,
                          const ExactSpectrum<dim>& exact,
@@ -439,6 +472,7 @@ private:
     double highest = std::numeric_limits<double>::quiet_NaN();
     if (!partial)
     {
+      announce_dense_solve(configuration.label, problem, with_vectors, log);
       pairs = compute_eigenpairs(problem, with_vectors);
       record.spectrum = matched
                             ? matched_frequency_ratio_spectrum(exact, problem.coordinates,

@@ -406,6 +406,22 @@ INSTANTIATE_TEST_SUITE_P(
                  "  set Smoothing length ratio = 1.5\nend\n",
                  {"entry 'Number of particles' = 5: the periodic edge 1 of the box (1) is not "
                   "longer than two kernel supports (1.5 with 'Smoothing length ratio' 1.5)"}},
+        BadInput{"SmoothingLengthRatioBeyondTheBody",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = p\n"
+                 "subsection Method p\n  set Kind = cspm\n  set Number of particles = 11\n"
+                 "  set Smoothing length ratio = 1e308\nend\n",
+                 {"entry 'Smoothing length ratio' = 1e+308: the kernel's support",
+                  "is more than ten times the 10 spacings across the body"}},
+        BadInput{"DenseEigenproblemBeyondTheMachinesMemory",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = q1\n"
+                 "subsection Study spectrum\n  set Eigen solver = dense\nend\n"
+                 "subsection Method q1\n  set Kind = fem\n  set Number of elements = 400\n"
+                 "end\n",
+                 {"the dense eigenproblem of 'q1' has 159201 unknowns and needs",
+                  "GiB, more than this machine's",
+                  "set 'Eigen solver = arpack' in 'subsection Study spectrum'"}},
         BadInput{"PeriodicBall",
                  "input.prm",
                  "set Dimension = 2\n" + valid_header +

@@ -21,6 +21,16 @@ struct Eigenpairs
 /// eigenvalues kept) for a non-symmetric one. A LAPACK failure is an error, not a warning.
 Eigenpairs compute_eigenpairs(const MatrixPair& problem, bool with_vectors);
 
+/// What compute_eigenpairs costs for n unknowns: the bytes of its dense copies and of the
+/// eigenvectors it returns, and LAPACK's operation count (Golub and Van Loan's estimates:
+/// 10 n^3 for the nonsymmetric QR, 25 n^3 with the vectors; 4 n^3 and 9 n^3 symmetric).
+struct DenseCost
+{
+  double bytes;
+  double flops;
+};
+DenseCost dense_cost(unsigned int n, bool symmetric, bool with_vectors);
+
 /// The eigenvalues alone.
 std::vector<std::complex<double>> compute_all_eigenvalues(const MatrixPair& problem);
 } // namespace sphfem
