@@ -8,12 +8,10 @@ namespace sphfem
 /// Whether a gnuplot program is on the PATH.
 bool gnuplot_available();
 
-/// Runs `gnuplot <script>` in `directory`. Returns an empty string on success, or what went
-/// wrong (gnuplot's first error line). Sets the interrupt flag if gnuplot died of SIGINT.
-std::string render_plot(const std::string& directory, const std::string& script);
-
-/// render_plot() for every script, two at a time (the machine's cores); what went wrong with
-/// each, in their order.
+/// Renders every script in `directory` with gnuplot, as many at a time as the machine has
+/// cores, each in a gnuplot process kept from one call to the next; what went wrong with each
+/// (gnuplot's first error line), or an empty string, in their order. Sets the interrupt flag
+/// if gnuplot died of SIGINT.
 std::vector<std::string> render_plots(const std::string& directory,
                                       const std::vector<std::string>& scripts);
 } // namespace sphfem
