@@ -822,6 +822,22 @@ void start_up(Bench& bench)
         std::cout << "  " << std::setw(16) << std::left << label << std::right << " " << t
                   << " s, ratio " << t / floor << "\n";
       }
+      // Ten such files in one process, each with its own output, against one of them.
+      std::vector<std::string> batch{"-q"};
+      for (unsigned int k = 0; k < 10; ++k)
+      {
+        batch.push_back(std::string(directory) + "/tiny-" + std::to_string(k) + ".prm");
+        std::ofstream(batch.back()) << "set Output directory = " << directory << "/output-" << k
+                                    << "\nset Overwrite = true\nset Methods = fem\n"
+                                    << "subsection Method fem\n  set Kind = fem\n"
+                                    << "  set Number of elements = 10\nend\n";
+      }
+      const double one = process_seconds(sphfem, {"-q", tiny});
+      const double ten = process_seconds(sphfem, batch);
+      add_row(table, "batch", "ten tiny files / one", 10u, ten, one, ten / one);
+      std::cout << "  " << std::setw(16) << std::left << "ten tiny files" << std::right << " "
+                << ten << " s in one process, one of them " << one << " s, ratio " << ten / one
+                << " (target at most 1.5)\n";
       std::filesystem::remove_all(directory);
     }
   }

@@ -25,6 +25,10 @@ namespace
 {
 const char* const usage = R"(Usage:
   sphfem [--quiet] FILE.prm|FILE.json    run the studies the parameter file asks for
+  sphfem [--quiet] FILE... (two or more) run each file in turn, in this one process, each
+                                         with its own output; a file that fails is
+                                         reported and the next one runs; the exit code
+                                         is the worst of them
   sphfem --print-parameters[=prm|=json] [--dimension=1|2|3] [FILE]
                                          print every parameter with its documentation,
                                          default and allowed values for that dimension
@@ -46,6 +50,9 @@ struct CommandLine
   bool print_parameters = false;
   bool json = false;
   unsigned int dimension = 1;
+  /// The parameter files, run in this order.
+  std::vector<std::string> files;
+  /// The one being run.
   std::string file;
 };
 
@@ -73,15 +80,17 @@ CommandLine parse_command_line(const std::vector<std::string>& arguments)
                        "--dimension=2");
     else if (argument.rfind("-", 0) == 0)
       throw InputError("unknown option '" + argument + "'; see sphfem --help");
-    else if (!command_line.file.empty())
-      throw InputError("one parameter file at a time, not '" + command_line.file + "' and '" +
-                       argument + "'");
     else
-      command_line.file = argument;
+      command_line.files.push_back(argument);
   }
+  if (command_line.print_parameters && command_line.files.size() > 1)
+    throw InputError("--print-parameters takes one parameter file, not '" + command_line.files[0] +
+                     "' and '" + command_line.files[1] + "'");
   if (!command_line.help && !command_line.version && !command_line.print_parameters &&
-      command_line.file.empty())
+      command_line.files.empty())
     throw InputError("no parameter file given; see sphfem --help");
+  if (!command_line.files.empty())
+    command_line.file = command_line.files.front();
   return command_line;
 }
 
@@ -206,17 +215,13 @@ int run_in(const CommandLine& command_line, std::ostream& out, std::ostream& err
     return run<dim>(command_line, out, err);
   return 0;
 }
-} // namespace
 
-int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& all_err)
+/// One file of the command line (or none: help, version, the template), its errors caught:
+/// the exit code, 0, 1 (a computation failed) or 2 (bad input). An interrupt propagates.
+int run_one(const CommandLine& command_line, std::ostream& out, std::ostream& err)
 {
-  // Under MPI every rank computes and only rank 0 speaks.
-  std::ostream silent(nullptr);
-  std::ostream& out = parallel::is_root() ? all_out : silent;
-  std::ostream& err = parallel::is_root() ? all_err : silent;
   try
   {
-    const CommandLine command_line = parse_command_line({argv + 1, argv + argc});
     if (command_line.help)
       out << usage;
     else if (command_line.version)
@@ -230,11 +235,6 @@ int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& 
                         : run_in<3>(command_line, out, err);
     }
     return 0;
-  }
-  catch (const Interrupted&)
-  {
-    err << "sphfem: interrupted; nothing written" << std::endl;
-    return 130;
   }
   catch (const InputError& error)
   {
@@ -251,5 +251,74 @@ int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& 
     err << "sphfem: failed: " << error.what() << std::endl;
     return 1;
   }
+}
+
+/// "a.prm, b.prm", or "none".
+std::string listed(const std::vector<std::string>& files)
+{
+  std::string text;
+  for (const auto& file : files)
+    text += (text.empty() ? "" : ", ") + file;
+  return text.empty() ? "none" : text;
+}
+} // namespace
+
+int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& all_err)
+{
+  // Under MPI every rank computes and only rank 0 speaks.
+  std::ostream silent(nullptr);
+  std::ostream& out = parallel::is_root() ? all_out : silent;
+  std::ostream& err = parallel::is_root() ? all_err : silent;
+  CommandLine command_line;
+  try
+  {
+    command_line = parse_command_line({argv + 1, argv + argc});
+  }
+  catch (const InputError& error)
+  {
+    err << "sphfem: error: " << error.what() << std::endl;
+    return 2;
+  }
+  if (command_line.files.size() <= 1)
+    try
+    {
+      return run_one(command_line, out, err);
+    }
+    catch (const Interrupted&)
+    {
+      err << "sphfem: interrupted; nothing written" << std::endl;
+      return 130;
+    }
+
+  // A batch: the files in order in this one process, each with its own output; a file's
+  // failure is reported and the next one runs; the exit code is the worst of them.
+  std::vector<std::string> complete, refused, failed;
+  int worst = 0;
+  for (std::size_t f = 0; f < command_line.files.size(); ++f)
+  {
+    command_line.file = command_line.files[f];
+    const std::vector<std::string> rest(command_line.files.begin() + f + 1,
+                                        command_line.files.end());
+    const std::string interrupted = "sphfem: interrupted in " + command_line.file +
+                                    ", nothing of it written; complete: " + listed(complete) +
+                                    "; not run: " + listed(rest);
+    interrupt::set_message(interrupted);
+    int status = 0;
+    try
+    {
+      status = run_one(command_line, out, err);
+    }
+    catch (const Interrupted&)
+    {
+      err << interrupted << std::endl;
+      return 130;
+    }
+    (status == 0 ? complete : status == 2 ? refused : failed).push_back(command_line.file);
+    worst = std::max(worst, status);
+  }
+  out << "sphfem: " << command_line.files.size() << " files: " << complete.size() << " complete"
+      << (refused.empty() ? "" : ", refused " + listed(refused))
+      << (failed.empty() ? "" : ", failed " + listed(failed)) << std::endl;
+  return worst;
 }
 } // namespace sphfem

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstring>
 
 namespace sphfem::interrupt
 {
@@ -10,14 +11,17 @@ namespace
 {
 volatile std::sig_atomic_t staging = 0;
 volatile std::sig_atomic_t interrupted = 0;
+// Formatted before the computation it is for: the handler may only write it.
+char message[1024] = "\nsphfem: interrupted; nothing written\n";
+std::size_t message_length = std::strlen(message);
 
 extern "C" void on_interrupt(int)
 {
   if (!staging)
   {
-    // Nothing is on disk yet: leave at once (write and _exit are async-signal-safe).
-    const char message[] = "\nsphfem: interrupted; nothing written\n";
-    [[maybe_unused]] const auto written = ::write(STDERR_FILENO, message, sizeof(message) - 1);
+    // Nothing of this run is on disk yet: leave at once (write and _exit are
+    // async-signal-safe).
+    [[maybe_unused]] const auto written = ::write(STDERR_FILENO, message, message_length);
     ::_exit(130);
   }
   interrupted = 1;
@@ -31,6 +35,16 @@ sigset_t only_sigint()
   return set;
 }
 } // namespace
+
+void set_message(const std::string& line)
+{
+  const std::string text = "\n" + line.substr(0, sizeof(message) - 3) + "\n";
+  sigset_t blocked = only_sigint(), previous;
+  sigprocmask(SIG_BLOCK, &blocked, &previous);
+  std::memcpy(message, text.c_str(), text.size() + 1);
+  message_length = text.size();
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+}
 
 void install_handler()
 {

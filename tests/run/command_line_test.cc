@@ -21,7 +21,7 @@ TEST_F(CommandLine, HelpDescribesUsageAndExitsZero)
 
 TEST_F(CommandLine, WithoutArgumentsOrWithUnknownOptionFails)
 {
-  for (const std::string arguments : {"", "--frobnicate", "a.prm b.prm"})
+  for (const std::string arguments : {"", "--frobnicate"})
   {
     const RunResult result = sphfem(arguments);
     EXPECT_EQ(result.exit_code, 2) << arguments;

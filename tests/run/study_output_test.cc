@@ -18,6 +18,42 @@ namespace
 {
 using StudyOutputRun = RunTest;
 
+/// Runs sphfem with `arguments` in `work` (its output in stdout.txt and stderr.txt there) and
+/// sends it SIGINT once `progress` is on its standard output: mid-run on any machine, however
+/// fast. Its exit code, or -1 if it did not exit or never showed the progress line.
+int interrupted_run(const fs::path& work,
+                    const std::vector<std::string>& arguments,
+                    const std::string& progress)
+{
+  const pid_t pid = fork();
+  if (pid < 0)
+    return -1;
+  if (pid == 0)
+  {
+    if (chdir(work.c_str()) != 0)
+      _exit(99);
+    freopen("stdout.txt", "w", stdout);
+    freopen("stderr.txt", "w", stderr);
+    std::vector<char*> argv{const_cast<char*>(SPHFEM_EXECUTABLE)};
+    for (const auto& argument : arguments)
+      argv.push_back(const_cast<char*>(argument.c_str()));
+    argv.push_back(nullptr);
+    execv(SPHFEM_EXECUTABLE, argv.data());
+    _exit(98);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (read_text(work / "stdout.txt").find(progress) == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const bool seen = read_text(work / "stdout.txt").find(progress) != std::string::npos;
+  if (!seen)
+    ADD_FAILURE() << "no '" << progress << "' within two minutes";
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return seen && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 TEST_F(StudyOutputRun, PlotsAreValidSvgAndPng)
 {
   if (!gnuplot_installed())
@@ -98,33 +134,66 @@ TEST_F(StudyOutputRun, InterruptLeavesNoPartialResults)
     text += "subsection Method " + label +
             "\n  set Kind = sph-classical\n  set Number of particles = 1500\nend\n";
   write_text(work / "long.prm", text);
-
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0)
-  {
-    if (chdir(work.c_str()) != 0)
-      _exit(99);
-    freopen("stdout.txt", "w", stdout);
-    freopen("stderr.txt", "w", stderr);
-    execl(SPHFEM_EXECUTABLE, SPHFEM_EXECUTABLE, "long.prm", static_cast<char*>(nullptr));
-    _exit(98);
-  }
-  // The interrupt comes after the first configuration's progress line, with three more to
-  // go: mid-run on any machine, however fast.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (read_text(work / "stdout.txt").find("[spectrum 1/4") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_NE(read_text(work / "stdout.txt").find("[spectrum 1/4"), std::string::npos)
-      << "no progress line within two minutes";
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(work / "stderr.txt");
+  // Interrupted after the first configuration's progress line, with three more to go.
+  EXPECT_EQ(interrupted_run(work, {"long.prm"}, "[spectrum 1/4"), 130)
+      << read_text(work / "stderr.txt");
   EXPECT_NE(read_text(work / "stderr.txt").find("interrupted; nothing written"), std::string::npos);
   EXPECT_FALSE(fs::exists(work / "results")) << "no directory, no CSV";
+}
+
+// Several files in one process: each gets its own output, plots included (the gnuplot
+// processes kept between files draw in each one's directory), a refused file is reported with
+// its name and the next one still runs, and the exit code is the worst of them.
+TEST_F(StudyOutputRun, BatchRunsEveryFileAndExitsWithTheWorstCode)
+{
+  const std::string tiny = "set Methods = p1\nsubsection Method p1\n  set Kind = fem\n"
+                           "  set Number of elements = 10\nend\n";
+  write_text(work / "a.prm", "set Output directory = out-a\n" + tiny);
+  write_text(work / "b.prm", "set Output directory = out-b\nset Methods = p1\n"
+                             "subsection Method p1\n  set Kind = cspm\n"
+                             "  set Smoothing length ratio = 1e308\nend\n");
+  write_text(work / "c.prm", "set Output directory = out-c\n" + tiny);
+  const RunResult result = sphfem("--quiet a.prm b.prm c.prm");
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("sphfem: error: b.prm: subsection 'Method p1': entry 'Smoothing "
+                            "length ratio'"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.out.find("sphfem: 3 files: 2 complete, refused b.prm"), std::string::npos)
+      << result.out;
+  EXPECT_FALSE(fs::exists(work / "out-b"));
+  for (const std::string directory : {"out-a", "out-c"})
+  {
+    EXPECT_EQ(read_csv(work / directory / "spectrum.csv").rows.size(), 9u) << directory;
+    if (gnuplot_installed())
+      EXPECT_GT(fs::file_size(work / directory / "spectrum.png"), 0u) << directory;
+  }
+  EXPECT_EQ(read_csv(work / "out-a/spectrum.csv").rows, read_csv(work / "out-c/spectrum.csv").rows);
+  const RunResult printing = sphfem("--print-parameters a.prm c.prm");
+  EXPECT_EQ(printing.exit_code, 2);
+  EXPECT_NE(printing.err.find("--print-parameters takes one parameter file"), std::string::npos);
+}
+
+// An interrupt in a batch ends it: the files done are complete, the one running is absent,
+// and the message says which is which.
+TEST_F(StudyOutputRun, InterruptedBatchKeepsTheFilesDone)
+{
+  write_text(work / "quick.prm", "set Output directory = quick\nset Methods = p1\n"
+                                 "subsection Method p1\n  set Kind = fem\nend\n");
+  std::string text = "set Output directory = long\nset Methods = a, b, c, d\n";
+  for (const std::string label : {"a", "b", "c", "d"})
+    text += "subsection Method " + label +
+            "\n  set Kind = sph-classical\n  set Number of particles = 1500\nend\n";
+  write_text(work / "long.prm", text);
+  EXPECT_EQ(interrupted_run(work, {"quick.prm", "long.prm", "quick.prm"}, "[spectrum 1/4"), 130)
+      << read_text(work / "stderr.txt");
+  EXPECT_NE(read_text(work / "stderr.txt")
+                .find("interrupted in long.prm, nothing of it written; complete: quick.prm; "
+                      "not run: quick.prm"),
+            std::string::npos)
+      << read_text(work / "stderr.txt");
+  EXPECT_TRUE(fs::exists(work / "quick/summary.md"));
+  EXPECT_FALSE(fs::exists(work / "long"));
 }
 
 TEST_F(StudyOutputRun, StudyEntriesAreChecked)

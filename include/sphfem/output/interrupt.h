@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 namespace sphfem
 {
 /// SIGINT handling that leaves no partial result behind: while a run computes, nothing is on
@@ -8,6 +10,10 @@ namespace sphfem
 namespace interrupt
 {
 void install_handler();
+
+/// The line an interrupt during a computation prints before the process ends (a batch names
+/// the files already complete); "sphfem: interrupted; nothing written" unless set.
+void set_message(const std::string& line);
 
 /// Staging starts: an interrupt is recorded rather than acted on.
 void begin_staging();
