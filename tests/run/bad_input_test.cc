@@ -411,8 +411,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "set Dimension = 2\nset Output directory = results\nset Methods = p\n"
                  "subsection Method p\n  set Kind = cspm\n  set Number of particles = 11\n"
                  "  set Smoothing length ratio = 1e308\nend\n",
-                 {"entry 'Smoothing length ratio' = 1e+308: the kernel's support",
-                  "is more than ten times the 10 spacings across the body"}},
+                 {"entry 'Smoothing length ratio' = 1e+308: the kernel's support, 2 smoothing "
+                  "lengths, reaches more than ten times across the 10 particle spacings of the "
+                  "body"}},
         BadInput{"DenseEigenproblemBeyondTheMachinesMemory",
                  "input.prm",
                  "set Dimension = 2\nset Output directory = results\nset Methods = q1\n"

@@ -38,17 +38,6 @@ Domain<dim> elastic_box(const std::vector<double>& lengths,
   return domain;
 }
 
-template <int dim>
-std::vector<double> sorted_eigenvalues(const Domain<dim>& domain, const FiniteElementSettings& s)
-{
-  std::vector<double> values;
-  for (const auto& lambda :
-       compute_all_eigenvalues(FiniteElementModel<dim>(domain, s).eigenproblem()))
-    values.push_back(lambda.real());
-  std::sort(values.begin(), values.end());
-  return values;
-}
-
 TEST(ElasticExactSpectrum, RollerSquareHasOnePAndOneSModePerWaveVector)
 {
   // Formulas section 12: E = 1, nu = 0.3, rho = 1, plane strain; omega^2 = c_S^2 |k|^2 (S) and
@@ -300,7 +289,7 @@ TEST(ElasticFiniteElements, FreeBodiesHaveTheirRigidModesAtZero)
 {
   const auto zeros = [](const auto& domain, const unsigned int n) {
     const auto values =
-        sorted_eigenvalues(domain, testing::fe_settings(1, MassMatrix::consistent, n));
+        testing::sorted_fe_eigenvalues(domain, testing::fe_settings(1, MassMatrix::consistent, n));
     unsigned int count = 0;
     for (const double value : values)
       count += std::abs(value) < 1e-9 * values.back();
@@ -533,8 +522,8 @@ TEST(PeriodicBoxes, ScalarAndElasticSpectraAreThePureInteriorOnes)
   for (unsigned int p = 1; p <= 2; ++p)
   {
     const auto lowest = [&](const unsigned int n) {
-      const auto values =
-          sorted_eigenvalues(scalar, testing::fe_settings(p, MassMatrix::consistent, n));
+      const auto values = testing::sorted_fe_eigenvalues(
+          scalar, testing::fe_settings(p, MassMatrix::consistent, n));
       EXPECT_EQ(values.size(), (p * n) * (p * n));
       EXPECT_LT(std::abs(values[0]), 1e-10) << "the constant";
       EXPECT_NEAR(values[4], values[1], 1e-10 * values[1]) << "(+-1, 0), (0, +-1)";
@@ -642,7 +631,7 @@ TEST(ElasticFiniteElements, BilinearRollerBoxSeparatesIntoTwoByTwoBlocks)
           block_values.push_back(block.eigenvalues()[a]);
       }
     std::sort(block_values.begin(), block_values.end());
-    const auto values = sorted_eigenvalues(box, testing::fe_settings(1, mass, n));
+    const auto values = testing::sorted_fe_eigenvalues(box, testing::fe_settings(1, mass, n));
     ASSERT_EQ(block_values.size(), values.size()) << "every mode is in one block";
     for (std::size_t k = 0; k < values.size(); ++k)
       EXPECT_NEAR(block_values[k], values[k], 1e-10 * values.back()) << k;

@@ -37,17 +37,6 @@ FiniteElementSettings settings(const unsigned int p, const MassMatrix mass, cons
   return testing::fe_settings(p, mass, n);
 }
 
-template <int dim>
-std::vector<double> eigenvalues(const Domain<dim>& domain, const FiniteElementSettings& s)
-{
-  std::vector<double> values;
-  for (const auto& lambda :
-       compute_all_eigenvalues(FiniteElementModel<dim>(domain, s).eigenproblem()))
-    values.push_back(lambda.real());
-  std::sort(values.begin(), values.end());
-  return values;
-}
-
 /// The eigenvalues of the same element along each edge of the box, with the edge's end
 /// conditions and as many cells as the box mesh has along it.
 template <int dim>
@@ -62,7 +51,7 @@ std::vector<std::vector<double>> edge_eigenvalues(const Domain<dim>& domain,
     edge.conditions = {domain.conditions[2 * d], domain.conditions[2 * d + 1]};
     FiniteElementSettings along = s;
     along.resolution = std::lround(s.resolution * domain.edge_lengths[d] / domain.edge_lengths[0]);
-    edges.push_back(eigenvalues(edge, along));
+    edges.push_back(testing::sorted_fe_eigenvalues(edge, along));
   }
   return edges;
 }
@@ -104,7 +93,7 @@ TEST(TensorSumIdentity, EveryEigenvalueOfFeqOnABoxIsASumOfEdgeEigenvalues)
       {
         const Domain<2> domain = box<2>({1.0, 1.5}, faces);
         const FiniteElementSettings s = settings(p, mass, 4);
-        const auto computed = eigenvalues(domain, s);
+        const auto computed = testing::sorted_fe_eigenvalues(domain, s);
         const auto sums = tensor_sums(edge_eigenvalues(domain, s));
         ASSERT_EQ(computed.size(), sums.size()) << domain.boundary_description() << ", p " << p;
         for (std::size_t k = 0; k < computed.size(); ++k)
@@ -123,7 +112,7 @@ TEST(TensorSumIdentity, HoldsInThreeDimensions)
       {
         const Domain<3> domain = box<3>({1.0, 1.0, 1.5}, faces);
         const FiniteElementSettings s = settings(p, mass, 2);
-        const auto computed = eigenvalues(domain, s);
+        const auto computed = testing::sorted_fe_eigenvalues(domain, s);
         const auto sums = tensor_sums(edge_eigenvalues(domain, s));
         ASSERT_EQ(computed.size(), sums.size());
         EXPECT_LT(largest_relative_difference(computed, sums), 1e-10)
@@ -137,7 +126,7 @@ TEST(TensorSumIdentity, FailsForLumpedMassWhoseStiffnessHasTheConsistentEdgeMass
   // one: the three mass choices are really different.
   const Domain<2> domain = box<2>({1.0, 1.0}, {fixed, fixed, fixed, fixed});
   const FiniteElementSettings s = settings(2, MassMatrix::lumped, 4);
-  const auto computed = eigenvalues(domain, s);
+  const auto computed = testing::sorted_fe_eigenvalues(domain, s);
   const auto sums = tensor_sums(edge_eigenvalues(domain, s));
   ASSERT_EQ(computed.size(), sums.size());
   EXPECT_GT(largest_relative_difference(computed, sums), 0.01);
@@ -157,8 +146,9 @@ TEST(Membrane, FixedDofsAreEliminatedSoModesEqualFreeDofs)
   EXPECT_EQ(count({fixed, free, free, free}), (nodes - 1) * nodes);
   // No spurious eigenvalue from a constrained row: the lowest one is the exact 2 pi^2.
   const Domain<2> square = box<2>({1.0, 1.0}, {fixed, fixed, fixed, fixed});
-  EXPECT_NEAR(eigenvalues(square, settings(2, MassMatrix::consistent, n)).front(),
-              2 * std::pow(dealii::numbers::PI, 2), 1e-3 * 2 * std::pow(dealii::numbers::PI, 2));
+  EXPECT_NEAR(
+      testing::sorted_fe_eigenvalues(square, settings(2, MassMatrix::consistent, n)).front(),
+      2 * std::pow(dealii::numbers::PI, 2), 1e-3 * 2 * std::pow(dealii::numbers::PI, 2));
 }
 
 /// omega_h / omega of the exact modes `modes` (numbers from 1), identified by shape.

@@ -619,29 +619,34 @@ TEST(ParticleSpectrumOnTheSquare, ReproducesTheIndependentImplementation)
   EXPECT_EQ(projection_2.negative_real, 111u);
   EXPECT_NEAR(projection_2.lowest_real, -1317, 1.0);
 }
-/// The sorted eigenvalues of `method` on the fixed unit box at n - 1 intervals per edge, and its
-/// interior symbol sampled at k dx = pi (m_1, ..., m_d) / (n - 1), m_k = 1 .. n - 2, divided by
-/// dx^2.
+/// The sorted eigenvalues of `method` on the unit box `domain` at n - 1 intervals per edge,
+/// and its interior symbol divided by dx^2, sorted, at the wave vectors k dx = step (first +
+/// m_1, ..., first + m_d), m_k = 0 .. count - 1.
 template <int dim>
 std::pair<std::vector<double>, std::vector<double>>
-spectrum_and_sampled_symbol(const Method<dim>& method, const unsigned int n)
+spectrum_and_sampled_symbol(const Method<dim>& method,
+                            const Domain<dim>& domain,
+                            const unsigned int n,
+                            const unsigned int count,
+                            const unsigned int first,
+                            const double step)
 {
   const double dx = 1.0 / (n - 1);
   std::vector<double> computed;
-  for (const auto& lambda : compute_all_eigenvalues(method.eigenproblem(Domain<dim>(), n - 1)))
+  for (const auto& lambda : compute_all_eigenvalues(method.eigenproblem(domain, n - 1)))
   {
-    EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda));
+    EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda) + 1e-9);
     computed.push_back(lambda.real());
   }
   std::vector<dealii::Tensor<1, dim>> k_dx;
   unsigned int total = 1;
   for (unsigned int d = 0; d < dim; ++d)
-    total *= n - 2;
+    total *= count;
   for (unsigned int index = 0; index < total; ++index)
   {
     dealii::Tensor<1, dim> k;
-    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= n - 2)
-      k[d] = pi * (rest % (n - 2) + 1) * dx;
+    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= count)
+      k[d] = step * (first + rest % count);
     k_dx.push_back(k);
   }
   std::vector<double> sampled =
@@ -676,7 +681,9 @@ void expect_spectrum_is_the_sampled_symbol(const unsigned int n)
     entries[kind == "fem" ? "Number of elements" : "Number of particles"] =
         std::to_string(kind == "fem" ? n - 1 : n);
     const auto method = create_method<dim>(kind, entries);
-    const auto [computed, sampled] = spectrum_and_sampled_symbol(*method, n);
+    // The sines sin(m pi x / L), m = 1 .. n - 2, per direction.
+    const auto [computed, sampled] =
+        spectrum_and_sampled_symbol(*method, Domain<dim>(), n, n - 2, 1, pi / (n - 1));
     ASSERT_EQ(computed.size(), sampled.size()) << kind;
     const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
     for (std::size_t i = 0; i < sampled.size(); ++i)
@@ -697,26 +704,13 @@ TEST(InteriorSymbol, IsTheSpectrumOnTheBoxWithMirrorParticlesAndForLinearElement
   expect_spectrum_is_the_sampled_symbol<3>(6);
 }
 
-/// Every kind's eigenvalues on the periodic unit box of n - 1 spacings per edge, and its
-/// interior symbol at the lattice's wave vectors k dx = 2 pi (m_1, ..., m_d) / (n - 1),
-/// m_k = 0 .. n - 2, over dx^2; both sorted.
+/// Every kind's eigenvalues on the periodic unit box of n - 1 spacings per edge against its
+/// interior symbol at the lattice's wave vectors.
 template <int dim>
 void expect_periodic_spectrum_is_the_symbol(const unsigned int n)
 {
   Domain<dim> torus;
   torus.conditions.assign(2 * dim, BoundaryCondition::periodic);
-  const double dx = 1.0 / (n - 1);
-  std::vector<dealii::Tensor<1, dim>> k_dx;
-  unsigned int total = 1;
-  for (unsigned int d = 0; d < dim; ++d)
-    total *= n - 1;
-  for (unsigned int index = 0; index < total; ++index)
-  {
-    dealii::Tensor<1, dim> k;
-    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= n - 1)
-      k[d] = 2 * pi * (rest % (n - 1)) * dx;
-    k_dx.push_back(k);
-  }
   const std::vector<std::map<std::string, std::string>> configurations = {
       {{"Kind", "sph-brookshaw"}},
       {{"Kind", "sph-classical"}},
@@ -735,19 +729,10 @@ void expect_periodic_spectrum_is_the_symbol(const unsigned int n)
     entries.erase("Kind");
     entries["Number of particles"] = std::to_string(n);
     const auto method = create_method<dim>(kind, entries);
-    const DiscreteProblem<dim> problem = method->eigenproblem(torus, n - 1);
-    ASSERT_EQ(problem.size(), total) << kind;
-    std::vector<double> computed,
-        sampled = dynamic_cast<const InteriorSymbol<dim>&>(*method).interior_symbol(k_dx);
-    for (const auto& lambda : compute_all_eigenvalues(problem))
-    {
-      EXPECT_NEAR(lambda.imag(), 0.0, 1e-9 * std::abs(lambda) + 1e-9) << kind;
-      computed.push_back(lambda.real());
-    }
-    for (double& lambda : sampled)
-      lambda /= dx * dx;
-    std::sort(computed.begin(), computed.end());
-    std::sort(sampled.begin(), sampled.end());
+    // The plane waves e^{i 2 pi m x / L}, m = 0 .. n - 2, per direction.
+    const auto [computed, sampled] =
+        spectrum_and_sampled_symbol(*method, torus, n, n - 1, 0, 2 * pi / (n - 1));
+    ASSERT_EQ(computed.size(), sampled.size()) << kind;
     const double scale = std::max(std::abs(sampled.front()), std::abs(sampled.back()));
     for (std::size_t i = 0; i < sampled.size(); ++i)
       ASSERT_NEAR(computed[i], sampled[i], 1e-10 * scale)

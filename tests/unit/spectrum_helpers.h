@@ -9,6 +9,7 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -30,6 +31,19 @@ inline FrequencyRatioSpectrum fem_spectrum(const Domain<1>& bar,
   return frequency_ratio_spectrum(
       bar.exact_spectrum(),
       compute_all_eigenvalues(FiniteElementModel<1>(bar, settings).eigenproblem()));
+}
+
+/// The real parts of every eigenvalue of FE on `domain`, increasing.
+template <int dim>
+std::vector<double> sorted_fe_eigenvalues(const Domain<dim>& domain,
+                                          const FiniteElementSettings& settings)
+{
+  std::vector<double> values;
+  for (const auto& lambda :
+       compute_all_eigenvalues(FiniteElementModel<dim>(domain, settings).eigenproblem()))
+    values.push_back(lambda.real());
+  std::sort(values.begin(), values.end());
+  return values;
 }
 
 /// The static problem solved with FE through the solver layer.
