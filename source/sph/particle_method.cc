@@ -190,15 +190,14 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
   // A support many times the body's size makes every particle every other's neighbour and,
   // far enough, a kernel that underflows to zero: no operator left to study.
   const unsigned int intervals = std::max(resolution(domain), 1u);
-  const double support_in_spacings =
-      create_kernel(settings.kernel, dim)->support_factor() * settings.smoothing_length_ratio;
-  if (!(support_in_spacings <= 10.0 * intervals))
+  const double support_factor = create_kernel(settings.kernel, dim)->support_factor();
+  if (!(support_factor * settings.smoothing_length_ratio <= 10.0 * intervals))
   {
     std::ostringstream message;
     message << "entry 'Smoothing length ratio' = " << settings.smoothing_length_ratio
-            << ": the kernel's support, " << support_in_spacings
-            << " particle spacings, is more than ten times the " << intervals
-            << " spacings across the body";
+            << ": the kernel's support, " << support_factor
+            << " smoothing lengths, reaches more than ten times across the " << intervals
+            << " particle spacings of the body";
     throw InputError(message.str());
   }
   if (settings.mesh_resolution == 0 && domain.shape == Shape::ball)
