@@ -51,8 +51,17 @@ dealii::TimerOutput::Scope RunLog::stage(const std::string& name)
   return dealii::TimerOutput::Scope(timer, name);
 }
 
+void RunLog::add_time(const std::string& name, const double seconds)
+{
+  times_added[name] += seconds;
+}
+
 std::map<std::string, double> RunLog::wall_times() const
 {
-  return timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+  std::map<std::string, double> times =
+      timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+  for (const auto& [name, seconds] : times_added)
+    times[name] += seconds;
+  return times;
 }
 } // namespace sphfem

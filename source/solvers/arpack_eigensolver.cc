@@ -16,6 +16,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -304,6 +305,14 @@ void orthonormal_basis(const MatrixPair& problem,
     basis_times_mass.push_back(std::move(bv));
   }
 }
+/// Seconds since `start`, then `start` reset to now.
+double lap(std::chrono::steady_clock::time_point& start)
+{
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - start).count();
+  start = now;
+  return seconds;
+}
 } // namespace
 
 Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
@@ -344,6 +353,8 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
   std::unique_ptr<DistributedPair> pair;
   std::unique_ptr<dealii::TrilinosWrappers::SparseMatrix> shifted;
   std::unique_ptr<DistributedInverse> distributed_inverse;
+  ArpackTimes times;
+  auto clock = std::chrono::steady_clock::now();
   if (parallel::n_ranks() == 1)
   {
     serial_inverse = std::make_unique<ShiftedInverse>(problem, shift);
@@ -409,7 +420,9 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
     return unpack(problem, values, vectors, shift, probe ? 1e-4 : maximum_backward_error);
   };
 
+  times.factorisation = lap(clock);
   Eigenpairs found = run(n_wanted, {}, false);
+  times.first_run = lap(clock);
   const auto distance = [shift](const std::complex<double> lambda) {
     return std::abs(lambda - shift);
   };
@@ -434,6 +447,7 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
       {
         // The probe did not converge in its few steps: take the full run's word.
       }
+      times.probes += lap(clock);
       // A Ritz value of the shifted inverse lies below the eigenvalue it approximates, so the
       // probe's distance is at least the true one: below the farthest found, a nearer
       // eigenvalue was certainly missed. (A copy of the farthest eigenvalue itself is not
@@ -441,6 +455,7 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
       if (!probe.values.empty() && !(distance(probe.values.front()) < farthest * (1 - 1e-9)))
         break;
       const Eigenpairs more = run(extra, found, false);
+      times.reruns += lap(clock);
       bool missed = false;
       for (std::size_t k = 0; k < more.values.size(); ++k)
         if (distance(more.values[k]) < farthest * (1 - 1e-12))
@@ -452,6 +467,9 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
       if (!missed)
         break;
     }
+
+  if (options.times != nullptr)
+    *options.times = times;
 
   // The n_wanted nearest the shift, in increasing real part.
   std::vector<unsigned int> order(found.values.size());

@@ -474,6 +474,7 @@ private:
     {
       announce_dense_solve(configuration.label, problem, with_vectors, log);
       pairs = compute_eigenpairs(problem, with_vectors);
+      const auto matching_time = log.stage(stage + "/eigenvalues/matching");
       record.spectrum = matched
                             ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
                                                                problem.components, pairs, matching)
@@ -497,11 +498,23 @@ private:
       // half again as many modes are computed and the wanted ones kept.
       const unsigned int computed =
           dim == 1 ? wanted : std::min(wanted + std::max(5u, wanted / 2), problem.size() - 3);
-      pairs = nearest(arpack_eigenpairs(problem, computed, shift), shift, wanted);
-      record.spectrum =
-          matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates, problem.components,
-                                                     pairs, matching, total)
-                  : frequency_ratio_spectrum(exact, pairs.values, total);
+      ArpackOptions options;
+      ArpackTimes times;
+      options.times = &times;
+      pairs = nearest(arpack_eigenpairs(problem, computed, shift, options), shift, wanted);
+      // The parts of the eigenvalue stage, so that run.json shows where its time went.
+      log.add_time(stage + "/eigenvalues/factorisation", times.factorisation);
+      log.add_time(stage + "/eigenvalues/lowest modes", times.first_run);
+      log.add_time(stage + "/eigenvalues/probes", times.probes);
+      log.add_time(stage + "/eigenvalues/reruns", times.reruns);
+      {
+        const auto matching_time = log.stage(stage + "/eigenvalues/matching");
+        record.spectrum =
+            matched ? matched_frequency_ratio_spectrum(exact, problem.coordinates,
+                                                       problem.components, pairs, matching, total)
+                    : frequency_ratio_spectrum(exact, pairs.values, total);
+      }
+      const auto highest_time = log.stage(stage + "/eigenvalues/highest mode");
       record.highest = highest_eigenvalue(problem);
       highest = std::abs(record.highest->value);
     }

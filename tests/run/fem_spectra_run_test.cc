@@ -81,6 +81,7 @@ TEST_F(FemSpectraRun, SpectrumCsvMatchesClosedForms)
   EXPECT_FALSE(record["git_revision"].get<std::string>().empty());
   EXPECT_FALSE(record["started"].get<std::string>().empty());
   EXPECT_TRUE(record["wall_time_seconds"].contains("spectrum/fem-p2/eigenvalues"));
+  EXPECT_TRUE(record["wall_time_seconds"].contains("spectrum/fem-p2/eigenvalues/matching"));
   ASSERT_FALSE(record["blas_lapack"].empty()) << "the LAPACK in use is named";
   bool lapack = false;
   for (const auto& library : record["blas_lapack"])

@@ -2,6 +2,7 @@
 
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -276,6 +277,24 @@ TEST_F(PartialSpectrumRun, ArpackGivesTheLowestModesAndDtCritOfALargeBar)
   EXPECT_NEAR(figures.number(0, "omega_max") / (linear_ratio(19999, 20000) * 19999 * pi), 1.0,
               1e-7);
   EXPECT_NEAR(figures.number(0, "dt_crit"), 2 / figures.number(0, "omega_max"), 1e-18);
+  // run.json splits the eigenvalue stage into its parts, which fit within it.
+  const auto times =
+      nlohmann::json::parse(read_text(work / "results/run.json"))["wall_time_seconds"];
+  for (const std::string label : {"fem", "corrected"})
+  {
+    const std::string stage = "spectrum/" + label + "/eigenvalues";
+    ASSERT_TRUE(times.contains(stage)) << times;
+    double parts = 0.0;
+    for (const std::string part :
+         {"factorisation", "lowest modes", "probes", "reruns", "matching", "highest mode"})
+    {
+      ASSERT_TRUE(times.contains(stage + "/" + part)) << stage << "/" << part;
+      EXPECT_GE(times[stage + "/" + part].get<double>(), 0.0);
+      parts += times[stage + "/" + part].get<double>();
+    }
+    EXPECT_LE(parts, times[stage].get<double>() * (1 + 1e-6)) << stage;
+    EXPECT_GT(parts, 0.5 * times[stage].get<double>()) << stage << ": most of it is accounted for";
+  }
 }
 
 TEST_F(PartialSpectrumRun, ModesNearATargetFrequencyAreNumberedByTheirShapes)

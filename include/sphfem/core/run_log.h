@@ -30,6 +30,10 @@ public:
   /// Times a stage for as long as the returned object lives; stages with the same name add up.
   dealii::TimerOutput::Scope stage(const std::string& name);
 
+  /// Adds `seconds` to a stage timed elsewhere (a part of a stage, measured by the code that
+  /// knows the part).
+  void add_time(const std::string& name, double seconds);
+
   /// Seconds of wall time per stage.
   std::map<std::string, double> wall_times() const;
 
@@ -42,5 +46,6 @@ private:
   unsigned int total_steps = 0;
   unsigned int steps_done = 0;
   dealii::Timer study_timer;
+  std::map<std::string, double> times_added;
 };
 } // namespace sphfem

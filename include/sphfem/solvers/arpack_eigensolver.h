@@ -14,6 +14,17 @@ struct MatrixPair;
 constexpr double maximum_arpack_backward_error = 1e-10;
 
 /// How arpack_eigenpairs() works.
+/// Where arpack_eigenpairs spent its wall time, in seconds: the factorisation of A - shift B,
+/// the first run, the probes for missed copies of repeated eigenvalues and the deflated reruns
+/// that collect them.
+struct ArpackTimes
+{
+  double factorisation = 0.0;
+  double first_run = 0.0;
+  double probes = 0.0;
+  double reruns = 0.0;
+};
+
 struct ArpackOptions
 {
   /// ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B.
@@ -27,6 +38,8 @@ struct ArpackOptions
   /// For a symmetric problem, rerun deflated by the eigenvectors found until no repeated
   /// eigenvalue is missed.
   bool resolve_multiplicities = true;
+  /// If given, receives the wall times of the phases.
+  ArpackTimes* times = nullptr;
 };
 
 /// The probe for missed copies of a repeated eigenvalue (resolve_multiplicities): a short run
