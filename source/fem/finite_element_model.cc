@@ -289,7 +289,8 @@ std::vector<dealii::Point<dim>> FiniteElementModel<dim>::Implementation::support
     // Every DoF's point in one vector: a map of a million entries costs more than the
     // assembly of a bilinear mesh.
     std::vector<dealii::Point<dim>> all(dof_handler.n_dofs());
-    if (dim > 1 && domain.shape != Shape::ball)
+    // The bar keeps deal.II's points, bit for bit those it has always had.
+    if (dim > 1 && dynamic_cast<const dealii::MappingQ1<dim>*>(mapping.get()) != nullptr)
       interpolate_support_points(all);
     else
       dealii::DoFTools::map_dofs_to_support_points(*mapping, dof_handler, all);

@@ -76,7 +76,7 @@ struct FiniteElementModel<dim>::Implementation
   std::vector<dealii::Point<dim>>
   support_points(const std::vector<dealii::types::global_dof_index>& dofs) const;
 
-  /// The support point of every DoF of a serial mesh of straight cells, by DoF.
+  /// The support point of every DoF of a serial mesh under MappingQ1, by DoF.
   void interpolate_support_points(std::vector<dealii::Point<dim>>& points) const;
 
   /// The component of every DoF in `dofs`, in their order.

@@ -42,4 +42,12 @@ inline std::array<bool, dim> periodic_axes(const Domain<dim>& domain)
   return periodic;
 }
 
+/// How far from a face ghosts (mirror or periodic images) are made: two kernel supports of the
+/// largest smoothing length, the reach of an iterated operator, so that the ghosts a real
+/// particle sees have complete neighbourhoods themselves.
+inline double ghost_layer(const double support_factor, const double largest_smoothing_length)
+{
+  return 2 * support_factor * largest_smoothing_length;
+}
+
 } // namespace sphfem::mirror

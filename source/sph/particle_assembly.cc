@@ -153,7 +153,7 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
     }
     const double largest_h =
         *std::max_element(set.smoothing_length.begin(), set.smoothing_length.end());
-    const double layer = 2 * kernel->support_factor() * largest_h;
+    const double layer = mirror::ghost_layer(kernel->support_factor(), largest_h);
     result.extension = std::make_unique<MirrorExtension<dim>>(set, domain.edge_lengths, face_sign,
                                                               layer, periodic, mirror_faces);
     result.on_extension = assemble(result.extension->particles(), *kernel);

@@ -248,14 +248,15 @@ void ParticleMethod<dim>::check_resolution(const Domain<dim>& domain,
               << " particles along the first edge are needed";
       throw InputError(message.str());
     }
-  // A periodic image comes from within one edge: the layer of two kernel supports that
-  // the images fill (the reach of an iterated operator) must be shorter than the edge.
+  // A periodic image comes from within one edge: the layer the images fill must be shorter
+  // than the edge. A lattice particle's smoothing length is the ratio times the largest
+  // spacing.
   const auto periodic = mirror::periodic_axes(domain);
   double largest_spacing = 0.0;
   for (unsigned int k = 0; k < dim; ++k)
     largest_spacing = std::max(largest_spacing, domain.edge_lengths[k] / (counts[k] - 1));
-  const double layer = 2 * create_kernel(settings.kernel, dim)->support_factor() *
-                       settings.smoothing_length_ratio * largest_spacing;
+  const double layer = mirror::ghost_layer(create_kernel(settings.kernel, dim)->support_factor(),
+                                           settings.smoothing_length_ratio * largest_spacing);
   for (unsigned int k = 0; k < dim; ++k)
     if (periodic[k] && !(layer < domain.edge_lengths[k]))
     {

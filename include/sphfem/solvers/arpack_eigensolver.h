@@ -13,7 +13,6 @@ struct MatrixPair;
 /// builds, so every pair is checked here.
 constexpr double maximum_arpack_backward_error = 1e-10;
 
-/// How arpack_eigenpairs() works.
 /// Where arpack_eigenpairs spent its wall time, in seconds: the factorisation of A - shift B,
 /// the first run, the probes for missed copies of repeated eigenvalues and the deflated reruns
 /// that collect them.
@@ -25,6 +24,7 @@ struct ArpackTimes
   double reruns = 0.0;
 };
 
+/// How arpack_eigenpairs() works.
 struct ArpackOptions
 {
   /// ARPACK's relative tolerance on the Ritz values of (A - shift B)^-1 B.
