@@ -806,33 +806,29 @@ void start_up(Bench& bench)
     char directory[] = "/tmp/sphfem-bench-XXXXXX";
     if (mkdtemp(directory) != nullptr)
     {
-      const std::string tiny = std::string(directory) + "/tiny.prm";
-      std::ofstream(tiny) << "set Output directory = " << directory << "/output\n"
-                          << "set Overwrite = true\nset Methods = fem\n"
-                          << "subsection Method fem\n  set Kind = fem\n"
-                          << "  set Number of elements = 10\nend\n";
+      // A fixed bar of ten elements, every output file and plot, into its own directory.
+      const auto tiny_file = [&](const std::string& name) {
+        const std::string path = std::string(directory) + "/" + name + ".prm";
+        std::ofstream(path) << "set Output directory = " << directory << "/output-" << name
+                            << "\nset Overwrite = true\nset Methods = fem\n"
+                            << "subsection Method fem\n  set Kind = fem\n"
+                            << "  set Number of elements = 10\nend\n";
+        return path;
+      };
       const double floor = process_seconds(self, {"--exit"});
       std::cout << "\nstart-up, whole processes / loading the libraries (" << floor << " s):\n";
-      for (const auto& [label, arguments] :
-           std::vector<std::pair<std::string, std::vector<std::string>>>{
-               {"sphfem --version", {"--version"}}, {"a tiny run", {"-q", tiny}}})
-      {
-        const double t = process_seconds(sphfem, arguments);
+      const auto report = [&](const std::string& label, const double t) {
         add_row(table, "start-up", label, 0u, t, floor, t / floor);
         std::cout << "  " << std::setw(16) << std::left << label << std::right << " " << t
                   << " s, ratio " << t / floor << "\n";
-      }
+      };
+      report("sphfem --version", process_seconds(sphfem, {"--version"}));
+      const double one = process_seconds(sphfem, {"-q", tiny_file("tiny")});
+      report("a tiny run", one);
       // Ten such files in one process, each with its own output, against one of them.
       std::vector<std::string> batch{"-q"};
       for (unsigned int k = 0; k < 10; ++k)
-      {
-        batch.push_back(std::string(directory) + "/tiny-" + std::to_string(k) + ".prm");
-        std::ofstream(batch.back()) << "set Output directory = " << directory << "/output-" << k
-                                    << "\nset Overwrite = true\nset Methods = fem\n"
-                                    << "subsection Method fem\n  set Kind = fem\n"
-                                    << "  set Number of elements = 10\nend\n";
-      }
-      const double one = process_seconds(sphfem, {"-q", tiny});
+        batch.push_back(tiny_file("tiny-" + std::to_string(k)));
       const double ten = process_seconds(sphfem, batch);
       add_row(table, "batch", "ten tiny files / one", 10u, ten, one, ten / one);
       std::cout << "  " << std::setw(16) << std::left << "ten tiny files" << std::right << " "
