@@ -29,7 +29,7 @@ MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
                                       const std::array<double, 2 * dim>& face_sign_,
                                       const double layer,
                                       const std::array<bool, dim>& periodic_,
-                                      const bool mirror_faces)
+                                      const unsigned int mirrored_faces)
   : extended(real)
   , n_real_particles(real.size())
   , edge_lengths(edge_lengths_)
@@ -62,7 +62,8 @@ MirrorExtension<dim>::MirrorExtension(const ParticleSet<dim>& real,
           within = distance < layer;
         else
           // A particle on the face is its own mirror image.
-          within = mirror_faces && distance > 1e-12 * edge_lengths[k] && distance < layer;
+          within = (mirrored_faces & (1u << face)) && distance > 1e-12 * edge_lengths[k] &&
+                   distance < layer;
         position = image<dim>(position, face, edge_lengths, periodic[k]);
         faces |= 1u << face;
         if (!periodic[k])
@@ -90,9 +91,23 @@ void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
                                 dealii::SparsityPattern& pattern,
                                 dealii::SparseMatrix<double>& folded) const
 {
+  fold(on_extended, face_sign, pattern, folded);
+}
+
+template <int dim>
+void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
+                                const std::array<double, 2 * dim>& other_face_sign,
+                                dealii::SparsityPattern& pattern,
+                                dealii::SparseMatrix<double>& folded) const
+{
   const auto column_of = [&](const unsigned int j) {
     return j < n_real_particles ? j : source[j - n_real_particles];
   };
+  std::vector<double> ghost_sign(source.size(), 1.0);
+  for (unsigned int g = 0; g < source.size(); ++g)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      if ((reflected_faces[g] & (1u << face)) && !periodic[face / 2])
+        ghost_sign[g] *= other_face_sign[face];
   dealii::DynamicSparsityPattern dynamic(n_real_particles, n_real_particles);
   for (unsigned int i = 0; i < n_real_particles; ++i)
     for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
@@ -104,7 +119,7 @@ void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
     {
       const unsigned int j = entry->column();
       folded.add(i, column_of(j),
-                 (j < n_real_particles ? 1.0 : sign[j - n_real_particles]) * entry->value());
+                 (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value());
     }
 }
 

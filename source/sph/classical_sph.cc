@@ -63,6 +63,7 @@ protected:
   {
     second_derivative = second_derivative_names().value(prm.get("Second derivative"));
   }
+  std::string gradient_description() const override { return "classical SPH"; }
   std::string operator_description() const override
   {
     if (second_derivative == ClassicalSecondDerivative::direct)

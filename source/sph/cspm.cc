@@ -74,6 +74,7 @@ protected:
     second_derivative_kernel =
         kernel_names_of_second_derivative().value(prm.get("Second derivative kernel"));
   }
+  std::string gradient_description() const override { return "CSPM (Bonet-Lok corrected)"; }
   std::string operator_description() const override
   {
     return second_derivative_kernel == CspmSecondDerivativeKernel::W ? "CSPM (W)" : "CSPM (W'')";

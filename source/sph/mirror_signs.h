@@ -42,6 +42,20 @@ inline std::array<bool, dim> periodic_axes(const Domain<dim>& domain)
   return periodic;
 }
 
+/// The faces of a box that get mirror ghosts under the mirror treatment, as bits: every face of
+/// a scalar field; the fixed and roller faces of a displacement, whose free faces are
+/// traction-free surfaces that no even reflection of every component describes.
+template <int dim>
+inline unsigned int mirrored_faces(const Domain<dim>& domain)
+{
+  unsigned int faces = 0;
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    if (domain.n_components() == 1 || domain.shape != Shape::box ||
+        domain.condition(face) != BoundaryCondition::free)
+      faces |= 1u << face;
+  return faces;
+}
+
 /// How far from a face ghosts (mirror or periodic images) are made: two kernel supports of the
 /// largest smoothing length, the reach of an iterated operator, so that the ghosts a real
 /// particle sees have complete neighbourhoods themselves.

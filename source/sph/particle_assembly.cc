@@ -145,8 +145,10 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
   const auto build = [&](const ParticleSet<dim>& set) {
     Assembled result;
     const std::array<bool, dim> periodic = mirror::periodic_axes(domain);
-    const bool mirror_faces = settings.boundary_treatment == BoundaryTreatment::mirror;
-    if (!mirror_faces && std::none_of(periodic.begin(), periodic.end(), [](bool p) { return p; }))
+    const unsigned int mirrored = settings.boundary_treatment == BoundaryTreatment::mirror
+                                      ? mirror::mirrored_faces(domain)
+                                      : 0u;
+    if (mirrored == 0 && std::none_of(periodic.begin(), periodic.end(), [](bool p) { return p; }))
     {
       result.operators = assemble(set, *kernel);
       return result;
@@ -155,7 +157,7 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
         *std::max_element(set.smoothing_length.begin(), set.smoothing_length.end());
     const double layer = mirror::ghost_layer(kernel->support_factor(), largest_h);
     result.extension = std::make_unique<MirrorExtension<dim>>(set, domain.edge_lengths, face_sign,
-                                                              layer, periodic, mirror_faces);
+                                                              layer, periodic, mirrored);
     result.on_extension = assemble(result.extension->particles(), *kernel);
     for (unsigned int k = 0; k <= dim; ++k)
       result.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());

@@ -54,6 +54,15 @@ const SelectionTable<BoundaryTreatment>& boundary_treatment_names()
   return names;
 }
 
+const SelectionTable<ElasticForm>& elastic_form_names()
+{
+  static const SelectionTable<ElasticForm> names{
+      {"nested", ElasticForm::nested},
+      {"nested-difference", ElasticForm::nested_difference},
+      {"non-nested", ElasticForm::non_nested}};
+  return names;
+}
+
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
 
@@ -135,7 +144,20 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "supports of a face is reflected across it as a ghost with u_ghost = -u across "
                 "fixed (Dirichlet) faces and +u across free (Neumann) ones, plus the boundary "
                 "data's offset 2 g or 2 d g_n in a static problem (the classical SPH treatment); "
-                "a particle on free faces then keeps its Laplacian row.");
+                "a particle on free faces then keeps its Laplacian row. For a displacement "
+                "the ghosts across a fixed face are odd in every component, across a roller "
+                "odd in the normal component and even in the others; free faces get none.");
+  declare_entry(prm, "Elastic form", "nested", elastic_form_names().pattern(),
+                "With 'Equation = elasticity', how the kind's gradient G discretises div "
+                "sigma (formulas section 13). nested: the strain energy sum_i V_i eps_i : C : "
+                "eps_i, eps from G, varied (K = G^T V C G, mass V; Libersky and Petschek's "
+                "sum form with the classical gradient, total Lagrangian SPH with the corrected "
+                "one of cspm); nested-difference: G applied to the stresses in difference "
+                "form, -G C G; non-nested: mu lap u by the kind's own Laplacian (Brookshaw's "
+                "for sph-brookshaw, as SPHinXsys) plus (lambda + mu) grad div u nested in "
+                "difference form, for an isotropic material. A particle on a fixed face drops "
+                "out, the normal component of one on a roller face too; free faces are left as "
+                "they are.");
 }
 
 template <int dim>
@@ -152,6 +174,7 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.kernel = prm.get("Kernel");
   settings.smoothing_length_ratio = prm.get_double("Smoothing length ratio");
   settings.boundary_treatment = boundary_treatment_names().value(prm.get("Boundary treatment"));
+  settings.elastic_form = elastic_form_names().value(prm.get("Elastic form"));
   parse_operator_parameters(prm);
 }
 
@@ -165,8 +188,20 @@ template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
   if (domain.n_components() > 1)
-    throw InputError("the particle kinds discretise the scalar wave equation; with 'Equation = " +
-                     domain.equation->name() + "' use the fem kind");
+  {
+    const std::string vector_field =
+        "with 'Equation = " + domain.equation->name() + "' the particle kinds ";
+    if (parallel::n_ranks() > 1)
+      throw InputError(vector_field + "run on one MPI rank only; use the fem kind under mpirun");
+    if (domain.shape != Shape::box)
+      for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+        if (domain.condition(part) == BoundaryCondition::roller)
+          throw InputError(vector_field +
+                           "take rollers on the faces of a box only, where the "
+                           "normal component is a coordinate, and part '" +
+                           domain.boundary_part_name(part) + "' of 'Domain/Boundary' of the " +
+                           domain.description() + " is a roller");
+  }
   for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
     if (domain.condition(part) == BoundaryCondition::periodic)
     {
@@ -273,8 +308,19 @@ template <int dim>
 std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
 {
   std::ostringstream text;
-  text << operator_description() << ", " << settings.kernel
-       << ", h = " << settings.smoothing_length_ratio << " dx, ";
+  if (domain.n_components() > 1)
+  {
+    if (settings.elastic_form == ElasticForm::non_nested)
+      text << "non-nested: the " << operator_description() << " Laplacian and grad div on its "
+           << "gradient";
+    else
+      text << (settings.elastic_form == ElasticForm::nested ? "nested sum form"
+                                                            : "nested difference form")
+           << " on the " << gradient_description() << " gradient";
+  }
+  else
+    text << operator_description();
+  text << ", " << settings.kernel << ", h = " << settings.smoothing_length_ratio << " dx, ";
   if (settings.distribution == ParticleDistribution::mesh_nodes)
     text << "the nodes of FE_Q(" << settings.mesh_degree << ") at resolution " << resolution(domain)
          << " as";

@@ -103,6 +103,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
                                                        const unsigned int intervals,
                                                        const bool with_strain) const
 {
+  if (domain.n_components() > 1)
+    return elastic_eigenproblem(domain, intervals);
   const ParticleSet<dim> set = particles(domain, intervals);
   const ParticlePartition<dim> share = partition(set);
   const bool mirror = settings.boundary_treatment == BoundaryTreatment::mirror;
@@ -306,6 +308,10 @@ StaticSystem<dim> ParticleMethod<dim>::static_system(const Domain<dim>& domain,
                                                      const StaticProblem<dim>& problem,
                                                      const unsigned int intervals) const
 {
+  if (domain.n_components() > 1)
+    throw InputError("with 'Equation = " + domain.equation->name() +
+                     "' the particle kinds give spectra only; their static problems are those of "
+                     "the scalar wave equation");
   const ParticleSet<dim> set = particles(domain, intervals);
   const auto load = problem.make_load(domain);
   const auto exact = problem.make_exact_solution(domain);

@@ -1,21 +1,29 @@
 #include <sphfem/studies/eigenvalue_counts.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace sphfem
 {
 EigenvalueCounts count_eigenvalues(const std::vector<std::complex<double>>& eigenvalues,
-                                   const double lowest_exact)
+                                   const double lowest_exact,
+                                   const double highest)
 {
   EigenvalueCounts counts;
   for (const auto& lambda : eigenvalues)
     counts.largest_magnitude = std::max(counts.largest_magnitude, std::abs(lambda));
+  const double largest = std::isnan(highest) ? counts.largest_magnitude : highest;
   for (const auto& lambda : eigenvalues)
   {
     const bool real = EigenvalueCounts::is_real(lambda, counts.largest_magnitude);
     counts.complex += !real;
     counts.negative_real += lambda.real() < 0.0;
     counts.near_zero += real && lambda.real() >= 0.0 && lambda.real() < 0.1 * lowest_exact;
+    counts.zero_energy +=
+        real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
+    counts.soft += real && lambda.real() >= 0.0 &&
+                   lambda.real() < EigenvalueCounts::soft_tolerance * largest &&
+                   lambda.real() < lowest_exact;
   }
   return counts;
 }

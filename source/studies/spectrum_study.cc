@@ -66,7 +66,7 @@ struct SpectrumFigures
     std::vector<std::complex<double>> eigenvalues;
     for (const SpectrumMode& mode : spectrum.modes)
       eigenvalues.push_back(mode.lambda);
-    counts = count_eigenvalues(eigenvalues, lowest_wavenumber * lowest_wavenumber);
+    counts = count_eigenvalues(eigenvalues, lowest_wavenumber * lowest_wavenumber, highest);
     const double largest = counts.largest_magnitude;
     unsigned int accurate_1 = 0, accurate_10 = 0, known = 0;
     for (const SpectrumMode& mode : spectrum.modes)
@@ -602,6 +602,9 @@ private:
          << ", " << record.figures.counts.complex / 2 << " complex pairs, "
          << record.figures.counts.negative_real << " with Re(lambda) < 0, "
          << record.figures.counts.near_zero << " near-zero";
+    if (record.figures.counts.soft > 0)
+      line << " (" << record.figures.counts.zero_energy << " zero-energy, "
+           << record.figures.counts.soft << " soft)";
     if (matched)
       line << ", " << record.figures.spurious << " spurious";
     const auto& rigid = spectrum.rigid_mode_lambdas;
@@ -646,13 +649,16 @@ private:
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
                             "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
-                            "outliers"});
+                            "outliers", "zero_energy", "soft"});
     std::ostringstream summary;
     summary << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
             << "First what decides whether a time integrator can use the operator: the complex "
                "eigenvalues, those with Re(lambda) < 0, and the near-zero-energy ones (real, "
                "lambda below a tenth of the lowest exact one: the hourglass modes of a particle "
-               "operator). omega_max = c sqrt(max |lambda|) and dt_crit = 2 / omega_max, the "
+               "operator); the zero-energy ones (|lambda| below 1e-10 of the largest, the "
+               "rigid-body modes set apart) and the soft ones (below 1e-3 of the largest and "
+               "below the lowest exact one, zero-energy ones included). omega_max = c sqrt(max "
+               "|lambda|) and dt_crit = 2 / omega_max, the "
                "stability limit of the central-difference scheme; the last two columns are the "
                "fractions of the computed modes within 1% and 10% of exact"
             << (matched ? ", spurious ones not counted"
@@ -671,9 +677,9 @@ private:
                  "ordering is sorted, since there are no exact shapes to match.\n\n";
     if (!estimates.empty())
       summary << estimates_section(run, exact);
-    summary << "| method | modes | complex | Re(lambda) < 0 | near-zero | spurious | omega_max | "
-               "dt_crit | within 1% | within 10% | outliers |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    summary << "| method | modes | complex | Re(lambda) < 0 | near-zero | zero-energy | soft | "
+               "spurious | omega_max | dt_crit | within 1% | within 10% | outliers |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
     GnuplotScript plot("spectrum", "Numerical spectra: omega_h / omega against n / N");
     plot.set("set xlabel \"n / N\"").set("set ylabel \"omega_h / omega\"").set("set xrange [0:1]");
@@ -723,12 +729,14 @@ private:
         figures_table.add(figures.outliers);
       else
         figures_table.add(std::string());
+      figures_table.add(figures.counts.zero_energy).add(figures.counts.soft);
 
       summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
                                          : std::string())
               << N << " | " << figures.counts.complex << " | " << figures.counts.negative_real
-              << " | " << figures.counts.near_zero << " | "
+              << " | " << figures.counts.near_zero << " | " << figures.counts.zero_energy << " | "
+              << figures.counts.soft << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
               << figures.omega_max << " | " << figures.critical_time_step() << " | "
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "

@@ -30,13 +30,13 @@ class MirrorExtension
 public:
   /// `face_sign[f]` is -1 or +1 for face f of the box [0, L_1] x ... x [0, L_d]; the
   /// directions with `periodic[k]` have images instead (`layer` shorter than their edge), and
-  /// the other faces have mirror ghosts only with `mirror_faces`.
+  /// the other faces have mirror ghosts where bit f of `mirrored_faces` is set.
   MirrorExtension(const ParticleSet<dim>& real,
                   const std::array<double, dim>& edge_lengths,
                   const std::array<double, 2 * dim>& face_sign,
                   double layer,
                   const std::array<bool, dim>& periodic = {},
-                  bool mirror_faces = true);
+                  unsigned int mirrored_faces = ~0u);
 
   /// The real particles, with their indices, followed by the ghosts (volume and smoothing
   /// length of their source, on no face).
@@ -47,6 +47,13 @@ public:
   /// The rows of the real particles of `on_extended`, each ghost's column added to its
   /// source's with the ghost's sign; `pattern` receives the sparsity of the result.
   void fold(const dealii::SparseMatrix<double>& on_extended,
+            dealii::SparsityPattern& pattern,
+            dealii::SparseMatrix<double>& folded) const;
+  /// The same with the ghosts' signs taken from `other_face_sign` in place of the extension's
+  /// own: the components of a displacement are mirrored with signs of their own, and so are
+  /// the components of its stress.
+  void fold(const dealii::SparseMatrix<double>& on_extended,
+            const std::array<double, 2 * dim>& other_face_sign,
             dealii::SparsityPattern& pattern,
             dealii::SparseMatrix<double>& folded) const;
 

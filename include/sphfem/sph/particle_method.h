@@ -35,6 +35,21 @@ enum class ParticleDistribution
   mesh_nodes ///< the nodes of FE_Q(p) on the domain's mesh
 };
 
+/// How a particle kind discretises elasticity, div sigma(grad u), from its gradient G
+/// (formulas section 13).
+enum class ElasticForm
+{
+  /// The strain energy sum_i V_i eps_i : C : eps_i with eps_i from G, varied: K = G^T V C G and
+  /// the mass V. With the classical gradient this is Libersky and Petschek's
+  /// sum_j V_j (sigma_i + sigma_j) . grad_i W_ij, with the corrected one total Lagrangian SPH.
+  nested,
+  /// div sigma_i by G applied to the stresses, in difference form: -G C G, mass the identity.
+  nested_difference,
+  /// mu lap u by the kind's own Laplacian and (lambda + mu) grad div u nested in difference
+  /// form, as SPHinXsys' solids with Brookshaw's Laplacian: no zero-energy short waves.
+  non_nested
+};
+
 struct ParticleSettings
 {
   unsigned int n_particles = 101;
@@ -50,6 +65,7 @@ struct ParticleSettings
   std::string kernel = "cubic-spline";
   double smoothing_length_ratio = 2.0;
   BoundaryTreatment boundary_treatment = BoundaryTreatment::truncated;
+  ElasticForm elastic_form = ElasticForm::nested;
 
   /// `n` particles along the first edge of the box with these edge lengths, with their
   /// smoothing lengths.
@@ -139,6 +155,9 @@ protected:
   virtual void parse_operator_parameters(dealii::ParameterHandler&) {}
   /// e.g. "mfpm-corrected (third-order)".
   virtual std::string operator_description() const = 0;
+  /// The kind's gradient alone, which is all that the nested forms of elasticity take of it;
+  /// by default operator_description().
+  virtual std::string gradient_description() const { return operator_description(); }
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
   /// How many supports away the particles are that a Laplacian row takes: 1, or 2 for the
@@ -177,6 +196,11 @@ private:
                        const std::array<double, 2 * dim>& face_sign,
                        const ParticlePartition<dim>& partition,
                        const std::vector<GhostOffset>& ghost_offsets = {}) const;
+
+  /// The eigenproblem of a displacement (Equation elasticity): `settings.elastic_form` on the
+  /// particles' gradient, each component mirrored with its own signs.
+  DiscreteProblem<dim> elastic_eigenproblem(const Domain<dim>& domain,
+                                            unsigned int intervals) const;
 
   /// Whether a resolution means what it means for the domain's mesh (cells per edge,
   /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <complex>
+#include <limits>
 #include <vector>
 
 namespace sphfem
@@ -16,7 +17,17 @@ struct EigenvalueCounts
   /// Real modes with 0 <= lambda < lambda_1 / 10, less than a tenth of the lowest exact
   /// mode's energy: the zero-energy (hourglass) modes of a particle operator.
   unsigned int near_zero = 0;
+  /// Real modes with |lambda| below zero_energy_tolerance times the largest |lambda| of the
+  /// whole spectrum: modes without energy, rigid-body modes not among them (the harness sets
+  /// those apart before counting).
+  unsigned int zero_energy = 0;
+  /// Real modes with 0 <= lambda below soft_tolerance times the largest |lambda| and below the
+  /// lowest exact one (the zero-energy ones included): short waves that cost almost no energy.
+  unsigned int soft = 0;
   double largest_magnitude = 0.0;
+
+  static constexpr double zero_energy_tolerance = 1e-10;
+  static constexpr double soft_tolerance = 1e-3;
 
   static constexpr double complex_tolerance = 1e-10;
 
@@ -28,7 +39,9 @@ struct EigenvalueCounts
 };
 
 /// The counts of `eigenvalues`; `lowest_exact` is the exact lambda_1 (NaN when unknown: no
-/// near-zero count).
+/// near-zero or soft count); `highest` the largest |lambda| of the whole spectrum when
+/// `eigenvalues` are some of it (NaN: the largest of them).
 EigenvalueCounts count_eigenvalues(const std::vector<std::complex<double>>& eigenvalues,
-                                   double lowest_exact);
+                                   double lowest_exact,
+                                   double highest = std::numeric_limits<double>::quiet_NaN());
 } // namespace sphfem

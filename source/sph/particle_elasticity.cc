@@ -1,0 +1,293 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/output/point_cloud_output.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/particle_method.h>
+
+#include <Eigen/Dense>
+
+#include "mirror_signs.h"
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace sphfem
+{
+namespace
+{
+/// The signs of the ghosts of displacement component c across each face of a box: odd across
+/// a fixed face, odd in the normal component and even in the others across a roller; free
+/// faces have no ghosts and periodic ones images.
+template <int dim>
+std::array<double, 2 * dim> component_signs(const Domain<dim>& domain, const unsigned int c)
+{
+  std::array<double, 2 * dim> sign;
+  sign.fill(1.0);
+  if (domain.shape == Shape::box)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      if (domain.condition(face) == BoundaryCondition::fixed ||
+          (domain.condition(face) == BoundaryCondition::roller && face / 2 == c))
+        sign[face] = -1.0;
+  return sign;
+}
+
+/// Whether component c of a particle on the faces `faces` is held: on a fixed face, or on a
+/// roller face normal to axis c.
+template <int dim>
+bool is_held(const Domain<dim>& domain, const unsigned int faces, const unsigned int c)
+{
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    if (faces & (1u << face))
+    {
+      const BoundaryCondition condition = domain.condition(face);
+      if (condition == BoundaryCondition::fixed ||
+          (condition == BoundaryCondition::roller && face / 2 == c))
+        return true;
+    }
+  return false;
+}
+
+/// C(a, j, c, l) / (rho c^2) as the matrix of the strain components (a, j) -> a dim + j.
+template <int dim>
+Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
+{
+  Eigen::MatrixXd C(dim * dim, dim * dim);
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int j = 0; j < dim; ++j)
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int l = 0; l < dim; ++l)
+          C(a * dim + j, c * dim + l) = equation.stiffness_coefficient(a, j, c, l);
+  return C;
+}
+
+/// lambda / mu of an isotropic C / mu = (lambda / mu) delta_aj delta_cl + delta_ac delta_jl +
+/// delta_al delta_jc; InputError for another material, which the non-nested form cannot split
+/// into a shear Laplacian and grad div.
+template <int dim>
+double isotropic_lame_ratio(const Eigen::MatrixXd& C)
+{
+  const double ratio = C(0, 0) - 2.0;
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int j = 0; j < dim; ++j)
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int l = 0; l < dim; ++l)
+        {
+          const double isotropic = (a == j && c == l ? ratio : 0.0) +
+                                   (a == c && j == l ? 1.0 : 0.0) + (a == l && j == c ? 1.0 : 0.0);
+          if (std::abs(C(a * dim + j, c * dim + l) - isotropic) > 1e-12 * std::abs(C(0, 0)))
+            throw InputError("entry 'Elastic form' = non-nested: mu lap u + (lambda + mu) grad "
+                             "div u holds for an isotropic material only");
+        }
+  return ratio;
+}
+} // namespace
+
+template <int dim>
+DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>& domain,
+                                                               const unsigned int intervals) const
+{
+  const ParticleSet<dim> set = particles(domain, intervals);
+  const unsigned int n = set.size();
+
+  // G_l for each component c, folded with that component's ghost signs: gradient[c][l].
+  const Assembled assembly = assembled(set, domain, component_signs(domain, 0));
+  std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
+  std::array<std::array<dealii::SparseMatrix<double>, dim>, dim> folded;
+  std::array<std::array<const dealii::SparseMatrix<double>*, dim>, dim> gradient;
+  for (unsigned int c = 0; c < dim; ++c)
+    for (unsigned int l = 0; l < dim; ++l)
+      if (assembly.extension)
+      {
+        patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+        assembly.extension->fold(assembly.on_extension.gradient[l], component_signs(domain, c),
+                                 *patterns.back(), folded[c][l]);
+        gradient[c][l] = &folded[c][l];
+      }
+      else
+        gradient[c][l] = &assembly.operators.gradient[l];
+
+  // The free unknowns, particle by particle, component by component.
+  std::vector<std::array<int, dim>> unknown(n);
+  DiscreteProblem<dim> problem;
+  problem.n_components = dim;
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int c = 0; c < dim; ++c)
+    {
+      unknown[i][c] = -1;
+      if (!is_held(domain, set.faces[i], c))
+      {
+        unknown[i][c] = problem.coordinates.size();
+        problem.coordinates.push_back(set.position[i]);
+        problem.components.push_back(c);
+      }
+    }
+  const unsigned int n_unknowns = problem.coordinates.size();
+  const Eigen::MatrixXd C = stiffness_matrix(*domain.equation);
+
+  // With mirror ghosts the body is one cell of its reflections, and a particle on m mirror
+  // faces is shared by 2^m of them: that fraction of its strain energy and of its mass is the
+  // cell's, so that the varied energy is the sum form on the reflected set.
+  std::vector<double> share(n, 1.0);
+  if (assembly.extension)
+  {
+    const unsigned int mirrored = settings.boundary_treatment == BoundaryTreatment::mirror
+                                      ? mirror::mirrored_faces(domain)
+                                      : 0u;
+    const std::array<bool, dim> periodic = mirror::periodic_axes(domain);
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int face = 0; face < 2 * dim; ++face)
+        if ((set.faces[i] & mirrored & (1u << face)) && !periodic[face / 2])
+          share[i] *= 0.5;
+  }
+
+  // The strain rows eps_cl = G_l u_c of particle p on the unknowns it reaches: strain.row(c dim
+  // + l), with columns[t] the unknown of column t.
+  std::vector<int> local_of(n_unknowns, -1);
+  std::vector<unsigned int> columns;
+  Eigen::MatrixXd strain;
+  const auto gather_strain = [&](const unsigned int p) {
+    for (const unsigned int column : columns)
+      local_of[column] = -1;
+    columns.clear();
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int l = 0; l < dim; ++l)
+        for (auto entry = gradient[c][l]->begin(p); entry != gradient[c][l]->end(p); ++entry)
+        {
+          const int u = unknown[entry->column()][c];
+          if (u >= 0 && local_of[u] < 0)
+          {
+            local_of[u] = columns.size();
+            columns.push_back(u);
+          }
+        }
+    strain.setZero(dim * dim, columns.size());
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int l = 0; l < dim; ++l)
+        for (auto entry = gradient[c][l]->begin(p); entry != gradient[c][l]->end(p); ++entry)
+        {
+          const int u = unknown[entry->column()][c];
+          if (u >= 0)
+            strain(c * dim + l, local_of[u]) += entry->value();
+        }
+  };
+
+  SparseRowBuilder a_rows(n_unknowns, n_unknowns);
+  if (settings.elastic_form == ElasticForm::nested)
+  {
+    // K = sum_p V_p eps_p^T C eps_p over every particle, held ones included: their strain
+    // stores energy too.
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      gather_strain(p);
+      const Eigen::MatrixXd stiffness = share[p] * set.volume[p] * strain.transpose() * C * strain;
+      for (unsigned int s = 0; s < columns.size(); ++s)
+        for (unsigned int t = 0; t < columns.size(); ++t)
+          a_rows.add(columns[s], columns[t], stiffness(s, t));
+    }
+    SparseRowBuilder mass(n_unknowns, n_unknowns);
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int c = 0; c < dim; ++c)
+        if (unknown[i][c] >= 0)
+          mass.add(unknown[i][c], unknown[i][c], share[i] * set.volume[i]);
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    mass.build(*problem.patterns.back(), problem.B);
+    problem.symmetric = true;
+  }
+  else
+  {
+    // The non-nested form: mu lap_h u + (lambda + mu) grad div u, the Laplacian the kind's own,
+    // each component's folded with its ghosts' signs; grad div nested as sigma below with
+    // C' = (lambda / mu + 1) delta_aj delta_cl.
+    Eigen::MatrixXd divergence_stiffness = C;
+    if (settings.elastic_form == ElasticForm::non_nested)
+    {
+      divergence_stiffness.setZero();
+      const double ratio = isotropic_lame_ratio<dim>(C);
+      for (unsigned int a = 0; a < dim; ++a)
+        for (unsigned int c = 0; c < dim; ++c)
+          divergence_stiffness(a * dim + a, c * dim + c) = ratio + 1.0;
+      for (unsigned int a = 0; a < dim; ++a)
+      {
+        dealii::SparseMatrix<double> folded_laplacian;
+        const dealii::SparseMatrix<double>* laplacian = &assembly.operators.laplacian;
+        if (assembly.extension)
+        {
+          patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+          assembly.extension->fold(assembly.on_extension.laplacian, component_signs(domain, a),
+                                   *patterns.back(), folded_laplacian);
+          laplacian = &folded_laplacian;
+        }
+        for (unsigned int i = 0; i < n; ++i)
+          if (unknown[i][a] >= 0)
+            for (auto entry = laplacian->begin(i); entry != laplacian->end(i); ++entry)
+              if (const int u = unknown[entry->column()][a]; u >= 0)
+                a_rows.add(unknown[i][a], u, -entry->value());
+      }
+    }
+
+    // -div sigma_a = -sum_j G_j sigma_aj at the free particles, sigma = C eps. A ghost's strain
+    // eps_cl is its source's times the sign of u_c's ghosts and -1 across a face normal to
+    // axis l; its stress is C of that, which is no signed copy of its source's stress where
+    // the signs of the strain components differ (a fixed face: no reflection of an isotropic
+    // solid is odd in every component). So the divergence is taken strain component by
+    // strain component, G_j folded with the signs of eps_cl: divergence[j][c dim + l].
+    std::array<std::vector<dealii::SparseMatrix<double>>, dim> folded_divergence;
+    std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> divergence;
+    for (unsigned int j = 0; j < dim; ++j)
+    {
+      folded_divergence[j].resize(dim * dim);
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int l = 0; l < dim; ++l)
+          if (assembly.extension)
+          {
+            std::array<double, 2 * dim> sign = component_signs(domain, c);
+            sign[2 * l] *= -1.0;
+            sign[2 * l + 1] *= -1.0;
+            patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+            assembly.extension->fold(assembly.on_extension.gradient[j], sign, *patterns.back(),
+                                     folded_divergence[j][c * dim + l]);
+            divergence[j].push_back(&folded_divergence[j][c * dim + l]);
+          }
+          else
+            divergence[j].push_back(&assembly.operators.gradient[j]);
+    }
+    std::vector<Eigen::MatrixXd> strains(n);
+    std::vector<std::vector<unsigned int>> strain_columns(n);
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      gather_strain(p);
+      strains[p] = strain;
+      strain_columns[p] = columns;
+    }
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int a = 0; a < dim; ++a)
+        if (unknown[i][a] >= 0)
+          for (unsigned int j = 0; j < dim; ++j)
+            for (unsigned int cl = 0; cl < dim * dim; ++cl)
+              if (const double stiffness = divergence_stiffness(a * dim + j, cl); stiffness != 0.0)
+                for (auto entry = divergence[j][cl]->begin(i); entry != divergence[j][cl]->end(i);
+                     ++entry)
+                {
+                  const unsigned int p = entry->column();
+                  const double factor = -entry->value() * stiffness;
+                  for (unsigned int t = 0; t < strain_columns[p].size(); ++t)
+                    a_rows.add(unknown[i][a], strain_columns[p][t], factor * strains[p](cl, t));
+                }
+    problem.symmetric = false;
+  }
+  problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+  a_rows.build(*problem.patterns.back(), problem.A);
+  problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
+  return problem;
+}
+
+template DiscreteProblem<1> ParticleMethod<1>::elastic_eigenproblem(const Domain<1>&,
+                                                                    unsigned int) const;
+template DiscreteProblem<2> ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&,
+                                                                    unsigned int) const;
+template DiscreteProblem<3> ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&,
+                                                                    unsigned int) const;
+} // namespace sphfem
