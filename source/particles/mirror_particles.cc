@@ -100,27 +100,34 @@ void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
                                 dealii::SparsityPattern& pattern,
                                 dealii::SparseMatrix<double>& folded) const
 {
-  const auto column_of = [&](const unsigned int j) {
-    return j < n_real_particles ? j : source[j - n_real_particles];
-  };
-  std::vector<double> ghost_sign(source.size(), 1.0);
+  std::vector<double> ghost_sign(source.size());
   for (unsigned int g = 0; g < source.size(); ++g)
-    for (unsigned int face = 0; face < 2 * dim; ++face)
-      if ((reflected_faces[g] & (1u << face)) && !periodic[face / 2])
-        ghost_sign[g] *= other_face_sign[face];
+    ghost_sign[g] = sign_of(n_real_particles + g, other_face_sign);
   dealii::DynamicSparsityPattern dynamic(n_real_particles, n_real_particles);
   for (unsigned int i = 0; i < n_real_particles; ++i)
     for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
-      dynamic.add(i, column_of(entry->column()));
+      dynamic.add(i, source_of(entry->column()));
   pattern.copy_from(dynamic);
   folded.reinit(pattern);
   for (unsigned int i = 0; i < n_real_particles; ++i)
     for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
     {
       const unsigned int j = entry->column();
-      folded.add(i, column_of(j),
+      folded.add(i, source_of(j),
                  (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value());
     }
+}
+
+template <int dim>
+double MirrorExtension<dim>::sign_of(const unsigned int i,
+                                     const std::array<double, 2 * dim>& other_face_sign) const
+{
+  double product = 1.0;
+  if (i >= n_real_particles)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      if ((reflected_faces[i - n_real_particles] & (1u << face)) && !periodic[face / 2])
+        product *= other_face_sign[face];
+  return product;
 }
 
 template <int dim>

@@ -2,7 +2,9 @@
 #include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/kernels/kernel.h>
 #include <sphfem/output/point_cloud_output.h>
+#include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
 
@@ -174,7 +176,31 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         }
   };
 
+  // Every particle's strain rows, where more than one pass needs them.
+  const bool hourglass_control = settings.hourglass_control > 0.0;
+  std::vector<Eigen::MatrixXd> strains;
+  std::vector<std::vector<unsigned int>> strain_columns;
+  if (settings.elastic_form != ElasticForm::nested || hourglass_control)
+  {
+    strains.resize(n);
+    strain_columns.resize(n);
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      gather_strain(p);
+      strains[p] = strain;
+      strain_columns[p] = columns;
+    }
+  }
+
+  // With hourglass control the sum form's rows become accelerations, K / (share V), beside
+  // the penalty's, and the mass the identity: the penalty is no variation of an energy.
   SparseRowBuilder a_rows(n_unknowns, n_unknowns);
+  std::vector<double> row_scale(n_unknowns, 1.0);
+  if (settings.elastic_form == ElasticForm::nested && hourglass_control)
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int c = 0; c < dim; ++c)
+        if (unknown[i][c] >= 0)
+          row_scale[unknown[i][c]] = 1.0 / (share[i] * set.volume[i]);
   if (settings.elastic_form == ElasticForm::nested)
   {
     // K = sum_p V_p eps_p^T C eps_p over every particle, held ones included: their strain
@@ -185,8 +211,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
       const Eigen::MatrixXd stiffness = share[p] * set.volume[p] * strain.transpose() * C * strain;
       for (unsigned int s = 0; s < columns.size(); ++s)
         for (unsigned int t = 0; t < columns.size(); ++t)
-          a_rows.add(columns[s], columns[t], stiffness(s, t));
+          a_rows.add(columns[s], columns[t], row_scale[columns[s]] * stiffness(s, t));
     }
+  }
+  if (settings.elastic_form == ElasticForm::nested && !hourglass_control)
+  {
     SparseRowBuilder mass(n_unknowns, n_unknowns);
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int c = 0; c < dim; ++c)
@@ -196,7 +225,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     mass.build(*problem.patterns.back(), problem.B);
     problem.symmetric = true;
   }
-  else
+  else if (settings.elastic_form != ElasticForm::nested)
   {
     // The non-nested form: mu lap_h u + (lambda + mu) grad div u, the Laplacian the kind's own,
     // each component's folded with its ghosts' signs; grad div nested as sigma below with
@@ -254,14 +283,6 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
           else
             divergence[j].push_back(&assembly.operators.gradient[j]);
     }
-    std::vector<Eigen::MatrixXd> strains(n);
-    std::vector<std::vector<unsigned int>> strain_columns(n);
-    for (unsigned int p = 0; p < n; ++p)
-    {
-      gather_strain(p);
-      strains[p] = strain;
-      strain_columns[p] = columns;
-    }
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int a = 0; a < dim; ++a)
         if (unknown[i][a] >= 0)
@@ -276,6 +297,77 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
                   for (unsigned int t = 0; t < strain_columns[p].size(); ++t)
                     a_rows.add(unknown[i][a], strain_columns[p][t], factor * strains[p](cl, t));
                 }
+    problem.symmetric = false;
+  }
+
+  if (hourglass_control)
+  {
+    // Ganzenmueller's penalty (CMAME 286, 2015), linearised about the reference: the pair
+    // (a, b) at X_ab = X_a - X_b with unit vector n errs by e_ab = u_a - u_b -
+    // (H_a + H_b) X_ab / 2, H the displacement gradient from G, and the force on a is
+    // -alpha E sum_b V_a V_b W_ab / |X_ab|^2 n n^T e_ab; divided by mu and by the mass V_a.
+    const auto constants = domain.equation->expression_constants();
+    if (!constants.count("E") || !constants.count("mu"))
+      throw InputError("entry 'Hourglass control': the penalty is scaled by Young's modulus, "
+                       "which 'Equation = " +
+                       domain.equation->name() + "' does not have");
+    const double coefficient = settings.hourglass_control * constants.at("E") / constants.at("mu");
+    const ParticleSet<dim>& extended = assembly.extension ? assembly.extension->particles() : set;
+    const auto kernel = create_kernel(settings.kernel, dim);
+    const NeighbourList<dim> neighbours(extended, kernel->support_factor());
+    // The signs a ghost's u_d and H_dl carry, as face signs.
+    std::array<std::array<double, 2 * dim>, dim> displacement_sign;
+    std::array<std::array<double, 2 * dim>, dim * dim> gradient_sign;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      displacement_sign[d] = component_signs(domain, d);
+      for (unsigned int l = 0; l < dim; ++l)
+      {
+        gradient_sign[d * dim + l] = displacement_sign[d];
+        gradient_sign[d * dim + l][2 * l] *= -1.0;
+        gradient_sign[d * dim + l][2 * l + 1] *= -1.0;
+      }
+    }
+    const auto sign = [&](const unsigned int b, const std::array<double, 2 * dim>& face_sign) {
+      return assembly.extension ? assembly.extension->sign_of(b, face_sign) : 1.0;
+    };
+    for (unsigned int a = 0; a < n; ++a)
+      for (const unsigned int b : neighbours.of(a))
+      {
+        if (b == a)
+          continue;
+        const unsigned int source = assembly.extension ? assembly.extension->source_of(b) : b;
+        const dealii::Tensor<1, dim> X = extended.position[a] - extended.position[b];
+        const double distance = X.norm();
+        const dealii::Tensor<1, dim> normal = X / distance;
+        const double pair = coefficient * extended.volume[b] *
+                            kernel->value(distance, set.smoothing_length[a]) /
+                            (distance * distance);
+        for (unsigned int c = 0; c < dim; ++c)
+        {
+          if (unknown[a][c] < 0)
+            continue;
+          const unsigned int row = unknown[a][c];
+          for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double stiffness = pair * normal[c] * normal[d];
+            if (unknown[a][d] >= 0)
+              a_rows.add(row, unknown[a][d], stiffness);
+            if (unknown[source][d] >= 0)
+              a_rows.add(row, unknown[source][d], -stiffness * sign(b, displacement_sign[d]));
+            for (unsigned int l = 0; l < dim; ++l)
+            {
+              const double weight = -0.5 * stiffness * X[l];
+              const unsigned int dl = d * dim + l;
+              for (unsigned int t = 0; t < strain_columns[a].size(); ++t)
+                a_rows.add(row, strain_columns[a][t], weight * strains[a](dl, t));
+              const double image_weight = weight * sign(b, gradient_sign[dl]);
+              for (unsigned int t = 0; t < strain_columns[source].size(); ++t)
+                a_rows.add(row, strain_columns[source][t], image_weight * strains[source](dl, t));
+            }
+          }
+        }
+      }
     problem.symmetric = false;
   }
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());

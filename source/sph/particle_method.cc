@@ -3,6 +3,7 @@
 #include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
+#include <sphfem/core/number_text.h>
 #include <sphfem/core/parallel.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/selection_table.h>
@@ -158,6 +159,13 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "difference form, for an isotropic material. A particle on a fixed face drops "
                 "out, the normal component of one on a roller face too; free faces are left as "
                 "they are.");
+  declare_entry(prm, "Hourglass control", "0", dealii::Patterns::Double(0.0),
+                "With a nested 'Elastic form': alpha of Ganzenmueller's penalty (CMAME 286, "
+                "2015; LAMMPS smd/tlsph, TrixiParticles), linearised: each pair (a, b) within "
+                "the support pulls its relative displacement towards what the gradient "
+                "predicts, with the force alpha E V_a V_b W_ab / |X_ab|^2 along X_ab "
+                "(formulas section 14); 0: none. Makes the operator non-symmetric where "
+                "neighbourhoods are incomplete.");
 }
 
 template <int dim>
@@ -175,6 +183,7 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.smoothing_length_ratio = prm.get_double("Smoothing length ratio");
   settings.boundary_treatment = boundary_treatment_names().value(prm.get("Boundary treatment"));
   settings.elastic_form = elastic_form_names().value(prm.get("Elastic form"));
+  settings.hourglass_control = prm.get_double("Hourglass control");
   parse_operator_parameters(prm);
 }
 
@@ -187,12 +196,20 @@ bool ParticleMethod<dim>::resolution_is_the_mesh_s(const Domain<dim>& domain) co
 template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
+  if (domain.n_components() == 1 && settings.hourglass_control > 0.0)
+    throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
+                     ": the penalty acts on a displacement, and 'Equation = " +
+                     domain.equation->name() + "' has a scalar field");
   if (domain.n_components() > 1)
   {
     const std::string vector_field =
         "with 'Equation = " + domain.equation->name() + "' the particle kinds ";
     if (parallel::n_ranks() > 1)
       throw InputError(vector_field + "run on one MPI rank only; use the fem kind under mpirun");
+    if (settings.hourglass_control > 0.0 && settings.elastic_form == ElasticForm::non_nested)
+      throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
+                       ": the non-nested form has no zero-energy modes to control; set it for "
+                       "a nested 'Elastic form'");
     if (domain.shape != Shape::box)
       for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
         if (domain.condition(part) == BoundaryCondition::roller)
@@ -317,6 +334,8 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
       text << (settings.elastic_form == ElasticForm::nested ? "nested sum form"
                                                             : "nested difference form")
            << " on the " << gradient_description() << " gradient";
+    if (settings.hourglass_control > 0.0)
+      text << " with hourglass control alpha = " << settings.hourglass_control;
   }
   else
     text << operator_description();

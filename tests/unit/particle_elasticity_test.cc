@@ -8,6 +8,8 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 
 #include <deal.II/base/numbers.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace sphfem
@@ -49,10 +52,10 @@ std::vector<double> sorted_eigenvalues(const Method<dim>& method, const Domain<d
   return values;
 }
 
-/// s(k) = sum_j V_j sin(k . r_j) grad W(r_j) over the offsets r_j of a lattice of spacing 1
-/// (V_j = 1), by the kernel's radial derivative alone; with `corrected`, divided by the
-/// lattice's moment sum_j V_j W'(|r_j|) r_j,x^2 / |r_j| (L_i of Bonet and Lok, a multiple of
-/// the identity on a lattice).
+/// s(k) = -sum_j V_j sin(k . r_j) grad W(r_j) over the offsets r_j of a lattice of spacing 1
+/// (V_j = 1), by the kernel's radial derivative alone: G u = i s u for u = e^(i k . x), s ~ k
+/// for long waves; with `corrected`, divided by the lattice's moment -sum_j V_j W'(|r_j|)
+/// r_j,x^2 / |r_j| (L_i of Bonet and Lok, a multiple of the identity on a lattice).
 template <int dim>
 dealii::Tensor<1, dim>
 lattice_symbol(const dealii::Tensor<1, dim>& k, const double h, const bool corrected)
@@ -72,8 +75,8 @@ lattice_symbol(const dealii::Tensor<1, dim>& k, const double h, const bool corre
     if (distance == 0.0)
       continue;
     const dealii::Tensor<1, dim> gradient = kernel->first_derivative(distance, h) / distance * r;
-    s += std::sin(k * r) * gradient;
-    moment += gradient[0] * r[0];
+    s -= std::sin(k * r) * gradient;
+    moment -= gradient[0] * r[0];
   }
   return corrected ? s / moment : s;
 }
@@ -220,6 +223,32 @@ TEST(ParticleElasticity, NonNestedShearHasNoCheckerboardMode)
   EXPECT_EQ(n_zero, 2);
 }
 
+/// Ganzenmueller's linearised penalty on a plane wave of the lattice of spacing 1, over mu and
+/// the mass: (alpha E / mu) sum_r W(r) / |r|^2 r^ r^T [(1 - cos k . r) - (s . r) sin(k . r) / 2],
+/// from e_ab = u_a - u_b - (H_a + H_b) X_ab / 2 with H = i a s^T.
+dealii::Tensor<2, 2> hourglass_symbol(const dealii::Tensor<1, 2>& k,
+                                      const dealii::Tensor<1, 2>& s,
+                                      const double alpha_E_over_mu,
+                                      const double h)
+{
+  const auto kernel = create_kernel("cubic-spline", 2);
+  const int reach = std::ceil(kernel->support_factor() * h);
+  dealii::Tensor<2, 2> symbol;
+  for (int x = -reach; x <= reach; ++x)
+    for (int y = -reach; y <= reach; ++y)
+    {
+      const dealii::Tensor<1, 2> r({double(x), double(y)});
+      const double distance = r.norm();
+      if (distance == 0.0)
+        continue;
+      const dealii::Tensor<1, 2> unit = r / distance;
+      symbol += alpha_E_over_mu * kernel->value(distance, h) / (distance * distance) *
+                ((1 - std::cos(k * r)) - 0.5 * (s * r) * std::sin(k * r)) *
+                dealii::outer_product(unit, unit);
+    }
+  return symbol;
+}
+
 /// The eigenvalues (omega / c_S)^2 of the roller square of N spacings of 1 under a form whose
 /// plane-wave matrix is M(k) = shear(k) I + (lambda / mu + 1) s(k) s(k)^T: the reflections
 /// across the rollers make it a cell of a periodic lattice of period 2N, whose symmetric modes
@@ -227,7 +256,10 @@ TEST(ParticleElasticity, NonNestedShearHasNoCheckerboardMode)
 /// 0 < m_a < N (its sine vanishes at the lattice points otherwise): where both indices are
 /// inside, both eigenvalues of M; where one is 0 or N, M_aa of the component that moves.
 template <typename Shear>
-std::vector<double> roller_square_spectrum(const unsigned int N, const Shear& shear, const double h)
+std::vector<double> roller_square_spectrum(const unsigned int N,
+                                           const Shear& shear,
+                                           const double h,
+                                           const double alpha_E_over_mu = 0.0)
 {
   std::vector<double> values;
   for (unsigned int m = 0; m <= N; ++m)
@@ -236,8 +268,10 @@ std::vector<double> roller_square_spectrum(const unsigned int N, const Shear& sh
       const dealii::Tensor<1, 2> k({pi * m / N, pi * n / N});
       const dealii::Tensor<1, 2> s = lattice_symbol<2>(k, h, false);
       const double c = lame_ratio + 1, diagonal = shear(k);
-      const double M00 = diagonal + c * s[0] * s[0], M11 = diagonal + c * s[1] * s[1],
-                   M01 = c * s[0] * s[1];
+      const dealii::Tensor<2, 2> penalty = hourglass_symbol(k, s, alpha_E_over_mu, h);
+      const double M00 = diagonal + c * s[0] * s[0] + penalty[0][0],
+                   M11 = diagonal + c * s[1] * s[1] + penalty[1][1],
+                   M01 = c * s[0] * s[1] + penalty[0][1];
       const bool x_moves = m > 0 && m<N, y_moves = n> 0 && n < N;
       if (x_moves && y_moves)
       {
@@ -256,7 +290,8 @@ std::vector<double> roller_square_spectrum(const unsigned int N, const Shear& sh
 
 // On the roller square with mirror ghosts every particle sees a complete lattice and the
 // spectrum is the lattice symbol at the roller box's wave vectors, for the nested forms (sum
-// and difference) and the non-nested one, the free surfaces' and fixed faces' errors absent.
+// and difference, and with hourglass control) and the non-nested one, the free surfaces' and
+// fixed faces' errors absent.
 TEST(ParticleElasticity, MirroredRollerSquareIsTheLatticeSymbol)
 {
   const unsigned int N = 12;
@@ -268,24 +303,75 @@ TEST(ParticleElasticity, MirroredRollerSquareIsTheLatticeSymbol)
     return brookshaw_symbol<2>(k, 1.3);
   };
   const std::vector<double> nested = roller_square_spectrum(N, nested_shear, 1.3),
-                            non_nested = roller_square_spectrum(N, brookshaw_shear, 1.3);
+                            non_nested = roller_square_spectrum(N, brookshaw_shear, 1.3),
+                            controlled = roller_square_spectrum(N, nested_shear, 1.3, 0.5 * 2.6);
   ASSERT_EQ(nested.size(), 2 * (N - 1) * (N - 1) + 4 * (N - 1));
-  for (const auto& [kind, form] :
-       std::vector<std::pair<std::string, std::string>>{{"sph-classical", "nested"},
-                                                        {"sph-classical", "nested-difference"},
-                                                        {"sph-brookshaw", "non-nested"}})
+  using Case = std::tuple<std::string, std::string, std::string>;
+  for (const auto& [kind, form, alpha] :
+       {Case{"sph-classical", "nested", "0"}, Case{"sph-classical", "nested-difference", "0"},
+        Case{"sph-brookshaw", "non-nested", "0"}, Case{"sph-classical", "nested", "0.5"}})
   {
     const auto method = create_method<2>(kind, {{"Number of particles", std::to_string(N + 1)},
                                                 {"Smoothing length ratio", "1.3"},
                                                 {"Boundary treatment", "mirror"},
-                                                {"Elastic form", form}});
+                                                {"Elastic form", form},
+                                                {"Hourglass control", alpha}});
     const std::vector<double> computed = sorted_eigenvalues(*method, square);
-    const std::vector<double>& expected = form == "non-nested" ? non_nested : nested;
+    const std::vector<double>& expected =
+        form == "non-nested" ? non_nested : (alpha == "0" ? nested : controlled);
     ASSERT_EQ(computed.size(), expected.size()) << form;
     for (std::size_t i = 0; i < expected.size(); ++i)
       ASSERT_NEAR(computed[i], expected[i] * N * N, 1e-10 * expected.back() * N * N)
           << form << ", eigenvalue " << i;
   }
+}
+
+// Hourglass control on the periodic lattice: each wave vector's 2 x 2 matrix is the nested
+// form's mu |s|^2 I + (lambda + mu) s s^T plus the penalty's symbol, which vanishes for long
+// waves (the pair error of a linear field is zero) and is positive at the checkerboard, so that
+// only the translations keep zero energy. For the sum form and the difference form, classical
+// and corrected.
+TEST(ParticleElasticity, HourglassControlOnThePeriodicLatticeIsItsSymbol)
+{
+  const unsigned int n = 13, N = n - 1;
+  const double alpha = 0.5, h = 1.3, E_over_mu = 2 * 1.3;
+  const Domain<2> torus = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::periodic));
+  for (const auto& [kind, form] : std::vector<std::pair<std::string, std::string>>{
+           {"sph-classical", "nested"}, {"sph-classical", "nested-difference"}, {"cspm", "nested"}})
+  {
+    const auto method = create_method<2>(kind, {{"Number of particles", std::to_string(n)},
+                                                {"Smoothing length ratio", "1.3"},
+                                                {"Elastic form", form},
+                                                {"Hourglass control", "0.5"}});
+    const std::vector<double> computed = sorted_eigenvalues(*method, torus);
+    std::vector<double> expected;
+    for (unsigned int m = 0; m < N; ++m)
+      for (unsigned int l = 0; l < N; ++l)
+      {
+        const dealii::Tensor<1, 2> k({2 * pi * m / N, 2 * pi * l / N});
+        const dealii::Tensor<1, 2> s = lattice_symbol<2>(k, h, kind == "cspm");
+        const dealii::Tensor<2, 2> M = s.norm_square() * dealii::unit_symmetric_tensor<2>() +
+                                       (lame_ratio + 1) * dealii::outer_product(s, s) +
+                                       hourglass_symbol(k, s, alpha * E_over_mu, h);
+        const double mean = (M[0][0] + M[1][1]) / 2,
+                     radius = std::hypot((M[0][0] - M[1][1]) / 2, M[0][1]);
+        expected.push_back((mean - radius) * N * N);
+        expected.push_back((mean + radius) * N * N);
+      }
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(computed.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      ASSERT_NEAR(computed[i], expected[i], 1e-10 * expected.back())
+          << kind << " " << form << " " << i;
+    const auto n_zero = std::count_if(computed.begin(), computed.end(), [&](const double lambda) {
+      return std::abs(lambda) < 1e-10 * computed.back();
+    });
+    EXPECT_EQ(n_zero, 2) << kind << " " << form;
+  }
+  // Long waves: the penalty's symbol vanishes at second order in k with the corrected
+  // gradient, whose s is k to second order.
+  const dealii::Tensor<1, 2> k({1e-3, 0.0});
+  EXPECT_LT(hourglass_symbol(k, lattice_symbol<2>(k, h, true), 1.0, h).norm(), 1e-9);
 }
 
 // The symbol itself against an independent computation (formulas section 13): cubic spline,
@@ -394,6 +480,13 @@ TEST(ParticleElasticity, RefusesWhatItCannotDo)
   }
   const Domain<2> square = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::fixed));
   EXPECT_THROW(method->static_system(square, StaticProblem<2>(2), 4), InputError);
+  // Hourglass control on a form without zero-energy modes, or on a scalar field.
+  const auto controlled_non_nested = create_method<2>(
+      "sph-brookshaw", {{"Elastic form", "non-nested"}, {"Hourglass control", "0.1"}});
+  EXPECT_THROW(controlled_non_nested->check(square), InputError);
+  const auto controlled = create_method<2>("sph-classical", {{"Hourglass control", "0.1"}});
+  EXPECT_NO_THROW(controlled->check(square));
+  EXPECT_THROW(controlled->check(Domain<2>()), InputError);
 }
 } // namespace
 } // namespace sphfem

@@ -57,6 +57,15 @@ public:
             dealii::SparsityPattern& pattern,
             dealii::SparseMatrix<double>& folded) const;
 
+  /// The real particle that particle i of the extension is (i itself) or images.
+  unsigned int source_of(const unsigned int i) const
+  {
+    return i < n_real_particles ? i : source[i - n_real_particles];
+  }
+  /// The sign particle i of the extension carries with the faces' signs `face_sign`: 1 for a
+  /// real one, for a ghost the product of the signs of the faces it was reflected across
+  /// (periodic images carry +1).
+  double sign_of(unsigned int i, const std::array<double, 2 * dim>& face_sign) const;
   /// The values at every particle of the extension for `real_values` at the real particles:
   /// the real ones, and each ghost's source's times the ghost's sign.
   dealii::Vector<double> extend(const dealii::Vector<double>& real_values) const;

@@ -66,6 +66,8 @@ struct ParticleSettings
   double smoothing_length_ratio = 2.0;
   BoundaryTreatment boundary_treatment = BoundaryTreatment::truncated;
   ElasticForm elastic_form = ElasticForm::nested;
+  /// alpha of Ganzenmueller's hourglass penalty on a nested form; 0: none.
+  double hourglass_control = 0.0;
 
   /// `n` particles along the first edge of the box with these edge lengths, with their
   /// smoothing lengths.
