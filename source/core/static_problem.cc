@@ -293,8 +293,6 @@ StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler&
   }
   prm.leave_subsection();
 
-  if (n_components > 1)
-    problem.check_elastic_boundary(domain);
   bool has_dirichlet = false;
   for (const BoundaryDatum& datum : problem.boundary)
     has_dirichlet = has_dirichlet || datum.kind == BoundaryKind::dirichlet;
@@ -333,6 +331,13 @@ StaticProblem<dim> StaticProblem<dim>::from_parameters(dealii::ParameterHandler&
         "Static problem/Exact gradient");
   }
   return problem;
+}
+
+template <int dim>
+void StaticProblem<dim>::check(const Domain<dim>& domain) const
+{
+  if (n_components > 1)
+    check_elastic_boundary(domain);
 }
 
 template <int dim>

@@ -61,6 +61,7 @@ public:
 
   void check(const RunDescription<dim>& run) const override
   {
+    run.static_problem.check(run.domain);
     for (const unsigned int n : resolutions)
       run.check_resolution(n, "Resolutions");
     for (const auto& case_name : cases)

@@ -17,7 +17,10 @@ EigenvalueCounts count_eigenvalues(const std::vector<std::complex<double>>& eige
   {
     const bool real = EigenvalueCounts::is_real(lambda, counts.largest_magnitude);
     counts.complex += !real;
-    counts.negative_real += lambda.real() < 0.0;
+    // A zero of a semi-definite operator may come out as -1e-14: a zero, not a negative mode.
+    counts.negative_real +=
+        lambda.real() < 0.0 &&
+        !(real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest);
     counts.near_zero += real && lambda.real() >= 0.0 && lambda.real() < 0.1 * lowest_exact;
     counts.zero_energy +=
         real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;

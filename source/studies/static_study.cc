@@ -36,6 +36,11 @@ public:
     write_solutions = prm.get_bool("Write solutions");
   }
 
+  void check(const RunDescription<dim>& run) const override
+  {
+    run.static_problem.check(run.domain);
+  }
+
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
     struct Record

@@ -431,14 +431,16 @@ INSTANTIATE_TEST_SUITE_P(
                  {"periodic identifies opposite faces of a box"}},
         BadInput{"ElasticStaticProblemWithRigidModes",
                  "input.prm",
-                 "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                 "set Dimension = 2\nset Equation = elasticity\nset Study = static\n" +
+                     valid_header +
                      "subsection Domain\n  set Boundary = free\nend\n"
                      "subsection Static problem\n  set Boundary conditions = neumann\nend\n" +
                      valid_method,
                  {"'Static problem/Boundary conditions' leaves the body 3 rigid-body motion"}},
         BadInput{"TractionOnAFixedFace",
                  "input.prm",
-                 "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
+                 "set Dimension = 2\nset Equation = elasticity\nset Study = static\n" +
+                     valid_header +
                      "subsection Static problem\n  set Boundary conditions = right: neumann\n"
                      "end\n" +
                      valid_method,
@@ -468,12 +470,20 @@ INSTANTIATE_TEST_SUITE_P(
                      "subsection Domain\n  set Boundary = roller\n  set Tension = 2\nend\n" +
                      valid_method,
                  {"'Domain/Tension' = 2 is the wave equation's material"}},
-        BadInput{"ParticleKindWithElasticity",
+        BadInput{"ParticleStaticProblemWithElasticity",
                  "input.prm",
                  "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
-                 "set Methods = cspm\nsubsection Domain\n  set Boundary = roller\nend\n"
-                 "subsection Method cspm\n  set Kind = cspm\nend\n",
-                 {"subsection 'Method cspm'", "the particle kinds discretise the scalar wave"}},
+                 "set Study = static\nset Methods = c\nsubsection Method c\n  set Kind = cspm\n"
+                 "end\n",
+                 {"subsection 'Method c'", "the particle kinds give spectra only"}},
+        BadInput{"HourglassControlOnTheNonNestedForm",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = b\nsubsection Domain\n  set Boundary = roller\nend\n"
+                 "subsection Method b\n  set Kind = sph-brookshaw\n  set Elastic form = "
+                 "non-nested\n  set Hourglass control = 0.1\nend\n",
+                 {"subsection 'Method b'", "entry 'Hourglass control' = 0.1",
+                  "the non-nested form has no zero-energy modes"}},
         BadInput{"TransientOutputTimeAfterTheEnd",
                  "input.prm",
                  transient_header +

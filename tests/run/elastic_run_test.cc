@@ -249,5 +249,46 @@ TEST_F(ElasticRun, CantileverTipPeriodIsThatOfItsOwnLowestMode)
   const auto q3 = rows_where(spectrum, {{"method", "q3"}, {"n", "1"}});
   EXPECT_NEAR(spectrum.number(q3.at(0), "omega_ratio"), 1.0, 2e-3);
 }
+// The particle formulations on the roller square: every one has FE_Q(1)'s 1150 unknowns; the
+// sum forms (the varied strain energy) are symmetric and positive semi-definite, so none has a
+// complex or a negative eigenvalue, truncated or not; with mirror ghosts there is no
+// zero-energy mode (the checkerboard needs u_x at k_x dx = pi, which the rollers hold).
+TEST_F(ElasticRun, ParticleFormulationsOnTheRollerSquare)
+{
+  const fs::path output = run_parameter_file("elastic-particles-roller");
+  const Csv summary = read_csv(output / "spectrum-summary.csv");
+  const auto figure = [&](const std::string& method, const std::string& column) {
+    return summary.number(rows_where(summary, {{"method", method}}).at(0), column);
+  };
+  for (const std::string method :
+       {"fe-q1", "classical", "classical-truncated", "difference-truncated", "corrected",
+        "corrected-truncated", "non-nested"})
+    EXPECT_EQ(figure(method, "computed"), 1150) << method;
+  for (const std::string method :
+       {"classical", "classical-truncated", "corrected", "corrected-truncated"})
+  {
+    EXPECT_EQ(figure(method, "complex"), 0) << method;
+    EXPECT_EQ(figure(method, "negative_real"), 0) << method;
+  }
+  for (const std::string method : {"classical", "corrected", "non-nested"})
+    EXPECT_EQ(figure(method, "zero_energy"), 0) << method;
+}
+
+// The periodic square: the nested forms' six checkerboard modes (three wave vectors, two
+// branches each) have zero energy with or without the correction, and hourglass control and the
+// non-nested form have none; the summary says so and the VTU holds the shapes of the first.
+TEST_F(ElasticRun, HourglassModesOfThePeriodicLattice)
+{
+  const fs::path output = run_parameter_file("elastic-hourglass");
+  const Csv summary = read_csv(output / "spectrum-summary.csv");
+  const auto zero_energy = [&](const std::string& method) {
+    return summary.number(rows_where(summary, {{"method", method}}).at(0), "zero_energy");
+  };
+  EXPECT_EQ(zero_energy("classical"), 6);
+  EXPECT_EQ(zero_energy("corrected"), 6);
+  for (const std::string method : {"fe-q1", "controlled-0.1", "controlled-1", "non-nested"})
+    EXPECT_EQ(zero_energy(method), 0) << method;
+  EXPECT_TRUE(fs::exists(output / "modes-classical.vtu"));
+}
 } // namespace
 } // namespace sphfem::testing

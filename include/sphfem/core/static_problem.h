@@ -89,9 +89,12 @@ struct StaticProblem
   /// unique.
   static StaticProblem from_parameters(dealii::ParameterHandler& prm, const Domain<dim>& domain);
 
+  /// For a displacement, InputError for a traction on a face the domain fixes, a roller on a
+  /// curved part, or conditions that leave rigid-body motions: what a study that solves the
+  /// static problem checks (a spectrum of a free body needs none of it).
+  void check(const Domain<dim>& domain) const;
+
 private:
-  /// InputError for a traction on a face the domain fixes, a roller on a curved part, or
-  /// conditions that leave rigid-body motions.
   void check_elastic_boundary(const Domain<dim>& domain) const;
 };
 

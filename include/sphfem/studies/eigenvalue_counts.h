@@ -13,6 +13,7 @@ struct EigenvalueCounts
   /// real eigenvalue of a non-symmetric matrix splits into a round-off pair (1e-16 of the
   /// spectrum on the cube), which is not a complex mode.
   unsigned int complex = 0;
+  /// Modes with Re lambda < 0, but for the real ones within the zero-energy tolerance.
   unsigned int negative_real = 0;
   /// Real modes with 0 <= lambda < lambda_1 / 10, less than a tenth of the lowest exact
   /// mode's energy: the zero-energy (hourglass) modes of a particle operator.
