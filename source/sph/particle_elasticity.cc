@@ -89,7 +89,8 @@ double isotropic_lame_ratio(const Eigen::MatrixXd& C)
 
 template <int dim>
 DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>& domain,
-                                                               const unsigned int intervals) const
+                                                               const unsigned int intervals,
+                                                               const bool with_strain) const
 {
   const ParticleSet<dim> set = particles(domain, intervals);
   const unsigned int n = set.size();
@@ -372,14 +373,30 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   }
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
   a_rows.build(*problem.patterns.back(), problem.A);
+
+  // The strain du_x/dx at every particle, fixed ones included, from its strain row (0, 0).
+  if (with_strain)
+  {
+    SparseRowBuilder strain_rows(n, n_unknowns);
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      gather_strain(p);
+      for (unsigned int t = 0; t < columns.size(); ++t)
+        strain_rows.add(p, columns[t], strain(0, t));
+    }
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    strain_rows.build(*problem.patterns.back(), problem.strain);
+    problem.strain_points = set.position;
+    problem.strain_of_boundary_load.resize(domain.n_boundary_parts());
+  }
   problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
   return problem;
 }
 
-template DiscreteProblem<1> ParticleMethod<1>::elastic_eigenproblem(const Domain<1>&,
-                                                                    unsigned int) const;
-template DiscreteProblem<2> ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&,
-                                                                    unsigned int) const;
-template DiscreteProblem<3> ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&,
-                                                                    unsigned int) const;
+template DiscreteProblem<1>
+ParticleMethod<1>::elastic_eigenproblem(const Domain<1>&, unsigned int, bool) const;
+template DiscreteProblem<2>
+ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&, unsigned int, bool) const;
+template DiscreteProblem<3>
+ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&, unsigned int, bool) const;
 } // namespace sphfem

@@ -104,7 +104,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
                                                        const bool with_strain) const
 {
   if (domain.n_components() > 1)
-    return elastic_eigenproblem(domain, intervals);
+    return elastic_eigenproblem(domain, intervals, with_strain);
   const ParticleSet<dim> set = particles(domain, intervals);
   const ParticlePartition<dim> share = partition(set);
   const bool mirror = settings.boundary_treatment == BoundaryTreatment::mirror;

@@ -10,6 +10,7 @@
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/lac/vector.h>
 
 #include <gtest/gtest.h>
 
@@ -372,6 +373,28 @@ TEST(ParticleElasticity, HourglassControlOnThePeriodicLatticeIsItsSymbol)
   // gradient, whose s is k to second order.
   const dealii::Tensor<1, 2> k({1e-3, 0.0});
   EXPECT_LT(hourglass_symbol(k, lattice_symbol<2>(k, h, true), 1.0, h).norm(), 1e-9);
+}
+
+// The strain a transient run draws, du_x/dx at every particle (those on the faces included),
+// of the roller square's P mode u = (sin(pi x), 0): with the odd ghosts across x = 0 and 1 the
+// gradient is G sin(k x) = s_x(k) cos(k x) exactly, s the lattice symbol at k dx = pi / N.
+TEST(ParticleElasticity, StrainOfARollerModeIsTheSymbolTimesItsDerivative)
+{
+  const unsigned int N = 12;
+  const Domain<2> square = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller));
+  const auto method =
+      create_method<2>("sph-classical", {{"Number of particles", std::to_string(N + 1)},
+                                         {"Smoothing length ratio", "1.3"},
+                                         {"Boundary treatment", "mirror"}});
+  const DiscreteProblem<2> problem = method->eigenproblem(square, N, true);
+  dealii::Vector<double> u(problem.size()), strain(problem.strain_points.size());
+  for (unsigned int i = 0; i < problem.size(); ++i)
+    u[i] = problem.component(i) == 0 ? std::sin(pi * problem.coordinates[i][0]) : 0.0;
+  problem.strain.vmult(strain, u);
+  const double s_x = lattice_symbol<2>(dealii::Tensor<1, 2>({pi / N, 0.0}), 1.3, false)[0] * N;
+  ASSERT_EQ(strain.size(), (N + 1) * (N + 1));
+  for (unsigned int p = 0; p < strain.size(); ++p)
+    EXPECT_NEAR(strain[p], s_x * std::cos(pi * problem.strain_points[p][0]), 1e-12 * s_x) << p;
 }
 
 // The symbol itself against an independent computation (formulas section 13): cubic spline,

@@ -200,9 +200,11 @@ private:
                        const std::vector<GhostOffset>& ghost_offsets = {}) const;
 
   /// The eigenproblem of a displacement (Equation elasticity): `settings.elastic_form` on the
-  /// particles' gradient, each component mirrored with its own signs.
+  /// particles' gradient, each component mirrored with its own signs; `with_strain`: also the
+  /// strain du_x/dx at every particle.
   DiscreteProblem<dim> elastic_eigenproblem(const Domain<dim>& domain,
-                                            unsigned int intervals) const;
+                                            unsigned int intervals,
+                                            bool with_strain) const;
 
   /// Whether a resolution means what it means for the domain's mesh (cells per edge,
   /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than
