@@ -196,6 +196,10 @@ bool ParticleMethod<dim>::resolution_is_the_mesh_s(const Domain<dim>& domain) co
 template <int dim>
 void ParticleMethod<dim>::check(const Domain<dim>& domain) const
 {
+  if (domain.n_components() == 1 && settings.elastic_form != ElasticForm::nested)
+    throw InputError("entry 'Elastic form' = " + elastic_form_names().name(settings.elastic_form) +
+                     ": the form of div sigma of a displacement, and 'Equation = " +
+                     domain.equation->name() + "' has a scalar field");
   if (domain.n_components() == 1 && settings.hourglass_control > 0.0)
     throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
                      ": the penalty acts on a displacement, and 'Equation = " +

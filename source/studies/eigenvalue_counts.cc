@@ -24,12 +24,12 @@ EigenvalueCounts count_eigenvalues(const std::vector<std::complex<double>>& eige
     counts.near_zero += real && lambda.real() >= 0.0 && lambda.real() < 0.1 * lowest_exact;
     counts.zero_energy +=
         real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
-    // Below the lowest exact one by more than round-off: a method exact to round-off there
-    // (FE_Q(2) on a fine bar) has no soft mode.
+    // Below half the lowest exact one, where no physical mode of a resolved spectrum lies (a
+    // lumped FE_Q(1) bar's first mode is a little below exact, not soft).
     const bool zero = std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
     counts.soft += real && (lambda.real() >= 0.0 || zero) &&
                    lambda.real() < EigenvalueCounts::soft_tolerance * largest &&
-                   lambda.real() < (1 - 1e-8) * lowest_exact;
+                   lambda.real() < 0.5 * lowest_exact;
   }
   return counts;
 }

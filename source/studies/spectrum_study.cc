@@ -651,23 +651,24 @@ private:
                             "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
                             "outliers", "zero_energy", "soft"});
     std::ostringstream summary;
-    summary << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
-            << "First what decides whether a time integrator can use the operator: the complex "
-               "eigenvalues, those with Re(lambda) < 0, and the near-zero-energy ones (real, "
-               "lambda below a tenth of the lowest exact one: the hourglass modes of a particle "
-               "operator); the zero-energy ones (|lambda| below 1e-10 of the largest, the "
-               "rigid-body modes set apart) and the soft ones (below 1e-3 of the largest and "
-               "below the lowest exact one, zero-energy ones included). omega_max = c sqrt(max "
-               "|lambda|) and dt_crit = 2 / omega_max, the "
-               "stability limit of the central-difference scheme; the last two columns are the "
-               "fractions of the computed modes within 1% and 10% of exact"
-            << (matched ? ", spurious ones not counted"
-                        : "; spurious modes are identified in the matched ordering only")
-            << ". Outliers are the frequencies far above the bulk (Cottrell et al. 2006): modes "
-               "whose omega_h / omega - 1 exceeds both 1% and twice the largest error of the "
-               "modes with n / N <= 0.9 (circled in the plot; counted only for a whole "
-               "spectrum). Data: [spectrum.csv](spectrum.csv), "
-               "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
+    summary
+        << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
+        << "First what decides whether a time integrator can use the operator: the complex "
+           "eigenvalues, those with Re(lambda) < 0, and the near-zero-energy ones (real, "
+           "lambda below a tenth of the lowest exact one: the hourglass modes of a particle "
+           "operator); the zero-energy ones (|lambda| below 1e-10 of the largest, the "
+           "rigid-body modes set apart) and the soft ones (below 1e-3 of the largest and "
+           "below half the lowest exact one, zero-energy ones included). omega_max = c sqrt(max "
+           "|lambda|) and dt_crit = 2 / omega_max, the "
+           "stability limit of the central-difference scheme; the last two columns are the "
+           "fractions of the computed modes within 1% and 10% of exact"
+        << (matched ? ", spurious ones not counted"
+                    : "; spurious modes are identified in the matched ordering only")
+        << ". Outliers are the frequencies far above the bulk (Cottrell et al. 2006): modes "
+           "whose omega_h / omega - 1 exceeds both 1% and twice the largest error of the "
+           "modes with n / N <= 0.9 (circled in the plot; counted only for a whole "
+           "spectrum). Data: [spectrum.csv](spectrum.csv), "
+           "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
     if (reference)
       summary << reference_section(run, *reference);
     else if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())

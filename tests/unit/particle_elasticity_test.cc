@@ -510,6 +510,9 @@ TEST(ParticleElasticity, RefusesWhatItCannotDo)
   const auto controlled = create_method<2>("sph-classical", {{"Hourglass control", "0.1"}});
   EXPECT_NO_THROW(controlled->check(square));
   EXPECT_THROW(controlled->check(Domain<2>()), InputError);
+  EXPECT_THROW(create_method<2>("sph-classical", {{"Elastic form", "nested-difference"}})
+                   ->check(Domain<2>()),
+               InputError);
 }
 } // namespace
 } // namespace sphfem

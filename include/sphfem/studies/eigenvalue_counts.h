@@ -23,8 +23,8 @@ struct EigenvalueCounts
   /// those apart before counting).
   unsigned int zero_energy = 0;
   /// Real modes with 0 <= lambda (or a zero-energy one) below soft_tolerance times the largest
-  /// |lambda| and below the lowest exact one by more than 1e-8 of it (the zero-energy ones
-  /// included): short waves that cost almost no energy.
+  /// |lambda| and below half the lowest exact one (the zero-energy ones included): short waves
+  /// that cost almost no energy.
   unsigned int soft = 0;
   double largest_magnitude = 0.0;
 
