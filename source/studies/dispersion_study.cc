@@ -1,3 +1,5 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/interior_symbol.h>
 #include <sphfem/core/parameter_declaration.h>
@@ -37,6 +39,17 @@ public:
   void parse_parameters(dealii::ParameterHandler& prm) override
   {
     n_wave_numbers = prm.get_integer("Wave numbers");
+  }
+
+  void check(const RunDescription<dim>& run) const override
+  {
+    // The symbols are the scalar Laplacians'; a solid's P and S branches are the spectra of the
+    // periodic and roller boxes (formulas section 14), not drawn here yet.
+    if (run.domain.n_components() > 1)
+      throw InputError("the dispersion study draws the scalar wave equation's interior "
+                       "symbols, and 'Equation = " +
+                       run.domain.equation->name() +
+                       "' is a solid; a periodic box's spectrum gives its P and S branches");
   }
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
