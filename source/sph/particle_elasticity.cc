@@ -20,9 +20,19 @@ namespace sphfem
 {
 namespace
 {
+/// Whether a face with `condition`, face number `face`, holds displacement component c: a fixed
+/// face every component, a roller the one normal to it.
+bool holds_component(const BoundaryCondition condition,
+                     const unsigned int face,
+                     const unsigned int c)
+{
+  return condition == BoundaryCondition::fixed ||
+         (condition == BoundaryCondition::roller && face / 2 == c);
+}
+
 /// The signs of the ghosts of displacement component c across each face of a box: odd across
-/// a fixed face, odd in the normal component and even in the others across a roller; free
-/// faces have no ghosts and periodic ones images.
+/// the faces that hold it, even across the others; free faces have no ghosts and periodic ones
+/// images.
 template <int dim>
 std::array<double, 2 * dim> component_signs(const Domain<dim>& domain, const unsigned int c)
 {
@@ -30,25 +40,30 @@ std::array<double, 2 * dim> component_signs(const Domain<dim>& domain, const uns
   sign.fill(1.0);
   if (domain.shape == Shape::box)
     for (unsigned int face = 0; face < 2 * dim; ++face)
-      if (domain.condition(face) == BoundaryCondition::fixed ||
-          (domain.condition(face) == BoundaryCondition::roller && face / 2 == c))
+      if (holds_component(domain.condition(face), face, c))
         sign[face] = -1.0;
   return sign;
 }
 
-/// Whether component c of a particle on the faces `faces` is held: on a fixed face, or on a
-/// roller face normal to axis c.
+/// The signs of the ghosts of the displacement gradient du_c/dx_l: those of u_c, times -1
+/// across the faces normal to axis l.
+template <int dim>
+std::array<double, 2 * dim>
+gradient_component_signs(const Domain<dim>& domain, const unsigned int c, const unsigned int l)
+{
+  std::array<double, 2 * dim> sign = component_signs(domain, c);
+  sign[2 * l] *= -1.0;
+  sign[2 * l + 1] *= -1.0;
+  return sign;
+}
+
+/// Whether component c of a particle on the faces `faces` is held.
 template <int dim>
 bool is_held(const Domain<dim>& domain, const unsigned int faces, const unsigned int c)
 {
   for (unsigned int face = 0; face < 2 * dim; ++face)
-    if (faces & (1u << face))
-    {
-      const BoundaryCondition condition = domain.condition(face);
-      if (condition == BoundaryCondition::fixed ||
-          (condition == BoundaryCondition::roller && face / 2 == c))
-        return true;
-    }
+    if ((faces & (1u << face)) && holds_component(domain.condition(face), face, c))
+      return true;
   return false;
 }
 
@@ -214,19 +229,19 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         for (unsigned int t = 0; t < columns.size(); ++t)
           a_rows.add(columns[s], columns[t], row_scale[columns[s]] * stiffness(s, t));
     }
+    if (!hourglass_control)
+    {
+      SparseRowBuilder mass(n_unknowns, n_unknowns);
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int c = 0; c < dim; ++c)
+          if (unknown[i][c] >= 0)
+            mass.add(unknown[i][c], unknown[i][c], share[i] * set.volume[i]);
+      problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+      mass.build(*problem.patterns.back(), problem.B);
+      problem.symmetric = true;
+    }
   }
-  if (settings.elastic_form == ElasticForm::nested && !hourglass_control)
-  {
-    SparseRowBuilder mass(n_unknowns, n_unknowns);
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int c = 0; c < dim; ++c)
-        if (unknown[i][c] >= 0)
-          mass.add(unknown[i][c], unknown[i][c], share[i] * set.volume[i]);
-    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-    mass.build(*problem.patterns.back(), problem.B);
-    problem.symmetric = true;
-  }
-  else if (settings.elastic_form != ElasticForm::nested)
+  else
   {
     // The non-nested form: mu lap_h u + (lambda + mu) grad div u, the Laplacian the kind's own,
     // each component's folded with its ghosts' signs; grad div nested as sigma below with
@@ -273,11 +288,9 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         for (unsigned int l = 0; l < dim; ++l)
           if (assembly.extension)
           {
-            std::array<double, 2 * dim> sign = component_signs(domain, c);
-            sign[2 * l] *= -1.0;
-            sign[2 * l + 1] *= -1.0;
             patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-            assembly.extension->fold(assembly.on_extension.gradient[j], sign, *patterns.back(),
+            assembly.extension->fold(assembly.on_extension.gradient[j],
+                                     gradient_component_signs(domain, c, l), *patterns.back(),
                                      folded_divergence[j][c * dim + l]);
             divergence[j].push_back(&folded_divergence[j][c * dim + l]);
           }
@@ -323,11 +336,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     {
       displacement_sign[d] = component_signs(domain, d);
       for (unsigned int l = 0; l < dim; ++l)
-      {
-        gradient_sign[d * dim + l] = displacement_sign[d];
-        gradient_sign[d * dim + l][2 * l] *= -1.0;
-        gradient_sign[d * dim + l][2 * l + 1] *= -1.0;
-      }
+        gradient_sign[d * dim + l] = gradient_component_signs(domain, d, l);
     }
     const auto sign = [&](const unsigned int b, const std::array<double, 2 * dim>& face_sign) {
       return assembly.extension ? assembly.extension->sign_of(b, face_sign) : 1.0;

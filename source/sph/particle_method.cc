@@ -150,7 +150,7 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "odd in the normal component and even in the others; free faces get none.");
   declare_entry(prm, "Elastic form", "nested", elastic_form_names().pattern(),
                 "With 'Equation = elasticity', how the kind's gradient G discretises div "
-                "sigma (formulas section 13). nested: the strain energy sum_i V_i eps_i : C : "
+                "sigma (formulas section 14). nested: the strain energy sum_i V_i eps_i : C : "
                 "eps_i, eps from G, varied (K = G^T V C G, mass V; Libersky and Petschek's "
                 "sum form with the classical gradient, total Lagrangian SPH with the corrected "
                 "one of cspm); nested-difference: G applied to the stresses in difference "

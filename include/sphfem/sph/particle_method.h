@@ -36,7 +36,7 @@ enum class ParticleDistribution
 };
 
 /// How a particle kind discretises elasticity, div sigma(grad u), from its gradient G
-/// (formulas section 13).
+/// (formulas section 14).
 enum class ElasticForm
 {
   /// The strain energy sum_i V_i eps_i : C : eps_i with eps_i from G, varied: K = G^T V C G and
@@ -202,9 +202,8 @@ private:
   /// The eigenproblem of a displacement (Equation elasticity): `settings.elastic_form` on the
   /// particles' gradient, each component mirrored with its own signs; `with_strain`: also the
   /// strain du_x/dx at every particle.
-  DiscreteProblem<dim> elastic_eigenproblem(const Domain<dim>& domain,
-                                            unsigned int intervals,
-                                            bool with_strain) const;
+  DiscreteProblem<dim>
+  elastic_eigenproblem(const Domain<dim>& domain, unsigned int intervals, bool with_strain) const;
 
   /// Whether a resolution means what it means for the domain's mesh (cells per edge,
   /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than
