@@ -255,20 +255,30 @@ private:
 /// sin(k_j x_j) (j = l) or cos(k_j x_j), times cos / sin of the periodic phase (sin / -cos for
 /// a periodic component); b || k is the P mode (lambda = (c_P / c_S)^2 |k|^2), every b
 /// orthogonal to k in the span of the components that do not vanish an S mode (|k|^2).
+/// A diagonal pre-stress sigma_0 adds (k . sigma_0 . k) / mu to both (the pre-stressed
+/// continuum of formulas section 12), whose roller modes keep their shapes.
 template <int dim>
 class ElasticBoxModes : public BoxGeometry<dim>
 {
 public:
   ElasticBoxModes(const std::array<double, dim>& lengths,
                   const std::array<bool, dim>& periodic,
-                  const double speed_ratio)
+                  const double speed_ratio,
+                  const std::array<double, dim>& normal_stress)
     : BoxGeometry<dim>(lengths)
     , periodic(periodic)
     , speed_ratio(speed_ratio)
+    , normal_stress(normal_stress)
   {
     for (unsigned int d = 0; d < dim; ++d)
+    {
       directions[d] = {periodic[d], 0};
+      prestressed = prestressed || normal_stress[d] != 0.0;
+      lowest_stress = std::min(lowest_stress, normal_stress[d]);
+    }
     AssertThrow(speed_ratio > 1.0, dealii::ExcMessage("c_P exceeds c_S in a stable solid"));
+    AssertThrow(lowest_stress > -1.0,
+                dealii::ExcMessage("a compression beyond mu buckles the shear waves"));
   }
 
   std::vector<ModeGroup<dim>> modes_below(const double bound) const override
@@ -278,16 +288,21 @@ public:
     std::array<int, dim> indices{};
     std::array<double, dim> k{};
     const double ratio_squared = speed_ratio * speed_ratio;
+    // A compression lowers lambda below |k|^2, to (1 + lowest_stress) |k|^2 at least.
+    const double reach = bound * bound / (1.0 + lowest_stress);
     enumerate_box<dim>(
         directions,
         [&](const unsigned int d, const int index) {
           return (periodic[d] ? 2.0 : 1.0) * index * pi / lengths[d];
         },
-        0, 0.0, indices, k, bound * bound, false,
+        0, 0.0, indices, k, reach, false,
         [&](const std::array<int, dim>& mode, const std::array<double, dim>& k_mode,
             const double sum) {
           if (sum == 0.0) // translations along the periodic directions: rigid
             return;
+          double shift = 0.0;
+          for (unsigned int d = 0; d < dim; ++d)
+            shift += normal_stress[d] * k_mode[d] * k_mode[d];
           dealii::Tensor<1, dim> wave;
           bool periodic_wave = false;
           for (unsigned int d = 0; d < dim; ++d)
@@ -299,18 +314,21 @@ public:
           group.indices = mode;
           group.direction_wavenumbers = k_mode;
           group.multiplicity = periodic_wave ? 2 : 1;
-          if (ratio_squared * sum <= bound * bound)
+          if (ratio_squared * sum + shift <= bound * bound)
           {
-            group.eigenvalue = ratio_squared * sum;
-            group.wavenumber = speed_ratio * std::sqrt(sum);
+            group.eigenvalue = ratio_squared * sum + shift;
+            group.wavenumber =
+                prestressed ? std::sqrt(group.eigenvalue) : speed_ratio * std::sqrt(sum);
             group.amplitude = wave / wave.norm();
             group.branch = "P";
             found.push_back(group);
           }
           // The shear amplitudes: the components that can move (a roller component with
           // k_l = 0 vanishes identically), orthogonal to k.
-          group.eigenvalue = sum;
-          group.wavenumber = std::sqrt(sum);
+          if (sum + shift > bound * bound)
+            return;
+          group.eigenvalue = sum + shift;
+          group.wavenumber = std::sqrt(sum + shift);
           group.branch = "S";
           const dealii::Tensor<1, dim> along = wave / wave.norm();
           std::vector<dealii::Tensor<1, dim>> basis;
@@ -398,6 +416,9 @@ private:
   using BoxGeometry<dim>::directions;
   std::array<bool, dim> periodic;
   double speed_ratio;
+  std::array<double, dim> normal_stress;
+  bool prestressed = false;
+  double lowest_stress = 0.0;
 };
 } // namespace
 
@@ -410,11 +431,13 @@ make_box_modes(const std::array<double, dim>& lengths,
 }
 
 template <int dim>
-std::unique_ptr<ModeFamily<dim>> make_elastic_box_modes(const std::array<double, dim>& lengths,
-                                                        const std::array<bool, dim>& periodic,
-                                                        const double speed_ratio)
+std::unique_ptr<ModeFamily<dim>>
+make_elastic_box_modes(const std::array<double, dim>& lengths,
+                       const std::array<bool, dim>& periodic,
+                       const double speed_ratio,
+                       const std::array<double, dim>& normal_stress)
 {
-  return std::make_unique<ElasticBoxModes<dim>>(lengths, periodic, speed_ratio);
+  return std::make_unique<ElasticBoxModes<dim>>(lengths, periodic, speed_ratio, normal_stress);
 }
 
 template std::unique_ptr<ModeFamily<1>>
@@ -426,10 +449,16 @@ make_box_modes<2>(const std::array<double, 2>&,
 template std::unique_ptr<ModeFamily<3>>
 make_box_modes<3>(const std::array<double, 3>&,
                   const std::array<std::array<BoundaryCondition, 2>, 3>&);
-template std::unique_ptr<ModeFamily<1>>
-make_elastic_box_modes<1>(const std::array<double, 1>&, const std::array<bool, 1>&, double);
-template std::unique_ptr<ModeFamily<2>>
-make_elastic_box_modes<2>(const std::array<double, 2>&, const std::array<bool, 2>&, double);
-template std::unique_ptr<ModeFamily<3>>
-make_elastic_box_modes<3>(const std::array<double, 3>&, const std::array<bool, 3>&, double);
+template std::unique_ptr<ModeFamily<1>> make_elastic_box_modes<1>(const std::array<double, 1>&,
+                                                                  const std::array<bool, 1>&,
+                                                                  double,
+                                                                  const std::array<double, 1>&);
+template std::unique_ptr<ModeFamily<2>> make_elastic_box_modes<2>(const std::array<double, 2>&,
+                                                                  const std::array<bool, 2>&,
+                                                                  double,
+                                                                  const std::array<double, 2>&);
+template std::unique_ptr<ModeFamily<3>> make_elastic_box_modes<3>(const std::array<double, 3>&,
+                                                                  const std::array<bool, 3>&,
+                                                                  double,
+                                                                  const std::array<double, 3>&);
 } // namespace sphfem

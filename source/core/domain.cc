@@ -286,6 +286,10 @@ std::string Domain<dim>::geometry_key() const
   key << ' ' << equation->name() << ' ' << tension << ' ' << density;
   for (const auto& [name, value] : equation->expression_constants())
     key << ' ' << name << ' ' << value;
+  if (equation->prestressed())
+    for (unsigned int a = 0; a < dim; ++a)
+      for (unsigned int b = 0; b < dim; ++b)
+        key << ' ' << equation->prestress(a, b);
   return key.str();
 }
 

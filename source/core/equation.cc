@@ -1,6 +1,7 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
 #include <sphfem/core/exact_spectrum.h>
+#include <sphfem/core/input_error.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -13,6 +14,13 @@ namespace sphfem
 template <int dim>
 void Equation<dim>::parse_parameters(dealii::ParameterHandler&)
 {
+}
+
+template <int dim>
+std::shared_ptr<const Equation<dim>>
+Equation<dim>::with_prestress(const std::array<std::array<double, 3>, 3>&) const
+{
+  throw InputError("'Equation = " + name() + "' has a scalar field, which carries no stress");
 }
 
 template <int dim>

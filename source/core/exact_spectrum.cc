@@ -182,10 +182,12 @@ ExactSpectrum<dim> ExactSpectrum<dim>::box(
 template <int dim>
 ExactSpectrum<dim> ExactSpectrum<dim>::elastic_box(const std::array<double, dim>& lengths,
                                                    const std::array<bool, dim>& periodic,
-                                                   const double speed_ratio)
+                                                   const double speed_ratio,
+                                                   const std::array<double, dim>& normal_stress)
 {
   auto implementation = std::make_unique<Implementation>();
-  implementation->family = make_elastic_box_modes<dim>(lengths, periodic, speed_ratio);
+  implementation->family =
+      make_elastic_box_modes<dim>(lengths, periodic, speed_ratio, normal_stress);
   implementation->branches = true;
   return ExactSpectrum(std::move(implementation));
 }

@@ -99,9 +99,11 @@ make_box_modes(const std::array<double, dim>& lengths,
 
 /// Elasticity on a box whose directions are roller-roller or periodic (formulas section 12).
 template <int dim>
-std::unique_ptr<ModeFamily<dim>> make_elastic_box_modes(const std::array<double, dim>& lengths,
-                                                        const std::array<bool, dim>& periodic,
-                                                        double speed_ratio);
+std::unique_ptr<ModeFamily<dim>>
+make_elastic_box_modes(const std::array<double, dim>& lengths,
+                       const std::array<bool, dim>& periodic,
+                       double speed_ratio,
+                       const std::array<double, dim>& normal_stress);
 
 /// The scalar wave on a disc or ball (formulas section 8).
 template <int dim>

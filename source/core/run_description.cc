@@ -1,3 +1,4 @@
+#include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/one_line_message.h>
 #include <sphfem/core/parameter_declaration.h>
@@ -233,6 +234,8 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
     }
     prm.leave_subsection();
   };
+  const std::string prestress_entry = "the pre-stress of entry 'Pre-stress' in subsection "
+                                      "'Equation elasticity'";
   try
   {
     with_conversions_checked(filename, [&] {
@@ -255,6 +258,9 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
         in_subsection(method_subsection(labels[i]), [&] {
           configuration.method->parse_parameters(prm);
           configuration.method->check(run.domain);
+          if (run.domain.equation->prestressed() && !configuration.method->takes_prestress())
+            throw InputError("kind '" + configuration.kind + "' has no linearisation about " +
+                             prestress_entry + "; the particle kinds' nested 'Elastic form' has");
         });
         run.methods.push_back(std::move(configuration));
       }
@@ -268,6 +274,10 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
     for (const auto& study : run.studies)
       try
       {
+        if (run.domain.equation->prestressed() && !study.study->takes_prestress())
+          throw InputError("the study computes no spectrum, and " + prestress_entry +
+                           " is a state that only a load would hold; spectra and frequency "
+                           "convergence take it");
         study.study->check(run);
       }
       catch (const InputError& error)

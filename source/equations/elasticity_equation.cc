@@ -7,6 +7,8 @@
 #include <sphfem/equations/elasticity_equation.h>
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/utilities.h>
 
 #include <array>
 #include <cmath>
@@ -36,6 +38,15 @@ void ElasticityEquation<dim>::declare_parameters(dealii::ParameterHandler& prm)
   declare_entry(prm, "Plane", "strain", plane_state_names().pattern(),
                 "2D only: strain (a slice of a long body, eps_zz = 0) or stress (a thin plate, "
                 "sigma_zz = 0, lambda replaced by 2 lambda mu / (lambda + 2 mu)).");
+  declare_entry(prm, "Pre-stress", "", dealii::Patterns::List(dealii::Patterns::Double()),
+                "sigma_0, a uniform Cauchy stress the vibrations are linearised about, as its "
+                "components xx, yy, xy in 2D or xx, yy, zz, xy, yz, xz in 3D, in the units of "
+                "'Young's modulus'; "
+                "empty: none. The body is St Venant-Kirchhoff about that state (the Truesdell "
+                "rate): rho omega^2 a = [mu |k|^2 I + (lambda + mu) k k^T + (k . sigma_0 . k) "
+                "I] a for a plane wave (formulas section 12). A free face must carry no "
+                "traction and a roller no tangential one; spectra only, on the particle kinds' "
+                "nested forms.");
 }
 
 template <int dim>
@@ -55,6 +66,80 @@ void ElasticityEquation<dim>::parse_parameters(dealii::ParameterHandler& prm)
     throw InputError("entry 'Poisson's ratio' = " + prm.get("Poisson's ratio") + ": " +
                      error.what());
   }
+  const std::vector<std::string> components =
+      dealii::Utilities::split_string_list(prm.get("Pre-stress"));
+  std::array<std::array<double, 3>, 3> stress{};
+  if (!components.empty())
+  {
+    const unsigned int n_voigt = dim * (dim + 1) / 2;
+    if (components.size() != n_voigt)
+      throw InputError("entry 'Pre-stress' = " + prm.get("Pre-stress") + ": give the " +
+                       std::to_string(n_voigt) + " components " +
+                       (dim == 2 ? "xx, yy, xy" : "xx, yy, zz, xy, yz, xz") + " of sigma_0");
+    for (unsigned int d = 0; d < dim; ++d)
+      stress[d][d] = dealii::Utilities::string_to_double(components[d]);
+    for (unsigned int v = dim; v < n_voigt; ++v)
+    {
+      const unsigned int a = v == dim ? 0 : v == dim + 1 ? 1 : 0;
+      const unsigned int b = v == dim ? 1 : v == dim + 1 ? 2 : 2;
+      stress[a][b] = stress[b][a] = dealii::Utilities::string_to_double(components[v]);
+    }
+  }
+  try
+  {
+    set_prestress(stress);
+  }
+  catch (const InputError& error)
+  {
+    throw InputError("entry 'Pre-stress' = " + prm.get("Pre-stress") + ": " + error.what());
+  }
+}
+
+template <int dim>
+void ElasticityEquation<dim>::set_prestress(const std::array<std::array<double, 3>, 3>& stress)
+{
+  // The shear waves of the pre-stressed continuum have rho omega^2 = mu |k|^2 + k . sigma_0 . k,
+  // negative along a principal direction whose stress is below -mu.
+  dealii::SymmetricTensor<2, dim> sigma;
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = a; b < dim; ++b)
+      sigma[a][b] = stress[a][b];
+  const auto principal = dealii::eigenvalues(sigma);
+  const double lowest = principal[dim - 1];
+  if (!(lowest > -shear_modulus))
+    throw InputError("a principal stress of " + printed(lowest) +
+                     " compresses beyond mu = " + printed(shear_modulus) +
+                     ": the pre-stressed continuum buckles (rho omega^2 = mu |k|^2 + k . "
+                     "sigma_0 . k < 0 along it)");
+  initial_stress = {};
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = 0; b < dim; ++b)
+      initial_stress[a][b] = stress[a][b];
+}
+
+template <int dim>
+std::shared_ptr<const Equation<dim>>
+ElasticityEquation<dim>::with_prestress(const std::array<std::array<double, 3>, 3>& stress) const
+{
+  auto copy = std::make_shared<ElasticityEquation<dim>>(*this);
+  copy->set_prestress(stress);
+  return copy;
+}
+
+template <int dim>
+double ElasticityEquation<dim>::prestress(const unsigned int a, const unsigned int b) const
+{
+  return initial_stress[a][b] / shear_modulus;
+}
+
+template <int dim>
+bool ElasticityEquation<dim>::prestressed() const
+{
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = 0; b < dim; ++b)
+      if (initial_stress[a][b] != 0.0)
+        return true;
+  return false;
 }
 
 template <int dim>
@@ -90,7 +175,30 @@ void ElasticityEquation<dim>::check(const Domain<dim>& domain) const
     throw InputError("entry 'Equation' = elasticity: a 1D elastic body is the bar, which the "
                      "wave equation already is (EA u'' = rho_L u_tt): use 'set Equation = "
                      "wave' with subsection Bar");
-  (void)domain;
+  if (!prestressed())
+    return;
+  // The pre-stressed state must be an equilibrium: sigma_0 . n = 0 on a free face, normal on
+  // a roller.
+  for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
+  {
+    const BoundaryCondition condition = domain.condition(part);
+    if (condition != BoundaryCondition::free && condition != BoundaryCondition::roller)
+      continue;
+    const std::string where = "part '" + domain.boundary_part_name(part) +
+                              "' of 'Domain/Boundary' is " +
+                              (condition == BoundaryCondition::free ? "free" : "a roller");
+    if (domain.shape != Shape::box)
+      throw InputError("entry 'Pre-stress': " + where +
+                       ", and a pre-stress holds a curved "
+                       "part only with a load; pre-stress a box");
+    const unsigned int normal = part / 2;
+    for (unsigned int m = 0; m < dim; ++m)
+      if (initial_stress[m][normal] != 0.0 && (condition == BoundaryCondition::free || m != normal))
+        throw InputError("entry 'Pre-stress': " + where + ", and sigma_0 pulls on it (sigma_" +
+                         std::string(1, "xyz"[m]) + std::string(1, "xyz"[normal]) + " = " +
+                         printed(initial_stress[m][normal]) +
+                         "): the pre-stressed state would not be an equilibrium");
+  }
 }
 
 template <int dim>
@@ -101,7 +209,24 @@ std::string ElasticityEquation<dim>::material_description(const Domain<dim>& dom
          ", rho = " + printed(domain.density) +
          (dim == 2 ? plane == PlaneState::strain ? ", plane strain" : ", plane stress" : "") +
          " (lambda = " + printed(first_lame) + ", mu = " + printed(shear_modulus) +
-         ", c_P = " + printed(speed_ratio() * c_s) + ", c_S = " + printed(c_s) + ")";
+         ", c_P = " + printed(speed_ratio() * c_s) + ", c_S = " + printed(c_s) + ")" +
+         prestress_description();
+}
+
+template <int dim>
+std::string ElasticityEquation<dim>::prestress_description() const
+{
+  if (!prestressed())
+    return "";
+  std::string text = ", pre-stress sigma_0 = (";
+  const unsigned int n_voigt = dim * (dim + 1) / 2;
+  for (unsigned int v = 0; v < n_voigt; ++v)
+  {
+    const unsigned int a = v < dim ? v : v == dim ? 0 : v == dim + 1 ? 1 : 0;
+    const unsigned int b = v < dim ? v : v == dim ? 1 : 2;
+    text += (v > 0 ? ", " : "") + printed(initial_stress[a][b]);
+  }
+  return text + (dim == 2 ? ") (xx, yy, xy)" : ") (xx, yy, zz, xy, yz, xz)");
 }
 
 template <int dim>
@@ -196,9 +321,20 @@ ExactSpectrum<dim> ElasticityEquation<dim>::exact_spectrum(const Domain<dim>& do
       separable = separable && lower == upper &&
                   (lower == BoundaryCondition::roller || lower == BoundaryCondition::periodic);
     }
-    if (separable)
-      return ExactSpectrum<dim>::elastic_box(domain.edge_lengths, periodic, speed_ratio());
-    if (dim == 2 && domain.conditions[0] == BoundaryCondition::periodic &&
+    // A diagonal pre-stress adds (k . sigma_0 . k) / mu to every mode of the box without
+    // changing its shape; a shear pre-stress couples the roller modes.
+    std::array<double, dim> normal_stress;
+    bool diagonal = true;
+    for (unsigned int a = 0; a < dim; ++a)
+    {
+      normal_stress[a] = prestress(a, a);
+      for (unsigned int b = 0; b < dim; ++b)
+        diagonal = diagonal && (a == b || initial_stress[a][b] == 0.0);
+    }
+    if (separable && diagonal)
+      return ExactSpectrum<dim>::elastic_box(domain.edge_lengths, periodic, speed_ratio(),
+                                             normal_stress);
+    if (dim == 2 && !prestressed() && domain.conditions[0] == BoundaryCondition::periodic &&
         domain.conditions[2] == BoundaryCondition::free &&
         domain.conditions[3] == BoundaryCondition::free)
       return ExactSpectrum<dim>::lamb_strip(domain.edge_lengths[0], domain.edge_lengths[1],

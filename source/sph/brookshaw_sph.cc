@@ -26,6 +26,7 @@ class BrookshawSph : public ParticleMethod<dim>
 {
 protected:
   std::string operator_description() const override { return "Brookshaw SPH"; }
+  bool has_kernel_gradient() const override { return true; }
   ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                   const Kernel& kernel) const override
   {

@@ -64,6 +64,7 @@ protected:
     second_derivative = second_derivative_names().value(prm.get("Second derivative"));
   }
   std::string gradient_description() const override { return "classical SPH"; }
+  bool has_kernel_gradient() const override { return true; }
   std::string operator_description() const override
   {
     if (second_derivative == ClassicalSecondDerivative::direct)

@@ -80,6 +80,29 @@ Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
   return C;
 }
 
+/// The stress increment of a nested form about the pre-stress s = sigma_0 / mu, as the matrix
+/// of G_cl -> tau_aj (formulas section 14): total Lagrangian, the nominal stress of St
+/// Venant-Kirchhoff, C eps + G s; updated Lagrangian, sigma / rho^2 with the Truesdell rate and
+/// the density of the continuity equation, C eps + G s + s G^T + tr(G) s.
+template <int dim>
+Eigen::MatrixXd prestressed_stiffness_matrix(const Eigen::MatrixXd& C,
+                                             const Eigen::MatrixXd& s,
+                                             const LagrangianForm form)
+{
+  Eigen::MatrixXd D = C;
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int j = 0; j < dim; ++j)
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int l = 0; l < dim; ++l)
+        {
+          double& entry = D(a * dim + j, c * dim + l);
+          entry += (a == c ? s(l, j) : 0.0);
+          if (form == LagrangianForm::updated)
+            entry += (j == c ? s(a, l) : 0.0) + (c == l ? s(a, j) : 0.0);
+        }
+  return D;
+}
+
 /// lambda / mu of an isotropic C / mu = (lambda / mu) delta_aj delta_cl + delta_ac delta_jl +
 /// delta_al delta_jc; InputError for another material, which the non-nested form cannot split
 /// into a shear Laplacian and grad div.
@@ -143,7 +166,30 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
       }
     }
   const unsigned int n_unknowns = problem.coordinates.size();
-  const Eigen::MatrixXd C = stiffness_matrix(*domain.equation);
+  Eigen::MatrixXd prestress(dim, dim);
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int b = 0; b < dim; ++b)
+      prestress(a, b) = domain.equation->prestress(a, b);
+  const bool updated_prestress =
+      domain.equation->prestressed() && settings.lagrangian_form == LagrangianForm::updated;
+  // Monaghan's artificial stress (JCP 159, 2000) at the pre-stress, rho^2 R = -epsilon times
+  // the tensile principal part of sigma_0, frozen there as in his stability analysis.
+  Eigen::MatrixXd artificial_stress = Eigen::MatrixXd::Zero(dim, dim);
+  if (updated_prestress && settings.artificial_stress > 0.0)
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> principal(prestress);
+    for (unsigned int a = 0; a < dim; ++a)
+      if (principal.eigenvalues()[a] > 0.0)
+        artificial_stress -= settings.artificial_stress * principal.eigenvalues()[a] *
+                             principal.eigenvectors().col(a) *
+                             principal.eigenvectors().col(a).transpose();
+  }
+  const bool with_artificial_stress = !artificial_stress.isZero(0.0);
+  const Eigen::MatrixXd C =
+      domain.equation->prestressed()
+          ? prestressed_stiffness_matrix<dim>(stiffness_matrix(*domain.equation), prestress,
+                                              settings.lagrangian_form)
+          : stiffness_matrix(*domain.equation);
 
   // With mirror ghosts the body is one cell of its reflections, and a particle on m mirror
   // faces is shared by 2^m of them: that fraction of its strain energy and of its mass is the
@@ -208,11 +254,13 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     }
   }
 
-  // With hourglass control the sum form's rows become accelerations, K / (share V), beside
-  // the penalty's, and the mass the identity: the penalty is no variation of an energy.
+  // With hourglass control or the updated-Lagrangian pre-stress the sum form's rows become
+  // accelerations, K / (share V), beside the pair terms', and the mass the identity: neither
+  // is the variation of an energy.
+  const bool acceleration_rows = hourglass_control || updated_prestress;
   SparseRowBuilder a_rows(n_unknowns, n_unknowns);
   std::vector<double> row_scale(n_unknowns, 1.0);
-  if (settings.elastic_form == ElasticForm::nested && hourglass_control)
+  if (settings.elastic_form == ElasticForm::nested && acceleration_rows)
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int c = 0; c < dim; ++c)
         if (unknown[i][c] >= 0)
@@ -229,7 +277,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         for (unsigned int t = 0; t < columns.size(); ++t)
           a_rows.add(columns[s], columns[t], row_scale[columns[s]] * stiffness(s, t));
     }
-    if (!hourglass_control)
+    if (!acceleration_rows)
     {
       SparseRowBuilder mass(n_unknowns, n_unknowns);
       for (unsigned int i = 0; i < n; ++i)
@@ -314,18 +362,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     problem.symmetric = false;
   }
 
-  if (hourglass_control)
+  if (hourglass_control || updated_prestress)
   {
-    // Ganzenmueller's penalty (CMAME 286, 2015), linearised about the reference: the pair
-    // (a, b) at X_ab = X_a - X_b with unit vector n errs by e_ab = u_a - u_b -
-    // (H_a + H_b) X_ab / 2, H the displacement gradient from G, and the force on a is
-    // -alpha E sum_b V_a V_b W_ab / |X_ab|^2 n n^T e_ab; divided by mu and by the mass V_a.
-    const auto constants = domain.equation->expression_constants();
-    if (!constants.count("E") || !constants.count("mu"))
-      throw InputError("entry 'Hourglass control': the penalty is scaled by Young's modulus, "
-                       "which 'Equation = " +
-                       domain.equation->name() + "' does not have");
-    const double coefficient = settings.hourglass_control * constants.at("E") / constants.at("mu");
     const ParticleSet<dim>& extended = assembly.extension ? assembly.extension->particles() : set;
     const auto kernel = create_kernel(settings.kernel, dim);
     const NeighbourList<dim> neighbours(extended, kernel->support_factor());
@@ -341,6 +379,20 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     const auto sign = [&](const unsigned int b, const std::array<double, 2 * dim>& face_sign) {
       return assembly.extension ? assembly.extension->sign_of(b, face_sign) : 1.0;
     };
+    // Ganzenmueller's penalty (CMAME 286, 2015), linearised about the reference: the pair
+    // (a, b) at X_ab = X_a - X_b with unit vector n errs by e_ab = u_a - u_b -
+    // (H_a + H_b) X_ab / 2, H the displacement gradient from G, and the force on a is
+    // -alpha E sum_b V_a V_b W_ab / |X_ab|^2 n n^T e_ab; divided by mu and by the mass V_a.
+    double hourglass_coefficient = 0.0;
+    if (hourglass_control)
+    {
+      const auto constants = domain.equation->expression_constants();
+      if (!constants.count("E") || !constants.count("mu"))
+        throw InputError("entry 'Hourglass control': the penalty is scaled by Young's modulus, "
+                         "which 'Equation = " +
+                         domain.equation->name() + "' does not have");
+      hourglass_coefficient = settings.hourglass_control * constants.at("E") / constants.at("mu");
+    }
     for (unsigned int a = 0; a < n; ++a)
       for (const unsigned int b : neighbours.of(a))
       {
@@ -350,9 +402,38 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         const dealii::Tensor<1, dim> X = extended.position[a] - extended.position[b];
         const double distance = X.norm();
         const dealii::Tensor<1, dim> normal = X / distance;
-        const double pair = coefficient * extended.volume[b] *
-                            kernel->value(distance, set.smoothing_length[a]) /
-                            (distance * distance);
+        const Kernel::Radial radial = kernel->radial(distance, set.smoothing_length[a]);
+        // The updated-Lagrangian kernel moves: grad_a W_ab varies by H(X_ab) (u_a - u_b),
+        // H = W'' n n^T + W' / r (I - n n^T), and carries the pre-stress of both particles,
+        // 2 sigma_0 / rho^2; the acceleration of a gains 2 sum_b V_b sigma_0 H (u_a - u_b).
+        Eigen::MatrixXd pair_stiffness = Eigen::MatrixXd::Zero(dim, dim);
+        if (updated_prestress)
+        {
+          Eigen::MatrixXd hessian(dim, dim);
+          for (unsigned int c = 0; c < dim; ++c)
+            for (unsigned int d = 0; d < dim; ++d)
+              hessian(c, d) = (radial.second - radial.first / distance) * normal[c] * normal[d] +
+                              (c == d ? radial.first / distance : 0.0);
+          pair_stiffness = -2.0 * extended.volume[b] * prestress * hessian;
+          // The artificial stress's pair term, (R_a + R_b) f_ab^n grad_a W_ab with f_ab =
+          // W_ab / W(dx), dx the spacing the smoothing length is made of, varies with the kernel
+          // by f^n H + n f^(n-1) grad W grad W^T / W(dx).
+          if (with_artificial_stress)
+          {
+            const double h = set.smoothing_length[a];
+            const double reference = kernel->value(h / settings.smoothing_length_ratio, h);
+            const double f = radial.value / reference;
+            const double n_exponent = settings.artificial_stress_exponent;
+            Eigen::MatrixXd variation = std::pow(f, n_exponent) * hessian;
+            for (unsigned int c = 0; c < dim; ++c)
+              for (unsigned int d = 0; d < dim; ++d)
+                variation(c, d) += n_exponent * std::pow(f, n_exponent - 1.0) / reference *
+                                   radial.first * normal[c] * radial.first * normal[d];
+            pair_stiffness -= 2.0 * extended.volume[b] * artificial_stress * variation;
+          }
+        }
+        const double pair =
+            hourglass_coefficient * extended.volume[b] * radial.value / (distance * distance);
         for (unsigned int c = 0; c < dim; ++c)
         {
           if (unknown[a][c] < 0)
@@ -360,14 +441,17 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
           const unsigned int row = unknown[a][c];
           for (unsigned int d = 0; d < dim; ++d)
           {
-            const double stiffness = pair * normal[c] * normal[d];
+            const double hourglass_stiffness = pair * normal[c] * normal[d];
+            const double stiffness = hourglass_stiffness + pair_stiffness(c, d);
             if (unknown[a][d] >= 0)
               a_rows.add(row, unknown[a][d], stiffness);
             if (unknown[source][d] >= 0)
               a_rows.add(row, unknown[source][d], -stiffness * sign(b, displacement_sign[d]));
+            if (!hourglass_control)
+              continue;
             for (unsigned int l = 0; l < dim; ++l)
             {
-              const double weight = -0.5 * stiffness * X[l];
+              const double weight = -0.5 * hourglass_stiffness * X[l];
               const unsigned int dl = d * dim + l;
               for (unsigned int t = 0; t < strain_columns[a].size(); ++t)
                 a_rows.add(row, strain_columns[a][t], weight * strains[a](dl, t));

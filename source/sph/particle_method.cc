@@ -64,6 +64,13 @@ const SelectionTable<ElasticForm>& elastic_form_names()
   return names;
 }
 
+const SelectionTable<LagrangianForm>& lagrangian_form_names()
+{
+  static const SelectionTable<LagrangianForm> names{{"total", LagrangianForm::total},
+                                                    {"updated", LagrangianForm::updated}};
+  return names;
+}
+
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
 
@@ -159,6 +166,26 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "difference form, for an isotropic material. A particle on a fixed face drops "
                 "out, the normal component of one on a roller face too; free faces are left as "
                 "they are.");
+  declare_entry(prm, "Lagrangian form", "total", lagrangian_form_names().pattern(),
+                "With a nested 'Elastic form' and 'Pre-stress' in subsection 'Equation "
+                "elasticity': how the particles are linearised about sigma_0 (formulas section "
+                "14). total: the kernel stays on the reference positions and the stress is "
+                "P = F S, which adds the geometric stiffness G^T V (sigma_0 x I) G and converges "
+                "to the pre-stressed continuum. updated: the kernel moves with the particles "
+                "and the density with it (Gray, Monaghan and Swift 2001, stress sigma_i / "
+                "rho_i^2 + sigma_j / rho_j^2, the Truesdell rate), which adds 2 sigma_0 . "
+                "H(W) of the pairs' relative displacement: the tensile instability of Swegle, "
+                "Hicks and Attaway (1995). The classical kernel gradient only (kinds "
+                "sph-classical and sph-brookshaw). Without a pre-stress both are the nested form.");
+  declare_entry(prm, "Artificial stress", "0", dealii::Patterns::Double(0.0),
+                "With 'Lagrangian form = updated': epsilon of Monaghan's artificial stress "
+                "(JCP 159, 2000; Gray, Monaghan and Swift 2001 use 0.3), a pair force (R_a + "
+                "R_b) f_ab^n grad_a W_ab with rho^2 R = -epsilon times the tensile principal "
+                "part of sigma_0, f_ab = W_ab / W(dx) and dx the spacing the smoothing length is "
+                "made of; linearised with R frozen at the pre-stress, as in his stability "
+                "analysis (formulas section 14). 0: none.");
+  declare_entry(prm, "Artificial stress exponent", "4", PositiveDouble(),
+                "n of the artificial stress's f_ab^n.");
   declare_entry(prm, "Hourglass control", "0", dealii::Patterns::Double(0.0),
                 "With a nested 'Elastic form': alpha of Ganzenmueller's penalty (CMAME 286, "
                 "2015; LAMMPS smd/tlsph, TrixiParticles), linearised: each pair (a, b) within "
@@ -184,6 +211,9 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.boundary_treatment = boundary_treatment_names().value(prm.get("Boundary treatment"));
   settings.elastic_form = elastic_form_names().value(prm.get("Elastic form"));
   settings.hourglass_control = prm.get_double("Hourglass control");
+  settings.lagrangian_form = lagrangian_form_names().value(prm.get("Lagrangian form"));
+  settings.artificial_stress = prm.get_double("Artificial stress");
+  settings.artificial_stress_exponent = prm.get_double("Artificial stress exponent");
   parse_operator_parameters(prm);
 }
 
@@ -204,12 +234,29 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
     throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
                      ": the penalty acts on a displacement, and 'Equation = " +
                      domain.equation->name() + "' has a scalar field");
+  if (!domain.equation->is_displacement() &&
+      (settings.lagrangian_form != LagrangianForm::total || settings.artificial_stress > 0.0))
+    throw InputError(std::string("entry '") +
+                     (settings.artificial_stress > 0.0 ? "Artificial stress" : "Lagrangian form") +
+                     "' linearises a solid about its pre-stress, and 'Equation = " +
+                     domain.equation->name() + "' has a scalar field");
   if (domain.n_components() > 1)
   {
     const std::string vector_field =
         "with 'Equation = " + domain.equation->name() + "' the particle kinds ";
     if (parallel::n_ranks() > 1)
       throw InputError(vector_field + "run on one MPI rank only; use the fem kind under mpirun");
+    if (settings.lagrangian_form == LagrangianForm::updated &&
+        (settings.elastic_form != ElasticForm::nested || !has_kernel_gradient()))
+      throw InputError(
+          "entry 'Lagrangian form' = updated is linearised for the nested sum form "
+          "on the classical kernel gradient (kinds sph-classical and sph-brookshaw), where "
+          "the kernel's motion is all that moves; this is the " +
+          description(domain));
+    if (settings.artificial_stress > 0.0 && settings.lagrangian_form != LagrangianForm::updated)
+      throw InputError("entry 'Artificial stress' = " + printed(settings.artificial_stress) +
+                       ": it counters the tensile instability of the updated-Lagrangian form; "
+                       "set 'Lagrangian form = updated'");
     if (settings.hourglass_control > 0.0 && settings.elastic_form == ElasticForm::non_nested)
       throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
                        ": the non-nested form has no zero-energy modes to control; set it for "
@@ -340,6 +387,13 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
            << " on the " << gradient_description() << " gradient";
     if (settings.hourglass_control > 0.0)
       text << " with hourglass control alpha = " << settings.hourglass_control;
+    if (settings.artificial_stress > 0.0)
+      text << " with artificial stress epsilon = " << settings.artificial_stress
+           << ", n = " << settings.artificial_stress_exponent;
+    if (domain.equation->prestressed())
+      text << (settings.lagrangian_form == LagrangianForm::total
+                   ? ", total Lagrangian about the pre-stress"
+                   : ", updated Lagrangian about the pre-stress");
   }
   else
     text << operator_description();

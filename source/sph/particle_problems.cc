@@ -103,7 +103,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::eigenproblem(const Domain<dim>& domain
                                                        const unsigned int intervals,
                                                        const bool with_strain) const
 {
-  if (domain.n_components() > 1)
+  if (domain.equation->is_displacement())
     return elastic_eigenproblem(domain, intervals, with_strain);
   const ParticleSet<dim> set = particles(domain, intervals);
   const ParticlePartition<dim> share = partition(set);

@@ -81,6 +81,8 @@ public:
     n_modes = prm.get_integer("Modes");
   }
 
+  bool takes_prestress() const override { return true; }
+
   void check(const RunDescription<dim>& run) const override
   {
     for (const unsigned int n : resolutions)

@@ -276,6 +276,8 @@ public:
           "known only from its shape");
   }
 
+  bool takes_prestress() const override { return true; }
+
   void check(const RunDescription<dim>& run) const override
   {
     for (const auto& pair : time_step_ratios)

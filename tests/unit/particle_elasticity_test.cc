@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "lattice_offsets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -65,20 +67,11 @@ lattice_symbol(const dealii::Tensor<1, dim>& k, const double h, const bool corre
   const int reach = std::ceil(kernel->support_factor() * h);
   dealii::Tensor<1, dim> s;
   double moment = 0.0;
-  const int width = 2 * reach + 1;
-  const int n_offsets = std::pow(width, dim);
-  for (int index = 0; index < n_offsets; ++index)
-  {
-    dealii::Tensor<1, dim> r;
-    for (int d = 0, rest = index; d < dim; ++d, rest /= width)
-      r[d] = rest % width - reach;
-    const double distance = r.norm();
-    if (distance == 0.0)
-      continue;
+  for_each_lattice_offset<dim>(reach, [&](const dealii::Tensor<1, dim>& r, const double distance) {
     const dealii::Tensor<1, dim> gradient = kernel->first_derivative(distance, h) / distance * r;
     s -= std::sin(k * r) * gradient;
     moment -= gradient[0] * r[0];
-  }
+  });
   return corrected ? s / moment : s;
 }
 
@@ -89,18 +82,10 @@ double brookshaw_symbol(const dealii::Tensor<1, dim>& k, const double h)
 {
   const auto kernel = create_kernel("cubic-spline", dim);
   const int reach = std::ceil(kernel->support_factor() * h);
-  const int width = 2 * reach + 1;
-  const int n_offsets = std::pow(width, dim);
   double symbol = 0.0;
-  for (int index = 0; index < n_offsets; ++index)
-  {
-    dealii::Tensor<1, dim> r;
-    for (int d = 0, rest = index; d < dim; ++d, rest /= width)
-      r[d] = rest % width - reach;
-    const double distance = r.norm();
-    if (distance > 0.0)
-      symbol += -2 * kernel->first_derivative(distance, h) / distance * (1 - std::cos(k * r));
-  }
+  for_each_lattice_offset<dim>(reach, [&](const dealii::Tensor<1, dim>& r, const double distance) {
+    symbol += -2 * kernel->first_derivative(distance, h) / distance * (1 - std::cos(k * r));
+  });
   return symbol;
 }
 

@@ -5,6 +5,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -73,6 +74,18 @@ public:
   /// stress over rho c^2 is sigma_aj = sum_bl C(a, j, b, l) d_l u_b.
   virtual double
   stiffness_coefficient(unsigned int a, unsigned int j, unsigned int b, unsigned int l) const = 0;
+
+  /// Whether the field is a displacement (elasticity, in any dimension) rather than a scalar.
+  virtual bool is_displacement() const { return false; }
+
+  /// The uniform stress sigma_0 the vibrations are linearised about, component (a, b), over
+  /// rho c^2; zero for an unstressed body.
+  virtual double prestress(unsigned int /*a*/, unsigned int /*b*/) const { return 0.0; }
+  virtual bool prestressed() const { return false; }
+  /// A copy of the equation pre-stressed by `stress` (absolute, components beyond dim
+  /// ignored); InputError for an equation that has no stress.
+  virtual std::shared_ptr<const Equation<dim>>
+  with_prestress(const std::array<std::array<double, 3>, 3>& stress) const;
 
   /// Quantities derived from the field's gradient for output (elasticity: the stress
   /// components and von Mises' stress), their names, and their values at a point where

@@ -56,9 +56,12 @@ public:
   /// lambda = (omega / c_S)^2, `speed_ratio` = c_P / c_S: per wave vector k one P mode,
   /// lambda = (c_P / c_S)^2 |k|^2, and S modes, lambda = |k|^2, as many as the components that
   /// can move less one; a translation along each periodic direction is a rigid-body mode.
+  /// A diagonal pre-stress, `normal_stress`[d] = sigma_0 dd / mu, adds sum_d sigma_0 dd k_d^2 /
+  /// mu to every mode.
   static ExactSpectrum elastic_box(const std::array<double, dim>& lengths,
                                    const std::array<bool, dim>& periodic,
-                                   double speed_ratio);
+                                   double speed_ratio,
+                                   const std::array<double, dim>& normal_stress = {});
 
   /// The Rayleigh-Lamb strip [0, length] x [0, thickness] (dim = 2), periodic in x, its faces
   /// y = 0 and y = thickness free; lambda = (omega / c_S)^2, `speed_ratio` = c_P / c_S. Its

@@ -68,6 +68,10 @@ public:
   /// domain cannot mesh, say); throws InputError.
   virtual void check(const Domain<dim>& domain) const;
 
+  /// Whether the kind linearises about the equation's pre-stress (Equation::prestress); the
+  /// run refuses a pre-stressed domain for the others.
+  virtual bool takes_prestress() const { return false; }
+
   /// Checks that the configuration can be built at resolution `n` (a study's `Resolutions`
   /// named by `entry`) beyond what the domain checks itself; throws InputError.
   virtual void check_resolution(const Domain<dim>& /*domain*/,

@@ -47,6 +47,10 @@ public:
   /// InputError naming the entry.
   virtual void check(const RunDescription<dim>& run) const;
 
+  /// Whether the study's results mean what they say about a pre-stressed body (spectra do; a
+  /// static load or a transient about a stress that no load holds does not).
+  virtual bool takes_prestress() const { return false; }
+
   virtual StudyOutput run(const RunDescription<dim>& run, RunLog& log) const = 0;
 };
 

@@ -2,6 +2,8 @@
 
 #include <sphfem/core/equation.h>
 
+#include <array>
+
 namespace sphfem
 {
 /// The idealisation of a 2D elastic body.
@@ -48,6 +50,16 @@ public:
   std::vector<double>
   derived_quantities(const std::vector<dealii::Tensor<1, dim>>& gradient) const override;
   ExactSpectrum<dim> exact_spectrum(const Domain<dim>& domain) const override;
+  bool is_displacement() const override { return true; }
+  /// sigma_0 (a, b) / mu.
+  double prestress(unsigned int a, unsigned int b) const override;
+  bool prestressed() const override;
+  std::shared_ptr<const Equation<dim>>
+  with_prestress(const std::array<std::array<double, 3>, 3>& stress) const override;
+
+  /// The uniform Cauchy stress sigma_0 the vibrations are linearised about (programs and
+  /// tests): InputError where the pre-stressed continuum is unstable.
+  void set_prestress(const std::array<std::array<double, 3>, 3>& stress);
 
   /// The Lame parameters of the model (lambda of plane stress where that is chosen).
   double lame_lambda() const { return first_lame; }
@@ -59,10 +71,14 @@ public:
   PlaneState plane_state() const { return plane; }
 
 private:
+  /// ", pre-stress sigma_0 = (...)" or "".
+  std::string prestress_description() const;
+
   double young = 1.0;
   double poisson = 0.3;
   PlaneState plane = PlaneState::strain;
   double first_lame = 0.0, shear_modulus = 0.0;
+  std::array<std::array<double, 3>, 3> initial_stress{};
 };
 
 /// An elasticity equation with the given material (programs and tests).

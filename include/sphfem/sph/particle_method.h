@@ -50,6 +50,16 @@ enum class ElasticForm
   non_nested
 };
 
+/// How a nested form is linearised about a pre-stress sigma_0 (formulas section 14).
+enum class LagrangianForm
+{
+  /// The kernel on the reference positions, P = F S: the geometric stiffness alone.
+  total,
+  /// The kernel and the density following the particles (Gray, Monaghan and Swift 2001): the
+  /// kernel's Hessian enters, the origin of the tensile instability.
+  updated
+};
+
 struct ParticleSettings
 {
   unsigned int n_particles = 101;
@@ -68,6 +78,10 @@ struct ParticleSettings
   ElasticForm elastic_form = ElasticForm::nested;
   /// alpha of Ganzenmueller's hourglass penalty on a nested form; 0: none.
   double hourglass_control = 0.0;
+  LagrangianForm lagrangian_form = LagrangianForm::total;
+  /// epsilon and n of Monaghan's artificial stress on the updated form; epsilon 0: none.
+  double artificial_stress = 0.0;
+  double artificial_stress_exponent = 4.0;
 
   /// `n` particles along the first edge of the box with these edge lengths, with their
   /// smoothing lengths.
@@ -103,6 +117,8 @@ public:
 
   void parse_parameters(dealii::ParameterHandler& prm) override;
   void check(const Domain<dim>& domain) const override;
+  /// The nested forms of elasticity linearise about a pre-stress.
+  bool takes_prestress() const override { return settings.elastic_form == ElasticForm::nested; }
   /// Every edge of the box gets at least three particles, one of them interior.
   void check_resolution(const Domain<dim>& domain,
                         unsigned int n,
@@ -160,6 +176,9 @@ protected:
   /// The kind's gradient alone, which is all that the nested forms of elasticity take of it;
   /// by default operator_description().
   virtual std::string gradient_description() const { return operator_description(); }
+  /// Whether the gradient is the classical one, G_i u = sum_j V_j (u_j - u_i) grad_i W_ij,
+  /// which the updated-Lagrangian linearisation moves with the particles.
+  virtual bool has_kernel_gradient() const { return false; }
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
   /// How many supports away the particles are that a Laplacian row takes: 1, or 2 for the
