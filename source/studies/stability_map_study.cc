@@ -1,4 +1,5 @@
 #include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/parameter_declaration.h>
@@ -15,7 +16,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -25,17 +28,33 @@ namespace sphfem
 {
 namespace
 {
-/// One point of the map: a configuration with one kernel, h / dx and boundary treatment.
+/// A uniform pre-stress of the map: sigma_0 = ratio E e_x e_x (uniaxial) or ratio E I
+/// (hydrostatic).
+struct PrestressPoint
+{
+  std::string state;
+  double ratio;
+};
+
+/// One point of the map: a configuration with one kernel, h / dx, boundary treatment and
+/// pre-stress.
 struct MapPoint
 {
   std::string label, kernel, treatment;
   double ratio;
+  PrestressPoint prestress;
+  /// Swegle, Hicks and Attaway's prediction for the updated-Lagrangian sum form: unstable
+  /// where sigma_0 W'' > 0 at the nearest neighbours (along x).
+  bool swegle_unstable = false;
   unsigned int n_unknowns = 0;
   /// Empty, or why there is no spectrum (a singular moment matrix).
   std::string refusal;
   EigenvalueCounts counts;
   /// |lambda / lambda_1 - 1| for the real eigenvalue nearest the exact lambda_1.
   double lambda_1_error = std::numeric_limits<double>::quiet_NaN();
+  /// The lowest real part, the rigid modes set apart, over the exact lambda_1: negative
+  /// where the linearisation grows.
+  double lowest_over_exact = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The `stability-map` study: every particle configuration with every kernel, smoothing
@@ -57,6 +76,15 @@ public:
     declare_entry(prm, "Boundary treatments", "truncated, mirror",
                   dealii::Patterns::List(dealii::Patterns::Selection("truncated|mirror")),
                   "The values of each configuration's 'Boundary treatment'.");
+    declare_entry(prm, "Pre-stresses", "", dealii::Patterns::List(dealii::Patterns::Double()),
+                  "With 'Equation = elasticity': sigma_0 / E of the uniform pre-stresses the "
+                  "spectra are linearised about (each configuration's 'Lagrangian form'), "
+                  "replacing the equation's 'Pre-stress'; empty: the equation's own. The map "
+                  "then gives Swegle's prediction beside each count (formulas section 14).");
+    declare_entry(prm, "Pre-stress states", "uniaxial",
+                  dealii::Patterns::List(dealii::Patterns::Selection("uniaxial|hydrostatic")),
+                  "How each value of 'Pre-stresses' loads the body: uniaxial, sigma_0 = value "
+                  "E e_x e_x; hydrostatic, sigma_0 = value E I.");
   }
 
   void parse_parameters(dealii::ParameterHandler& prm) override
@@ -65,10 +93,28 @@ public:
         dealii::Utilities::split_string_list(prm.get("Smoothing length ratios")));
     kernels = dealii::Utilities::split_string_list(prm.get("Kernels"));
     treatments = dealii::Utilities::split_string_list(prm.get("Boundary treatments"));
+    prestresses.clear();
+    for (const std::string& state :
+         dealii::Utilities::split_string_list(prm.get("Pre-stress states")))
+      for (const double value : dealii::Utilities::string_to_double(
+               dealii::Utilities::split_string_list(prm.get("Pre-stresses"))))
+        prestresses.push_back({state, value});
   }
+
+  bool takes_prestress() const override { return true; }
 
   void check(const RunDescription<dim>& run) const override
   {
+    for (const PrestressPoint& prestress : prestresses)
+    {
+      const Domain<dim> stressed = prestressed_domain(run.domain, prestress);
+      stressed.equation->check(stressed);
+      for (const auto& configuration : run.methods)
+        if (!configuration.method->takes_prestress())
+          throw InputError("entry 'Pre-stresses': configuration '" + configuration.label +
+                           "' (kind " + configuration.kind +
+                           ") has no linearisation about a pre-stress");
+    }
     for (const auto& configuration : run.methods)
     {
       const auto entries = entries_of(run, configuration.label);
@@ -91,52 +137,88 @@ public:
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
-    const double exact_lambda_1 = std::pow(run.domain.exact_spectrum().wavenumber(1), 2);
+    // Without 'Pre-stresses' one point per configuration: the domain as it is.
+    const std::vector<PrestressPoint> states =
+        prestresses.empty() ? std::vector<PrestressPoint>{{"", 0.0}} : prestresses;
     std::vector<MapPoint> points;
-    log.begin("stability-map",
-              run.methods.size() * kernels.size() * ratios.size() * treatments.size());
+    log.begin("stability-map", run.methods.size() * kernels.size() * ratios.size() *
+                                   treatments.size() * states.size());
     for (const auto& configuration : run.methods)
     {
       auto entries = entries_of(run, configuration.label);
       for (const std::string& kernel : kernels)
         for (const double ratio : ratios)
           for (const std::string& treatment : treatments)
-          {
-            const auto timing = log.stage("stability-map/" + configuration.label);
-            MapPoint point;
-            point.label = configuration.label;
-            point.kernel = kernel;
-            point.treatment = treatment;
-            point.ratio = ratio;
-            entries["Kernel"] = kernel;
-            entries["Smoothing length ratio"] = number(ratio);
-            entries["Boundary treatment"] = treatment;
-            const auto method = create_method<dim>(configuration.kind, entries);
-            try
+            for (const PrestressPoint& prestress : states)
             {
-              const auto problem = method->eigenproblem(run.domain, method->resolution(run.domain));
-              point.n_unknowns = problem.size();
-              const auto eigenvalues = compute_all_eigenvalues(problem);
-              point.counts = count_eigenvalues(eigenvalues, exact_lambda_1);
-              double nearest = std::numeric_limits<double>::infinity();
-              for (const auto& lambda : eigenvalues)
-                if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
-                    std::abs(lambda.real() - exact_lambda_1) < std::abs(nearest - exact_lambda_1))
-                  nearest = lambda.real();
-              point.lambda_1_error = std::abs(nearest / exact_lambda_1 - 1.0);
+              const auto timing = log.stage("stability-map/" + configuration.label);
+              const Domain<dim> domain =
+                  prestresses.empty() ? run.domain : prestressed_domain(run.domain, prestress);
+              const double exact_lambda_1 = std::pow(domain.exact_spectrum().wavenumber(1), 2);
+              MapPoint point;
+              point.label = configuration.label;
+              point.kernel = kernel;
+              point.treatment = treatment;
+              point.ratio = ratio;
+              point.prestress = prestress;
+              // The pair at distance dx, q = 1 / ratio: sigma_0 xx W'' (hydrostatic and
+              // uniaxial alike load it by value E).
+              point.swegle_unstable =
+                  prestress.ratio * create_kernel(kernel, dim)->second_derivative(1.0, ratio) > 0.0;
+              entries["Kernel"] = kernel;
+              entries["Smoothing length ratio"] = number(ratio);
+              entries["Boundary treatment"] = treatment;
+              const auto method = create_method<dim>(configuration.kind, entries);
+              try
+              {
+                const auto problem = method->eigenproblem(domain, method->resolution(domain));
+                point.n_unknowns = problem.size();
+                const auto eigenvalues = compute_all_eigenvalues(problem);
+                point.counts = count_eigenvalues(eigenvalues, exact_lambda_1);
+                double nearest = std::numeric_limits<double>::infinity();
+                for (const auto& lambda : eigenvalues)
+                  if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
+                      std::abs(lambda.real() - exact_lambda_1) < std::abs(nearest - exact_lambda_1))
+                    nearest = lambda.real();
+                point.lambda_1_error = std::abs(nearest / exact_lambda_1 - 1.0);
+                // The rigid modes are the zeros nearest zero.
+                std::vector<std::complex<double>> by_magnitude(eigenvalues.begin(),
+                                                               eigenvalues.end());
+                std::sort(by_magnitude.begin(), by_magnitude.end(),
+                          [](const auto& a, const auto& b) { return std::abs(a) < std::abs(b); });
+                double lowest = std::numeric_limits<double>::infinity();
+                for (std::size_t i = domain.n_rigid_modes(); i < by_magnitude.size(); ++i)
+                  lowest = std::min(lowest, by_magnitude[i].real());
+                point.lowest_over_exact = lowest / exact_lambda_1;
+              }
+              catch (const InputError& singular)
+              {
+                point.refusal = singular.what();
+              }
+              log.step_done(progress_line(point));
+              points.push_back(point);
             }
-            catch (const InputError& singular)
-            {
-              point.refusal = singular.what();
-            }
-            log.step_done(progress_line(point));
-            points.push_back(point);
-          }
     }
     return render(points);
   }
 
 private:
+  /// `domain` with its equation pre-stressed as `prestress` says.
+  static Domain<dim> prestressed_domain(const Domain<dim>& domain, const PrestressPoint& prestress)
+  {
+    const auto constants = domain.equation->expression_constants();
+    if (!constants.count("E"))
+      throw InputError("entry 'Pre-stresses': 'Equation = " + domain.equation->name() +
+                       "' has no stress to load");
+    const double value = prestress.ratio * constants.at("E");
+    std::array<std::array<double, 3>, 3> stress{};
+    for (unsigned int d = 0; d < dim; ++d)
+      stress[d][d] = prestress.state == "hydrostatic" || d == 0 ? value : 0.0;
+    Domain<dim> stressed = domain;
+    stressed.equation = domain.equation->with_prestress(stress);
+    return stressed;
+  }
+
   /// The entries of `subsection Method <label>` as the run used them, Kind excluded.
   static std::map<std::string, std::string> entries_of(const RunDescription<dim>& run,
                                                        const std::string& label)
@@ -160,7 +242,10 @@ private:
   {
     std::ostringstream line;
     line << point.label << ", " << point.kernel << ", h = " << point.ratio << " dx, "
-         << point.treatment << ": ";
+         << point.treatment;
+    if (!point.prestress.state.empty())
+      line << ", " << point.prestress.state << " sigma_0 / E = " << point.prestress.ratio;
+    line << ": ";
     if (!point.refusal.empty())
       line << "moment matrix singular";
     else
@@ -172,11 +257,19 @@ private:
 
   StudyOutput render(const std::vector<MapPoint>& points) const
   {
-    CsvTable table({"method", "kernel", "h_over_dx", "boundary", "N", "complex", "negative_real",
-                    "near_zero", "lambda_1_error"});
+    const bool prestressed = !prestresses.empty();
+    std::vector<std::string> columns = {"method", "kernel", "h_over_dx", "boundary"};
+    if (prestressed)
+      columns.insert(columns.end(), {"prestress", "sigma0_over_E"});
+    columns.insert(columns.end(), {"N", "complex", "negative_real", "near_zero", "lambda_1_error"});
+    if (prestressed)
+      columns.insert(columns.end(), {"lowest_over_exact", "swegle_unstable"});
+    CsvTable table(columns);
     for (const MapPoint& point : points)
     {
       table.new_row().add(point.label).add(point.kernel).add(point.ratio).add(point.treatment);
+      if (prestressed)
+        table.add(point.prestress.state).add(point.prestress.ratio);
       if (point.refusal.empty())
         table.add(point.n_unknowns)
             .add(point.counts.complex)
@@ -186,49 +279,161 @@ private:
       else
         for (unsigned int column = 0; column < 5; ++column)
           table.add(std::string("singular"));
+      if (prestressed)
+      {
+        if (point.refusal.empty())
+          table.add(point.lowest_over_exact);
+        else
+          table.add(std::string("singular"));
+        table.add(point.swegle_unstable ? 1u : 0u);
+      }
     }
 
     std::ostringstream summary;
     summary << "## Stability map\n\n"
-            << "Per configuration, kernel, h / dx and boundary treatment: negative-real / "
-               "complex / near-zero eigenvalues of -lap_h, and |lambda_1,h / lambda_1 - 1| (the "
-               "real eigenvalue nearest the exact lambda_1); 'singular': a moment matrix cannot "
-               "be solved. Data: [stability-map.csv](stability-map.csv).\n\n";
-    summary << "| method | kernel | boundary |";
+            << "Per configuration, kernel, h / dx and boundary treatment"
+            << (prestressed ? " and pre-stress" : "")
+            << ": negative-real / complex / near-zero eigenvalues of the operator, and "
+               "|lambda_1,h / lambda_1 - 1| (the real eigenvalue nearest the exact lambda_1"
+            << (prestressed ? " of the pre-stressed body" : "")
+            << "); 'singular': a moment matrix cannot be solved."
+            << (prestressed ? " A '!' marks Swegle's prediction of instability, sigma_0 W'' > "
+                              "0 at the nearest neighbours, which holds for the "
+                              "updated-Lagrangian form."
+                            : "")
+            << " Data: [stability-map.csv](stability-map.csv).\n\n";
+    summary << "| method | kernel | boundary |" << (prestressed ? " pre-stress |" : "");
     for (const double ratio : ratios)
       summary << " h = " << ratio << " dx |";
-    summary << "\n|---|---|---|";
+    summary << "\n|---|---|---|" << (prestressed ? "---|" : "");
     for (std::size_t r = 0; r < ratios.size(); ++r)
       summary << "---|";
     summary << "\n";
-    for (std::size_t start = 0; start < points.size(); start += ratios.size() * treatments.size())
+    const std::size_t n_states = std::max<std::size_t>(prestresses.size(), 1);
+    for (std::size_t start = 0; start < points.size();
+         start += ratios.size() * treatments.size() * n_states)
       for (std::size_t t = 0; t < treatments.size(); ++t)
-      {
-        const MapPoint& first = points[start + t];
-        summary << "| " << first.label << " | " << first.kernel << " | " << first.treatment << " |";
-        for (std::size_t r = 0; r < ratios.size(); ++r)
+        for (std::size_t state = 0; state < n_states; ++state)
         {
-          const MapPoint& point = points[start + r * treatments.size() + t];
-          if (!point.refusal.empty())
-            summary << " singular |";
-          else
-            summary << " " << point.counts.negative_real << " / " << point.counts.complex << " / "
-                    << point.counts.near_zero << " / " << std::setprecision(2)
-                    << point.lambda_1_error << " |";
+          const MapPoint& first = points[start + t * n_states + state];
+          summary << "| " << first.label << " | " << first.kernel << " | " << first.treatment
+                  << " |";
+          if (prestressed)
+            summary << " " << first.prestress.state << " " << first.prestress.ratio << " E |";
+          for (std::size_t r = 0; r < ratios.size(); ++r)
+          {
+            const MapPoint& point = points[start + (r * treatments.size() + t) * n_states + state];
+            if (!point.refusal.empty())
+              summary << " singular |";
+            else
+              summary << " " << point.counts.negative_real << " / " << point.counts.complex << " / "
+                      << point.counts.near_zero << " / " << std::setprecision(2)
+                      << point.lambda_1_error << (point.swegle_unstable ? " !" : "") << " |";
+          }
+          summary << "\n";
         }
-        summary << "\n";
-      }
 
     StudyOutput output;
     output.files = {{"stability-map.csv", table.str()}};
+    if (prestressed)
+    {
+      output.files.push_back({"stability-map.gp", map_script(points)});
+      output.plots.push_back("stability-map");
+      summary << "\n![The map](stability-map.png)\n";
+    }
     output.summary = summary.str();
     return output;
+  }
+
+  /// The pre-stressed map as gnuplot draws it: a panel per configuration and kernel, h / dx
+  /// across, the pre-stresses up (uniaxial below, hydrostatic above), each square coloured by
+  /// the fraction of negative eigenvalues and crossed where Swegle predicts instability.
+  std::string map_script(const std::vector<MapPoint>& points) const
+  {
+    std::vector<std::string> labels;
+    for (const MapPoint& point : points)
+      if (std::find(labels.begin(), labels.end(), point.label) == labels.end())
+        labels.push_back(point.label);
+    std::vector<std::string> states;
+    std::vector<double> values;
+    for (const PrestressPoint& prestress : prestresses)
+    {
+      if (std::find(states.begin(), states.end(), prestress.state) == states.end())
+        states.push_back(prestress.state);
+      if (std::find(values.begin(), values.end(), prestress.ratio) == values.end())
+        values.push_back(prestress.ratio);
+    }
+    std::ostringstream row, tics, bare_tics, xtics;
+    row << std::setprecision(17) << "row(state, s) = ";
+    for (std::size_t st = 0; st < states.size(); ++st)
+      row << "(state eq \"" << states[st] << "\" ? " << st * (values.size() + 1) << " : ";
+    row << "1/0";
+    for (std::size_t st = 0; st < states.size(); ++st)
+      row << ")";
+    row << " + (";
+    for (std::size_t v = 0; v < values.size(); ++v)
+      row << "s == " << values[v] << " ? " << v << " : ";
+    row << "1/0)\n";
+    tics << "set ytics (";
+    bare_tics << "set ytics (";
+    for (std::size_t st = 0; st < states.size(); ++st)
+      for (std::size_t v = 0; v < values.size(); ++v)
+      {
+        const std::size_t y = st * (values.size() + 1) + v;
+        tics << (st + v > 0 ? ", " : "") << "\"" << states[st] << " " << values[v] << "\" " << y;
+        bare_tics << (st + v > 0 ? ", " : "") << "\"\" " << y;
+      }
+    tics << ")\nset ylabel \"sigma_0 / E\"\n";
+    bare_tics << ")\nunset ylabel\n";
+    xtics << "set xtics (";
+    for (std::size_t r = 0; r < ratios.size(); ++r)
+      xtics << (r > 0 ? ", " : "") << ratios[r];
+    xtics << ")\n";
+    const std::size_t n_rows = labels.size(), n_columns = kernels.size();
+    const std::string size =
+        std::to_string(n_columns * 300 + 120) + "," + std::to_string(n_rows * 300 + 40);
+    std::ostringstream out;
+    out << "# Written by sphfem; restyle freely, then run: gnuplot stability-map.gp\n"
+        << "set datafile separator comma\n"
+        << "set palette defined (0 \"#f7f7f7\", 0.05 \"#fddbc7\", 0.3 \"#ef8a62\", 1 "
+           "\"#b2182b\")\n"
+        << "set cbrange [0:0.6]\nset cblabel \"negative eigenvalues / N\"\n"
+        << "set xlabel \"h / dx\"\nunset key\n"
+        << "set xrange [" << ratios.front() - 0.3 << ":" << ratios.back() + 0.3 << "]\n"
+        << "set yrange [-0.7:" << states.size() * (values.size() + 1) - 1.3 << "]\n"
+        << row.str() << xtics.str()
+        << "mine(m, k) = strcol(\"method\") eq m && strcol(\"kernel\") eq k\n";
+    const auto draw = [&](const std::string& terminal, const std::string& extension) {
+      out << "\n"
+          << terminal << "\nset output 'stability-map." << extension << "'\n"
+          << "set multiplot layout " << n_rows << "," << n_columns
+          << " title \"Negative eigenvalues of the pre-stressed spectra (x: Swegle's "
+             "sigma_0 W'' > 0)\" noenhanced\n";
+      for (const std::string& label : labels)
+        for (const std::string& kernel : kernels)
+          out << (kernel == kernels.front() ? tics.str() : bare_tics.str())
+              << (kernel == kernels.back() ? "set colorbox\n" : "unset colorbox\n")
+              << "set title \"" << label << ", " << kernel << "\" noenhanced\n"
+              << "plot 'stability-map.csv' using (mine(\"" << label << "\", \"" << kernel
+              << "\") ? column(\"h_over_dx\") : 1/0):(row(strcol(\"prestress\"), "
+                 "column(\"sigma0_over_E\"))):(column(\"negative_real\") / column(\"N\")) "
+                 "with points pt 5 ps 3.2 palette, \\\n"
+              << "     '' using (mine(\"" << label << "\", \"" << kernel
+              << "\") && column(\"swegle_unstable\") == 1 ? column(\"h_over_dx\") : 1/0):"
+                 "(row(strcol(\"prestress\"), column(\"sigma0_over_E\"))) with points pt 2 "
+                 "ps 1.2 lc rgb \"black\"\n";
+      out << "unset multiplot\n";
+    };
+    draw("set terminal svg size " + size + " dynamic noenhanced font \"sans,10\"", "svg");
+    draw("set terminal pngcairo size " + size + " noenhanced font \"sans,9\"", "png");
+    return out.str();
   }
 
   static constexpr unsigned int largest_dense_problem = 2500;
 
   std::vector<double> ratios;
   std::vector<std::string> kernels, treatments;
+  std::vector<PrestressPoint> prestresses;
 };
 } // namespace
 

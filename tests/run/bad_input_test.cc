@@ -13,6 +13,11 @@ const std::string valid_header = "set Output directory = results\n"
 /// An elastic square on rollers, with valid_method.
 const std::string elastic_header = "set Dimension = 2\nset Equation = elasticity\n" + valid_header +
                                    "subsection Domain\n  set Boundary = roller\nend\n";
+/// An elastic square on rollers under a uniaxial pre-stress; Methods and Study to follow.
+const std::string prestressed_roller_square =
+    "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+    "subsection Domain\n  set Boundary = roller\nend\n"
+    "subsection Equation elasticity\n  set Pre-stress = 0.001, 0, 0\nend\n";
 /// A transient run of valid_method on a fixed-free bar.
 const std::string transient_header = valid_header + "set Study = transient\n"
                                                     "subsection Bar\n  set Right end = free\nend\n";
@@ -488,6 +493,66 @@ INSTANTIATE_TEST_SUITE_P(
                  "non-nested\n  set Hourglass control = 0.1\nend\n",
                  {"subsection 'Method b'", "entry 'Hourglass control' = 0.1",
                   "the non-nested form has no zero-energy modes"}},
+        BadInput{"PrestressOnTheFiniteElementKind",
+                 "input.prm",
+                 prestressed_roller_square + "set Methods = f\nsubsection Method f\n  set Kind = "
+                                             "fem\nend\n",
+                 {"subsection 'Method f'", "kind 'fem' has no linearisation about the "
+                                           "pre-stress of entry 'Pre-stress'"}},
+        BadInput{"PrestressInAStaticStudy",
+                 "input.prm",
+                 prestressed_roller_square +
+                     "set Study = static\nset Methods = c\n"
+                     "subsection Method c\n  set Kind = sph-classical\nend\n",
+                 {"subsection 'Study static'", "the study computes no spectrum"}},
+        BadInput{"UpdatedLagrangianOnTheCorrectedGradient",
+                 "input.prm",
+                 prestressed_roller_square + "set Methods = c\nsubsection Method c\n  set Kind = "
+                                             "cspm\n  set Lagrangian form = updated\nend\n",
+                 {"subsection 'Method c'", "entry 'Lagrangian form' = updated is linearised",
+                  "CSPM (Bonet-Lok corrected) gradient"}},
+        BadInput{"ArtificialStressOnTheTotalForm",
+                 "input.prm",
+                 prestressed_roller_square + "set Methods = c\nsubsection Method c\n  set Kind = "
+                                             "sph-classical\n  set Artificial stress = 0.3\nend\n",
+                 {"subsection 'Method c'", "entry 'Artificial stress' = 0.3",
+                  "set 'Lagrangian form = updated'"}},
+        BadInput{"UpdatedLagrangianOnAScalarField",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = c\n"
+                 "subsection Method c\n  set Kind = sph-classical\n  set Lagrangian form = "
+                 "updated\nend\n",
+                 {"subsection 'Method c'", "entry 'Lagrangian form'", "has a scalar field"}},
+        BadInput{"PrestressPullingOnAFreeFace",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = c\nsubsection Domain\n  set Boundary = free\nend\n"
+                 "subsection Equation elasticity\n  set Pre-stress = 0.001, 0, 0\nend\n"
+                 "subsection Method c\n  set Kind = sph-classical\nend\n",
+                 {"entry 'Pre-stress'", "part 'left' of 'Domain/Boundary' is free",
+                  "sigma_xx = 0.001", "not be an equilibrium"}},
+        BadInput{"PrestressThatBuckles",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = c\nsubsection Domain\n  set Boundary = roller\nend\n"
+                 "subsection Equation elasticity\n  set Pre-stress = 0, -0.5, 0\nend\n"
+                 "subsection Method c\n  set Kind = sph-classical\nend\n",
+                 {"entry 'Pre-stress' = 0, -0.5, 0", "compresses beyond mu = 0.384615", "buckles"}},
+        BadInput{"PrestressWithTooFewComponents",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = c\nsubsection Domain\n  set Boundary = roller\nend\n"
+                 "subsection Equation elasticity\n  set Pre-stress = 0.001, 0\nend\n"
+                 "subsection Method c\n  set Kind = sph-classical\nend\n",
+                 {"entry 'Pre-stress' = 0.001, 0", "give the 3 components xx, yy, xy"}},
+        BadInput{"PrestressMapOfAFiniteElementConfiguration",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Study = stability-map\nset Methods = f\nsubsection Domain\n  set Boundary "
+                 "= periodic\nend\nsubsection Study stability-map\n  set Pre-stresses = "
+                 "0.001\nend\nsubsection Method f\n  set Kind = fem\nend\n",
+                 {"subsection 'Study stability-map'", "entry 'Pre-stresses'",
+                  "configuration 'f' (kind fem) has no linearisation about a pre-stress"}},
         BadInput{"TransientOutputTimeAfterTheEnd",
                  "input.prm",
                  transient_header +

@@ -163,6 +163,67 @@ TEST_F(ElasticRun, StaticSolutionFilesHoldTheDisplacementAndItsErrorComponentByC
   EXPECT_NE(sheet.find("as displacements"), std::string::npos) << "drawn as the deformed body";
   EXPECT_NE(read_text(work / "results/summary.md").find("-div sigma = "), std::string::npos);
 }
+// The tensile-instability map on a small periodic lattice: the total-Lagrangian forms have no
+// negative eigenvalue at any pre-stress; the updated-Lagrangian one goes negative in tension
+// where Swegle predicts it (cubic spline, h = 1.2 dx: W'' > 0 at the nearest neighbours) and
+// not in compression; without a pre-stress both are the nested form.
+TEST_F(ElasticRun, TensileInstabilityMapOfTheUpdatedForm)
+{
+  write_text(work / "map.prm",
+             "set Dimension = 2\nset Equation = elasticity\nset Output directory = map\n"
+             "set Study = stability-map\n"
+             "set Methods = total, total-corrected, updated, updated-artificial\n"
+             "subsection Domain\n  set Boundary = periodic\nend\n"
+             "subsection Study stability-map\n  set Kernels = cubic-spline\n"
+             "  set Smoothing length ratios = 1.2, 2\n  set Boundary treatments = truncated\n"
+             "  set Pre-stresses = -0.01, 0, 0.01\nend\n"
+             "subsection Method total\n  set Kind = sph-classical\n"
+             "  set Number of particles = 11\nend\n"
+             "subsection Method total-corrected\n  set Kind = cspm\n"
+             "  set Number of particles = 11\nend\n"
+             "subsection Method updated\n  set Kind = sph-classical\n"
+             "  set Number of particles = 11\n  set Lagrangian form = updated\nend\n"
+             "subsection Method updated-artificial\n  set Kind = sph-classical\n"
+             "  set Number of particles = 11\n  set Lagrangian form = updated\n"
+             "  set Artificial stress = 0.3\nend\n");
+  const RunResult result = sphfem("-q map.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv map = read_csv(work / "map" / "stability-map.csv");
+  ASSERT_EQ(map.rows.size(), 4u * 2 * 3);
+  const auto at = [&](const std::string& method, const std::string& ratio,
+                      const std::string& stress) {
+    return rows_where(map, {{"method", method}, {"h_over_dx", ratio}, {"sigma0_over_E", stress}})
+        .at(0);
+  };
+  for (const std::string method : {"total", "total-corrected"})
+    for (const std::string ratio : {"1.2", "2"})
+      for (const std::string stress : {"-0.01", "0", "0.01"})
+      {
+        const auto row = at(method, ratio, stress);
+        EXPECT_EQ(map.number(row, "negative_real"), 0) << method << " " << ratio << " " << stress;
+        EXPECT_GT(map.number(row, "lowest_over_exact"), -1e-10) << method;
+      }
+  EXPECT_GT(map.number(at("updated", "1.2", "0.01"), "negative_real"), 0);
+  EXPECT_EQ(map.number(at("updated", "1.2", "0.01"), "swegle_unstable"), 1);
+  EXPECT_LT(map.number(at("updated", "1.2", "0.01"), "lowest_over_exact"), 0);
+  EXPECT_EQ(map.number(at("updated", "1.2", "-0.01"), "negative_real"), 0);
+  EXPECT_EQ(map.number(at("updated", "1.2", "-0.01"), "swegle_unstable"), 0);
+  for (const std::string ratio : {"1.2", "2"})
+    for (const std::string column : {"negative_real", "near_zero", "lambda_1_error"})
+      EXPECT_EQ(map.rows[at("updated", ratio, "0")].at(column),
+                map.rows[at("total", ratio, "0")].at(column))
+          << ratio << " " << column;
+  // Monaghan's artificial stress acts on the tensile part only: it removes most of the
+  // negative eigenvalues in tension and leaves compression as it was.
+  EXPECT_LT(map.number(at("updated-artificial", "1.2", "0.01"), "negative_real"),
+            map.number(at("updated", "1.2", "0.01"), "negative_real") / 2);
+  for (const std::string ratio : {"1.2", "2"})
+    for (const std::string column : {"negative_real", "near_zero", "lambda_1_error"})
+      EXPECT_EQ(map.rows[at("updated-artificial", ratio, "-0.01")].at(column),
+                map.rows[at("updated", ratio, "-0.01")].at(column))
+          << ratio << " " << column;
+  EXPECT_TRUE(fs::exists(work / "map" / "stability-map.gp"));
+}
 } // namespace
 } // namespace sphfem::testing
 
