@@ -163,6 +163,49 @@ TEST_F(ElasticRun, StaticSolutionFilesHoldTheDisplacementAndItsErrorComponentByC
   EXPECT_NE(sheet.find("as displacements"), std::string::npos) << "drawn as the deformed body";
   EXPECT_NE(read_text(work / "results/summary.md").find("-div sigma = "), std::string::npos);
 }
+// The Rayleigh-Lamb strip of elastic-lamb-particles.prm at three resolutions: FE_Q(1) and
+// FE_Q(2) converge at rates 2 and 4; the nested sum form on the classical gradient, whose free
+// surfaces are truncated sums, converges at a reduced rate between 1 and 2; the non-nested form,
+// whose Brookshaw Laplacian imposes no traction at a free surface, moves away from the lowest
+// root under refinement.
+TEST_F(ElasticRun, RayleighLambErrorsOfTheParticleFormulations)
+{
+  std::string file = read_text(source_dir / "parameter-files" / "elastic-lamb-particles.prm");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = file.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    file.replace(at, from.size(), to);
+  };
+  replace("set Study            = spectrum, frequency-convergence",
+          "set Study = frequency-convergence");
+  replace("set Resolutions = 12, 24, 48, 96", "set Resolutions = 12, 24, 48");
+  replace("set Modes       = 20", "set Modes = 3");
+  replace("output/elastic-lamb-particles", "lamb");
+  write_text(work / "lamb.prm", file);
+  const RunResult result = sphfem("-q lamb.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv frequencies = read_csv(work / "lamb" / "frequency-convergence.csv");
+  EXPECT_NEAR(finest_rate(frequencies, "fe-q1", "1"), 2.0, 0.1);
+  EXPECT_NEAR(finest_rate(frequencies, "fe-q2", "1"), 4.0, 0.15);
+  const double classical_rate = finest_rate(frequencies, "classical", "1");
+  EXPECT_GT(classical_rate, 1.0);
+  EXPECT_LT(classical_rate, 1.7);
+  const auto errors = [&](const std::string& method) {
+    std::vector<double> values;
+    for (const auto row : rows_where(frequencies, {{"method", method}, {"mode", "1"}}))
+      values.push_back(frequencies.number(row, "error"));
+    return values;
+  };
+  for (const std::string method : {"classical", "non-nested"})
+  {
+    const std::vector<double> error = errors(method);
+    ASSERT_EQ(error.size(), 3u) << method;
+    for (std::size_t i = 1; i < error.size(); ++i)
+      EXPECT_EQ(error[i] > error[i - 1], method == "non-nested") << method << ", resolution " << i;
+  }
+  EXPECT_GT(errors("non-nested").back(), 0.4);
+}
+
 // The tensile-instability map on a small periodic lattice: the total-Lagrangian forms have no
 // negative eigenvalue at any pre-stress; the updated-Lagrangian one goes negative in tension
 // where Swegle predicts it (cubic spline, h = 1.2 dx: W'' > 0 at the nearest neighbours) and
