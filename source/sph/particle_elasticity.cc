@@ -1,12 +1,17 @@
+#include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/parallel.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/output/point_cloud_output.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
+#include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/sph/particle_method.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <Eigen/Dense>
 
@@ -483,6 +488,27 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     problem.strain_of_boundary_load.resize(domain.n_boundary_parts());
   }
   problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
+
+  // Under MPI every rank has assembled the whole problem; the solvers take it with the rows of
+  // the unknowns shared out in contiguous blocks.
+  if (parallel::n_ranks() > 1)
+  {
+    if (with_strain)
+      throw InputError("with 'Equation = elasticity' the particle kinds run transients on one MPI "
+                       "rank only");
+    const std::size_t ranks = parallel::n_ranks(),
+                      rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+    auto distributed = std::make_shared<DistributedMatrixPair>();
+    distributed->owned = dealii::IndexSet(n_unknowns);
+    distributed->owned.add_range(n_unknowns * rank / ranks, n_unknowns * (rank + 1) / ranks);
+    distribute(problem.A, distributed->owned, distributed->A);
+    distributed->identity_mass = problem.B.empty();
+    if (!problem.B.empty())
+      distribute(problem.B, distributed->owned, distributed->B);
+    problem.distributed = distributed;
+    problem.A.clear();
+    problem.B.clear();
+  }
   return problem;
 }
 

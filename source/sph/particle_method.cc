@@ -244,8 +244,6 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
   {
     const std::string vector_field =
         "with 'Equation = " + domain.equation->name() + "' the particle kinds ";
-    if (parallel::n_ranks() > 1)
-      throw InputError(vector_field + "run on one MPI rank only; use the fem kind under mpirun");
     if (settings.lagrangian_form == LagrangianForm::updated &&
         (settings.elastic_form != ElasticForm::nested || !has_kernel_gradient()))
       throw InputError(

@@ -287,6 +287,52 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialElasticSpectraOfTheRollerCube)
                   [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
 }
 
+TEST_F(MpiRun, TwoRanksGiveTheSerialSpectraOfElasticParticles)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // Every rank assembles the whole particle problem and the solver shares its rows: the
+  // roller square's lowest modes for the nested forms (mirrored, corrected, with hourglass
+  // control, updated Lagrangian about a pre-stress) and the non-nested one, and the roller
+  // cube's, as the serial run finds them.
+  const std::string particles = "  set Number of particles = 13\n  set Smoothing length ratio = "
+                                "1.3\n  set Boundary treatment = mirror\n";
+  const std::string spectrum = "set Study = spectrum\nsubsection Domain\n  set Boundary = "
+                               "roller\nend\nsubsection Study spectrum\n  set Eigen solver = "
+                               "arpack\n  set Number of modes = 12\n  set Mode shapes = 0\nend\n";
+  const std::string square =
+      "set Dimension = 2\nset Equation = elasticity\n" + spectrum +
+      "set Methods = classical, corrected, hourglass, non-nested\n"
+      "subsection Method classical\n  set Kind = sph-classical\n" +
+      particles + "end\n" + "subsection Method corrected\n  set Kind = cspm\n" + particles +
+      "end\n" + "subsection Method hourglass\n  set Kind = sph-classical\n" + particles +
+      "  set Hourglass control = 0.1\nend\n" +
+      "subsection Method non-nested\n  set Kind = sph-brookshaw\n  set Number of particles = "
+      "13\n  set Smoothing length ratio = 1.3\n  set Elastic form = non-nested\nend\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(square, "serial", "parallel"), "");
+  expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
+  const std::string prestressed =
+      "set Dimension = 2\nset Equation = elasticity\n" + spectrum +
+      "subsection Equation elasticity\n  set Pre-stress = 0.001, 0, 0\nend\n"
+      "set Methods = total, updated\n"
+      "subsection Method total\n  set Kind = sph-classical\n" +
+      particles + "end\n" + "subsection Method updated\n  set Kind = sph-classical\n" + particles +
+      "  set Lagrangian form = updated\nend\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(prestressed, "serial-prestressed", "parallel-prestressed"),
+            "");
+  expect_same_csv(work / "serial-prestressed/spectrum.csv",
+                  work / "parallel-prestressed/spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
+  const std::string cube = "set Dimension = 3\nset Equation = elasticity\n" + spectrum +
+                           "set Methods = classical\nsubsection Method classical\n  set Kind = "
+                           "sph-classical\n  set Number of particles = 7\n  set Smoothing "
+                           "length ratio = 1.3\n  set Boundary treatment = mirror\nend\n";
+  ASSERT_EQ(run_serial_and_on_two_ranks(cube, "serial-cube", "parallel-cube"), "");
+  expect_same_csv(work / "serial-cube/spectrum.csv", work / "parallel-cube/spectrum.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
+}
+
 TEST_F(MpiRun, TwoRanksGiveTheSerialLambModesOfThePeriodicStrip)
 {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
