@@ -8,6 +8,7 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
+#include <sphfem/studies/bloch_symbol.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
@@ -41,28 +42,14 @@ public:
     n_wave_numbers = prm.get_integer("Wave numbers");
   }
 
-  void check(const RunDescription<dim>& run) const override
-  {
-    // The symbols are the scalar Laplacians'; a solid's P and S branches are the spectra of the
-    // periodic and roller boxes (formulas section 14), not drawn here yet.
-    if (run.domain.n_components() > 1)
-      throw InputError("the dispersion study draws the scalar wave equation's interior "
-                       "symbols, and 'Equation = " +
-                       run.domain.equation->name() +
-                       "' is a solid; a periodic box's spectrum gives its P and S branches");
-  }
+  bool takes_prestress() const override { return true; }
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
+    if (run.domain.n_components() > 1)
+      return run_solid(run, log);
     const double pi = dealii::numbers::PI;
-    // The plane waves' directions: the first lattice axis, and the diagonal of every axis.
-    dealii::Tensor<1, dim> axis, diagonal;
-    axis[0] = 1.0;
-    for (unsigned int c = 0; c < dim; ++c)
-      diagonal[c] = 1.0 / std::sqrt(static_cast<double>(dim));
-    std::vector<std::pair<std::string, dealii::Tensor<1, dim>>> directions{{"axis", axis}};
-    if (dim > 1)
-      directions.emplace_back("diagonal", diagonal);
+    const auto directions = wave_directions();
 
     CsvTable table({"method", "direction", "k_dx", "lambda_ratio", "omega_ratio"});
     std::ostringstream summary, refusals;
@@ -75,18 +62,7 @@ public:
            "lambda_h (no real omega_h) is marked 'neg'. Data: "
            "[dispersion.csv](dispersion.csv).\n\n"
         << "| method | direction | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n|---|---|---|---|---|---|\n";
-    std::vector<GnuplotScript> plots;
-    for (const auto& [name, unit] : directions)
-    {
-      plots.emplace_back("dispersion-" + name, "Interior dispersion along the " + name +
-                                                   ": omega_h / omega against |k| dx / pi");
-      plots.back()
-          .set("set xlabel \"|k| dx / pi\"")
-          .set("set ylabel \"omega_h / omega\"")
-          .set("set xrange [0:1]")
-          .set("set yrange [0:*]")
-          .function("1", "with lines dashtype 2 linecolor rgb \"black\"", "exact");
-    }
+    std::vector<GnuplotScript> plots = dispersion_plots(directions, "");
 
     log.begin("dispersion", run.methods.size());
     for (const auto& configuration : run.methods)
@@ -153,6 +129,35 @@ public:
     if (!refusals.str().empty())
       summary << "\nWithout a single symbol:\n\n" << refusals.str();
 
+    return output_of(table, plots, summary.str());
+  }
+
+private:
+  /// One plot per direction of omega_h / omega against |k| dx / pi, the exact 1 dashed;
+  /// `what` qualifies the title ("of the solid ").
+  static std::vector<GnuplotScript>
+  dispersion_plots(const std::vector<std::pair<std::string, dealii::Tensor<1, dim>>>& directions,
+                   const std::string& what)
+  {
+    std::vector<GnuplotScript> plots;
+    for (const auto& [name, unit] : directions)
+    {
+      plots.emplace_back("dispersion-" + name, "Interior dispersion " + what + "along the " + name +
+                                                   ": omega_h / omega against |k| dx / pi");
+      plots.back()
+          .set("set xlabel \"|k| dx / pi\"")
+          .set("set ylabel \"omega_h / omega\"")
+          .set("set xrange [0:1]")
+          .set("set yrange [0:*]")
+          .function("1", "with lines dashtype 2 linecolor rgb \"black\"", "exact");
+    }
+    return plots;
+  }
+
+  static StudyOutput output_of(const CsvTable& table,
+                               const std::vector<GnuplotScript>& plots,
+                               const std::string& summary)
+  {
     StudyOutput output;
     output.files = {{"dispersion.csv", table.str()}};
     for (const auto& plot : plots)
@@ -160,11 +165,127 @@ public:
       output.files.push_back({plot.file_name(), plot.str()});
       output.plots.push_back(plot.name());
     }
-    output.summary = summary.str();
+    output.summary = summary;
     return output;
   }
 
-private:
+  /// The plane waves' directions: the first lattice axis, and the diagonal of every axis.
+  static std::vector<std::pair<std::string, dealii::Tensor<1, dim>>> wave_directions()
+  {
+    dealii::Tensor<1, dim> axis, diagonal;
+    axis[0] = 1.0;
+    for (unsigned int c = 0; c < dim; ++c)
+      diagonal[c] = 1.0 / std::sqrt(static_cast<double>(dim));
+    std::vector<std::pair<std::string, dealii::Tensor<1, dim>>> directions{{"axis", axis}};
+    if (dim > 1)
+      directions.emplace_back("diagonal", diagonal);
+    return directions;
+  }
+
+  /// A solid: the P and S branches of every configuration's interior equations, from its own
+  /// matrices on the periodic unit box (elastic_bloch_symbol), against the continuum's,
+  /// (c_P / c_S)^2 |k|^2 and |k|^2 plus (k . sigma_0 . k) / mu of a pre-stress.
+  StudyOutput run_solid(const RunDescription<dim>& run, RunLog& log) const
+  {
+    const double pi = dealii::numbers::PI;
+    const auto directions = wave_directions();
+    const Equation<dim>& equation = *run.domain.equation;
+    const double ratio2 = std::pow(equation.longitudinal_speed_ratio(), 2);
+    CsvTable table({"method", "direction", "branch", "k_dx", "lambda_ratio", "omega_ratio"});
+    std::ostringstream summary, refusals;
+    summary << "## Dispersion\n\n"
+            << "The interior equations of the solid applied to plane waves, from each "
+               "configuration's own matrices on the periodic box (formulas section 14): omega_h "
+               "/ omega on the P branch (displacement along k) and the S branches, against the "
+               "continuum's c_P |k| and c_S |k|"
+            << (equation.prestressed() ? " with the pre-stress's (k . sigma_0 . k)" : "")
+            << ", along the lattice axis and the diagonal; 'neg' marks lambda_h < 0, 'cplx' a "
+               "complex pair. Data: [dispersion.csv](dispersion.csv).\n\n"
+            << "| method | direction | branch | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n"
+               "|---|---|---|---|---|---|---|\n";
+    std::vector<GnuplotScript> plots = dispersion_plots(directions, "of the solid ");
+    log.begin("dispersion", run.methods.size());
+    for (const auto& configuration : run.methods)
+    {
+      const auto timing = log.stage("dispersion/" + configuration.label);
+      for (std::size_t d = 0; d < directions.size(); ++d)
+      {
+        const auto& [name, unit] = directions[d];
+        std::vector<dealii::Tensor<1, dim>> k_dx;
+        for (unsigned int j = 0; j < n_wave_numbers; ++j)
+          k_dx.push_back(pi * (j + 1) / n_wave_numbers * unit);
+        BlochSymbol<dim> symbol;
+        try
+        {
+          symbol = elastic_bloch_symbol(*configuration.method, run.domain, k_dx);
+        }
+        catch (const InputError& no_symbol)
+        {
+          refusals << "- " << configuration.label << ": " << no_symbol.what() << ".\n";
+          break;
+        }
+        // The rows of one branch together, so that a plot's lines join them.
+        std::vector<std::string> rows(dim);
+        for (unsigned int b = 0; b < dim; ++b)
+          for (unsigned int j = 0; j < n_wave_numbers; ++j)
+          {
+            const double k = k_dx[j].norm();
+            double shift = 0.0;
+            for (unsigned int a = 0; a < dim; ++a)
+              for (unsigned int c = 0; c < dim; ++c)
+                shift += k_dx[j][a] * equation.prestress(a, c) * k_dx[j][c];
+            const BlochBranch& branch = symbol.branches[j][b];
+            const double exact = (branch.polarisation == "P" ? ratio2 : 1.0) * k * k + shift;
+            const double dx2 = symbol.spacing * symbol.spacing;
+            const double lambda = branch.lambda.real() * dx2;
+            const bool complex = std::abs(branch.lambda.imag()) * dx2 >
+                                 1e-10 * std::max(std::abs(branch.lambda) * dx2, 1.0);
+            const bool negative = lambda < -1e-12;
+            const double omega_ratio = negative || complex
+                                           ? std::numeric_limits<double>::quiet_NaN()
+                                           : std::sqrt(std::max(lambda, 0.0) / exact);
+            table.new_row()
+                .add(configuration.label)
+                .add(name)
+                .add(branch.polarisation + (b > 1 ? std::to_string(b) : std::string()))
+                .add(k)
+                .add(lambda / exact)
+                .add(omega_ratio);
+            for (unsigned int quarter = 1; quarter <= 4; ++quarter)
+              if (j + 1 == std::max(1u, (quarter * n_wave_numbers + 2) / 4))
+              {
+                std::ostringstream cell;
+                if (complex)
+                  cell << " cplx |";
+                else if (negative)
+                  cell << " neg |";
+                else
+                  cell << " " << std::setprecision(4) << omega_ratio << " |";
+                rows[b] += cell.str();
+              }
+          }
+        for (unsigned int b = 0; b < dim; ++b)
+        {
+          const std::string branch =
+              symbol.branches[0][b].polarisation + (b > 1 ? std::to_string(b) : std::string());
+          summary << "| " << configuration.label << " | " << name << " | " << branch << " |"
+                  << rows[b] << "\n";
+          plots[d].curve(
+              "dispersion.csv",
+              "(strcol(\"method\") eq \"" + configuration.label +
+                  "\" && strcol(\"direction\") eq \"" + name + "\" && strcol(\"branch\") eq \"" +
+                  branch + "\" ? column(\"k_dx\") / pi : 1/0):(column(\"omega_ratio\"))",
+              std::string("with lines linewidth 2") + (branch == "P" ? "" : " dashtype 3"),
+              configuration.label + " " + branch);
+        }
+      }
+      log.step_done(configuration.label);
+    }
+    if (!refusals.str().empty())
+      summary << "\nWithout Bloch waves:\n\n" << refusals.str();
+    return output_of(table, plots, summary.str());
+  }
+
   unsigned int n_wave_numbers = 48;
 };
 } // namespace

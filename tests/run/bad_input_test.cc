@@ -475,10 +475,6 @@ INSTANTIATE_TEST_SUITE_P(
                      "subsection Domain\n  set Boundary = roller\n  set Tension = 2\nend\n" +
                      valid_method,
                  {"'Domain/Tension' = 2 is the wave equation's material"}},
-        BadInput{"DispersionOfASolid",
-                 "input.prm",
-                 elastic_header + "set Study = dispersion\n" + valid_method,
-                 {"subsection 'Study dispersion'", "the dispersion study draws the scalar"}},
         BadInput{"ParticleStaticProblemWithElasticity",
                  "input.prm",
                  "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"

@@ -206,6 +206,53 @@ TEST_F(ElasticRun, RayleighLambErrorsOfTheParticleFormulations)
   EXPECT_GT(errors("non-nested").back(), 0.4);
 }
 
+// The dispersion study of a solid, from each configuration's matrices on the periodic box:
+// FE_Q(1) along the axis is the 1D consistent element's sqrt(6 (1 - cos t) / ((2 + cos t) t^2))
+// on both branches; the nested sum form on the classical gradient is |s(k)| / |k| on both,
+// the independent table at h = 1.3 dx; FE_Q(2), whose nodes differ, is listed without Bloch
+// waves rather than drawn wrong.
+TEST_F(ElasticRun, DispersionOfTheSolidsBranches)
+{
+  write_text(work / "dispersion.prm",
+             "set Dimension = 2\nset Equation = elasticity\nset Output directory = dispersion\n"
+             "set Study = dispersion\nset Methods = q1, q2, classical\n"
+             "subsection Domain\n  set Boundary = roller\nend\n"
+             "subsection Study dispersion\n  set Wave numbers = 20\nend\n"
+             "subsection Method q1\n  set Kind = fem\n  set Degree = 1\n"
+             "  set Number of elements = 10\nend\n"
+             "subsection Method q2\n  set Kind = fem\n  set Degree = 2\n"
+             "  set Number of elements = 5\nend\n"
+             "subsection Method classical\n  set Kind = sph-classical\n"
+             "  set Number of particles = 11\n  set Smoothing length ratio = 1.3\nend\n");
+  const RunResult result = sphfem("-q dispersion.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Csv table = read_csv(work / "dispersion" / "dispersion.csv");
+  const auto ratio = [&](const std::string& method, const std::string& branch, const double t) {
+    for (const auto row :
+         rows_where(table, {{"method", method}, {"direction", "axis"}, {"branch", branch}}))
+      if (std::abs(table.number(row, "k_dx") - t) < 1e-12)
+        return table.number(row, "omega_ratio");
+    ADD_FAILURE() << method << " " << branch << " at " << t;
+    return 0.0;
+  };
+  for (unsigned int j = 1; j <= 20; ++j)
+  {
+    const double t = pi * j / 20;
+    const double consistent = std::sqrt(6 * (1 - std::cos(t)) / ((2 + std::cos(t)) * t * t));
+    for (const std::string branch : {"P", "S"})
+      EXPECT_NEAR(ratio("q1", branch, t), consistent, 1e-10) << branch << " " << j;
+    EXPECT_NEAR(ratio("classical", "P", t), ratio("classical", "S", t), 1e-8) << j;
+  }
+  const std::vector<std::pair<unsigned int, double>> independent = {
+      {2, 0.983}, {5, 0.852}, {10, 0.504}, {15, 0.191}};
+  for (const auto& [j, expected] : independent)
+    EXPECT_NEAR(ratio("classical", "P", pi * j / 20), expected, 1e-3) << j;
+  EXPECT_NEAR(ratio("classical", "P", pi), 0.0, 1e-6);
+  EXPECT_TRUE(rows_where(table, {{"method", "q2"}}).empty());
+  EXPECT_NE(read_text(work / "dispersion" / "summary.md").find("- q2: its nodes are not all alike"),
+            std::string::npos);
+}
+
 // The tensile-instability map on a small periodic lattice: the total-Lagrangian forms have no
 // negative eigenvalue at any pre-stress; the updated-Lagrangian one goes negative in tension
 // where Swegle predicts it (cubic spline, h = 1.2 dx: W'' > 0 at the nearest neighbours) and

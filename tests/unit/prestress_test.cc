@@ -7,6 +7,7 @@
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/sph/particle_method.h>
+#include <sphfem/studies/bloch_symbol.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/tensor.h>
@@ -258,6 +259,48 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbolIn3D)
   ASSERT_EQ(computed.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
     ASSERT_NEAR(computed[i], expected[i], 1e-10 * expected.back()) << "eigenvalue " << i;
+}
+
+// The dispersion study's Bloch waves, taken from the assembled rows of one node, are the
+// hand-derived symbol at wave vectors off the periodic box's grid, for the updated form under
+// a general pre-stress (the most terms) and for the corrected total form.
+TEST(Prestress, BlochWavesOfTheRowsAreTheSymbol)
+{
+  const double nu = 0.3, mu = 1 / (2 * (1 + nu)), ratio = 2 * nu / (1 - 2 * nu);
+  const std::array<std::array<double, 3>, 3> stress{{{0.03, 0.01, 0}, {0.01, -0.02, 0}}};
+  const Domain<2> box =
+      prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller), 1.0, nu, stress);
+  const Eigen::MatrixXd sigma = over_mu(stress, 2, mu);
+  const std::vector<dealii::Tensor<1, 2>> k_dx = {dealii::Tensor<1, 2>({0.3, 0.7}),
+                                                  dealii::Tensor<1, 2>({2.1, -0.4}),
+                                                  dealii::Tensor<1, 2>({pi, pi})};
+  for (const std::string form : {"updated", "total"})
+  {
+    const auto method = create_method<2>(form == "updated" ? "sph-classical" : "cspm",
+                                         {{"Number of particles", "13"},
+                                          {"Smoothing length ratio", "1.3"},
+                                          {"Lagrangian form", form}});
+    const BlochSymbol<2> symbol = elastic_bloch_symbol(*method, box, k_dx);
+    const double moment =
+        lattice_sums<2>(dealii::Tensor<1, 2>({1e-6, 0}), "cubic-spline", 1.3).s[0] / 1e-6;
+    for (std::size_t j = 0; j < k_dx.size(); ++j)
+    {
+      const LatticeSums<2> sums = lattice_sums<2>(k_dx[j], "cubic-spline", 1.3);
+      const Eigen::MatrixXd M = form == "updated"
+                                    ? updated_lagrangian_symbol(sums.s, sums.Q, sigma, ratio)
+                                    : total_lagrangian_symbol(sums.s / moment, sigma, ratio);
+      std::vector<double> expected, computed;
+      for (const auto& lambda : Eigen::MatrixXd(M).eigenvalues())
+        expected.push_back(lambda.real());
+      for (const BlochBranch& branch : symbol.branches[j])
+        computed.push_back(branch.lambda.real() * symbol.spacing * symbol.spacing);
+      std::sort(expected.begin(), expected.end());
+      std::sort(computed.begin(), computed.end());
+      for (unsigned int b = 0; b < 2; ++b)
+        EXPECT_NEAR(computed[b], expected[b], 1e-10 * std::max(std::abs(expected.back()), 1.0))
+            << form << " k dx = " << k_dx[j] << ", branch " << b;
+    }
+  }
 }
 
 // Swegle, Hicks and Attaway's relation (JCP 116, 1995), rederived for the sum form
