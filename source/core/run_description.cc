@@ -260,7 +260,8 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
           configuration.method->check(run.domain);
           if (run.domain.equation->prestressed() && !configuration.method->takes_prestress())
             throw InputError("kind '" + configuration.kind + "' has no linearisation about " +
-                             prestress_entry + "; the particle kinds' nested 'Elastic form' has");
+                             prestress_entry +
+                             "; the fem kind and the particle kinds' nested 'Elastic form' have");
         });
         run.methods.push_back(std::move(configuration));
       }

@@ -45,8 +45,8 @@ void ElasticityEquation<dim>::declare_parameters(dealii::ParameterHandler& prm)
                 "empty: none. The body is St Venant-Kirchhoff about that state (the Truesdell "
                 "rate): rho omega^2 a = [mu |k|^2 I + (lambda + mu) k k^T + (k . sigma_0 . k) "
                 "I] a for a plane wave (formulas section 12). A free face must carry no "
-                "traction and a roller no tangential one; spectra only, on the particle kinds' "
-                "nested forms.");
+                "traction and a roller no tangential one. Spectra only, with the fem kind (its "
+                "geometric stiffness) and the particle kinds' nested forms.");
 }
 
 template <int dim>

@@ -50,7 +50,8 @@ public:
         for (unsigned int b = 0; b < n_components; ++b)
           for (unsigned int l = 0; l < dim; ++l)
             coefficient[((a * dim + j) * n_components + b) * dim + l] =
-                equation.stiffness_coefficient(a, j, b, l);
+                equation.stiffness_coefficient(a, j, b, l) +
+                geometric_stiffness(equation, a, j, b, l);
   }
 
   /// Forms `stiffness` and `mass` of the cell.
@@ -73,6 +74,17 @@ public:
   }
 
 private:
+  /// delta_ab sigma_0,jl / mu of a pre-stressed solid (formulas section 12): the total
+  /// Lagrangian St Venant-Kirchhoff body's stiffness about sigma_0; zero without one.
+  static double geometric_stiffness(const Equation<dim>& equation,
+                                    const unsigned int a,
+                                    const unsigned int j,
+                                    const unsigned int b,
+                                    const unsigned int l)
+  {
+    return equation.prestressed() && a == b ? equation.prestress(j, l) : 0.0;
+  }
+
   /// The shape functions' gradients and values in contiguous arrays, the inner loops' data.
   void copy_shape_functions()
   {

@@ -61,6 +61,9 @@ public:
     settings.random_seed = prm.get_integer("Random seed");
   }
 
+  /// A solid's spectra about a pre-stress: the geometric stiffness joins the cell matrices.
+  bool takes_prestress() const override { return true; }
+
   void check(const Domain<dim>& domain) const override
   {
     domain.check_resolution(resolution(domain), domain.resolution_is_refinement_level()

@@ -489,11 +489,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "non-nested\n  set Hourglass control = 0.1\nend\n",
                  {"subsection 'Method b'", "entry 'Hourglass control' = 0.1",
                   "the non-nested form has no zero-energy modes"}},
-        BadInput{"PrestressOnTheFiniteElementKind",
+        BadInput{"PrestressOnTheNonNestedForm",
                  "input.prm",
-                 prestressed_roller_square + "set Methods = f\nsubsection Method f\n  set Kind = "
-                                             "fem\nend\n",
-                 {"subsection 'Method f'", "kind 'fem' has no linearisation about the "
+                 prestressed_roller_square +
+                     "set Methods = b\nsubsection Method b\n  set Kind = "
+                     "sph-brookshaw\n  set Elastic form = non-nested\nend\n",
+                 {"subsection 'Method b'", "kind 'sph-brookshaw' has no linearisation about the "
                                            "pre-stress of entry 'Pre-stress'"}},
         BadInput{"PrestressInAStaticStudy",
                  "input.prm",
@@ -541,14 +542,16 @@ INSTANTIATE_TEST_SUITE_P(
                  "subsection Equation elasticity\n  set Pre-stress = 0.001, 0\nend\n"
                  "subsection Method c\n  set Kind = sph-classical\nend\n",
                  {"entry 'Pre-stress' = 0.001, 0", "give the 3 components xx, yy, xy"}},
-        BadInput{"PrestressMapOfAFiniteElementConfiguration",
-                 "input.prm",
-                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
-                 "set Study = stability-map\nset Methods = f\nsubsection Domain\n  set Boundary "
-                 "= periodic\nend\nsubsection Study stability-map\n  set Pre-stresses = "
-                 "0.001\nend\nsubsection Method f\n  set Kind = fem\nend\n",
-                 {"subsection 'Study stability-map'", "entry 'Pre-stresses'",
-                  "configuration 'f' (kind fem) has no linearisation about a pre-stress"}},
+        BadInput{
+            "PrestressMapOfTheNonNestedForm",
+            "input.prm",
+            "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+            "set Study = stability-map\nset Methods = b\nsubsection Domain\n  set Boundary "
+            "= periodic\nend\nsubsection Study stability-map\n  set Pre-stresses = "
+            "0.001\nend\nsubsection Method b\n  set Kind = sph-brookshaw\n  set Elastic "
+            "form = non-nested\nend\n",
+            {"subsection 'Study stability-map'", "entry 'Pre-stresses'",
+             "configuration 'b' (kind sph-brookshaw) has no linearisation about a pre-stress"}},
         BadInput{"TransientOutputTimeAfterTheEnd",
                  "input.prm",
                  transient_header +

@@ -303,6 +303,32 @@ TEST(Prestress, BlochWavesOfTheRowsAreTheSymbol)
   }
 }
 
+// FESystem(FE_Q(2), 2) with the geometric stiffness converges to the pre-stressed roller
+// square's closed form, the box modes shifted by (k . sigma_0 . k) / mu, at rate 2p = 4: an
+// independent check of the exact spectrum's shift as well.
+TEST(Prestress, FiniteElementsConvergeToThePrestressedRollerSquare)
+{
+  const std::array<std::array<double, 3>, 3> stress{{{0.05, 0, 0}, {0, -0.03, 0}}};
+  const Domain<2> square =
+      prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller), 1.0, 0.3, stress);
+  const ExactSpectrum<2>& exact = square.exact_spectrum();
+  std::vector<std::vector<double>> errors;
+  for (const unsigned int n : {4u, 8u})
+  {
+    const auto method =
+        create_method<2>("fem", {{"Degree", "2"}, {"Number of elements", std::to_string(n)}});
+    const std::vector<double> computed = sorted_eigenvalues(*method, square);
+    errors.emplace_back();
+    for (unsigned int mode = 1; mode <= 6; ++mode)
+      errors.back().push_back(computed[mode - 1] / std::pow(exact.wavenumber(mode), 2) - 1);
+  }
+  for (unsigned int mode = 0; mode < 6; ++mode)
+  {
+    EXPECT_GT(errors[1][mode], 0.0) << "conforming elements are stiffer, mode " << mode + 1;
+    EXPECT_NEAR(std::log2(errors[0][mode] / errors[1][mode]), 4.0, 0.3) << "mode " << mode + 1;
+  }
+}
+
 // Swegle, Hicks and Attaway's relation (JCP 116, 1995), rederived for the sum form
 // sum_j m_j (sigma_i / rho_i^2 + sigma_j / rho_j^2) W'_ij with the density of the continuity
 // equation and a stress increment (E + y sigma_0) eps: omega^2 = (E / rho) S^2 - (sigma_0 /
