@@ -23,4 +23,18 @@ void for_each_lattice_offset(const int reach, const Visit& visit)
       visit(r, distance);
   }
 }
+/// Calls visit(k dx) for every wave vector of a periodic lattice of N^dim particles, k dx =
+/// 2 pi m / N with each m_d in 0 .. N - 1.
+template <int dim, typename Visit>
+void for_each_periodic_wave(const unsigned int N, const Visit& visit)
+{
+  const unsigned int n_waves = std::pow(N, dim);
+  for (unsigned int index = 0; index < n_waves; ++index)
+  {
+    dealii::Tensor<1, dim> k;
+    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= N)
+      k[d] = 2 * M_PI * (rest % N) / N;
+    visit(k);
+  }
+}
 } // namespace sphfem

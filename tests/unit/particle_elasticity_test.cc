@@ -96,17 +96,12 @@ template <int dim, typename Branches>
 std::vector<double> periodic_lattice_spectrum(const unsigned int N, const Branches& branches)
 {
   std::vector<double> values;
-  const unsigned int n_waves = std::pow(N, dim);
-  for (unsigned int index = 0; index < n_waves; ++index)
-  {
-    dealii::Tensor<1, dim> k;
-    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= N)
-      k[d] = 2 * pi * (rest % N) / N;
+  for_each_periodic_wave<dim>(N, [&](const dealii::Tensor<1, dim>& k) {
     const auto [s_branch, p_branch] = branches(k);
     for (unsigned int branch = 0; branch + 1 < dim; ++branch)
       values.push_back(s_branch);
     values.push_back(p_branch);
-  }
+  });
   std::sort(values.begin(), values.end());
   return values;
 }

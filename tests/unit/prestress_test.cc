@@ -148,16 +148,11 @@ template <int dim, typename Symbol>
 std::vector<double> periodic_spectrum(const unsigned int N, const double dx, const Symbol& symbol)
 {
   std::vector<double> values;
-  const unsigned int n_waves = std::pow(N, dim);
-  for (unsigned int index = 0; index < n_waves; ++index)
-  {
-    dealii::Tensor<1, dim> k;
-    for (unsigned int d = 0, rest = index; d < dim; ++d, rest /= N)
-      k[d] = 2 * pi * (rest % N) / N;
+  for_each_periodic_wave<dim>(N, [&](const dealii::Tensor<1, dim>& k) {
     const Eigen::VectorXcd lambda = Eigen::MatrixXd(symbol(k)).eigenvalues();
     for (Eigen::Index i = 0; i < lambda.size(); ++i)
       values.push_back(lambda[i].real() / (dx * dx));
-  }
+  });
   std::sort(values.begin(), values.end());
   return values;
 }
