@@ -276,9 +276,10 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
       try
       {
         if (run.domain.equation->prestressed() && !study.study->takes_prestress())
-          throw InputError("the study computes no spectrum, and " + prestress_entry +
-                           " is a state that only a load would hold; spectra and frequency "
-                           "convergence take it");
+          throw InputError(
+              "the study computes no spectrum, and " + prestress_entry +
+              " is a state that only a load would hold; the spectrum, frequency-convergence, "
+              "stability-map and dispersion studies take it");
         study.study->check(run);
       }
       catch (const InputError& error)

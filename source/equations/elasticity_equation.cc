@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace sphfem
 {
@@ -25,6 +26,16 @@ const SelectionTable<PlaneState>& plane_state_names()
   return names;
 }
 
+/// The tensor indices (a, b) of Voigt component v of a symmetric dim x dim tensor: the
+/// diagonal first, then xy (and yz, xz in 3D).
+template <int dim>
+std::pair<unsigned int, unsigned int> voigt_indices(const unsigned int v)
+{
+  if (v < dim)
+    return {v, v};
+  static const std::pair<unsigned int, unsigned int> shear[] = {{0, 1}, {1, 2}, {0, 2}};
+  return shear[v - dim];
+}
 } // namespace
 
 template <int dim>
@@ -76,12 +87,9 @@ void ElasticityEquation<dim>::parse_parameters(dealii::ParameterHandler& prm)
       throw InputError("entry 'Pre-stress' = " + prm.get("Pre-stress") + ": give the " +
                        std::to_string(n_voigt) + " components " +
                        (dim == 2 ? "xx, yy, xy" : "xx, yy, zz, xy, yz, xz") + " of sigma_0");
-    for (unsigned int d = 0; d < dim; ++d)
-      stress[d][d] = dealii::Utilities::string_to_double(components[d]);
-    for (unsigned int v = dim; v < n_voigt; ++v)
+    for (unsigned int v = 0; v < n_voigt; ++v)
     {
-      const unsigned int a = v == dim ? 0 : v == dim + 1 ? 1 : 0;
-      const unsigned int b = v == dim ? 1 : v == dim + 1 ? 2 : 2;
+      const auto [a, b] = voigt_indices<dim>(v);
       stress[a][b] = stress[b][a] = dealii::Utilities::string_to_double(components[v]);
     }
   }
@@ -222,8 +230,7 @@ std::string ElasticityEquation<dim>::prestress_description() const
   const unsigned int n_voigt = dim * (dim + 1) / 2;
   for (unsigned int v = 0; v < n_voigt; ++v)
   {
-    const unsigned int a = v < dim ? v : v == dim ? 0 : v == dim + 1 ? 1 : 0;
-    const unsigned int b = v < dim ? v : v == dim ? 1 : 2;
+    const auto [a, b] = voigt_indices<dim>(v);
     text += (v > 0 ? ", " : "") + printed(initial_stress[a][b]);
   }
   return text + (dim == 2 ? ") (xx, yy, xy)" : ") (xx, yy, zz, xy, yz, xz)");

@@ -399,6 +399,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
       hourglass_coefficient = settings.hourglass_control * constants.at("E") / constants.at("mu");
     }
     for (unsigned int a = 0; a < n; ++a)
+    {
+      // W(dx) of the artificial stress's f_ab, dx the spacing a's smoothing length is made of.
+      const double h = set.smoothing_length[a];
+      const double artificial_stress_reference =
+          with_artificial_stress ? kernel->value(h / settings.smoothing_length_ratio, h) : 1.0;
       for (const unsigned int b : neighbours.of(a))
       {
         if (b == a)
@@ -425,15 +430,14 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
           // by f^n H + n f^(n-1) grad W grad W^T / W(dx).
           if (with_artificial_stress)
           {
-            const double h = set.smoothing_length[a];
-            const double reference = kernel->value(h / settings.smoothing_length_ratio, h);
-            const double f = radial.value / reference;
+            const double f = radial.value / artificial_stress_reference;
             const double n_exponent = settings.artificial_stress_exponent;
             Eigen::MatrixXd variation = std::pow(f, n_exponent) * hessian;
             for (unsigned int c = 0; c < dim; ++c)
               for (unsigned int d = 0; d < dim; ++d)
-                variation(c, d) += n_exponent * std::pow(f, n_exponent - 1.0) / reference *
-                                   radial.first * normal[c] * radial.first * normal[d];
+                variation(c, d) += n_exponent * std::pow(f, n_exponent - 1.0) /
+                                   artificial_stress_reference * radial.first * normal[c] *
+                                   radial.first * normal[d];
             pair_stiffness -= 2.0 * extended.volume[b] * artificial_stress * variation;
           }
         }
@@ -467,6 +471,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
           }
         }
       }
+    }
     problem.symmetric = false;
   }
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());

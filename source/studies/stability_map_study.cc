@@ -137,9 +137,14 @@ public:
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
-    // Without 'Pre-stresses' one point per configuration: the domain as it is.
+    // Without 'Pre-stresses' one point per configuration: the domain as it is. Each state's
+    // domain, with its exact spectrum, made once for every configuration.
     const std::vector<PrestressPoint> states =
         prestresses.empty() ? std::vector<PrestressPoint>{{"", 0.0}} : prestresses;
+    std::vector<Domain<dim>> domains;
+    for (const PrestressPoint& prestress : states)
+      domains.push_back(prestresses.empty() ? run.domain
+                                            : prestressed_domain(run.domain, prestress));
     std::vector<MapPoint> points;
     log.begin("stability-map", run.methods.size() * kernels.size() * ratios.size() *
                                    treatments.size() * states.size());
@@ -149,11 +154,11 @@ public:
       for (const std::string& kernel : kernels)
         for (const double ratio : ratios)
           for (const std::string& treatment : treatments)
-            for (const PrestressPoint& prestress : states)
+            for (std::size_t state = 0; state < states.size(); ++state)
             {
               const auto timing = log.stage("stability-map/" + configuration.label);
-              const Domain<dim> domain =
-                  prestresses.empty() ? run.domain : prestressed_domain(run.domain, prestress);
+              const PrestressPoint& prestress = states[state];
+              const Domain<dim>& domain = domains[state];
               const double exact_lambda_1 = std::pow(domain.exact_spectrum().wavenumber(1), 2);
               MapPoint point;
               point.label = configuration.label;
