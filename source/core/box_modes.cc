@@ -125,6 +125,11 @@ template <int dim>
 class BoxModes : public BoxGeometry<dim>
 {
 public:
+  std::shared_ptr<const ModeFamily<dim>> clone() const override
+  {
+    return std::make_shared<BoxModes>(*this);
+  }
+
   BoxModes(const std::array<double, dim>& lengths,
            const std::array<std::array<BoundaryCondition, 2>, dim>& conditions)
     : BoxGeometry<dim>(lengths)
@@ -261,6 +266,11 @@ template <int dim>
 class ElasticBoxModes : public BoxGeometry<dim>
 {
 public:
+  std::shared_ptr<const ModeFamily<dim>> clone() const override
+  {
+    return std::make_shared<ElasticBoxModes>(*this);
+  }
+
   ElasticBoxModes(const std::array<double, dim>& lengths,
                   const std::array<bool, dim>& periodic,
                   const double speed_ratio,

@@ -157,12 +157,16 @@ template <int dim>
 ExactSpectrum<dim>::ExactSpectrum(const ExactSpectrum& other)
   : implementation(std::make_unique<Implementation>(*other.implementation))
 {
+  if (implementation->family)
+    implementation->family = implementation->family->clone();
 }
 
 template <int dim>
 ExactSpectrum<dim>& ExactSpectrum<dim>::operator=(const ExactSpectrum& other)
 {
   *implementation = *other.implementation;
+  if (implementation->family)
+    implementation->family = implementation->family->clone();
   return *this;
 }
 

@@ -54,6 +54,11 @@ template <int dim>
 class LambModes : public ModeFamily<dim>
 {
 public:
+  std::shared_ptr<const ModeFamily<dim>> clone() const override
+  {
+    return std::make_shared<LambModes>(*this);
+  }
+
   LambModes(const double length, const double thickness, const double speed_ratio)
     : length(length)
     , thickness(thickness)

@@ -60,6 +60,9 @@ public:
   /// roots of a characteristic function), so that one family is not used from two threads.
   virtual std::vector<ModeGroup<dim>> modes_below(double bound) const = 0;
 
+  /// A copy with caches of its own, which another thread may use.
+  virtual std::shared_ptr<const ModeFamily<dim>> clone() const = 0;
+
   /// The group's shapes (`group.multiplicity` columns) at the points, each value the
   /// component components[i] of the displacement at points[i] (components empty: 0).
   virtual void shapes(const ModeGroup<dim>& group,

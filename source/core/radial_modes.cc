@@ -25,6 +25,11 @@ template <int dim>
 class RadialModes : public ModeFamily<dim>
 {
 public:
+  std::shared_ptr<const ModeFamily<dim>> clone() const override
+  {
+    return std::make_shared<RadialModes>(*this);
+  }
+
   RadialModes(const double radius, const BoundaryCondition condition)
     : radius(radius)
     , condition(condition)

@@ -14,19 +14,27 @@ RunLog::RunLog(std::ostream& out, std::ostream& err, const bool quiet)
 {
 }
 
+void RunLog::write(std::ostream& stream, const std::string& line)
+{
+  stream << line << std::endl;
+}
+
 void RunLog::message(const std::string& line)
 {
+  const std::lock_guard<std::mutex> lock(lines);
   if (!quiet)
-    out << line << std::endl;
+    write(out, line);
 }
 
 void RunLog::warning(const std::string& line)
 {
-  err << "sphfem: warning: " << line << std::endl;
+  const std::lock_guard<std::mutex> lock(lines);
+  write(err, "sphfem: warning: " + line);
 }
 
 void RunLog::begin(const std::string& name, const unsigned int total)
 {
+  const std::lock_guard<std::mutex> lock(lines);
   study = name;
   total_steps = total;
   steps_done = 0;
@@ -35,6 +43,7 @@ void RunLog::begin(const std::string& name, const unsigned int total)
 
 void RunLog::step_done(const std::string& line)
 {
+  const std::lock_guard<std::mutex> lock(lines);
   ++steps_done;
   const double elapsed = study_timer.wall_time();
   std::ostringstream text;
@@ -43,7 +52,8 @@ void RunLog::step_done(const std::string& line)
   if (steps_done < total_steps)
     text << ", about " << elapsed / steps_done * (total_steps - steps_done) << " s left";
   text << "] " << line;
-  message(text.str());
+  if (!quiet)
+    write(out, text.str());
 }
 
 dealii::TimerOutput::Scope RunLog::stage(const std::string& name)
@@ -53,6 +63,7 @@ dealii::TimerOutput::Scope RunLog::stage(const std::string& name)
 
 void RunLog::add_time(const std::string& name, const double seconds)
 {
+  const std::lock_guard<std::mutex> lock(lines);
   times_added[name] += seconds;
 }
 

@@ -26,6 +26,18 @@ GnuplotScript& GnuplotScript::curve(const std::string& data,
   return *this;
 }
 
+GnuplotScript& GnuplotScript::curve_of_rows(const std::string& data,
+                                            const std::size_t first,
+                                            const std::size_t last,
+                                            const std::string& using_columns,
+                                            const std::string& style,
+                                            const std::string& curve_title)
+{
+  curves.push_back("'" + data + "' every ::" + std::to_string(first) + "::" + std::to_string(last) +
+                   " using " + using_columns + " " + style + " title \"" + curve_title + "\"");
+  return *this;
+}
+
 GnuplotScript& GnuplotScript::function(const std::string& expression,
                                        const std::string& style,
                                        const std::string& curve_title)

@@ -22,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -123,6 +124,10 @@ private:
   const std::vector<VectorType>& locked_times_mass;
 };
 
+/// ARPACK keeps its state between calls in Fortran SAVE variables: one solve at a time in a
+/// process, whichever thread asks.
+std::mutex arpack_mutex;
+
 /// deal.II's ArpackSolver with the factorisation `inverse`, optionally deflated; returns
 /// ARPACK's eigenvectors as it stores them.
 template <typename Inverse>
@@ -145,6 +150,7 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
   for (unsigned int i = 0; i < n; ++i)
     start[i] = arpack_start_component(i, scrambled_start);
   solver.set_initial_vector(start);
+  const std::lock_guard<std::mutex> one_at_a_time(arpack_mutex);
   if (problem.has_identity_mass())
     solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
   else

@@ -90,6 +90,8 @@ public:
   /// shapes, only the number of rigid-body modes the boundary leaves.
   static ExactSpectrum unknown(unsigned int n_rigid_modes = 0);
 
+  /// A copy shares no cache with the original: the queries extend caches, so that one spectrum
+  /// is queried from one thread at a time, and copies from as many.
   ExactSpectrum(const ExactSpectrum&);
   ExactSpectrum& operator=(const ExactSpectrum&);
   ~ExactSpectrum();

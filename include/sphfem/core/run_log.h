@@ -4,11 +4,14 @@
 
 #include <iosfwd>
 #include <map>
+#include <mutex>
 #include <string>
 
 namespace sphfem
 {
-/// Progress on the terminal and the wall time of every stage of a run (for run.json).
+/// Progress on the terminal and the wall time of every stage of a run (for run.json). Safe to
+/// use from several threads at once (configurations computed side by side): lines are written
+/// whole, and the stages of simultaneous computations each count their own wall time.
 class RunLog
 {
 public:
@@ -38,6 +41,10 @@ public:
   std::map<std::string, double> wall_times() const;
 
 private:
+  /// Writes `line` to `stream`; `lines` is locked.
+  void write(std::ostream& stream, const std::string& line);
+
+  std::mutex lines;
   std::ostream& out;
   std::ostream& err;
   bool quiet;

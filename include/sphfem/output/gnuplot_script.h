@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,16 @@ public:
                        const std::string& using_columns,
                        const std::string& style,
                        const std::string& title);
+
+  /// One curve of the data rows `first` to `last` (from 0, the header not counted): gnuplot
+  /// evaluates only those, where a `rows_of` filter evaluates every row of the file for every
+  /// curve (minutes for a sweep of a hundred spectra).
+  GnuplotScript& curve_of_rows(const std::string& data,
+                               std::size_t first,
+                               std::size_t last,
+                               const std::string& using_columns,
+                               const std::string& style,
+                               const std::string& title);
 
   /// A function drawn as a curve, e.g. a reference slope.
   GnuplotScript&

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace sphfem
+{
+template <int dim>
+struct RunDescription;
+
+/// How a study's independent computations share the cores.
+struct ParallelPlan
+{
+  unsigned int threads = 1;
+  /// For the log: on how many threads, or why one after another.
+  std::string description;
+};
+
+/// The plan for one computation per configuration of the run: as many threads as deal.II
+/// allows (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS) when the run is on
+/// one MPI rank, there are several configurations and each is small (an estimate from its
+/// resolution of at most `largest_shared_problem` unknowns); else one after another, each
+/// with the cores to itself (and under MPI its rows shared between the ranks).
+template <int dim>
+ParallelPlan plan_for_configurations(const RunDescription<dim>& run);
+
+/// Runs task(i) for every i < n on plan.threads threads, the BLAS single-threaded meanwhile
+/// (each task its own thread instead of all queuing for the BLAS's); done(i) is called one at
+/// a time, in increasing i, as soon as task(i) and every task before it have finished. The
+/// first exception of a task in order of i is rethrown once every thread has stopped; no task
+/// starts after it. With one thread: task(0), done(0), task(1), ... in the calling thread.
+void run_tasks(unsigned int n,
+               const ParallelPlan& plan,
+               const std::function<void(unsigned int)>& task,
+               const std::function<void(unsigned int)>& done);
+
+/// The largest problem, in unknowns, that plan_for_configurations shares the cores with others.
+constexpr unsigned int largest_shared_problem = 20000;
+} // namespace sphfem

@@ -1,0 +1,118 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
+#include <sphfem/core/parallel.h>
+#include <sphfem/core/run_description.h>
+#include <sphfem/solvers/blas_threads.h>
+#include <sphfem/studies/parallel_tasks.h>
+
+#include <deal.II/base/multithread_info.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace sphfem
+{
+namespace
+{
+/// About how many unknowns the configuration has: nodes along an edge to the power dim, times
+/// the components (a ball's resolution is its refinements, 4 x 2^level cells across).
+template <int dim>
+double estimated_unknowns(const Domain<dim>& domain, const Method<dim>& method)
+{
+  const unsigned int n = method.resolution(domain);
+  const double across = domain.resolution_is_refinement_level()
+                            ? 4.0 * std::pow(2.0, n)
+                            : double(n) * std::max(1u, method.polynomial_degree());
+  return std::pow(across + 1.0, dim) * domain.equation->n_components();
+}
+} // namespace
+
+template <int dim>
+ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
+{
+  const unsigned int cores = dealii::MultithreadInfo::n_threads();
+  ParallelPlan plan;
+  if (run.methods.size() < 2 || cores < 2)
+  {
+    plan.description = "one after another";
+    return plan;
+  }
+  if (parallel::n_ranks() > 1)
+  {
+    plan.description = "one after another, the rows of each shared between the ranks";
+    return plan;
+  }
+  for (const auto& configuration : run.methods)
+  {
+    const double unknowns = estimated_unknowns(run.domain, *configuration.method);
+    if (unknowns > largest_shared_problem)
+    {
+      plan.description = "one after another: " + configuration.label + " has about " +
+                         std::to_string(static_cast<long>(unknowns)) +
+                         " unknowns and the cores to itself";
+      return plan;
+    }
+  }
+  plan.threads = std::min<unsigned int>(cores, run.methods.size());
+  plan.description = std::to_string(plan.threads) + " configurations at a time, one per thread";
+  return plan;
+}
+
+void run_tasks(const unsigned int n,
+               const ParallelPlan& plan,
+               const std::function<void(unsigned int)>& task,
+               const std::function<void(unsigned int)>& done)
+{
+  if (plan.threads <= 1 || n < 2)
+  {
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      task(i);
+      done(i);
+    }
+    return;
+  }
+  const BlasThreads one_blas_thread_each(1);
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<bool> finished(n, false);
+  std::atomic<unsigned int> next_task{0};
+  std::atomic<bool> stop{false};
+  std::mutex reporting;
+  unsigned int next_done = 0;
+  const auto worker = [&] {
+    for (unsigned int i = next_task++; i < n && !stop; i = next_task++)
+    {
+      try
+      {
+        task(i);
+      }
+      catch (...)
+      {
+        errors[i] = std::current_exception();
+        stop = true;
+      }
+      const std::lock_guard<std::mutex> lock(reporting);
+      finished[i] = true;
+      while (next_done < n && finished[next_done] && !errors[next_done])
+        done(next_done++);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned int t = 0; t < std::min(plan.threads, n); ++t)
+    threads.emplace_back(worker);
+  for (auto& thread : threads)
+    thread.join();
+  for (const auto& error : errors)
+    if (error)
+      std::rethrow_exception(error);
+}
+
+template ParallelPlan plan_for_configurations(const RunDescription<1>&);
+template ParallelPlan plan_for_configurations(const RunDescription<2>&);
+template ParallelPlan plan_for_configurations(const RunDescription<3>&);
+} // namespace sphfem
