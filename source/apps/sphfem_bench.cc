@@ -834,6 +834,44 @@ void start_up(Bench& bench)
       std::cout << "  " << std::setw(16) << std::left << "ten tiny files" << std::right << " "
                 << ten << " s in one process, one of them " << one << " s, ratio " << ten / one
                 << " (target at most 1.5)\n";
+
+      // A sweep of 2D particle spectra (21 x 21, dense), the configurations side by side on
+      // the cores against one after another (DEAL_II_NUM_THREADS=1): the computation alone (no
+      // gnuplot on the PATH) and with every plot.
+      const std::string sweep = std::string(directory) + "/sweep.prm";
+      std::ofstream(sweep) << "set Dimension = 2\nset Output directory = " << directory
+                           << "/output-sweep\nset Overwrite = true\nset Methods = a, b, c\n"
+                           << "subsection Domain\n  set Boundary = fixed\nend\n";
+      const bool quick = bench.quick;
+      const std::string values =
+          quick ? "Smoothing length ratio: 2, 3; Kernel: cubic-spline, wendland-c2"
+                : "Smoothing length ratio: 1.7, 2, 2.5, 3, 3.5; Kernel: cubic-spline, "
+                  "quintic-spline, wendland-c2, wendland-c4, wendland-c6; Boundary treatment: "
+                  "truncated, mirror";
+      for (const auto& [label, kind] : std::vector<std::pair<std::string, std::string>>{
+               {"a", "mfpm-corrected"}, {"b", "rkpm"}, {"c", "cspm"}})
+        std::ofstream(sweep, std::ios::app)
+            << "subsection Method " << label << "\n  set Kind = " << kind
+            << "\n  set Number of particles = " << (quick ? 11 : 21) << "\n  set Sweep = " << values
+            << "\nend\n";
+      const unsigned int n_configurations = quick ? 12 : 150;
+      const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+      for (const bool plots : {false, true})
+      {
+        if (!plots)
+          setenv("PATH", "/nonexistent", 1);
+        setenv("DEAL_II_NUM_THREADS", "1", 1);
+        const double serial = process_seconds(sphfem, {"-q", sweep}, quick ? 1 : 3);
+        unsetenv("DEAL_II_NUM_THREADS");
+        const double shared = process_seconds(sphfem, {"-q", sweep}, quick ? 1 : 3);
+        setenv("PATH", path.c_str(), 1);
+        const std::string label = plots ? "sweep with plots" : "sweep computation";
+        add_row(table, "sweep", label + " on the cores / one after another", n_configurations,
+                shared, serial, shared / serial);
+        std::cout << "  " << std::setw(16) << std::left << label << std::right << " "
+                  << n_configurations << " spectra: " << shared << " s on the cores, " << serial
+                  << " s one after another, ratio " << shared / serial << " (target at most 0.6)\n";
+      }
       std::filesystem::remove_all(directory);
     }
   }

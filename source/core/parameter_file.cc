@@ -285,6 +285,19 @@ std::vector<std::string> entries_changed_from_defaults(const dealii::ParameterHa
   return changed;
 }
 
+std::vector<std::pair<std::string, std::string>>
+declared_entries(const dealii::ParameterHandler& prm, const std::vector<std::string>& path)
+{
+  const json declared = json::parse(declared_parameters_as_json(prm));
+  const json* node = declared_node(declared, path);
+  std::vector<std::pair<std::string, std::string>> entries;
+  if (node != nullptr)
+    for (const auto& [name, child] : node->items())
+      if (is_entry(child))
+        entries.emplace_back(name, child.value("pattern_description", std::string()));
+  return entries;
+}
+
 std::string declared_parameters_as_json(const dealii::ParameterHandler& prm)
 {
   std::ostringstream out;

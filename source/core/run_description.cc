@@ -1,5 +1,6 @@
 #include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/method_sweep.h>
 #include <sphfem/core/one_line_message.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/parameter_file.h>
@@ -9,6 +10,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <algorithm>
+#include <limits>
 #include <ostream>
 #include <regex>
 #include <set>
@@ -69,6 +71,14 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "needs a 'subsection Method <label>' with 'set Kind = ...' and that kind's "
                 "entries; labels use letters, digits, '_', '.', '+' and '-'. A method "
                 "subsection whose label is not listed here is ignored (switched off).");
+  declare_entry(prm, "Maximum configurations", "1000", dealii::Patterns::Integer(1),
+                "The most method configurations the sweeps may expand into, over all labels; a "
+                "run asking for more is refused before anything is computed.");
+  declare_entry(prm, "Skip invalid combinations", "false", dealii::Patterns::Bool(),
+                "Skip a configuration of a sweep that its method's checks refuse (a support "
+                "reaching across the body many times, say), listing it and the reason in the "
+                "log and the summary, and in the spectrum study also one whose moment matrix "
+                "turns out singular while it is assembled; false refuses the whole file.");
   Domain<dim>::declare_parameters(prm);
   StaticProblem<dim>::declare_parameters(prm);
   for (const auto& [name, study] : StudyRegistry<dim>::entries())
@@ -87,8 +97,58 @@ void declare_method(dealii::ParameterHandler& prm,
   prm.enter_subsection(method_subsection(label));
   declare_entry(prm, "Kind", kind, dealii::Patterns::Selection(MethodRegistry<dim>::selection()),
                 "The method kind of this configuration:" + MethodRegistry<dim>::documentation());
+  declare_entry(
+      prm, "Sweep", "", dealii::Patterns::Anything(),
+      "Entries of this subsection to sweep: 'Entry: value, value, ...', the entries separated "
+      "by ';', e.g. 'Smoothing length ratio as h: 1.5, 2, 3; Kernel: cubic-spline, "
+      "wendland-c2'. The configuration becomes the Cartesian product of the values (the first "
+      "entry varying slowest), each labelled '<label>[h=1.5;kernel=cubic-spline]', checked "
+      "before anything runs and compared like any other. 'as <name>' names the entry in the "
+      "labels (default: its name in lower case, '-' for spaces). Every CSV with a 'method' "
+      "column gains a column per swept entry, named as the entry in lower case with '_' for "
+      "spaces (method_ in front if the table has that column already), with each "
+      "configuration's value. Values hold no ',', ';', '[', ']', '=' or '\"'; 'Kind' cannot "
+      "be swept.");
   MethodRegistry<dim>::find(kind)->declare_parameters(prm);
   prm.leave_subsection();
+}
+
+/// Sets the swept entry `entry` of the subsection `prm` is in to `value`; `declared` are the
+/// subsection's entries with their patterns.
+void set_swept_entry(dealii::ParameterHandler& prm,
+                     const std::vector<std::pair<std::string, std::string>>& declared,
+                     const std::string& entry,
+                     const std::string& value)
+{
+  const auto pattern = std::find_if(declared.begin(), declared.end(),
+                                    [&](const auto& e) { return e.first == entry; });
+  try
+  {
+    prm.set(entry, value);
+  }
+  catch (const dealii::ExceptionBase&)
+  {
+    throw InputError("entry 'Sweep', '" + entry + "': value '" + value +
+                     "' is not allowed; allowed: " + pattern->second);
+  }
+}
+
+/// Refuses a swept entry that the configuration's kind does not declare.
+void check_swept_entries(const std::vector<SweptEntry>& sweep,
+                         const std::vector<std::pair<std::string, std::string>>& declared,
+                         const std::string& kind)
+{
+  for (const auto& swept : sweep)
+    if (std::none_of(declared.begin(), declared.end(),
+                     [&](const auto& e) { return e.first == swept.entry; }))
+    {
+      std::string entries;
+      for (const auto& [name, pattern] : declared)
+        if (name != "Kind" && name != "Sweep")
+          entries += (entries.empty() ? "'" : ", '") + name + "'";
+      throw InputError("entry 'Sweep': '" + swept.entry + "' is not an entry of kind '" + kind +
+                       "'; its entries are " + entries);
+    }
 }
 
 std::vector<std::string> method_labels(dealii::ParameterHandler& prm, const std::string& filename)
@@ -167,6 +227,118 @@ std::vector<std::string> method_kinds(const std::string& filename,
   return kinds;
 }
 
+const char* const prestress_entry =
+    "the pre-stress of entry 'Pre-stress' in subsection 'Equation elasticity'";
+
+/// The method configuration of `kind` that the subsection `prm` is in sets up, parsed and
+/// checked against the run's domain; throws InputError.
+template <int dim>
+std::unique_ptr<Method<dim>> checked_method(dealii::ParameterHandler& prm,
+                                            const std::string& kind,
+                                            const RunDescription<dim>& run)
+{
+  auto method = MethodRegistry<dim>::find(kind)->create();
+  method->parse_parameters(prm);
+  method->check(run.domain);
+  if (run.domain.equation->prestressed() && !method->takes_prestress())
+    throw InputError("kind '" + kind + "' has no linearisation about " + prestress_entry +
+                     "; the fem kind and the particle kinds' nested 'Elastic form' have");
+  return method;
+}
+
+/// Every method configuration of the file into `run.methods`, each sweep expanded into its
+/// product, and the swept entries into `run.swept_entries`; throws InputError naming the
+/// subsection and, for a swept configuration, its label.
+template <int dim>
+void read_method_configurations(dealii::ParameterHandler& prm,
+                                const std::vector<std::string>& labels,
+                                const std::vector<std::string>& kinds,
+                                RunDescription<dim>& run)
+{
+  const auto in_method = [&](const std::string& label, auto&& read) {
+    try
+    {
+      read();
+    }
+    catch (const InputError& error)
+    {
+      throw InputError("subsection '" + method_subsection(label) + "': " + error.what());
+    }
+  };
+  std::vector<std::vector<SweptEntry>> sweeps(labels.size());
+  std::vector<std::vector<std::pair<std::string, std::string>>> declared(labels.size());
+  std::size_t n_configurations = 0;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    in_method(labels[i], [&] {
+      prm.enter_subsection(method_subsection(labels[i]));
+      sweeps[i] = parse_sweep(prm.get("Sweep"));
+      prm.leave_subsection();
+      if (!sweeps[i].empty())
+      {
+        declared[i] = declared_entries(prm, {method_subsection(labels[i])});
+        check_swept_entries(sweeps[i], declared[i], kinds[i]);
+      }
+      for (const auto& swept : sweeps[i])
+        if (std::find(run.swept_entries.begin(), run.swept_entries.end(), swept.entry) ==
+            run.swept_entries.end())
+          run.swept_entries.push_back(swept.entry);
+      n_configurations = std::min(n_configurations + sweep_size(sweeps[i]),
+                                  std::numeric_limits<std::size_t>::max() / 2);
+    });
+  const auto maximum = static_cast<std::size_t>(prm.get_integer("Maximum configurations"));
+  if (n_configurations > maximum)
+    throw InputError("the sweeps expand into " + std::to_string(n_configurations) +
+                     " method configurations, more than entry 'Maximum configurations' = " +
+                     std::to_string(maximum) + "; raise it to run them all");
+  const bool skip_invalid = prm.get_bool("Skip invalid combinations");
+  run.skip_invalid_combinations = skip_invalid;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    in_method(labels[i], [&] {
+      // A configuration that sweeps nothing still has a value in the columns of the others.
+      if (declared[i].empty() && !run.swept_entries.empty())
+        declared[i] = declared_entries(prm, {method_subsection(labels[i])});
+      prm.enter_subsection(method_subsection(labels[i]));
+      std::vector<std::string> file_values;
+      for (const auto& swept : sweeps[i])
+        file_values.push_back(prm.get(swept.entry));
+      for (const auto& point : expand_sweep(labels[i], sweeps[i]))
+      {
+        for (const auto& [entry, value] : point.values)
+          set_swept_entry(prm, declared[i], entry, value);
+        MethodConfiguration<dim> configuration{point.label, kinds[i],     nullptr,
+                                               labels[i],   point.values, {}};
+        try
+        {
+          configuration.method = checked_method<dim>(prm, kinds[i], run);
+        }
+        catch (const InputError& error)
+        {
+          if (sweeps[i].empty())
+            throw;
+          if (!skip_invalid)
+            throw InputError("configuration '" + point.label + "': " + error.what() +
+                             " (set 'Skip invalid combinations = true' to run the others)");
+          run.skipped.push_back({point.label, error.what()});
+          continue;
+        }
+        for (const auto& entry : run.swept_entries)
+          configuration.swept_entry_values.push_back(
+              std::any_of(declared[i].begin(), declared[i].end(),
+                          [&](const auto& e) { return e.first == entry; })
+                  ? prm.get(entry)
+                  : std::string());
+        run.methods.push_back(std::move(configuration));
+      }
+      // parameters.prm records the file's values, the sweep among them.
+      for (std::size_t e = 0; e < sweeps[i].size(); ++e)
+        prm.set(sweeps[i][e].entry, file_values[e]);
+      prm.leave_subsection();
+    });
+  if (run.methods.empty())
+    throw InputError("every configuration of the sweeps is invalid; the first, '" +
+                     run.skipped.front().label + "': " + run.skipped.front().reason);
+}
+
 /// Runs `read` and turns what deal.II cannot convert (a double below the smallest normal
 /// one, say) into bad input naming the file and the entry.
 template <typename Read>
@@ -234,8 +406,6 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
     }
     prm.leave_subsection();
   };
-  const std::string prestress_entry = "the pre-stress of entry 'Pre-stress' in subsection "
-                                      "'Equation elasticity'";
   try
   {
     with_conversions_checked(filename, [&] {
@@ -251,20 +421,7 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
         in_subsection(study_subsection(name), [&] { study.study->parse_parameters(prm); });
         run.studies.push_back(std::move(study));
       }
-      for (std::size_t i = 0; i < labels.size(); ++i)
-      {
-        MethodConfiguration<dim> configuration{labels[i], kinds[i],
-                                               MethodRegistry<dim>::find(kinds[i])->create()};
-        in_subsection(method_subsection(labels[i]), [&] {
-          configuration.method->parse_parameters(prm);
-          configuration.method->check(run.domain);
-          if (run.domain.equation->prestressed() && !configuration.method->takes_prestress())
-            throw InputError("kind '" + configuration.kind + "' has no linearisation about " +
-                             prestress_entry +
-                             "; the fem kind and the particle kinds' nested 'Elastic form' have");
-        });
-        run.methods.push_back(std::move(configuration));
-      }
+      read_method_configurations(prm, labels, kinds, run);
     });
     std::ostringstream parameters;
     prm.print_parameters(parameters, dealii::ParameterHandler::PRM);
@@ -277,7 +434,7 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
       {
         if (run.domain.equation->prestressed() && !study.study->takes_prestress())
           throw InputError(
-              "the study computes no spectrum, and " + prestress_entry +
+              "the study computes no spectrum, and " + std::string(prestress_entry) +
               " is a state that only a load would hold; the spectrum, frequency-convergence, "
               "stability-map and dispersion studies take it");
         study.study->check(run);

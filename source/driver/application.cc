@@ -1,10 +1,12 @@
 #include <sphfem/core/input_error.h>
+#include <sphfem/core/method_sweep.h>
 #include <sphfem/core/one_line_message.h>
 #include <sphfem/core/parallel.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
 #include <sphfem/core/version.h>
 #include <sphfem/driver/application.h>
+#include <sphfem/output/csv_table.h>
 #include <sphfem/output/interrupt.h>
 #include <sphfem/output/output_directory.h>
 #include <sphfem/output/run_record.h>
@@ -13,6 +15,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -104,6 +107,35 @@ std::vector<std::string> ignored_notices(const RunDescription<dim>& description)
   return notices;
 }
 
+/// "configuration 'x' is skipped: <reason>" for every configuration of a sweep its checks
+/// refused.
+template <int dim>
+std::vector<std::string> skipped_notices(const RunDescription<dim>& description)
+{
+  std::vector<std::string> notices;
+  for (const auto& skipped : description.skipped)
+    notices.push_back("configuration '" + skipped.label + "' is skipped: " + skipped.reason);
+  return notices;
+}
+
+/// The CSV files with a column per swept entry after their 'method' column, holding each
+/// configuration's value, so that a long-format table needs no parsing of labels.
+template <int dim>
+void add_swept_columns(const RunDescription<dim>& description, std::vector<ResultFile>& files)
+{
+  if (description.swept_entries.empty())
+    return;
+  std::vector<std::string> columns;
+  for (const auto& entry : description.swept_entries)
+    columns.push_back(swept_column(entry));
+  std::map<std::string, std::vector<std::string>> values_of;
+  for (const auto& configuration : description.methods)
+    values_of[configuration.label] = configuration.swept_entry_values;
+  for (auto& file : files)
+    if (file.name.size() > 4 && file.name.compare(file.name.size() - 4, 4, ".csv") == 0)
+      file.content = with_columns_after(file.content, "method", columns, values_of);
+}
+
 /// summary.md: the run, its method configurations, then each study's section with its plots.
 template <int dim>
 std::string summary_markdown(const RunDescription<dim>& description,
@@ -122,6 +154,12 @@ std::string summary_markdown(const RunDescription<dim>& description,
        << configuration.method->description(description.domain) << " |\n";
   for (const auto& notice : ignored_notices(description))
     md << "\nNote: " << notice << ".\n";
+  if (!description.skipped.empty())
+  {
+    md << "\nSkipped (`Skip invalid combinations`):\n\n| configuration | reason |\n|---|---|\n";
+    for (const auto& skipped : description.skipped)
+      md << "| " << skipped.label << " | " << skipped.reason << " |\n";
+  }
   for (const auto& study : studies)
   {
     md << "\n" << study.summary;
@@ -164,10 +202,16 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
   if (!refusal.empty())
     throw InputError(refusal);
   log.message(std::string("sphfem ") + version + " (" + git_revision + "): " + command_line.file +
-              ", " + std::to_string(description.methods.size()) + " method configurations, " +
+              ", " + std::to_string(description.methods.size()) + " method configurations" +
+              (description.skipped.empty()
+                   ? std::string()
+                   : " (" + std::to_string(description.skipped.size()) + " skipped)") +
+              ", " +
               (dim == 1 ? "bar " + description.domain.boundary_description()
                         : description.domain.description()));
   for (const auto& notice : ignored_notices(description))
+    log.message("notice: " + notice);
+  for (const auto& notice : skipped_notices(description))
     log.message("notice: " + notice);
 
   std::vector<StudyOutput> studies;
@@ -179,6 +223,7 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
     files.insert(files.end(), studies.back().files.begin(), studies.back().files.end());
     plots.insert(plots.end(), studies.back().plots.begin(), studies.back().plots.end());
   }
+  add_swept_columns(description, files);
   files.push_back({"parameters.prm", description.parameters_prm});
 
   const auto finalize = [&](const std::vector<std::string>& names) {

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -59,6 +60,62 @@ std::string CsvTable::str() const
     for (std::size_t i = 0; i < row.size(); ++i)
       out << (i ? "," : "") << row[i];
     out << '\n';
+  }
+  return out.str();
+}
+
+namespace
+{
+std::vector<std::string> fields_of(const std::string& line)
+{
+  std::vector<std::string> fields;
+  std::size_t begin = 0;
+  for (std::size_t comma = line.find(','); comma != std::string::npos;
+       begin = comma + 1, comma = line.find(',', begin))
+    fields.push_back(line.substr(begin, comma - begin));
+  fields.push_back(line.substr(begin));
+  return fields;
+}
+
+std::string line_of(const std::vector<std::string>& fields)
+{
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    line += (i ? "," : "") + fields[i];
+  return line;
+}
+} // namespace
+
+std::string with_columns_after(const std::string& csv,
+                               const std::string& key,
+                               const std::vector<std::string>& columns,
+                               const std::map<std::string, std::vector<std::string>>& values_of)
+{
+  std::istringstream in(csv);
+  std::string line;
+  if (columns.empty() || !std::getline(in, line))
+    return csv;
+  std::vector<std::string> header = fields_of(line);
+  const auto key_position = std::find(header.begin(), header.end(), key);
+  if (key_position == header.end())
+    return csv;
+  const std::size_t k = key_position - header.begin();
+  std::vector<std::string> names;
+  for (const auto& column : columns)
+    names.push_back(std::find(header.begin(), header.end(), column) == header.end()
+                        ? column
+                        : key + "_" + column);
+  header.insert(header.begin() + k + 1, names.begin(), names.end());
+  std::ostringstream out;
+  out << line_of(header) << '\n';
+  const std::vector<std::string> none(columns.size());
+  while (std::getline(in, line))
+  {
+    std::vector<std::string> fields = fields_of(line);
+    const auto values = values_of.find(fields[k]);
+    const auto& inserted = values == values_of.end() ? none : values->second;
+    fields.insert(fields.begin() + k + 1, inserted.begin(), inserted.end());
+    out << line_of(fields) << '\n';
   }
   return out.str();
 }

@@ -16,6 +16,9 @@
 #include <sphfem/studies/eigenvalue_counts.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 #include <sphfem/studies/mode_shape_output.h>
+#include <sphfem/studies/parallel_tasks.h>
+#include <sphfem/studies/spectrum_atlas.h>
+#include <sphfem/studies/spectrum_verdict.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
@@ -25,8 +28,10 @@
 #include <complex>
 #include <iomanip>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -154,7 +159,13 @@ struct SpectrumRecord
   std::optional<HighestEigenvalue> highest;
   /// VTU files and the contact sheet of the first modes.
   std::vector<ResultFile> mode_shape_files;
+  /// The configuration comes from a sweep (drawn in the atlas).
+  bool swept = false;
 };
+
+/// The most configurations spectrum.gp draws side by side; beyond, swept ones are left to the
+/// atlas.
+constexpr std::size_t most_curves = 16;
 
 /// The `spectrum` study: omega_h / omega_n of every mode of every method on the same domain,
 /// written to spectrum.csv (the contract other tools read), with the figures of each
@@ -228,6 +239,16 @@ public:
         "or the exact one in the summary, 'name: expression' separated by ';', each an "
         "expression of the constants (pi, L, L_2, L_3, rho, T or E, nu, lambda, mu), e.g. "
         "'Euler-Bernoulli: (1.8751/L)^2*L_2*sqrt(E/(12*rho*(1-nu^2)))'. Empty: none.");
+    declare_entry(
+        prm, "Baseline configuration", "", dealii::Patterns::Anything(),
+        "A label of 'Methods' (swept or not; lumped FE_Q(1), say) that every other configuration "
+        "is judged against: verdict.csv and a table in the summary give, per configuration, the "
+        "fractions of its modes within 1% and 5% of exact, the first mode off by more than 1%, "
+        "and its dt_crit over that of the baseline's configuration with as many modes (the same "
+        "nodes), and call it competitive where it has at least the baseline's fraction within "
+        "1% and at least its dt_crit. In the atlas of swept configurations (spectrum-atlas.png, "
+        "drawn whenever a configuration is swept) the baseline is a marked row of each panel. "
+        "Empty: no verdict.");
     declare_entry(prm, "Mode shapes", "0", dealii::Patterns::Integer(0, 36),
                   "How many of the first modes of every configuration to write: as VTU for "
                   "ParaView (modes-<label>.vtu, or .pvtu with one piece per rank under MPI) and "
@@ -247,6 +268,7 @@ public:
     target_frequency = prm.get_double("Target frequency");
     n_mode_shapes = prm.get_integer("Mode shapes");
     reference_label = dealii::Utilities::trim(prm.get("Reference configuration"));
+    baseline_label = dealii::Utilities::trim(prm.get("Baseline configuration"));
     reference_modes = prm.get_integer("Reference modes");
     reference_tolerance = prm.get_double("Reference tolerance");
     reference_unknowns = prm.get_integer("Reference unknowns");
@@ -302,6 +324,19 @@ public:
                          " compares with frequencies, not shapes: it needs 'Mode ordering = "
                          "sorted'");
     }
+    if (!baseline_label.empty())
+    {
+      if (std::none_of(run.methods.begin(), run.methods.end(), [&](const auto& configuration) {
+            return configuration.base_label == baseline_label;
+          }))
+        throw InputError("entry 'Baseline configuration': '" + baseline_label +
+                         "' is not a label of 'Methods'" +
+                         (run.skipped.empty() ? "" : " with a configuration that is not skipped"));
+      if (run.domain.exact_spectrum().n_known_modes() == 0 && reference_label.empty())
+        throw InputError("entry 'Baseline configuration' = " + baseline_label +
+                         ": the verdict compares with exact frequencies, and none are known for "
+                         "this domain; set 'Reference configuration'");
+    }
     for (const auto& [name, expression] : estimates)
       parse_expression(expression, run.domain, "Frequency estimates/" + name);
     if (matched && !run.domain.exact_spectrum().has_shapes())
@@ -327,20 +362,117 @@ public:
     }
     const ExactSpectrum<dim>& exact =
         reference_spectrum ? *reference_spectrum : run.domain.exact_spectrum();
-    std::vector<SpectrumRecord> records;
+    const ParallelPlan plan = plan_for_configurations(run);
+    if (plan.threads > 1)
+      log.message("spectrum: " + plan.description);
+    std::vector<std::optional<SpectrumRecord>> computed(run.methods.size());
+    // Why a configuration of a sweep was skipped while it was computed (with 'Skip invalid
+    // combinations'); empty for the others.
+    std::vector<std::string> skipped(run.methods.size());
     log.begin("spectrum", run.methods.size());
-    for (const auto& configuration : run.methods)
-    {
-      records.push_back(for_configuration(run, configuration,
-                                          [&] { return compute(run, configuration, exact, log); }));
-      log.step_done(progress_line(records.back()));
-      for (const auto& warning : warnings(records.back()))
-        log.warning(warning);
-    }
-    return render(run, exact, records, reference);
+    run_tasks(
+        run.methods.size(), plan,
+        [&](const unsigned int c) {
+          const auto& configuration = run.methods[c];
+          // The exact spectrum extends its caches as it is queried: a copy per thread.
+          std::optional<ExactSpectrum<dim>> own;
+          if (plan.threads > 1)
+            own.emplace(exact);
+          const auto work = [&] { return compute(run, configuration, own ? *own : exact, log); };
+          if (!run.skip_invalid_combinations || configuration.swept.empty())
+            computed[c] = for_configuration(run, configuration, work);
+          else
+            try
+            {
+              computed[c] = work();
+            }
+            catch (const InputError& error)
+            {
+              skipped[c] = error.what();
+            }
+        },
+        [&](const unsigned int c) {
+          if (!computed[c])
+          {
+            log.step_done(run.methods[c].label + ": skipped: " + skipped[c]);
+            return;
+          }
+          log.step_done(progress_line(*computed[c]));
+          for (const auto& warning : warnings(*computed[c]))
+            log.warning(warning);
+        });
+    std::vector<SpectrumRecord> records;
+    std::vector<const MethodConfiguration<dim>*> of_records;
+    for (std::size_t c = 0; c < computed.size(); ++c)
+      if (computed[c])
+      {
+        records.push_back(std::move(*computed[c]));
+        records.back().swept = !run.methods[c].swept.empty();
+        of_records.push_back(&run.methods[c]);
+      }
+    if (records.empty())
+      throw InputError(run.parameter_file + ": every configuration was skipped; the first, '" +
+                       run.methods.front().label + "': " + skipped.front());
+    StudyOutput output = render(run, exact, records, reference);
+    add_skipped(run, skipped, output);
+    add_atlas_and_verdict(records, of_records, output);
+    return output;
   }
 
 private:
+  /// The configurations skipped while they were computed, in the summary.
+  static void add_skipped(const RunDescription<dim>& run,
+                          const std::vector<std::string>& skipped,
+                          StudyOutput& output)
+  {
+    std::string table;
+    for (std::size_t c = 0; c < skipped.size(); ++c)
+      if (!skipped[c].empty())
+        table += "| " + run.methods[c].label + " | " + skipped[c] + " |\n";
+    if (!table.empty())
+      output.summary += "\nSkipped while computed (`Skip invalid combinations`):\n\n| "
+                        "configuration | reason |\n|---|---|\n" +
+                        table;
+  }
+
+  /// The atlas of the swept configurations and, with a baseline, the verdict; `configurations`
+  /// are those of the records.
+  void add_atlas_and_verdict(const std::vector<SpectrumRecord>& records,
+                             const std::vector<const MethodConfiguration<dim>*>& configurations,
+                             StudyOutput& output) const
+  {
+    std::vector<SpectrumDigest> digests;
+    for (std::size_t c = 0; c < records.size(); ++c)
+      digests.push_back({records[c].label, configurations[c]->base_label, configurations[c]->swept,
+                         records[c].spectrum, records[c].figures.counts,
+                         records[c].figures.critical_time_step()});
+    const std::vector<ResultFile> atlas = spectrum_atlas(digests, baseline_label, matched);
+    if (!atlas.empty())
+    {
+      output.summary +=
+          "\n### The atlas of the sweeps\n\nomega_h / omega of every mode of every swept "
+          "configuration as a colour on one scale (white within 1% of exact, blue below, red "
+          "above), against n / N across and the values of the sweep's first entry up; one panel "
+          "per label and values of the other swept entries" +
+          std::string(baseline_label.empty()
+                          ? ""
+                          : ", the baseline with as many modes as a marked row at the bottom") +
+          ". The second map gives the complex, negative-real and near-zero modes" +
+          (matched ? std::string(" and the spurious ones") : std::string()) +
+          " of each, as counts and fractions of N. Data: "
+          "[spectrum-atlas.csv](spectrum-atlas.csv).\n";
+      output.files.insert(output.files.end(), atlas.begin(), atlas.end());
+      const auto plots = atlas_plots(atlas);
+      output.plots.insert(output.plots.end(), plots.begin(), plots.end());
+    }
+    if (!baseline_label.empty())
+    {
+      const std::vector<Verdict> verdicts = spectrum_verdicts(digests, baseline_label);
+      output.summary += verdict_section(verdicts, baseline_label);
+      output.files.push_back(verdict_table(verdicts));
+    }
+  }
+
   /// The lowest `reference_modes` wavenumbers of the configuration at its resolution, doubled
   /// until they change by less than the tolerance or the problem would outgrow the limit.
   ReferenceRecord converge_reference(const RunDescription<dim>& run,
@@ -484,6 +616,11 @@ private:
     }
     else
     {
+      // ARPACK keeps its state in Fortran SAVE variables, and its reverse communication spans
+      // the factorisation's solves and the probes: one sparse eigensolve at a time, while
+      // other configurations assemble and solve densely beside it.
+      static std::mutex sparse_eigensolves;
+      const std::lock_guard<std::mutex> one_at_a_time(sparse_eigensolves);
       // Below every eigenvalue of a stable method for the lowest modes (a free body's rigid
       // mode is then among them), at (omega / c)^2 for a target.
       const double c = domain.wave_speed();
@@ -690,11 +827,17 @@ private:
 
     StudyOutput output;
     std::vector<std::string> notes;
-    // gnuplot conditions selecting each configuration's outliers.
-    std::vector<std::string> outlier_rows;
+    // The rows of spectrum.csv holding each configuration's outliers, and their condition.
+    std::vector<std::tuple<std::size_t, std::size_t, std::string>> outlier_rows;
+    const bool swept_drawn = records.size() <= most_curves;
+    std::size_t first_row = 0;
     for (const SpectrumRecord& record : records)
     {
       const FrequencyRatioSpectrum& spectrum = record.spectrum;
+      // This configuration's rows of spectrum.csv, which its curves read.
+      const std::size_t first = first_row, last = first_row + spectrum.modes.size() - 1;
+      first_row += spectrum.modes.size();
+      const bool drawn = !spectrum.modes.empty() && (swept_drawn || !record.swept);
       const unsigned int N = spectrum.total_modes;
       for (const SpectrumMode& mode : spectrum.modes)
       {
@@ -745,11 +888,11 @@ private:
               << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
               << 100 * figures.within_10_percent << "% | "
               << (whole ? std::to_string(figures.outliers) : std::string("-")) << " |\n";
-      if (figures.outliers > 0)
-        outlier_rows.push_back("(strcol(\"method\") eq \"" + record.label +
-                               "\" && column(\"omega_ratio\") > " +
-                               csv_number(figures.outlier_threshold) +
-                               (matched ? " && column(\"spurious\") == 0)" : ")"));
+      if (figures.outliers > 0 && drawn)
+        outlier_rows.emplace_back(first, last,
+                                  "column(\"omega_ratio\") > " +
+                                      csv_number(figures.outlier_threshold) +
+                                      (matched ? " && column(\"spurious\") == 0" : ""));
       if (record.highest)
       {
         std::ostringstream note;
@@ -766,18 +909,17 @@ private:
       const std::string physical = matched ? "(column(\"spurious\") == 0 ? "
                                              "column(\"omega_ratio\") : 1/0)"
                                            : "column(\"omega_ratio\")";
-      if (!with_branches)
-        plot.curve("spectrum.csv", GnuplotScript::rows_of(record.label, "n_over_N", physical),
-                   "with lines linewidth 2", record.label);
-      else
+      if (drawn && !with_branches)
+        plot.curve_of_rows("spectrum.csv", first, last, "\"n_over_N\":(" + physical + ")",
+                           "with lines linewidth 2", record.label);
+      else if (drawn)
         // One set of points per branch (P and S; the Rayleigh-Lamb families S and A): the
         // branches interleave in n, so that a line through one would be cut at the other's.
         for (const std::string& group : branch_groups(spectrum))
-          plot.curve("spectrum.csv",
-                     GnuplotScript::rows_of(record.label, "n_over_N",
-                                            "(strcol(\"branch\")[1:1] eq \"" + group + "\" ? " +
-                                                physical + " : 1/0)"),
-                     "with points pointtype 7 pointsize 0.4", record.label + " " + group);
+          plot.curve_of_rows("spectrum.csv", first, last,
+                             "\"n_over_N\":(strcol(\"branch\")[1:1] eq \"" + group + "\" ? " +
+                                 physical + " : 1/0)",
+                             "with points pointtype 7 pointsize 0.4", record.label + " " + group);
 
       for (const ResultFile& file : record.mode_shape_files)
       {
@@ -787,16 +929,20 @@ private:
       }
     }
     // Last, so that the methods' curves keep their colours.
-    if (!outlier_rows.empty())
+    for (std::size_t k = 0; k < outlier_rows.size(); ++k)
     {
-      std::string condition = outlier_rows[0];
-      for (std::size_t k = 1; k < outlier_rows.size(); ++k)
-        condition += " || " + outlier_rows[k];
-      plot.curve("spectrum.csv",
-                 "\"n_over_N\":((" + condition + ") ? column(\"omega_ratio\") : 1/0)",
-                 "with points pointtype 6 pointsize 1.6 linewidth 1.5 linecolor rgb \"black\"",
-                 "outliers");
+      const auto& [first, last, condition] = outlier_rows[k];
+      plot.curve_of_rows(
+          "spectrum.csv", first, last,
+          "\"n_over_N\":((" + condition + ") ? column(\"omega_ratio\") : 1/0)",
+          "with points pointtype 6 pointsize 1.6 linewidth 1.5 linecolor rgb \"black\"",
+          k == 0 ? "outliers" : "");
     }
+    if (!swept_drawn && std::any_of(records.begin(), records.end(),
+                                    [](const SpectrumRecord& record) { return record.swept; }))
+      summary << "\nWith more than " << most_curves
+              << " configurations the plot draws only those not swept; the swept ones are in the "
+                 "atlas below.\n";
     if (with_branches)
     {
       summary << "\nBy branch (P and S waves; the symmetric S and antisymmetric A families of "
@@ -926,6 +1072,8 @@ private:
 
   bool matched = false;
   std::string reference_label;
+  /// The label of 'Methods' the verdict judges against; empty: no verdict.
+  std::string baseline_label;
   unsigned int reference_modes = 6;
   double reference_tolerance = 1e-6;
   unsigned int reference_unknowns = 2000000;

@@ -117,7 +117,7 @@ public:
     }
     for (const auto& configuration : run.methods)
     {
-      const auto entries = entries_of(run, configuration.label);
+      const auto entries = entries_of(run, configuration);
       for (const std::string swept : {"Kernel", "Smoothing length ratio", "Boundary treatment"})
         if (entries.count(swept) == 0)
           throw InputError("configuration '" + configuration.label + "' (kind " +
@@ -150,7 +150,7 @@ public:
                                    treatments.size() * states.size());
     for (const auto& configuration : run.methods)
     {
-      auto entries = entries_of(run, configuration.label);
+      auto entries = entries_of(run, configuration);
       for (const std::string& kernel : kernels)
         for (const double ratio : ratios)
           for (const std::string& treatment : treatments)
@@ -224,15 +224,18 @@ private:
     return stressed;
   }
 
-  /// The entries of `subsection Method <label>` as the run used them, Kind excluded.
-  static std::map<std::string, std::string> entries_of(const RunDescription<dim>& run,
-                                                       const std::string& label)
+  /// The entries of the configuration as the run used them (those of its subsection, with the
+  /// values its sweep sets), Kind and Sweep excluded.
+  static std::map<std::string, std::string>
+  entries_of(const RunDescription<dim>& run, const MethodConfiguration<dim>& configuration)
   {
     const auto parameters = nlohmann::json::parse(run.parameters_json);
     std::map<std::string, std::string> entries;
-    for (const auto& [name, entry] : parameters.at("Method " + label).items())
-      if (name != "Kind" && entry.is_object() && entry.contains("value"))
+    for (const auto& [name, entry] : parameters.at("Method " + configuration.base_label).items())
+      if (name != "Kind" && name != "Sweep" && entry.is_object() && entry.contains("value"))
         entries[name] = entry.at("value").template get<std::string>();
+    for (const auto& [name, value] : configuration.swept)
+      entries[name] = value;
     return entries;
   }
 

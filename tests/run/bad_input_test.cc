@@ -18,6 +18,14 @@ const std::string prestressed_roller_square =
     "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
     "subsection Domain\n  set Boundary = roller\nend\n"
     "subsection Equation elasticity\n  set Pre-stress = 0.001, 0, 0\nend\n";
+/// valid_header and a method subsection of mfpm-corrected particles with `sweep` as its Sweep.
+std::string swept_particles(const std::string& sweep, const std::string& top_level = "")
+{
+  return "set Output directory = results\nset Methods = p\n" + top_level +
+         "subsection Method p\n  set Kind = mfpm-corrected\n  set Number of particles = 21\n"
+         "  set Sweep = " +
+         sweep + "\nend\n";
+}
 /// A transient run of valid_method on a fixed-free bar.
 const std::string transient_header = valid_header + "set Study = transient\n"
                                                     "subsection Bar\n  set Right end = free\nend\n";
@@ -552,6 +560,42 @@ INSTANTIATE_TEST_SUITE_P(
             "form = non-nested\nend\n",
             {"subsection 'Study stability-map'", "entry 'Pre-stresses'",
              "configuration 'b' (kind sph-brookshaw) has no linearisation about a pre-stress"}},
+        BadInput{"SweptEntryThatDoesNotExist",
+                 "input.prm",
+                 swept_particles("Kernal: cubic-spline"),
+                 {"subsection 'Method p'", "entry 'Sweep'",
+                  "'Kernal' is not an entry of kind 'mfpm-corrected'", "'Kernel'"}},
+        BadInput{"SweepWithAnEmptyValueList",
+                 "input.prm",
+                 swept_particles("Smoothing length ratio: "),
+                 {"'Smoothing length ratio': the list of values is empty"}},
+        BadInput{"SweepLargerThanTheLimit",
+                 "input.prm",
+                 swept_particles("Smoothing length ratio: 2, 3; Kernel: cubic-spline, "
+                                 "wendland-c2",
+                                 "set Maximum configurations = 3\n"),
+                 {"expand into 4 method configurations",
+                  "more than entry 'Maximum configurations' = 3"}},
+        BadInput{"SweepOfOneEntryTwice",
+                 "input.prm",
+                 swept_particles("Kernel: cubic-spline; Kernel: wendland-c2"),
+                 {"'Kernel': is swept twice"}},
+        BadInput{"SweepWhoseLabelsCollide",
+                 "input.prm",
+                 swept_particles("Smoothing length ratio: 2, 3, 2"),
+                 {"value '2' is listed twice", "would have one label"}},
+        BadInput{"SweepWhoseNamesCollide",
+                 "input.prm",
+                 swept_particles("Smoothing length ratio as h: 2; Kernel as h: cubic-spline"),
+                 {"'h', is that of another swept entry"}},
+        BadInput{"SweptValueOutsideThePattern",
+                 "input.prm",
+                 swept_particles("Kernel: cubic-spline, cubic"),
+                 {"'Kernel': value 'cubic' is not allowed", "wendland-c2"}},
+        BadInput{"SweepOfTheKind",
+                 "input.prm",
+                 swept_particles("Kind: fem, mfpm"),
+                 {"'Kind': cannot be swept", "one label per kind"}},
         BadInput{"TransientOutputTimeAfterTheEnd",
                  "input.prm",
                  transient_header +

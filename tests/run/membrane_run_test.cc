@@ -211,7 +211,7 @@ TEST_F(MembraneRun, PrintedParametersOfEveryDimensionRunAsTheyAre)
   {
     const RunResult printed = sphfem("--print-parameters --dimension=" + dimension);
     ASSERT_EQ(printed.exit_code, 0) << printed.err;
-    EXPECT_NE(printed.out.find("set Dimension        = " + dimension), std::string::npos);
+    EXPECT_TRUE(std::regex_search(printed.out, std::regex("set Dimension *= " + dimension)));
     for (const std::string entry :
          {"subsection Domain", "set Shape", "set Boundary", "set Exact gradient",
           "set Boundary conditions", "set Number of refinements", "set Mode shapes"})

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <set>
 #include <sstream>
 
 namespace sphfem::testing
@@ -106,11 +107,13 @@ TEST_F(ParameterFileRun, KernelStudyIsSecondOrderWithEveryKernel)
   for (const std::string kernel :
        {"cubic-spline", "quintic-spline", "wendland-c2", "wendland-c4", "wendland-c6", "gaussian"})
   {
-    const auto rows = rows_where(consistency, {{"method", kernel}});
+    // The sweep's column, not the label, selects the rows.
+    const auto rows = rows_where(consistency, {{"kernel", kernel}});
     ASSERT_EQ(rows.size(), 5u) << kernel;
+    EXPECT_EQ(consistency.rows[rows[0]].at("method"), "proj[kernel=" + kernel + "]");
     for (std::size_t k = 2; k < rows.size(); ++k)
       EXPECT_NEAR(consistency.number(rows[k], "rate_d2_max"), 2.0, 0.15) << kernel;
-    EXPECT_NEAR(spectrum.number(rows_where(spectrum, {{"method", kernel}, {"n", "1"}}).at(0),
+    EXPECT_NEAR(spectrum.number(rows_where(spectrum, {{"kernel", kernel}, {"n", "1"}}).at(0),
                                 "omega_ratio"),
                 1.0, 1e-3)
         << kernel;
@@ -123,11 +126,15 @@ TEST_F(ParameterFileRun, WiderSmoothingLengthLowersTheTopOfTheSpectrum)
   const Csv spectrum = read_csv(output / "spectrum.csv");
   const Csv consistency = read_csv(output / "consistency.csv");
   double previous_ratio = 2.0, previous_error = 0.0;
-  for (const std::string h : {"h1.6", "h2", "h2.5", "h3", "h4"})
+  for (const std::string ratio_text : {"1.6", "2", "2.5", "3", "4"})
   {
+    const std::string h = "proj[h=" + ratio_text + "]";
     // n/N = 0.9 of 99 modes.
     const double ratio =
         spectrum.number(rows_where(spectrum, {{"method", h}, {"n", "89"}}).at(0), "omega_ratio");
+    EXPECT_EQ(
+        spectrum.rows[rows_where(spectrum, {{"method", h}}).at(0)].at("smoothing_length_ratio"),
+        ratio_text);
     EXPECT_LT(ratio, previous_ratio) << h;
     previous_ratio = ratio;
     const auto rows = rows_where(consistency, {{"method", h}});
@@ -139,6 +146,99 @@ TEST_F(ParameterFileRun, WiderSmoothingLengthLowersTheTopOfTheSpectrum)
         spectrum.number(rows_where(spectrum, {{"method", h}, {"n", "1"}}).at(0), "omega_ratio"),
         1.0, 1e-3);
   }
+}
+
+TEST_F(ParameterFileRun, SeedQuestionVerdictFollowsFromTheSpectra)
+{
+  const fs::path output = run_parameter_file("seed-question");
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  const Csv figures = read_csv(output / "spectrum-summary.csv");
+  const Csv verdict = read_csv(output / "verdict.csv");
+  const Csv atlas = read_csv(output / "spectrum-atlas.csv");
+  ASSERT_EQ(verdict.rows.size(), 2u * 4u * 3u * 3u);
+
+  // The baseline, lumped FE_Q(1) with N = e - 1 modes: omega_h / omega = sin(k h / 2) / (k h / 2)
+  // with k = n pi, h = 1 / e, and dt_crit = 2 / omega_max = h / sin(N pi h / 2).
+  std::map<std::string, std::pair<double, double>> baseline;
+  for (const unsigned int elements : {20u, 40u, 80u})
+  {
+    const unsigned int N = elements - 1;
+    const double h = 1.0 / elements;
+    unsigned int within = 0;
+    for (unsigned int n = 1; n <= N; ++n)
+      within += std::abs(std::sin(n * pi * h / 2) / (n * pi * h / 2) - 1.0) <= 0.01;
+    baseline["fe[N=" + std::to_string(elements) + "]"] = {double(within) / N,
+                                                          h / std::sin(N * pi * h / 2)};
+  }
+
+  unsigned int competitive = 0;
+  for (const auto& row : verdict.rows)
+  {
+    const std::string& label = row.at("method");
+    // The swept columns hold the values the label names.
+    EXPECT_NE(label.find("h=" + row.at("smoothing_length_ratio") + ";kernel=" + row.at("kernel") +
+                         ";N=" + row.at("number_of_particles") + "]"),
+              std::string::npos)
+        << label;
+    // Every number recomputed from the spectrum the verdict is drawn from.
+    unsigned int within_1 = 0, within_5 = 0, first_off = 0, known = 0;
+    for (const auto r : rows_where(spectrum, {{"method", label}}))
+    {
+      const double error = std::abs(spectrum.number(r, "omega_ratio") - 1.0);
+      const auto n = static_cast<unsigned int>(spectrum.number(r, "n"));
+      ++known;
+      within_1 += error <= 0.01;
+      within_5 += error <= 0.05;
+      if (error > 0.01 && (first_off == 0 || n < first_off))
+        first_off = n;
+    }
+    ASSERT_GT(known, 0u) << label;
+    const unsigned int N = std::stoul(row.at("N"));
+    EXPECT_EQ(known, N) << label << ": a whole spectrum";
+    EXPECT_DOUBLE_EQ(std::stod(row.at("within_1pct")), double(within_1) / known) << label;
+    EXPECT_DOUBLE_EQ(std::stod(row.at("within_5pct")), double(within_5) / known) << label;
+    EXPECT_EQ(row.at("first_mode_off_1pct"), std::to_string(first_off)) << label;
+
+    ASSERT_EQ(row.at("baseline"), "fe[N=" + std::to_string(N + 1) + "]") << label;
+    const auto [fe_within, fe_dt] = baseline.at(row.at("baseline"));
+    EXPECT_DOUBLE_EQ(std::stod(row.at("baseline_within_1pct")), fe_within) << label;
+    EXPECT_NEAR(std::stod(row.at("baseline_dt_crit")), fe_dt, 1e-12 * fe_dt) << label;
+    const double dt = figures.number(rows_where(figures, {{"method", label}}).at(0), "dt_crit");
+    EXPECT_DOUBLE_EQ(std::stod(row.at("dt_crit_ratio")),
+                     dt / std::stod(row.at("baseline_dt_crit")));
+    const bool as_accurate = double(within_1) / known >= fe_within;
+    const bool as_large_dt = dt >= std::stod(row.at("baseline_dt_crit"));
+    EXPECT_EQ(row.at("as_accurate"), as_accurate ? "1" : "0") << label;
+    EXPECT_EQ(row.at("as_large_dt_crit"), as_large_dt ? "1" : "0") << label;
+    EXPECT_EQ(row.at("competitive"), as_accurate && as_large_dt ? "1" : "0") << label;
+    competitive += as_accurate && as_large_dt;
+  }
+  // What the README states: the particle spectra allow a larger time step than lumped linear
+  // FEM on the same nodes, and fewer of their modes are within 1%.
+  EXPECT_EQ(competitive, 0u);
+  for (const auto& row : verdict.rows)
+  {
+    EXPECT_GT(std::stod(row.at("dt_crit_ratio")), 1.2) << row.at("method");
+    EXPECT_LT(std::stod(row.at("within_1pct")), std::stod(row.at("baseline_within_1pct")))
+        << row.at("method");
+  }
+  EXPECT_NE(read_text(output / "summary.md").find("No configuration is competitive with fe."),
+            std::string::npos);
+
+  // The atlas: 18 panels (label x kernel x N), each with the baseline of its N as row -1.
+  std::set<std::string> panels;
+  for (const auto& row : atlas.rows)
+  {
+    panels.insert(row.at("panel"));
+    if (row.at("row") == "-1")
+      EXPECT_EQ(row.at("method").rfind("fe[N=", 0), 0u);
+  }
+  EXPECT_EQ(panels.size(), 18u);
+  for (const std::string panel : {"0", "17"})
+    EXPECT_FALSE(rows_where(atlas, {{"panel", panel}, {"row", "-1"}}).empty());
+  if (gnuplot_installed())
+    for (const std::string image : {"spectrum-atlas.png", "spectrum-atlas-counts.png"})
+      EXPECT_TRUE(fs::exists(output / image)) << image;
 }
 
 TEST_F(ParameterFileRun, IrregularParticlesKeepSecondOrderOnlyWithTheThirdOrderCorrection)

@@ -353,11 +353,12 @@ TEST_F(BenchmarkRun, QuickRunWritesEveryBenchmark)
     methods[csv.rows[row].at("benchmark")].insert(csv.rows[row].at("method"));
   for (const std::string benchmark :
        {"assembly", "assembly exponent", "dense spectrum", "arpack lowest 20", "convergence sweep",
-        "central difference steps", "assembly splines"})
+        "central difference steps", "assembly splines", "sweep"})
     EXPECT_FALSE(methods[benchmark].empty()) << benchmark;
   EXPECT_EQ(methods["assembly"].size(), 8u) << "every particle kind";
   EXPECT_EQ(methods["convergence sweep"].size(), 10u) << "every method kind";
   EXPECT_EQ(methods["assembly splines"].size(), 3u) << "1D, 2D and 3D";
+  EXPECT_EQ(methods["sweep"].size(), 2u) << "the computation alone and with the plots";
   EXPECT_NE(read_text(work / "out.txt").find("ratio"), std::string::npos);
 }
 } // namespace

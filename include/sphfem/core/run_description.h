@@ -9,17 +9,34 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sphfem
 {
-/// One labelled method configuration of a parameter file: `subsection Method <label>`.
+/// One labelled method configuration of a parameter file: `subsection Method <label>`, or one
+/// configuration of the product its `Sweep` expands into.
 template <int dim>
 struct MethodConfiguration
 {
+  /// The label in `Methods`, or for a swept configuration "<label>[h=1.5;kernel=...]".
   std::string label;
   std::string kind;
   std::unique_ptr<Method<dim>> method;
+  /// The label in `Methods` the configuration comes from.
+  std::string base_label;
+  /// (entry, value) of every entry its sweep sets; empty if it is not swept.
+  std::vector<std::pair<std::string, std::string>> swept;
+  /// Its value of every entry of RunDescription::swept_entries, "" where its kind has none.
+  std::vector<std::string> swept_entry_values;
+};
+
+/// A configuration of a sweep that its method's checks refused, with `Skip invalid
+/// combinations` set.
+struct SkippedConfiguration
+{
+  std::string label;
+  std::string reason;
 };
 
 /// One study of the `Study` list, with its entries from `subsection Study <name>`.
@@ -41,7 +58,8 @@ unsigned int read_dimension(const std::string& filename);
 /// `Methods` list of labels, the second the `Kind` of each label, the third declares each
 /// configuration with its kind's entries and reads the whole file strictly, so that every
 /// misspelled entry or subsection is reported. A `subsection Method <label>` whose label is
-/// not in `Methods` is switched off: it is ignored, with a notice.
+/// not in `Methods` is switched off: it is ignored, with a notice. A configuration with a
+/// `Sweep` becomes the configurations of its product, each parsed and checked as one of its own.
 template <int dim>
 struct RunDescription
 {
@@ -52,6 +70,15 @@ struct RunDescription
   Domain<dim> domain;
   StaticProblem<dim> static_problem;
   std::vector<MethodConfiguration<dim>> methods;
+  /// Every entry that a method configuration sweeps, in the order of first appearance: each is a
+  /// column of the CSV files (method_sweep.h's swept_column).
+  std::vector<std::string> swept_entries;
+  /// Configurations of sweeps refused by their method's checks, when `Skip invalid
+  /// combinations` is set.
+  std::vector<SkippedConfiguration> skipped;
+  /// `Skip invalid combinations`: a study may also skip a configuration of a sweep that fails
+  /// as bad input while it is computed (a moment matrix found singular), listing it.
+  bool skip_invalid_combinations = false;
   /// Labels of the method subsections that are not in `Methods`.
   std::vector<std::string> ignored_labels;
   /// The parameters actually used, as print_parameters writes them (parameters.prm).

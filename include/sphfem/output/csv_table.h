@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,15 @@ namespace sphfem
 /// A number as sphfem's CSV files write it: all 17 significant digits, so that a reader
 /// recovers the double exactly.
 std::string csv_number(double value);
+
+/// `csv` (a table as CsvTable writes it) with `columns` inserted after its column `key`, each
+/// row taking the values `values_of` holds for its key ("" for a key it does not hold). A
+/// column whose name the table has already is named "<key>_<name>". `csv` is returned as it is
+/// if it has no column `key`.
+std::string with_columns_after(const std::string& csv,
+                               const std::string& key,
+                               const std::vector<std::string>& columns,
+                               const std::map<std::string, std::vector<std::string>>& values_of);
 
 /// A comma-separated table with a header line; numbers as csv_number() writes them.
 class CsvTable

@@ -1,0 +1,186 @@
+#include "run_helpers.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+namespace sphfem::testing
+{
+namespace
+{
+class SweepRun : public RunTest
+{
+};
+
+const std::string bar_spectra = "set Study = spectrum, operator-consistency\n"
+                                "subsection Study operator-consistency\n"
+                                "  set Resolutions = 21, 41\n"
+                                "end\n";
+
+TEST_F(SweepRun, ExpandsIntoTheConfigurationsWrittenOutByHand)
+{
+  write_text(work / "swept.prm",
+             "set Output directory = swept\nset Methods = proj, fe\n" + bar_spectra +
+                 "subsection Method proj\n  set Kind = mfpm-corrected\n"
+                 "  set Number of particles = 21\n"
+                 "  set Sweep = Smoothing length ratio as h: 2, 3; Kernel: cubic-spline, "
+                 "wendland-c2\nend\n"
+                 "subsection Method fe\n  set Kind = fem\n  set Number of elements = 20\nend\n");
+  std::string by_hand = "set Output directory = by-hand\nset Methods = a, b, c, d, fe\n" +
+                        bar_spectra +
+                        "subsection Method fe\n  set Kind = fem\n  set Number of elements = 20\n"
+                        "end\n";
+  const std::vector<std::pair<std::string, std::string>> written = {
+      {"2", "cubic-spline"}, {"2", "wendland-c2"}, {"3", "cubic-spline"}, {"3", "wendland-c2"}};
+  for (std::size_t c = 0; c < written.size(); ++c)
+    by_hand += "subsection Method " + std::string(1, 'a' + c) +
+               "\n  set Kind = mfpm-corrected\n  set Number of particles = 21\n"
+               "  set Smoothing length ratio = " +
+               written[c].first + "\n  set Kernel = " + written[c].second + "\nend\n";
+  write_text(work / "by-hand.prm", by_hand);
+  const RunResult swept = sphfem("swept.prm");
+  ASSERT_EQ(swept.exit_code, 0) << swept.err;
+  EXPECT_NE(swept.out.find("5 method configurations"), std::string::npos) << swept.out;
+  ASSERT_EQ(sphfem("-q by-hand.prm").exit_code, 0);
+
+  for (const std::string table : {"spectrum.csv", "consistency.csv", "spectrum-summary.csv"})
+  {
+    const Csv sweep = read_csv(work / "swept" / table);
+    const Csv hand = read_csv(work / "by-hand" / table);
+    ASSERT_EQ(sweep.rows.size(), hand.rows.size()) << table;
+    ASSERT_GE(sweep.header.size(), 3u);
+    EXPECT_EQ(sweep.header[1], "smoothing_length_ratio") << table;
+    EXPECT_EQ(sweep.header[2], "kernel") << table;
+    for (std::size_t c = 0; c < written.size(); ++c)
+    {
+      const std::string label = "proj[h=" + written[c].first + ";kernel=" + written[c].second + "]";
+      const auto sweep_rows = rows_where(sweep, {{"method", label}});
+      const auto hand_rows = rows_where(hand, {{"method", std::string(1, 'a' + c)}});
+      ASSERT_EQ(sweep_rows.size(), hand_rows.size()) << table << " " << label;
+      ASSERT_FALSE(sweep_rows.empty()) << table << " " << label;
+      for (std::size_t r = 0; r < sweep_rows.size(); ++r)
+      {
+        const auto& row = sweep.rows[sweep_rows[r]];
+        EXPECT_EQ(row.at("smoothing_length_ratio"), written[c].first);
+        EXPECT_EQ(row.at("kernel"), written[c].second);
+        for (const auto& column : hand.header)
+          if (column != "method")
+            EXPECT_EQ(row.at(column), hand.rows[hand_rows[r]].at(column))
+                << table << " " << label << " " << column;
+      }
+    }
+    // A configuration that sweeps nothing has no value for entries its kind lacks.
+    for (const auto row : rows_where(sweep, {{"method", "fe"}}))
+      EXPECT_EQ(sweep.rows[row].at("kernel"), "") << table;
+  }
+  const std::string parameters = read_text(work / "swept" / "parameters.prm");
+  EXPECT_NE(parameters.find("Smoothing length ratio as h: 2, 3"), std::string::npos)
+      << "parameters.prm records the sweep as the file gave it";
+  EXPECT_NE(read_text(work / "swept" / "summary.md").find("| proj[h=3;kernel=wendland-c2] |"),
+            std::string::npos);
+}
+
+/// 21 particles of the corrected projection on the bar into `directory`, h / dx swept over
+/// `ratios`.
+std::string swept_ratios(const std::string& directory, const std::string& ratios)
+{
+  return "set Output directory = " + directory +
+         "\nset Methods = proj\nsubsection Method proj\n  set Kind = mfpm-corrected\n"
+         "  set Number of particles = 21\n  set Sweep = Smoothing length ratio as h: " +
+         ratios + "\nend\n";
+}
+
+TEST_F(SweepRun, InvalidCombinationsAreRefusedOrSkippedAndListed)
+{
+  const std::string file = swept_ratios("results", "2, 1e6");
+  write_text(work / "refused.prm", file);
+  const RunResult refused = sphfem("refused.prm");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("configuration 'proj[h=1e6]'"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("Skip invalid combinations"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(work / "results"));
+
+  write_text(work / "skipped.prm", "set Skip invalid combinations = true\n" + file);
+  const RunResult skipped = sphfem("skipped.prm");
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
+  EXPECT_NE(skipped.out.find("1 method configurations (1 skipped)"), std::string::npos)
+      << skipped.out;
+  EXPECT_NE(skipped.out.find("configuration 'proj[h=1e6]' is skipped"), std::string::npos)
+      << skipped.out;
+  const Csv spectrum = read_csv(work / "results" / "spectrum.csv");
+  EXPECT_FALSE(rows_where(spectrum, {{"method", "proj[h=2]"}}).empty());
+  EXPECT_TRUE(rows_where(spectrum, {{"method", "proj[h=1e6]"}}).empty());
+  const std::string summary = read_text(work / "results" / "summary.md");
+  EXPECT_NE(summary.find("| proj[h=1e6] | entry 'Smoothing length ratio'"), std::string::npos)
+      << "the summary lists the skipped configuration with its reason";
+
+  // A moment matrix found singular only while it is assembled (h = 1.5 dx at the ends of the
+  // bar): the spectrum study skips that configuration too, or stops naming it.
+  const std::string singular = swept_ratios("singular", "1.5, 2");
+  write_text(work / "singular.prm", singular);
+  const RunResult stopped = sphfem("singular.prm");
+  EXPECT_EQ(stopped.exit_code, 2);
+  EXPECT_NE(stopped.err.find("subsection 'Method proj[h=1.5]'"), std::string::npos) << stopped.err;
+  EXPECT_NE(stopped.err.find("moment matrix singular"), std::string::npos) << stopped.err;
+  write_text(work / "singular-skipped.prm", "set Skip invalid combinations = true\n" + singular);
+  const RunResult went_on = sphfem("singular-skipped.prm");
+  ASSERT_EQ(went_on.exit_code, 0) << went_on.err;
+  EXPECT_NE(went_on.out.find("proj[h=1.5]: skipped: particle 0"), std::string::npos) << went_on.out;
+  const Csv rest = read_csv(work / "singular" / "spectrum.csv");
+  EXPECT_TRUE(rows_where(rest, {{"method", "proj[h=1.5]"}}).empty());
+  EXPECT_EQ(rows_where(rest, {{"method", "proj[h=2]"}}).size(), 19u);
+  EXPECT_NE(read_text(work / "singular" / "summary.md").find("| proj[h=1.5] | particle 0"),
+            std::string::npos);
+
+  write_text(work / "all-skipped.prm",
+             "set Skip invalid combinations = true\n" + swept_ratios("none", "1e5, 1e6"));
+  const RunResult none = sphfem("all-skipped.prm");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("every configuration of the sweeps is invalid"), std::string::npos)
+      << none.err;
+}
+
+TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
+{
+  if (std::thread::hardware_concurrency() < 2)
+    GTEST_SKIP() << "one core: the configurations run one after another anyway";
+  write_text(work / "sweep.prm",
+             "set Dimension = 2\nset Output directory = results\nset Overwrite = true\n"
+             "set Methods = p, fe\n"
+             "subsection Domain\n  set Boundary = fixed\nend\n"
+             "subsection Method p\n  set Kind = mfpm-corrected\n"
+             "  set Number of particles = 11\n"
+             "  set Sweep = Smoothing length ratio as h: 1.6, 2, 2.5; Kernel: cubic-spline, "
+             "wendland-c2\nend\n"
+             "subsection Method fe\n  set Kind = fem\n  set Number of elements = 10\nend\n");
+  ::setenv("DEAL_II_NUM_THREADS", "1", 1);
+  const RunResult serial = sphfem("sweep.prm");
+  ::unsetenv("DEAL_II_NUM_THREADS");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  EXPECT_EQ(serial.out.find("at a time"), std::string::npos) << serial.out;
+  const Csv one = read_csv(work / "results" / "spectrum.csv");
+
+  const RunResult shared = sphfem("sweep.prm");
+  ASSERT_EQ(shared.exit_code, 0) << shared.err;
+  EXPECT_NE(shared.out.find("spectrum: 2 configurations at a time, one per thread"),
+            std::string::npos)
+      << shared.out;
+  // The progress lines come in the order of the configurations, as in the serial run.
+  const auto position = [&](const std::string& label) {
+    return shared.out.find("] " + label + " (");
+  };
+  EXPECT_LT(position("p[h=1.6;kernel=cubic-spline]"), position("p[h=1.6;kernel=wendland-c2]"));
+  EXPECT_LT(position("p[h=2.5;kernel=wendland-c2]"), position("fe"));
+  const Csv two = read_csv(work / "results" / "spectrum.csv");
+
+  ASSERT_EQ(one.rows.size(), two.rows.size());
+  for (std::size_t r = 0; r < one.rows.size(); ++r)
+  {
+    EXPECT_EQ(one.rows[r].at("method"), two.rows[r].at("method"));
+    EXPECT_EQ(one.rows[r].at("n"), two.rows[r].at("n"));
+    const double a = one.number(r, "lambda_re"), b = two.number(r, "lambda_re");
+    EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << one.rows[r].at("method") << " mode " << r;
+  }
+}
+} // namespace
+} // namespace sphfem::testing
