@@ -79,6 +79,16 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "reaching across the body many times, say), listing it and the reason in the "
                 "log and the summary, and in the spectrum study also one whose moment matrix "
                 "turns out singular while it is assembled; false refuses the whole file.");
+  declare_entry(prm, "Parallel configurations", "auto",
+                dealii::Patterns::Selection("auto|true|false"),
+                "Whether the spectrum study computes independent method configurations side by "
+                "side, one per core (DEAL_II_NUM_THREADS bounds the cores), the BLAS "
+                "single-threaded in each, when every configuration is small (about 20000 "
+                "unknowns) and the run is on one MPI rank: true; false: one after another, each "
+                "with the BLAS's own threads; auto: side by side when a configuration is swept. "
+                "A dense solve with another number of BLAS threads differs in the last digits "
+                "(1e-12 of the lowest eigenvalues), so auto keeps runs without sweeps as they "
+                "were.");
   Domain<dim>::declare_parameters(prm);
   StaticProblem<dim>::declare_parameters(prm);
   for (const auto& [name, study] : StudyRegistry<dim>::entries())
@@ -413,6 +423,7 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
       if (run.output_directory.empty())
         throw InputError("entry 'Output directory' is empty; name a directory for the results");
       run.overwrite = prm.get_bool("Overwrite");
+      run.parallel_configurations = prm.get("Parallel configurations");
       run.domain = Domain<dim>::from_parameters(prm);
       run.static_problem = StaticProblem<dim>::from_parameters(prm, run.domain);
       for (const auto& name : dealii::Utilities::split_string_list(prm.get("Study")))

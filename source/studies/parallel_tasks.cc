@@ -39,7 +39,17 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
   ParallelPlan plan;
   if (run.methods.size() < 2 || cores < 2)
   {
-    plan.description = "one after another";
+    plan.description = "one after another, on one thread";
+    return plan;
+  }
+  const bool swept =
+      std::any_of(run.methods.begin(), run.methods.end(),
+                  [](const auto& configuration) { return !configuration.swept.empty(); });
+  if (run.parallel_configurations == "false" || (run.parallel_configurations == "auto" && !swept))
+  {
+    plan.description =
+        "one after another ('Parallel configurations = " + run.parallel_configurations +
+        (swept ? "'" : "' and no configuration is swept") + ")";
     return plan;
   }
   if (parallel::n_ranks() > 1)

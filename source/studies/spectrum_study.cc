@@ -363,7 +363,7 @@ public:
     const ExactSpectrum<dim>& exact =
         reference_spectrum ? *reference_spectrum : run.domain.exact_spectrum();
     const ParallelPlan plan = plan_for_configurations(run);
-    if (plan.threads > 1)
+    if (run.methods.size() > 1)
       log.message("spectrum: " + plan.description);
     std::vector<std::optional<SpectrumRecord>> computed(run.methods.size());
     // Why a configuration of a sweep was skipped while it was computed (with 'Skip invalid

@@ -181,6 +181,24 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
     const double a = one.number(r, "lambda_re"), b = two.number(r, "lambda_re");
     EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << one.rows[r].at("method") << " mode " << r;
   }
+
+  // Without a sweep the configurations keep to one after another, each with the BLAS's own
+  // threads, so that their last digits are those of a run of earlier versions; unless asked.
+  const std::string by_hand = "set Output directory = by-hand\nset Overwrite = true\n"
+                              "set Methods = a, b\n"
+                              "subsection Method a\n  set Kind = fem\nend\n"
+                              "subsection Method b\n  set Kind = mfpm\nend\n";
+  write_text(work / "by-hand.prm", by_hand);
+  const RunResult kept = sphfem("by-hand.prm");
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_NE(kept.out.find("spectrum: one after another ('Parallel configurations = auto' and no "
+                          "configuration is swept)"),
+            std::string::npos)
+      << kept.out;
+  write_text(work / "asked.prm", "set Parallel configurations = true\n" + by_hand);
+  const RunResult asked = sphfem("asked.prm");
+  ASSERT_EQ(asked.exit_code, 0) << asked.err;
+  EXPECT_NE(asked.out.find("spectrum: 2 configurations at a time"), std::string::npos) << asked.out;
 }
 } // namespace
 } // namespace sphfem::testing

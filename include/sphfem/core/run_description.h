@@ -79,6 +79,8 @@ struct RunDescription
   /// `Skip invalid combinations`: a study may also skip a configuration of a sweep that fails
   /// as bad input while it is computed (a moment matrix found singular), listing it.
   bool skip_invalid_combinations = false;
+  /// `Parallel configurations`: "auto" (side by side when the run sweeps), "true" or "false".
+  std::string parallel_configurations = "auto";
   /// Labels of the method subsections that are not in `Methods`.
   std::vector<std::string> ignored_labels;
   /// The parameters actually used, as print_parameters writes them (parameters.prm).

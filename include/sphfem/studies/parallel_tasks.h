@@ -17,7 +17,8 @@ struct ParallelPlan
 };
 
 /// The plan for one computation per configuration of the run: as many threads as deal.II
-/// allows (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS) when the run is on
+/// allows (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS) when the run's
+/// `Parallel configurations` asks for it (auto: when a configuration is swept), the run is on
 /// one MPI rank, there are several configurations and each is small (an estimate from its
 /// resolution of at most `largest_shared_problem` unknowns); else one after another, each
 /// with the cores to itself (and under MPI its rows shared between the ranks).
