@@ -28,8 +28,10 @@ struct AtlasPanel
   bool grid = false;
 };
 
+/// The position of `item` in `items`, appended if it is not there yet (panels and rows in
+/// order of first appearance).
 template <typename T>
-std::size_t index_of(std::vector<T>& items, const T& item)
+std::size_t position_in(std::vector<T>& items, const T& item)
 {
   const auto found = std::find(items.begin(), items.end(), item);
   if (found != items.end())
@@ -61,10 +63,10 @@ std::vector<AtlasPanel> panels_of(const std::vector<SpectrumDigest>& digests,
     std::string title = digest.base_label;
     for (std::size_t e = 1; e < parts.size(); ++e)
       title += (e == 1 ? ": " : ", ") + parts[e];
-    const std::size_t p = index_of(keys, title);
+    const std::size_t p = position_in(keys, title);
     if (p == panels.size())
       panels.push_back({title, digest.swept[0].first, {}, {}});
-    const int row = index_of(panels[p].rows, digest.swept[0].second);
+    const int row = position_in(panels[p].rows, digest.swept[0].second);
     panels[p].members.emplace_back(row, &digest);
   }
   // The baseline with each panel's number of modes, as row -1.
@@ -239,7 +241,7 @@ std::vector<ResultFile> spectrum_atlas(const std::vector<SpectrumDigest>& digest
   std::vector<std::string> last_values;
   for (const auto& [row, digest] : panels.front().members)
     if (row >= 0 && digest->swept.size() > 1)
-      index_of(last_values, digest->swept.back().second);
+      position_in(last_values, digest->swept.back().second);
   std::size_t n_columns = last_values.size();
   for (const AtlasPanel& panel : panels)
     if (panel.members.front().second->base_label !=
