@@ -15,6 +15,36 @@
 
 namespace sphfem
 {
+double FrequencyRatioSpectrum::fraction_within(const double tolerance) const
+{
+  unsigned int known = 0, within = 0;
+  for (const SpectrumMode& mode : modes)
+    if (!std::isnan(mode.omega_ratio))
+    {
+      ++known;
+      within += !mode.spurious && std::abs(mode.omega_ratio - 1.0) <= tolerance;
+    }
+  return known == 0 ? std::numeric_limits<double>::quiet_NaN() : double(within) / known;
+}
+
+unsigned int FrequencyRatioSpectrum::first_mode_off(const double tolerance) const
+{
+  unsigned int first = 0;
+  for (const SpectrumMode& mode : modes)
+    if (!mode.spurious && !std::isnan(mode.omega_ratio) &&
+        std::abs(mode.omega_ratio - 1.0) > tolerance && (first == 0 || mode.n < first))
+      first = mode.n;
+  return first;
+}
+
+unsigned int FrequencyRatioSpectrum::n_spurious() const
+{
+  unsigned int count = 0;
+  for (const SpectrumMode& mode : modes)
+    count += mode.spurious;
+  return count;
+}
+
 namespace
 {
 double omega_ratio(const std::complex<double> lambda, const double wavenumber)

@@ -111,7 +111,7 @@ unsigned int count_of(const SpectrumDigest& digest, const std::string& quantity)
     return digest.counts.negative_real;
   if (quantity == "near_zero")
     return digest.counts.near_zero;
-  return digest.spurious();
+  return digest.spectrum.n_spurious();
 }
 
 std::string quoted(const std::string& text)

@@ -73,21 +73,13 @@ struct SpectrumFigures
       eigenvalues.push_back(mode.lambda);
     counts = count_eigenvalues(eigenvalues, lowest_wavenumber * lowest_wavenumber, highest);
     const double largest = counts.largest_magnitude;
-    unsigned int accurate_1 = 0, accurate_10 = 0, known = 0;
-    for (const SpectrumMode& mode : spectrum.modes)
-    {
-      spurious += mode.spurious;
-      known += !std::isnan(mode.omega_ratio);
-      const double error = std::abs(mode.omega_ratio - 1.0);
-      accurate_1 += !mode.spurious && error <= 0.01;
-      accurate_10 += !mode.spurious && error <= 0.1;
-    }
+    spurious = spectrum.n_spurious();
     omega_max = wave_speed * std::sqrt(std::isnan(highest) ? largest : highest);
     outlier_threshold = sphfem::outlier_threshold(spectrum);
     for (const SpectrumMode& mode : spectrum.modes)
       outliers += !mode.spurious && mode.omega_ratio > outlier_threshold;
-    within_1_percent = double(accurate_1) / known;
-    within_10_percent = double(accurate_10) / known;
+    within_1_percent = spectrum.fraction_within(0.01);
+    within_10_percent = spectrum.fraction_within(0.1);
   }
 };
 

@@ -8,7 +8,7 @@ namespace sphfem
 {
 bool Verdict::as_accurate() const
 {
-  return baseline != nullptr && within_1_percent >= baseline->fraction_within(0.01);
+  return baseline != nullptr && within_1_percent >= baseline->spectrum.fraction_within(0.01);
 }
 
 bool Verdict::as_large_a_time_step() const
@@ -33,9 +33,9 @@ std::vector<Verdict> spectrum_verdicts(const std::vector<SpectrumDigest>& digest
         verdict.baseline = &candidate;
         break;
       }
-    verdict.within_1_percent = digest.fraction_within(0.01);
-    verdict.within_5_percent = digest.fraction_within(0.05);
-    verdict.first_mode_off_1_percent = digest.first_mode_off(0.01);
+    verdict.within_1_percent = digest.spectrum.fraction_within(0.01);
+    verdict.within_5_percent = digest.spectrum.fraction_within(0.05);
+    verdict.first_mode_off_1_percent = digest.spectrum.first_mode_off(0.01);
     verdicts.push_back(verdict);
   }
   return verdicts;
@@ -64,7 +64,7 @@ ResultFile verdict_table(const std::vector<Verdict>& verdicts)
         table.add(std::string());
     else
       table.add(verdict.baseline->label)
-          .add(verdict.baseline->fraction_within(0.01))
+          .add(verdict.baseline->spectrum.fraction_within(0.01))
           .add(verdict.baseline->dt_crit)
           .add(digest.dt_crit / verdict.baseline->dt_crit)
           .add(verdict.as_accurate() ? 1u : 0u)
@@ -100,8 +100,9 @@ std::string verdict_section(const std::vector<Verdict>& verdicts, const std::str
       text << "none with " << digest.spectrum.total_modes << " modes | - | - | - |\n";
     else
     {
-      text << verdict.baseline->label << " | " << 100 * verdict.baseline->fraction_within(0.01)
-           << "% | " << std::setprecision(4) << digest.dt_crit / verdict.baseline->dt_crit << " | "
+      text << verdict.baseline->label << " | "
+           << 100 * verdict.baseline->spectrum.fraction_within(0.01) << "% | "
+           << std::setprecision(4) << digest.dt_crit / verdict.baseline->dt_crit << " | "
            << (verdict.competitive() ? "yes" : "no") << " |\n";
       if (verdict.competitive())
         competitive.push_back(digest.label);

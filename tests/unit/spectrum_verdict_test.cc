@@ -69,9 +69,10 @@ TEST(SpectrumVerdict, SpuriousModesAreNotAccurate)
   SpectrumDigest d = digest("p", "p", {1.0, 1.0, 1.0, 1.0}, 1.0);
   d.spectrum.modes[1].spurious = true;
   d.spectrum.modes[3].omega_ratio = std::nan("");
-  EXPECT_DOUBLE_EQ(d.fraction_within(0.01), 2.0 / 3.0) << "of the modes with a known frequency";
-  EXPECT_EQ(d.first_mode_off(0.01), 0u);
-  EXPECT_EQ(d.spurious(), 1u);
+  EXPECT_DOUBLE_EQ(d.spectrum.fraction_within(0.01), 2.0 / 3.0)
+      << "of the modes with a known frequency";
+  EXPECT_EQ(d.spectrum.first_mode_off(0.01), 0u);
+  EXPECT_EQ(d.spectrum.n_spurious(), 1u);
 }
 } // namespace
 } // namespace sphfem

@@ -45,6 +45,14 @@ struct FrequencyRatioSpectrum
   std::vector<unsigned int> eigenpair_of_mode;
 
   unsigned int n_modes() const { return modes.size(); }
+
+  /// The fraction of the computed modes of known exact frequency within `tolerance` of it,
+  /// spurious ones counting as not (NaN if no exact frequency is known).
+  double fraction_within(double tolerance) const;
+  /// The smallest exact mode number n whose computed frequency is off by more than
+  /// `tolerance`, spurious modes aside; 0 if every computed one is within it.
+  unsigned int first_mode_off(double tolerance) const;
+  unsigned int n_spurious() const;
   bool has_rigid_modes() const { return !rigid_mode_lambdas.empty(); }
 };
 

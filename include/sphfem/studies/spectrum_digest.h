@@ -19,15 +19,5 @@ struct SpectrumDigest
   FrequencyRatioSpectrum spectrum;
   EigenvalueCounts counts;
   double dt_crit = 0.0;
-
-  /// The fraction of the computed modes (of known exact frequency) within `tolerance` of
-  /// exact, spurious ones counting as not.
-  double fraction_within(double tolerance) const;
-
-  /// The smallest exact mode number n whose computed frequency is off by more than
-  /// `tolerance`, spurious modes aside; 0 if every computed one is within it.
-  unsigned int first_mode_off(double tolerance) const;
-
-  unsigned int spurious() const;
 };
 } // namespace sphfem
