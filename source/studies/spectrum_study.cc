@@ -151,8 +151,10 @@ struct SpectrumRecord
   std::optional<HighestEigenvalue> highest;
   /// VTU files and the contact sheet of the first modes.
   std::vector<ResultFile> mode_shape_files;
-  /// The configuration comes from a sweep (drawn in the atlas).
-  bool swept = false;
+  /// The label in `Methods` the configuration comes from, and the entries its sweep sets
+  /// (empty if it is not swept: swept ones are drawn in the atlas).
+  std::string base_label;
+  std::vector<std::pair<std::string, std::string>> swept;
 };
 
 /// The most configurations spectrum.gp draws side by side; beyond, swept ones are left to the
@@ -394,20 +396,15 @@ public:
             log.warning(warning);
         });
     std::vector<SpectrumRecord> records;
-    std::vector<const MethodConfiguration<dim>*> of_records;
-    for (std::size_t c = 0; c < computed.size(); ++c)
-      if (computed[c])
-      {
-        records.push_back(std::move(*computed[c]));
-        records.back().swept = !run.methods[c].swept.empty();
-        of_records.push_back(&run.methods[c]);
-      }
+    for (auto& record : computed)
+      if (record)
+        records.push_back(std::move(*record));
     if (records.empty())
       throw InputError(run.parameter_file + ": every configuration was skipped; the first, '" +
                        run.methods.front().label + "': " + skipped.front());
     StudyOutput output = render(run, exact, records, reference);
     add_skipped(run, skipped, output);
-    add_atlas_and_verdict(records, of_records, output);
+    add_atlas_and_verdict(records, output);
     return output;
   }
 
@@ -427,17 +424,13 @@ private:
                         table;
   }
 
-  /// The atlas of the swept configurations and, with a baseline, the verdict; `configurations`
-  /// are those of the records.
-  void add_atlas_and_verdict(const std::vector<SpectrumRecord>& records,
-                             const std::vector<const MethodConfiguration<dim>*>& configurations,
-                             StudyOutput& output) const
+  /// The atlas of the swept configurations and, with a baseline, the verdict.
+  void add_atlas_and_verdict(const std::vector<SpectrumRecord>& records, StudyOutput& output) const
   {
     std::vector<SpectrumDigest> digests;
-    for (std::size_t c = 0; c < records.size(); ++c)
-      digests.push_back({records[c].label, configurations[c]->base_label, configurations[c]->swept,
-                         records[c].spectrum, records[c].figures.counts,
-                         records[c].figures.critical_time_step()});
+    for (const SpectrumRecord& record : records)
+      digests.push_back({record.label, record.base_label, record.swept, record.spectrum,
+                         record.figures.counts, record.figures.critical_time_step()});
     const std::vector<ResultFile> atlas = spectrum_atlas(digests, baseline_label, matched);
     if (!atlas.empty())
     {
@@ -592,8 +585,14 @@ private:
                                                            problem.size() > largest_dense_problem);
     const bool with_vectors = matched || n_mode_shapes > 0;
 
-    SpectrumRecord record{
-        configuration.label, configuration.method->description(domain), {}, {}, std::nullopt, {}};
+    SpectrumRecord record{configuration.label,
+                          configuration.method->description(domain),
+                          {},
+                          {},
+                          std::nullopt,
+                          {},
+                          configuration.base_label,
+                          configuration.swept};
     Eigenpairs pairs;
     double highest = std::numeric_limits<double>::quiet_NaN();
     if (!partial)
@@ -829,7 +828,7 @@ private:
       // This configuration's rows of spectrum.csv, which its curves read.
       const std::size_t first = first_row, last = first_row + spectrum.modes.size() - 1;
       first_row += spectrum.modes.size();
-      const bool drawn = !spectrum.modes.empty() && (swept_drawn || !record.swept);
+      const bool drawn = !spectrum.modes.empty() && (swept_drawn || record.swept.empty());
       const unsigned int N = spectrum.total_modes;
       for (const SpectrumMode& mode : spectrum.modes)
       {
@@ -930,8 +929,9 @@ private:
           "with points pointtype 6 pointsize 1.6 linewidth 1.5 linecolor rgb \"black\"",
           k == 0 ? "outliers" : "");
     }
-    if (!swept_drawn && std::any_of(records.begin(), records.end(),
-                                    [](const SpectrumRecord& record) { return record.swept; }))
+    if (!swept_drawn &&
+        std::any_of(records.begin(), records.end(),
+                    [](const SpectrumRecord& record) { return !record.swept.empty(); }))
       summary << "\nWith more than " << most_curves
               << " configurations the plot draws only those not swept; the swept ones are in the "
                  "atlas below.\n";
