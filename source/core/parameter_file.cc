@@ -285,16 +285,16 @@ std::vector<std::string> entries_changed_from_defaults(const dealii::ParameterHa
   return changed;
 }
 
-std::vector<std::pair<std::string, std::string>>
-declared_entries(const dealii::ParameterHandler& prm, const std::vector<std::string>& path)
+std::map<std::string, std::string> declared_entries(const dealii::ParameterHandler& prm,
+                                                    const std::vector<std::string>& path)
 {
   const json declared = json::parse(declared_parameters_as_json(prm));
   const json* node = declared_node(declared, path);
-  std::vector<std::pair<std::string, std::string>> entries;
+  std::map<std::string, std::string> entries;
   if (node != nullptr)
     for (const auto& [name, child] : node->items())
       if (is_entry(child))
-        entries.emplace_back(name, child.value("pattern_description", std::string()));
+        entries[name] = child.value("pattern_description", std::string());
   return entries;
 }
 

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <regex>
 #include <set>
@@ -126,12 +127,10 @@ void declare_method(dealii::ParameterHandler& prm,
 /// Sets the swept entry `entry` of the subsection `prm` is in to `value`; `declared` are the
 /// subsection's entries with their patterns.
 void set_swept_entry(dealii::ParameterHandler& prm,
-                     const std::vector<std::pair<std::string, std::string>>& declared,
+                     const std::map<std::string, std::string>& declared,
                      const std::string& entry,
                      const std::string& value)
 {
-  const auto pattern = std::find_if(declared.begin(), declared.end(),
-                                    [&](const auto& e) { return e.first == entry; });
   try
   {
     prm.set(entry, value);
@@ -139,18 +138,17 @@ void set_swept_entry(dealii::ParameterHandler& prm,
   catch (const dealii::ExceptionBase&)
   {
     throw InputError("entry 'Sweep', '" + entry + "': value '" + value +
-                     "' is not allowed; allowed: " + pattern->second);
+                     "' is not allowed; allowed: " + declared.at(entry));
   }
 }
 
 /// Refuses a swept entry that the configuration's kind does not declare.
 void check_swept_entries(const std::vector<SweptEntry>& sweep,
-                         const std::vector<std::pair<std::string, std::string>>& declared,
+                         const std::map<std::string, std::string>& declared,
                          const std::string& kind)
 {
   for (const auto& swept : sweep)
-    if (std::none_of(declared.begin(), declared.end(),
-                     [&](const auto& e) { return e.first == swept.entry; }))
+    if (declared.count(swept.entry) == 0)
     {
       std::string entries;
       for (const auto& [name, pattern] : declared)
@@ -276,7 +274,7 @@ void read_method_configurations(dealii::ParameterHandler& prm,
     }
   };
   std::vector<std::vector<SweptEntry>> sweeps(labels.size());
-  std::vector<std::vector<std::pair<std::string, std::string>>> declared(labels.size());
+  std::vector<std::map<std::string, std::string>> declared(labels.size());
   std::size_t n_configurations = 0;
   for (std::size_t i = 0; i < labels.size(); ++i)
     in_method(labels[i], [&] {
@@ -300,8 +298,7 @@ void read_method_configurations(dealii::ParameterHandler& prm,
     throw InputError("the sweeps expand into " + std::to_string(n_configurations) +
                      " method configurations, more than entry 'Maximum configurations' = " +
                      std::to_string(maximum) + "; raise it to run them all");
-  const bool skip_invalid = prm.get_bool("Skip invalid combinations");
-  run.skip_invalid_combinations = skip_invalid;
+  run.skip_invalid_combinations = prm.get_bool("Skip invalid combinations");
   for (std::size_t i = 0; i < labels.size(); ++i)
     in_method(labels[i], [&] {
       // A configuration that sweeps nothing still has a value in the columns of the others.
@@ -325,18 +322,15 @@ void read_method_configurations(dealii::ParameterHandler& prm,
         {
           if (sweeps[i].empty())
             throw;
-          if (!skip_invalid)
+          if (!run.skip_invalid_combinations)
             throw InputError("configuration '" + point.label + "': " + error.what() +
                              " (set 'Skip invalid combinations = true' to run the others)");
           run.skipped.push_back({point.label, error.what()});
           continue;
         }
         for (const auto& entry : run.swept_entries)
-          configuration.swept_entry_values.push_back(
-              std::any_of(declared[i].begin(), declared[i].end(),
-                          [&](const auto& e) { return e.first == entry; })
-                  ? prm.get(entry)
-                  : std::string());
+          configuration.swept_entry_values.push_back(declared[i].count(entry) ? prm.get(entry)
+                                                                              : std::string());
         run.methods.push_back(std::move(configuration));
       }
       // parameters.prm records the file's values, the sweep among them.

@@ -1,8 +1,8 @@
 #pragma once
 
+#include <map>
 #include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace dealii
@@ -34,10 +34,10 @@ std::string unconvertible_value_message(const std::string& message, const std::s
 std::vector<std::string> entries_changed_from_defaults(const dealii::ParameterHandler& prm,
                                                        const std::vector<std::string>& path);
 
-/// The entries declared in the subsection at `path`, each with the text of its pattern, in
-/// the order of their names; empty if there is no such subsection.
-std::vector<std::pair<std::string, std::string>>
-declared_entries(const dealii::ParameterHandler& prm, const std::vector<std::string>& path);
+/// The entries declared in the subsection at `path`, each with the text of its pattern; empty
+/// if there is no such subsection.
+std::map<std::string, std::string> declared_entries(const dealii::ParameterHandler& prm,
+                                                    const std::vector<std::string>& path);
 
 /// The entries of `prm` as an annotated JSON tree (deal.II's ParameterHandler::JSON style).
 std::string declared_parameters_as_json(const dealii::ParameterHandler& prm);
