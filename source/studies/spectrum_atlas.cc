@@ -297,13 +297,4 @@ std::vector<ResultFile> spectrum_atlas(const std::vector<SpectrumDigest>& digest
           {"spectrum-atlas.gp", atlas},
           {"spectrum-atlas-counts.gp", counts}};
 }
-
-std::vector<std::string> atlas_plots(const std::vector<ResultFile>& files)
-{
-  std::vector<std::string> plots;
-  for (const ResultFile& file : files)
-    if (file.name.size() > 3 && file.name.compare(file.name.size() - 3, 3, ".gp") == 0)
-      plots.push_back(file.name.substr(0, file.name.size() - 3));
-  return plots;
-}
 } // namespace sphfem

@@ -446,9 +446,7 @@ private:
           (matched ? std::string(" and the spurious ones") : std::string()) +
           " of each, as counts and fractions of N. Data: "
           "[spectrum-atlas.csv](spectrum-atlas.csv).\n";
-      output.files.insert(output.files.end(), atlas.begin(), atlas.end());
-      const auto plots = atlas_plots(atlas);
-      output.plots.insert(output.plots.end(), plots.begin(), plots.end());
+      output.add_files(atlas);
     }
     if (!baseline_label.empty())
     {
@@ -912,12 +910,7 @@ private:
                                  physical + " : 1/0)",
                              "with points pointtype 7 pointsize 0.4", record.label + " " + group);
 
-      for (const ResultFile& file : record.mode_shape_files)
-      {
-        output.files.push_back(file);
-        if (file.name.size() > 3 && file.name.compare(file.name.size() - 3, 3, ".gp") == 0)
-          output.plots.push_back(file.name.substr(0, file.name.size() - 3));
-      }
+      output.add_files(record.mode_shape_files);
     }
     // Last, so that the methods' curves keep their colours.
     for (std::size_t k = 0; k < outlier_rows.size(); ++k)

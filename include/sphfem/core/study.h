@@ -26,6 +26,9 @@ struct StudyOutput
   std::vector<std::string> plots;
   /// Markdown, starting with a level-2 heading.
   std::string summary;
+
+  /// Appends `more` to `files`, its gnuplot scripts (<name>.gp) to `plots`.
+  void add_files(const std::vector<ResultFile>& more);
 };
 
 /// What a user asks for with `set Study = ...`: runs every method configuration of the run

@@ -19,7 +19,4 @@ namespace sphfem
 std::vector<ResultFile> spectrum_atlas(const std::vector<SpectrumDigest>& digests,
                                        const std::string& baseline_label,
                                        bool matched);
-
-/// The names of the atlas's gnuplot scripts among `files` (without .gp).
-std::vector<std::string> atlas_plots(const std::vector<ResultFile>& files);
 } // namespace sphfem
