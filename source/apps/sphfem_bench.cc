@@ -678,12 +678,20 @@ void lowest_modes(Bench& bench)
               harness / bare);
       add_row(table, "arpack lowest 20 without probe", label, problem.size(), layer, bare,
               layer / bare);
+      // dt_crit beside the modes, as the spectrum study's default finds it (target: 0.1).
+      HighestEigenvalue highest;
+      const double highest_time = seconds(
+          [&] { highest = highest_eigenvalue(problem, HighestEigenvalueMethod::automatic); }, 1);
+      add_row(table, "highest mode (auto) / arpack lowest 20", label, problem.size(), highest_time,
+              harness, highest_time / harness);
       std::cout << "  " << std::setw(16) << std::left << label << std::right
                 << " DoFs=" << problem.size() << ": harness " << harness
                 << " s; bare run and bare probe " << bare_with_probe << " s, ratio "
                 << harness / bare_with_probe << "; against the bare run alone (" << bare << " s) "
                 << harness / bare << "; the harness without its probe " << layer << " s, ratio "
-                << layer / bare << "\n";
+                << layer / bare << "; the highest mode (auto: "
+                << (highest.is_upper_bound ? "the bound" : "the iteration") << ") " << highest_time
+                << " s, ratio " << highest_time / harness << " (target 0.1)\n";
     }
     if (dofs.size() > 1)
     {
@@ -706,15 +714,22 @@ void highest_eigenvalue_case(Bench& bench)
   const Domain<1> bar;
   std::cout << "\nhighest eigenvalue of 1e5 DoFs (assembly excluded):\n";
   const auto highest_case = [&](const std::string& label, const auto& problem) {
-    HighestEigenvalue highest;
+    HighestEigenvalue highest, automatic;
     const double t = seconds([&] { highest = highest_eigenvalue(problem); }, 1);
     const double relative = highest.error_bound / std::abs(highest.value);
     add_row(table, "highest eigenvalue", label, problem.size(), t, relative,
             highest.converged ? 1.0 : 0.0);
-    std::cout << "  " << std::setw(24) << std::left << label << std::right << " " << t
+    const double t_automatic = seconds(
+        [&] { automatic = highest_eigenvalue(problem, HighestEigenvalueMethod::automatic); }, 1);
+    const double automatic_relative = automatic.error_bound / std::abs(automatic.value);
+    add_row(table, "highest eigenvalue (auto) / iteration", label, problem.size(), t_automatic,
+            automatic_relative, t_automatic / t);
+    std::cout << "  " << std::setw(24) << std::left << label << std::right << " iteration " << t
               << " s, relative error bound " << relative
               << (highest.converged ? "" : " (not pinned down to 1e-7: reported with its bound)")
-              << "\n";
+              << "; auto " << t_automatic << " s (ratio " << t_automatic / t << "), "
+              << (automatic.is_upper_bound ? "the upper bound" : "iterated") << ", relative margin "
+              << automatic_relative << "\n";
   };
   const unsigned int target = quick ? 10000 : 100000;
   for (unsigned int p = 1; p <= 4; ++p)

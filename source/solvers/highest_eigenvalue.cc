@@ -256,9 +256,15 @@ std::pair<double, double> row_bounds(const Matrix& matrix, const Rows& rows)
   }
   return {largest, smallest_margin};
 }
-} // namespace
 
-double eigenvalue_upper_bound(const MatrixPair& problem)
+/// An upper bound of every |lambda| and where it comes from.
+struct UpperBound
+{
+  double value;
+  const char* source;
+};
+
+UpperBound upper_bound_of(const MatrixPair& problem)
 {
   double a_norm = 0.0, b_lower = 1.0;
   if (problem.distributed)
@@ -280,8 +286,40 @@ double eigenvalue_upper_bound(const MatrixPair& problem)
   }
   const double gershgorin =
       b_lower > 0.0 ? a_norm / b_lower : std::numeric_limits<double>::infinity();
-  return std::isnan(problem.eigenvalue_bound) ? gershgorin
-                                              : std::min(gershgorin, problem.eigenvalue_bound);
+  if (!std::isnan(problem.eigenvalue_bound) && problem.eigenvalue_bound < gershgorin)
+    return {problem.eigenvalue_bound, "the largest element eigenvalue (Irons and Treharne)"};
+  return {gershgorin, "Gershgorin's bound"};
+}
+
+/// max_i a_ii / b_ii, the largest Rayleigh quotient of a unit vector: a lower bound of the
+/// largest eigenvalue of a symmetric pair with B positive definite, free of any iteration.
+template <typename Matrix, typename Rows>
+double diagonal_quotient(const Matrix& a, const Matrix* b, const Rows& rows)
+{
+  double largest = -std::numeric_limits<double>::infinity();
+  for (const auto i : rows)
+    largest = std::max(largest, a.diag_element(i) / (b ? b->diag_element(i) : 1.0));
+  return largest;
+}
+
+double diagonal_lower_bound(const MatrixPair& problem)
+{
+  if (problem.distributed)
+    return dealii::Utilities::MPI::max(
+        diagonal_quotient(problem.distributed->A,
+                          problem.distributed->identity_mass ? nullptr : &problem.distributed->B,
+                          problem.distributed->owned),
+        MPI_COMM_WORLD);
+  std::vector<unsigned int> rows(problem.size());
+  for (unsigned int i = 0; i < rows.size(); ++i)
+    rows[i] = i;
+  return diagonal_quotient(problem.A, problem.has_identity_mass() ? nullptr : &problem.B, rows);
+}
+} // namespace
+
+double eigenvalue_upper_bound(const MatrixPair& problem)
+{
+  return upper_bound_of(problem).value;
 }
 
 namespace
@@ -337,10 +375,11 @@ bool needs_solves(const MatrixPair& problem)
 }
 } // namespace
 
-HighestEigenvalue highest_eigenvalue(const MatrixPair& problem)
+HighestEigenvalue highest_eigenvalue(const MatrixPair& problem, const HighestEigenvalueMethod how)
 {
   HighestEigenvalue result;
-  result.upper_bound = eigenvalue_upper_bound(problem);
+  const UpperBound bound = upper_bound_of(problem);
+  result.upper_bound = bound.value;
   const auto error_of = [&](const RitzValue& ritz) {
     // A Ritz value of a symmetric pair lies below the largest eigenvalue, and that below the
     // upper bound.
@@ -368,6 +407,30 @@ HighestEigenvalue highest_eigenvalue(const MatrixPair& problem)
   const char* const lanczos = problem.symmetric ? "ARPACK's Lanczos iteration, regular mode"
                                                 : "ARPACK's Arnoldi iteration, regular mode";
   const char* const above = "ARPACK, shift-invert just above the upper bound";
+
+  const bool iterate = how == HighestEigenvalueMethod::iteration ||
+                       (how == HighestEigenvalueMethod::automatic &&
+                        problem.size() <= HighestEigenvalue::automatic_iteration_size);
+  if (!iterate && std::isfinite(result.upper_bound))
+  {
+    // A few restarts cost a few dozen products with A where no solve with B is needed, and
+    // pin down a top that is not clustered.
+    if (how == HighestEigenvalueMethod::automatic && !needs_solves(problem) &&
+        take(regular(3), lanczos))
+      return result;
+    // The bound, and how far below it the largest eigenvalue may lie: above the largest Ritz
+    // value and the diagonal's quotients for a symmetric pair, above 0 otherwise.
+    double lower = 0.0;
+    if (problem.symmetric)
+      lower = std::max(diagonal_lower_bound(problem), result.value.real());
+    result.value = result.upper_bound;
+    result.error_bound = result.upper_bound - lower;
+    result.converged =
+        result.error_bound <= HighestEigenvalue::relative_tolerance * result.upper_bound;
+    result.is_upper_bound = true;
+    result.method = std::string("the upper bound, ") + bound.source;
+    return result;
+  }
 
   // The budget: a few thousand operator applications at most, since dt_crit is a secondary
   // quantity; what is not pinned down by then is reported with its bound. The shift-invert

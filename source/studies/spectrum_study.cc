@@ -111,6 +111,25 @@ const SelectionTable<EigenSolver>& eigen_solver_names()
   return names;
 }
 
+const SelectionTable<HighestEigenvalueMethod>& highest_eigenvalue_names()
+{
+  static const SelectionTable<HighestEigenvalueMethod> names{
+      {"iteration", HighestEigenvalueMethod::iteration},
+      {"bound", HighestEigenvalueMethod::bound},
+      {"auto", HighestEigenvalueMethod::automatic}};
+  return names;
+}
+
+/// What a configuration's dt_crit is, for spectrum-summary.csv.
+std::string dt_crit_status(const std::optional<HighestEigenvalue>& highest)
+{
+  if (!highest)
+    return "exact";
+  if (highest->is_upper_bound)
+    return "lower bound";
+  return highest->converged ? "converged" : "estimate";
+}
+
 /// Whether modes are matched to exact shapes.
 const SelectionTable<bool>& ordering_names()
 {
@@ -198,6 +217,18 @@ public:
             "factorisation, and the highest one for dt_crit by ARPACK's Lanczos or Arnoldi "
             "iteration in regular mode; auto: dense up to " +
             std::to_string(largest_dense_problem) + " unknowns, arpack above.");
+    declare_entry(
+        prm, "Highest eigenvalue", "auto", highest_eigenvalue_names().pattern(),
+        "arpack: how the highest eigenvalue, and from it dt_crit, is found. iteration: ARPACK's "
+        "Lanczos or Arnoldi iteration in regular mode (and a shift-invert step just above the "
+        "upper bound) until it is pinned down to 1e-7, within a budget; on a fine mesh it can "
+        "cost more than the lowest modes. bound: the upper bound of every eigenvalue from the "
+        "matrices alone (the largest element eigenvalue of a finite element mesh, after Irons "
+        "and Treharne, or Gershgorin's), at no cost; dt_crit is then a stable step below the "
+        "critical one, printed as dt_crit >=. auto: iteration up to " +
+            std::to_string(HighestEigenvalue::automatic_iteration_size) +
+            " unknowns; above, three restarts of the iteration where it needs no solve with "
+            "the mass matrix, and the bound where they do not pin the eigenvalue down.");
     declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
                   "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
                   "frequency'); modes not computed are absent from spectrum.csv.");
@@ -258,6 +289,7 @@ public:
     matching.minimum_mac = prm.get_double("Minimum MAC");
     matching.spurious_frequency_ratio = prm.get_double("Spurious frequency ratio");
     solver = eigen_solver_names().value(prm.get("Eigen solver"));
+    highest_method = highest_eigenvalue_names().value(prm.get("Highest eigenvalue"));
     n_wanted = prm.get_integer("Number of modes");
     target_frequency = prm.get_double("Target frequency");
     n_mode_shapes = prm.get_integer("Mode shapes");
@@ -430,7 +462,8 @@ private:
     std::vector<SpectrumDigest> digests;
     for (const SpectrumRecord& record : records)
       digests.push_back({record.label, record.base_label, record.swept, record.spectrum,
-                         record.figures.counts, record.figures.critical_time_step()});
+                         record.figures.counts, record.figures.critical_time_step(),
+                         record.highest && record.highest->is_upper_bound});
     const std::vector<ResultFile> atlas = spectrum_atlas(digests, baseline_label, matched);
     if (!atlas.empty())
     {
@@ -643,7 +676,7 @@ private:
                     : frequency_ratio_spectrum(exact, pairs.values, total);
       }
       const auto highest_time = log.stage(stage + "/eigenvalues/highest mode");
-      record.highest = highest_eigenvalue(problem);
+      record.highest = highest_eigenvalue(problem, highest_method);
       highest = std::abs(record.highest->value);
     }
     record.figures =
@@ -726,9 +759,10 @@ private:
     line << record.label << " (" << record.description << "): ";
     if (spectrum.n_modes() < N)
       line << spectrum.n_modes() << " of ";
-    line << N << " modes, dt_crit " << std::setprecision(4) << record.figures.critical_time_step()
-         << ", " << record.figures.counts.complex / 2 << " complex pairs, "
-         << record.figures.counts.negative_real << " with Re(lambda) < 0, "
+    line << N << " modes, dt_crit "
+         << (record.highest && record.highest->is_upper_bound ? ">= " : "") << std::setprecision(4)
+         << record.figures.critical_time_step() << ", " << record.figures.counts.complex / 2
+         << " complex pairs, " << record.figures.counts.negative_real << " with Re(lambda) < 0, "
          << record.figures.counts.near_zero << " near-zero";
     if (record.figures.counts.soft > 0)
       line << " (" << record.figures.counts.zero_energy << " zero-energy, "
@@ -750,7 +784,8 @@ private:
 
   std::vector<std::string> warnings(const SpectrumRecord& record) const
   {
-    if (!record.highest || record.highest->converged)
+    // A bound is what was asked for, and its dt_crit is stable: the summary gives its margin.
+    if (!record.highest || record.highest->converged || record.highest->is_upper_bound)
       return {};
     std::ostringstream line;
     line << record.label << ": the highest eigenvalue " << std::setprecision(10)
@@ -777,7 +812,7 @@ private:
     CsvTable table(columns);
     CsvTable figures_table({"method", "N", "computed", "omega_max", "dt_crit", "complex",
                             "negative_real", "near_zero", "spurious", "within_1pct", "within_10pct",
-                            "outliers", "zero_energy", "soft"});
+                            "outliers", "zero_energy", "soft", "dt_crit_status"});
     std::ostringstream summary;
     summary
         << "## Spectrum (" << (matched ? "matched" : "sorted") << " ordering)\n\n"
@@ -864,7 +899,9 @@ private:
         figures_table.add(figures.outliers);
       else
         figures_table.add(std::string());
-      figures_table.add(figures.counts.zero_energy).add(figures.counts.soft);
+      figures_table.add(figures.counts.zero_energy)
+          .add(figures.counts.soft)
+          .add(dt_crit_status(record.highest));
 
       summary << std::setprecision(4) << "| " << record.label << " | "
               << (spectrum.n_modes() < N ? std::to_string(spectrum.n_modes()) + " of "
@@ -873,16 +910,36 @@ private:
               << " | " << figures.counts.near_zero << " | " << figures.counts.zero_energy << " | "
               << figures.counts.soft << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
-              << figures.omega_max << " | " << figures.critical_time_step() << " | "
-              << std::setprecision(3) << 100 * figures.within_1_percent << "% | "
-              << 100 * figures.within_10_percent << "% | "
-              << (whole ? std::to_string(figures.outliers) : std::string("-")) << " |\n";
+              << figures.omega_max << " | "
+              << (record.highest && record.highest->is_upper_bound ? ">= " : "")
+              << figures.critical_time_step() << " | " << std::setprecision(3)
+              << 100 * figures.within_1_percent << "% | " << 100 * figures.within_10_percent
+              << "% | " << (whole ? std::to_string(figures.outliers) : std::string("-")) << " |\n";
       if (figures.outliers > 0 && drawn)
         outlier_rows.emplace_back(first, last,
                                   "column(\"omega_ratio\") > " +
                                       csv_number(figures.outlier_threshold) +
                                       (matched ? " && column(\"spurious\") == 0" : ""));
-      if (record.highest)
+      if (record.highest && record.highest->is_upper_bound)
+      {
+        const HighestEigenvalue& highest = *record.highest;
+        const double lower = highest.upper_bound - highest.error_bound;
+        std::ostringstream note;
+        note << record.label << ": every eigenvalue is below " << std::setprecision(10)
+             << highest.upper_bound << " (" << highest.method << ")";
+        if (lower > 0.0)
+          note << " and the largest is above " << lower
+               << " (the iteration's Ritz value or the diagonal's quotients), so dt_crit = "
+               << std::setprecision(4) << figures.critical_time_step()
+               << " is a stable step below the critical one by at most " << std::setprecision(3)
+               << 100 * (1 - std::sqrt(lower / highest.upper_bound)) << "%";
+        else
+          note << ", so dt_crit = " << std::setprecision(4) << figures.critical_time_step()
+               << " is a stable step";
+        note << "; 'Highest eigenvalue = iteration' pins it down";
+        notes.push_back(note.str());
+      }
+      else if (record.highest)
       {
         std::ostringstream note;
         note << record.label << ": highest eigenvalue " << std::setprecision(10)
@@ -1066,6 +1123,7 @@ private:
   std::vector<std::pair<std::string, std::string>> estimates;
   ModeMatching matching;
   EigenSolver solver = EigenSolver::automatic;
+  HighestEigenvalueMethod highest_method = HighestEigenvalueMethod::automatic;
   unsigned int n_wanted = 20;
   double target_frequency = 0.0;
   unsigned int n_mode_shapes = 0;

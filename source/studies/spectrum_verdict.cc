@@ -1,6 +1,7 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/studies/spectrum_verdict.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -109,6 +110,21 @@ std::string verdict_section(const std::vector<Verdict>& verdicts, const std::str
     }
   }
   text << "\n";
+  std::vector<std::string> bounded;
+  for (const Verdict& verdict : verdicts)
+    for (const SpectrumDigest* digest : {verdict.configuration, verdict.baseline})
+      if (digest && digest->dt_crit_is_lower_bound &&
+          std::find(bounded.begin(), bounded.end(), digest->label) == bounded.end())
+        bounded.push_back(digest->label);
+  if (!bounded.empty())
+  {
+    text << "The dt_crit of";
+    for (std::size_t b = 0; b < bounded.size(); ++b)
+      text << (b ? ", " : " ") << bounded[b];
+    text << " comes from the upper bound of the eigenvalues: a stable step below the critical "
+            "one, so that its ratio is a bound too ('Highest eigenvalue = iteration' gives the "
+            "critical step).\n\n";
+  }
   if (competitive.empty())
     text << "No configuration is competitive with " << baseline_label << ".\n";
   else

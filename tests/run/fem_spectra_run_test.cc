@@ -115,6 +115,47 @@ TEST_F(FemSpectraRun, JsonParameterFileGivesTheSameSpectrum)
       << "fixed-free: 2 x 12 modes";
 }
 
+TEST_F(FemSpectraRun, HighestEigenvalueByTheBoundGivesAStableStepAndSaysSo)
+{
+  // Lumped FE_Q(1) on the fixed unit square, h = 1 / 30, c = 1: the element bound 4 / h^2
+  // gives dt_crit = h exactly; the iteration finds the largest eigenvalue
+  // (4 / h^2) (1 - sin^2(pi h) / 3), formulas section 8.
+  const auto file = [](const std::string& directory, const std::string& how) {
+    return "set Dimension = 2\nset Output directory = " + directory +
+           "\nset Methods = q1\n"
+           "subsection Domain\n  set Shape = box\n  set Boundary = fixed\nend\n"
+           "subsection Study spectrum\n  set Eigen solver = arpack\n  set Number of modes = 6\n"
+           "  set Highest eigenvalue = " +
+           how +
+           "\nend\n"
+           "subsection Method q1\n  set Kind = fem\n  set Degree = 1\n  set Mass matrix = lumped\n"
+           "  set Number of elements = 30\nend\n";
+  };
+  write_text(work / "bound.prm", file("bound", "bound"));
+  write_text(work / "iteration.prm", file("iteration", "iteration"));
+  const RunResult bound_run = sphfem("bound.prm");
+  ASSERT_EQ(bound_run.exit_code, 0) << bound_run.err;
+  ASSERT_EQ(sphfem("-q iteration.prm").exit_code, 0);
+  const double h = 1.0 / 30;
+  const Csv bound = read_csv(work / "bound" / "spectrum-summary.csv");
+  const Csv iteration = read_csv(work / "iteration" / "spectrum-summary.csv");
+  EXPECT_EQ(bound.rows.at(0).at("dt_crit_status"), "lower bound");
+  EXPECT_EQ(iteration.rows.at(0).at("dt_crit_status"), "converged");
+  EXPECT_NEAR(bound.number(0, "dt_crit") / h, 1.0, 1e-12);
+  const double lambda_max = 4 * (1 - std::pow(std::sin(pi * h), 2) / 3) / (h * h);
+  EXPECT_NEAR(iteration.number(0, "dt_crit") * std::sqrt(lambda_max) / 2, 1.0, 1e-7);
+  EXPECT_NE(bound_run.out.find("dt_crit >= 0.03333"), std::string::npos) << bound_run.out;
+  const std::string summary = read_text(work / "bound" / "summary.md");
+  EXPECT_NE(summary.find("q1: every eigenvalue is below 3600 (the upper bound, the largest "
+                         "element eigenvalue (Irons and Treharne)) and the largest is above 2400"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("| >= 0.03333 |"), std::string::npos) << summary;
+  // The modes themselves do not depend on it.
+  EXPECT_EQ(read_text(work / "bound" / "spectrum.csv"),
+            read_text(work / "iteration" / "spectrum.csv"));
+}
+
 TEST_F(FemSpectraRun, StaticStudyWritesErrors)
 {
   write_text(work / "static.prm",

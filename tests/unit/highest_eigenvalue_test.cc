@@ -96,6 +96,62 @@ TEST_P(HighestOfASquare, HundredThousandDofsGiveTheEigenvalueOrAnHonestBound)
     EXPECT_LT(highest.error_bound / reference, 1e-3) << name;
 }
 
+TEST(HighestEigenvalueBound, TheSquaresElementBoundIsAStableStepNearTheCriticalOne)
+{
+  // Formulas section 8: on the fixed unit square of N x N cells, h = 1 / N, lumped FE_Q(1)
+  // has the largest element eigenvalue 4 / h^2 and the largest eigenvalue
+  // (4 / h^2) (1 - sin^2(pi h) / 3); consistent FE_Q(1) 24 / h^2 and twice the edge's largest,
+  // 12 (1 - cos theta) / (2 + cos theta) / h^2 at theta = (N - 1) pi / N.
+  const unsigned int cells = 120;
+  const double h = 1.0 / cells, theta = (cells - 1) * pi / cells;
+  const Domain<2> square;
+  for (const MassMatrix mass : {MassMatrix::lumped, MassMatrix::consistent})
+  {
+    const std::string name = mass_matrix_names().name(mass);
+    const bool lumped = mass == MassMatrix::lumped;
+    const double element_bound = (lumped ? 4.0 : 24.0) / (h * h);
+    const double exact = lumped ? 4 * (1 - std::pow(std::sin(pi * h), 2) / 3) / (h * h)
+                                : 12 * (1 - std::cos(theta)) / (2 + std::cos(theta)) / (h * h);
+    const MatrixPair problem =
+        FiniteElementModel<2>(square, testing::fe_settings(1, mass, cells)).eigenproblem();
+    ASSERT_GT(problem.size(), HighestEigenvalue::automatic_iteration_size) << name;
+    for (const auto how : {HighestEigenvalueMethod::bound, HighestEigenvalueMethod::automatic})
+    {
+      const HighestEigenvalue highest = highest_eigenvalue(problem, how);
+      EXPECT_TRUE(highest.is_upper_bound) << name;
+      EXPECT_NEAR(highest.value.real() / element_bound, 1.0, 1e-12) << name;
+      EXPECT_EQ(highest.value.real(), highest.upper_bound) << name;
+      // The largest eigenvalue lies in [value - error_bound, value].
+      EXPECT_LE(exact, highest.value.real()) << name;
+      EXPECT_GE(exact, highest.value.real() - highest.error_bound * (1 + 1e-12)) << name;
+      if (how == HighestEigenvalueMethod::bound || !lumped)
+        // No iteration: the diagonal's quotient, a_ii / m_ii, is the lower end: 8/3 over
+        // h^2 lumped, over 4 h^2 / 9 consistent.
+        EXPECT_NEAR((highest.value.real() - highest.error_bound) * h * h, lumped ? 8.0 / 3 : 6.0,
+                    1e-9)
+            << name;
+      else
+        // Three restarts of Lanczos (no solve with a lumped mass) get within 1e-3.
+        EXPECT_LT(highest.error_bound / highest.value.real(), 1e-3) << name;
+    }
+  }
+}
+
+TEST(HighestEigenvalueBound, AutomaticIteratesOnSmallProblems)
+{
+  const MatrixPair problem =
+      FiniteElementModel<2>(Domain<2>(), testing::fe_settings(1, MassMatrix::lumped, 40))
+          .eigenproblem();
+  ASSERT_LE(problem.size(), HighestEigenvalue::automatic_iteration_size);
+  const HighestEigenvalue automatic =
+      highest_eigenvalue(problem, HighestEigenvalueMethod::automatic);
+  const HighestEigenvalue iteration = highest_eigenvalue(problem);
+  EXPECT_FALSE(automatic.is_upper_bound);
+  EXPECT_TRUE(automatic.converged);
+  EXPECT_EQ(automatic.value, iteration.value);
+  EXPECT_EQ(automatic.method, iteration.method);
+}
+
 INSTANTIATE_TEST_SUITE_P(,
                          HighestOfASquare,
                          ::testing::Combine(::testing::Values(1u, 2u),

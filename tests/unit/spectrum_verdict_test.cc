@@ -64,6 +64,18 @@ TEST(SpectrumVerdict, PairsEachConfigurationWithTheBaselineOfItsSize)
             std::string::npos);
 }
 
+TEST(SpectrumVerdict, SaysWhichTimeStepsAreBounds)
+{
+  std::vector<SpectrumDigest> digests = {digest("p", "p", {1.0, 1.0}, 0.3),
+                                         digest("fe", "fe", {1.0, 1.0}, 0.25)};
+  EXPECT_EQ(verdict_section(spectrum_verdicts(digests, "fe"), "fe").find("upper bound"),
+            std::string::npos);
+  digests[1].dt_crit_is_lower_bound = true;
+  EXPECT_NE(verdict_section(spectrum_verdicts(digests, "fe"), "fe")
+                .find("The dt_crit of fe comes from the upper bound of the eigenvalues"),
+            std::string::npos);
+}
+
 TEST(SpectrumVerdict, SpuriousModesAreNotAccurate)
 {
   SpectrumDigest d = digest("p", "p", {1.0, 1.0, 1.0, 1.0}, 1.0);

@@ -19,5 +19,8 @@ struct SpectrumDigest
   FrequencyRatioSpectrum spectrum;
   EigenvalueCounts counts;
   double dt_crit = 0.0;
+  /// Whether dt_crit comes from an upper bound of the eigenvalues: a stable step below the
+  /// critical one (`Highest eigenvalue = bound`, or `auto` on a large problem).
+  bool dt_crit_is_lower_bound = false;
 };
 } // namespace sphfem
