@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -129,10 +130,18 @@ void add_swept_columns(const RunDescription<dim>& description, std::vector<Resul
   for (const auto& entry : description.swept_entries)
     columns.push_back(swept_column(entry));
   std::map<std::string, std::vector<std::string>> values_of;
+  std::set<std::string> swept_labels;
   for (const auto& configuration : description.methods)
+  {
     values_of[configuration.label] = configuration.swept_entry_values;
+    if (!configuration.swept.empty())
+      swept_labels.insert(configuration.label);
+  }
+  // A table that names no swept configuration (the stability map's rows name their label in
+  // Methods beside the swept values) is left as it is.
   for (auto& file : files)
-    if (file.name.size() > 4 && file.name.compare(file.name.size() - 4, 4, ".csv") == 0)
+    if (file.name.size() > 4 && file.name.compare(file.name.size() - 4, 4, ".csv") == 0 &&
+        column_holds_any(file.content, "method", swept_labels))
       file.content = with_columns_after(file.content, "method", columns, values_of);
 }
 

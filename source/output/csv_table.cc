@@ -86,6 +86,28 @@ std::string line_of(const std::vector<std::string>& fields)
 }
 } // namespace
 
+bool column_holds_any(const std::string& csv,
+                      const std::string& key,
+                      const std::set<std::string>& values)
+{
+  std::istringstream in(csv);
+  std::string line;
+  if (!std::getline(in, line))
+    return false;
+  const std::vector<std::string> header = fields_of(line);
+  const auto key_position = std::find(header.begin(), header.end(), key);
+  if (key_position == header.end())
+    return false;
+  const std::size_t k = key_position - header.begin();
+  while (std::getline(in, line))
+  {
+    const std::vector<std::string> fields = fields_of(line);
+    if (k < fields.size() && values.count(fields[k]))
+      return true;
+  }
+  return false;
+}
+
 std::string with_columns_after(const std::string& csv,
                                const std::string& key,
                                const std::vector<std::string>& columns,

@@ -17,12 +17,15 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 namespace sphfem
 {
@@ -57,25 +60,23 @@ struct MapPoint
   double lowest_over_exact = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The `stability-map` study: every particle configuration with every kernel, smoothing
-/// length ratio and boundary treatment of the lists, at its own number of particles; of each,
-/// the whole spectrum (dense) reduced to what an explicit integrator must know first: the
-/// complex, negative-real and near-zero-energy eigenvalues, and the error of lambda_1.
+/// The entries of a particle configuration the map tabulates; a sweep of them (Kernel first,
+/// then Smoothing length ratio, then Boundary treatment) makes the map's grid.
+const std::array<std::string, 3> tabulated_entries = {
+    {"Kernel", "Smoothing length ratio", "Boundary treatment"}};
+
+/// The `stability-map` study: every particle configuration (swept over its kernel, smoothing
+/// length ratio and boundary treatment, typically), and with pre-stresses each about every one
+/// of them; of each, the whole spectrum (dense) reduced to what an explicit integrator must
+/// know first: the complex, negative-real and near-zero-energy eigenvalues, and the error of
+/// lambda_1. Rows are labelled by the configuration's label in `Methods`, beside its kernel,
+/// h / dx and boundary treatment.
 template <int dim>
 class StabilityMapStudy : public Study<dim>
 {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm)
   {
-    declare_entry(prm, "Smoothing length ratios", "1.2, 1.5, 2, 2.5, 3",
-                  dealii::Patterns::List(dealii::Patterns::Double(0.0)),
-                  "The values of each configuration's 'Smoothing length ratio' h / dx.");
-    declare_entry(prm, "Kernels", "cubic-spline",
-                  dealii::Patterns::List(dealii::Patterns::Selection(kernel_names())),
-                  "The values of each configuration's 'Kernel'.");
-    declare_entry(prm, "Boundary treatments", "truncated, mirror",
-                  dealii::Patterns::List(dealii::Patterns::Selection("truncated|mirror")),
-                  "The values of each configuration's 'Boundary treatment'.");
     declare_entry(prm, "Pre-stresses", "", dealii::Patterns::List(dealii::Patterns::Double()),
                   "With 'Equation = elasticity': sigma_0 / E of the uniform pre-stresses the "
                   "spectra are linearised about (each configuration's 'Lagrangian form'), "
@@ -89,10 +90,6 @@ public:
 
   void parse_parameters(dealii::ParameterHandler& prm) override
   {
-    ratios = dealii::Utilities::string_to_double(
-        dealii::Utilities::split_string_list(prm.get("Smoothing length ratios")));
-    kernels = dealii::Utilities::split_string_list(prm.get("Kernels"));
-    treatments = dealii::Utilities::split_string_list(prm.get("Boundary treatments"));
     prestresses.clear();
     for (const std::string& state :
          dealii::Utilities::split_string_list(prm.get("Pre-stress states")))
@@ -115,18 +112,41 @@ public:
                            "' (kind " + configuration.kind +
                            ") has no linearisation about a pre-stress");
     }
+    std::set<std::string> sized;
     for (const auto& configuration : run.methods)
     {
       const auto entries = entries_of(run, configuration);
-      for (const std::string swept : {"Kernel", "Smoothing length ratio", "Boundary treatment"})
-        if (entries.count(swept) == 0)
+      for (const std::string& entry : tabulated_entries)
+        if (entries.count(entry) == 0)
           throw InputError("configuration '" + configuration.label + "' (kind " +
-                           configuration.kind + ") has no entry '" + swept +
-                           "': the stability map sweeps the entries of particle kinds");
-      const unsigned int size =
-          configuration.method
-              ->eigenproblem(run.domain, configuration.method->resolution(run.domain))
-              .size();
+                           configuration.kind + ") has no entry '" + entry +
+                           "': the stability map tabulates the entries of particle kinds");
+      // A row is named by its label in Methods and the tabulated entries: a sweep of another
+      // entry would give rows of the same name.
+      for (const auto& [entry, value] : configuration.swept)
+        if (std::find(tabulated_entries.begin(), tabulated_entries.end(), entry) ==
+            tabulated_entries.end())
+          throw InputError("configuration '" + configuration.label + "' sweeps '" + entry +
+                           "': the stability map tabulates sweeps of 'Kernel', 'Smoothing "
+                           "length ratio' and 'Boundary treatment' only; give each value of '" +
+                           entry + "' a subsection of its own");
+      // Kernel, h / dx and boundary treatment leave the unknowns as they are: one
+      // configuration of each label is assembled to count them.
+      if (sized.count(configuration.base_label))
+        continue;
+      unsigned int size = 0;
+      try
+      {
+        size = configuration.method
+                   ->eigenproblem(run.domain, configuration.method->resolution(run.domain))
+                   .size();
+      }
+      catch (const InputError&)
+      {
+        // A singular moment matrix: a point of the map ('singular'), not a refusal.
+        continue;
+      }
+      sized.insert(configuration.base_label);
       if (size > largest_dense_problem)
         throw InputError("configuration '" + configuration.label + "' has " + std::to_string(size) +
                          " unknowns; the map computes every eigenvalue "
@@ -146,63 +166,57 @@ public:
       domains.push_back(prestresses.empty() ? run.domain
                                             : prestressed_domain(run.domain, prestress));
     std::vector<MapPoint> points;
-    log.begin("stability-map", run.methods.size() * kernels.size() * ratios.size() *
-                                   treatments.size() * states.size());
+    log.begin("stability-map", run.methods.size() * states.size());
     for (const auto& configuration : run.methods)
     {
-      auto entries = entries_of(run, configuration);
-      for (const std::string& kernel : kernels)
-        for (const double ratio : ratios)
-          for (const std::string& treatment : treatments)
-            for (std::size_t state = 0; state < states.size(); ++state)
-            {
-              const auto timing = log.stage("stability-map/" + configuration.label);
-              const PrestressPoint& prestress = states[state];
-              const Domain<dim>& domain = domains[state];
-              const double exact_lambda_1 = std::pow(domain.exact_spectrum().wavenumber(1), 2);
-              MapPoint point;
-              point.label = configuration.label;
-              point.kernel = kernel;
-              point.treatment = treatment;
-              point.ratio = ratio;
-              point.prestress = prestress;
-              // The pair at distance dx, q = 1 / ratio: sigma_0 xx W'' (hydrostatic and
-              // uniaxial alike load it by value E).
-              point.swegle_unstable =
-                  prestress.ratio * create_kernel(kernel, dim)->second_derivative(1.0, ratio) > 0.0;
-              entries["Kernel"] = kernel;
-              entries["Smoothing length ratio"] = number(ratio);
-              entries["Boundary treatment"] = treatment;
-              const auto method = create_method<dim>(configuration.kind, entries);
-              try
-              {
-                const auto problem = method->eigenproblem(domain, method->resolution(domain));
-                point.n_unknowns = problem.size();
-                const auto eigenvalues = compute_all_eigenvalues(problem);
-                point.counts = count_eigenvalues(eigenvalues, exact_lambda_1);
-                double nearest = std::numeric_limits<double>::infinity();
-                for (const auto& lambda : eigenvalues)
-                  if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
-                      std::abs(lambda.real() - exact_lambda_1) < std::abs(nearest - exact_lambda_1))
-                    nearest = lambda.real();
-                point.lambda_1_error = std::abs(nearest / exact_lambda_1 - 1.0);
-                // The rigid modes are the zeros nearest zero.
-                std::vector<std::complex<double>> by_magnitude(eigenvalues.begin(),
-                                                               eigenvalues.end());
-                std::sort(by_magnitude.begin(), by_magnitude.end(),
-                          [](const auto& a, const auto& b) { return std::abs(a) < std::abs(b); });
-                double lowest = std::numeric_limits<double>::infinity();
-                for (std::size_t i = domain.n_rigid_modes(); i < by_magnitude.size(); ++i)
-                  lowest = std::min(lowest, by_magnitude[i].real());
-                point.lowest_over_exact = lowest / exact_lambda_1;
-              }
-              catch (const InputError& singular)
-              {
-                point.refusal = singular.what();
-              }
-              log.step_done(progress_line(point));
-              points.push_back(point);
-            }
+      const auto entries = entries_of(run, configuration);
+      const std::string& kernel = entries.at("Kernel");
+      const double ratio = std::stod(entries.at("Smoothing length ratio"));
+      const auto& method = configuration.method;
+      for (std::size_t state = 0; state < states.size(); ++state)
+      {
+        const auto timing = log.stage("stability-map/" + configuration.label);
+        const PrestressPoint& prestress = states[state];
+        const Domain<dim>& domain = domains[state];
+        const double exact_lambda_1 = std::pow(domain.exact_spectrum().wavenumber(1), 2);
+        MapPoint point;
+        point.label = configuration.base_label;
+        point.kernel = kernel;
+        point.treatment = entries.at("Boundary treatment");
+        point.ratio = ratio;
+        point.prestress = prestress;
+        // The pair at distance dx, q = 1 / ratio: sigma_0 xx W'' (hydrostatic and
+        // uniaxial alike load it by value E).
+        point.swegle_unstable =
+            prestress.ratio * create_kernel(kernel, dim)->second_derivative(1.0, ratio) > 0.0;
+        try
+        {
+          const auto problem = method->eigenproblem(domain, method->resolution(domain));
+          point.n_unknowns = problem.size();
+          const auto eigenvalues = compute_all_eigenvalues(problem);
+          point.counts = count_eigenvalues(eigenvalues, exact_lambda_1);
+          double nearest = std::numeric_limits<double>::infinity();
+          for (const auto& lambda : eigenvalues)
+            if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
+                std::abs(lambda.real() - exact_lambda_1) < std::abs(nearest - exact_lambda_1))
+              nearest = lambda.real();
+          point.lambda_1_error = std::abs(nearest / exact_lambda_1 - 1.0);
+          // The rigid modes are the zeros nearest zero.
+          std::vector<std::complex<double>> by_magnitude(eigenvalues.begin(), eigenvalues.end());
+          std::sort(by_magnitude.begin(), by_magnitude.end(),
+                    [](const auto& a, const auto& b) { return std::abs(a) < std::abs(b); });
+          double lowest = std::numeric_limits<double>::infinity();
+          for (std::size_t i = domain.n_rigid_modes(); i < by_magnitude.size(); ++i)
+            lowest = std::min(lowest, by_magnitude[i].real());
+          point.lowest_over_exact = lowest / exact_lambda_1;
+        }
+        catch (const InputError& singular)
+        {
+          point.refusal = singular.what();
+        }
+        log.step_done(progress_line(point));
+        points.push_back(point);
+      }
     }
     return render(points);
   }
@@ -239,13 +253,6 @@ private:
     return entries;
   }
 
-  static std::string number(const double value)
-  {
-    std::ostringstream text;
-    text << value;
-    return text.str();
-  }
-
   static std::string progress_line(const MapPoint& point)
   {
     std::ostringstream line;
@@ -263,9 +270,21 @@ private:
     return line.str();
   }
 
+  /// The distinct values of `field` over the points, in order of first appearance.
+  template <typename Value, typename Field>
+  static std::vector<Value> distinct(const std::vector<MapPoint>& points, const Field& field)
+  {
+    std::vector<Value> values;
+    for (const MapPoint& point : points)
+      if (std::find(values.begin(), values.end(), field(point)) == values.end())
+        values.push_back(field(point));
+    return values;
+  }
+
   StudyOutput render(const std::vector<MapPoint>& points) const
   {
     const bool prestressed = !prestresses.empty();
+    const auto ratios = distinct<double>(points, [](const MapPoint& point) { return point.ratio; });
     std::vector<std::string> columns = {"method", "kernel", "h_over_dx", "boundary"};
     if (prestressed)
       columns.insert(columns.end(), {"prestress", "sigma0_over_E"});
@@ -317,29 +336,34 @@ private:
     for (std::size_t r = 0; r < ratios.size(); ++r)
       summary << "---|";
     summary << "\n";
-    const std::size_t n_states = std::max<std::size_t>(prestresses.size(), 1);
-    for (std::size_t start = 0; start < points.size();
-         start += ratios.size() * treatments.size() * n_states)
-      for (std::size_t t = 0; t < treatments.size(); ++t)
-        for (std::size_t state = 0; state < n_states; ++state)
-        {
-          const MapPoint& first = points[start + t * n_states + state];
-          summary << "| " << first.label << " | " << first.kernel << " | " << first.treatment
-                  << " |";
-          if (prestressed)
-            summary << " " << first.prestress.state << " " << first.prestress.ratio << " E |";
-          for (std::size_t r = 0; r < ratios.size(); ++r)
-          {
-            const MapPoint& point = points[start + (r * treatments.size() + t) * n_states + state];
-            if (!point.refusal.empty())
-              summary << " singular |";
-            else
-              summary << " " << point.counts.negative_real << " / " << point.counts.complex << " / "
-                      << point.counts.near_zero << " / " << std::setprecision(2)
-                      << point.lambda_1_error << (point.swegle_unstable ? " !" : "") << " |";
-          }
-          summary << "\n";
-        }
+    // A row per configuration label, kernel, boundary treatment and pre-stress, in order of
+    // first appearance; a column per h / dx, empty where the row has no point.
+    const auto row_of = [](const MapPoint& point) {
+      return std::make_tuple(point.label, point.kernel, point.treatment, point.prestress.state,
+                             point.prestress.ratio);
+    };
+    for (const auto& row : distinct<decltype(row_of(points.front()))>(points, row_of))
+    {
+      const auto& [label, kernel, treatment, state, value] = row;
+      summary << "| " << label << " | " << kernel << " | " << treatment << " |";
+      if (prestressed)
+        summary << " " << state << " " << value << " E |";
+      for (const double ratio : ratios)
+      {
+        const auto point = std::find_if(points.begin(), points.end(), [&](const MapPoint& p) {
+          return row_of(p) == row && p.ratio == ratio;
+        });
+        if (point == points.end())
+          summary << " - |";
+        else if (!point->refusal.empty())
+          summary << " singular |";
+        else
+          summary << " " << point->counts.negative_real << " / " << point->counts.complex << " / "
+                  << point->counts.near_zero << " / " << std::setprecision(2)
+                  << point->lambda_1_error << (point->swegle_unstable ? " !" : "") << " |";
+      }
+      summary << "\n";
+    }
 
     StudyOutput output;
     output.files = {{"stability-map.csv", table.str()}};
@@ -358,10 +382,11 @@ private:
   /// the fraction of negative eigenvalues and crossed where Swegle predicts instability.
   std::string map_script(const std::vector<MapPoint>& points) const
   {
-    std::vector<std::string> labels;
-    for (const MapPoint& point : points)
-      if (std::find(labels.begin(), labels.end(), point.label) == labels.end())
-        labels.push_back(point.label);
+    const auto labels =
+        distinct<std::string>(points, [](const MapPoint& point) { return point.label; });
+    const auto kernels =
+        distinct<std::string>(points, [](const MapPoint& point) { return point.kernel; });
+    const auto ratios = distinct<double>(points, [](const MapPoint& point) { return point.ratio; });
     std::vector<std::string> states;
     std::vector<double> values;
     for (const PrestressPoint& prestress : prestresses)
@@ -439,8 +464,6 @@ private:
 
   static constexpr unsigned int largest_dense_problem = 2500;
 
-  std::vector<double> ratios;
-  std::vector<std::string> kernels, treatments;
   std::vector<PrestressPoint> prestresses;
 };
 } // namespace
@@ -448,6 +471,6 @@ private:
 SPHFEM_REGISTER_STUDY(StabilityMapStudy,
                       "stability-map",
                       "the complex, negative and near-zero eigenvalues and the error of lambda_1 "
-                      "of every particle configuration for lists of kernels, smoothing length "
-                      "ratios and boundary treatments")
+                      "of every particle configuration, swept over its kernel, smoothing length "
+                      "ratio and boundary treatment, about each pre-stress")
 } // namespace sphfem

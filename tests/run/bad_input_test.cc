@@ -282,6 +282,25 @@ INSTANTIATE_TEST_SUITE_P(
                  "set Dimension = 2\nset Study = stability-map\n" + valid_header + valid_method,
                  {"subsection 'Study stability-map'", "configuration 'fem-p1' (kind fem)",
                   "no entry 'Kernel'"}},
+        BadInput{"StabilityMapOfASweepOfAnUntabulatedEntry",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "set Study = stability-map\n"
+                 "subsection Method cspm\n  set Kind = cspm\n"
+                 "  set Sweep = Kernel: cubic-spline, wendland-c2; Number of particles: 11, 13\n"
+                 "end\n",
+                 {"subsection 'Study stability-map'",
+                  "configuration 'cspm[kernel=cubic-spline;number-of-particles=11]' sweeps "
+                  "'Number of particles'",
+                  "tabulates sweeps of 'Kernel', 'Smoothing length ratio' and 'Boundary "
+                  "treatment' only"}},
+        BadInput{"StabilityMapEntryOfTheListsBeforeSweeps",
+                 "input.prm",
+                 "set Dimension = 2\nset Output directory = results\nset Methods = cspm\n"
+                 "set Study = stability-map\n"
+                 "subsection Study stability-map\n  set Kernels = cubic-spline\nend\n"
+                 "subsection Method cspm\n  set Kind = cspm\nend\n",
+                 {"input.prm", "Kernels"}},
         // FPM's five unknowns in 2D need five neighbours: the corner (0, 0) has three within
         // the support 2 h < 2 dx, and five from h just above dx on, (2, 0) and (0, 2) joining.
         BadInput{"SingularMomentMatrixInTwoDimensions",

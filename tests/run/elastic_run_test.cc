@@ -259,23 +259,30 @@ TEST_F(ElasticRun, DispersionOfTheSolidsBranches)
 // not in compression; without a pre-stress both are the nested form.
 TEST_F(ElasticRun, TensileInstabilityMapOfTheUpdatedForm)
 {
+  const std::string sweep = "  set Sweep = Smoothing length ratio as h: 1.2, 2\n";
   write_text(work / "map.prm",
              "set Dimension = 2\nset Equation = elasticity\nset Output directory = map\n"
              "set Study = stability-map\n"
              "set Methods = total, total-corrected, updated, updated-artificial\n"
              "subsection Domain\n  set Boundary = periodic\nend\n"
-             "subsection Study stability-map\n  set Kernels = cubic-spline\n"
-             "  set Smoothing length ratios = 1.2, 2\n  set Boundary treatments = truncated\n"
+             "subsection Study stability-map\n"
              "  set Pre-stresses = -0.01, 0, 0.01\nend\n"
              "subsection Method total\n  set Kind = sph-classical\n"
-             "  set Number of particles = 11\nend\n"
-             "subsection Method total-corrected\n  set Kind = cspm\n"
-             "  set Number of particles = 11\nend\n"
-             "subsection Method updated\n  set Kind = sph-classical\n"
-             "  set Number of particles = 11\n  set Lagrangian form = updated\nend\n"
-             "subsection Method updated-artificial\n  set Kind = sph-classical\n"
-             "  set Number of particles = 11\n  set Lagrangian form = updated\n"
-             "  set Artificial stress = 0.3\nend\n");
+             "  set Number of particles = 11\n" +
+                 sweep +
+                 "end\n"
+                 "subsection Method total-corrected\n  set Kind = cspm\n"
+                 "  set Number of particles = 11\n" +
+                 sweep +
+                 "end\n"
+                 "subsection Method updated\n  set Kind = sph-classical\n"
+                 "  set Number of particles = 11\n  set Lagrangian form = updated\n" +
+                 sweep +
+                 "end\n"
+                 "subsection Method updated-artificial\n  set Kind = sph-classical\n"
+                 "  set Number of particles = 11\n  set Lagrangian form = updated\n"
+                 "  set Artificial stress = 0.3\n" +
+                 sweep + "end\n");
   const RunResult result = sphfem("-q map.prm");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const Csv map = read_csv(work / "map" / "stability-map.csv");

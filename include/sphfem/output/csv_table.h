@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,12 @@ namespace sphfem
 /// A number as sphfem's CSV files write it: all 17 significant digits, so that a reader
 /// recovers the double exactly.
 std::string csv_number(double value);
+
+/// Whether some row of `csv` holds one of `values` in its column `key` (false if it has no
+/// such column).
+bool column_holds_any(const std::string& csv,
+                      const std::string& key,
+                      const std::set<std::string>& values);
 
 /// `csv` (a table as CsvTable writes it) with `columns` inserted after its column `key`, each
 /// row taking the values `values_of` holds for its key ("" for a key it does not hold). A
