@@ -2,10 +2,30 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <atomic>
+
 namespace sphfem::parallel
 {
+namespace
+{
+/// How many RankAlone scopes live.
+std::atomic<unsigned int> alone{0};
+} // namespace
+
+RankAlone::RankAlone()
+{
+  ++alone;
+}
+
+RankAlone::~RankAlone()
+{
+  --alone;
+}
+
 unsigned int n_ranks()
 {
+  if (alone > 0)
+    return 1;
   return dealii::Utilities::MPI::job_supports_mpi()
              ? dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
              : 1;

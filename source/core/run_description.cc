@@ -83,10 +83,11 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
   declare_entry(prm, "Parallel configurations", "auto",
                 dealii::Patterns::Selection("auto|true|false"),
                 "Whether the spectrum study computes independent method configurations side by "
-                "side, one per core (DEAL_II_NUM_THREADS bounds the cores), the BLAS "
-                "single-threaded in each, when every configuration is small (about 20000 "
-                "unknowns) and the run is on one MPI rank: true; false: one after another, each "
-                "with the BLAS's own threads; auto: side by side when a configuration is swept. "
+                "side, one per core (DEAL_II_NUM_THREADS bounds the cores) or under mpirun "
+                "each whole on one rank in turn, the BLAS single-threaded in each, when every "
+                "configuration is small (about 20000 unknowns): true; false: one after another, "
+                "each with the BLAS's own threads (under mpirun its rows shared between the "
+                "ranks); auto: side by side when a configuration is swept. "
                 "A dense solve with another number of BLAS threads differs in the last digits "
                 "(1e-12 of the lowest eigenvalues), so auto keeps runs without sweeps as they "
                 "were.");

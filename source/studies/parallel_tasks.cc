@@ -1,10 +1,12 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
+#include <sphfem/core/input_error.h>
 #include <sphfem/core/parallel.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/solvers/blas_threads.h>
 #include <sphfem/studies/parallel_tasks.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 
 #include <algorithm>
@@ -12,6 +14,8 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -36,25 +40,23 @@ template <int dim>
 ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
 {
   const unsigned int cores = dealii::MultithreadInfo::n_threads();
+  const unsigned int ranks = parallel::n_ranks();
   ParallelPlan plan;
-  if (run.methods.size() < 2 || cores < 2)
+  if (run.methods.size() < 2 || (cores < 2 && ranks < 2))
   {
     plan.description = "one after another, on one thread";
     return plan;
   }
+  const std::string shared_rows =
+      ranks > 1 ? ", the rows of each shared between the ranks" : std::string();
   const bool swept =
       std::any_of(run.methods.begin(), run.methods.end(),
                   [](const auto& configuration) { return !configuration.swept.empty(); });
   if (run.parallel_configurations == "false" || (run.parallel_configurations == "auto" && !swept))
   {
-    plan.description =
-        "one after another ('Parallel configurations = " + run.parallel_configurations +
-        (swept ? "'" : "' and no configuration is swept") + ")";
-    return plan;
-  }
-  if (parallel::n_ranks() > 1)
-  {
-    plan.description = "one after another, the rows of each shared between the ranks";
+    plan.description = "one after another" + shared_rows +
+                       " ('Parallel configurations = " + run.parallel_configurations +
+                       (swept ? "'" : "' and no configuration is swept") + ")";
     return plan;
   }
   for (const auto& configuration : run.methods)
@@ -62,15 +64,62 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
     const double unknowns = estimated_unknowns(run.domain, *configuration.method);
     if (unknowns > largest_shared_problem)
     {
-      plan.description = "one after another: " + configuration.label + " has about " +
-                         std::to_string(static_cast<long>(unknowns)) +
-                         " unknowns and the cores to itself";
+      plan.description = "one after another" + shared_rows + ": " + configuration.label +
+                         " has about " + std::to_string(static_cast<long>(unknowns)) +
+                         " unknowns and the " + (ranks > 1 ? "ranks" : "cores") + " to itself";
       return plan;
     }
+  }
+  if (ranks > 1)
+  {
+    plan.across_ranks = true;
+    plan.description = "whole configurations on the " + std::to_string(ranks) +
+                       " ranks in turn, each built and solved on one";
+    return plan;
   }
   plan.threads = std::min<unsigned int>(cores, run.methods.size());
   plan.description = std::to_string(plan.threads) + " configurations at a time, one per thread";
   return plan;
+}
+
+void run_tasks_across_ranks(const unsigned int n,
+                            const std::function<std::string(unsigned int)>& task,
+                            const std::function<void(unsigned int, const std::string&, bool)>& done)
+{
+  const unsigned int ranks = parallel::n_ranks();
+  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  // A rank's message: 'r' and the task's result, 'i' and an InputError's text, 'e' and
+  // another exception's, or nothing (no task this round).
+  for (unsigned int first = 0; first < n; first += ranks)
+  {
+    std::string message;
+    if (first + rank < n)
+      try
+      {
+        const parallel::RankAlone alone;
+        const BlasThreads one_blas_thread(1);
+        message = "r" + task(first + rank);
+      }
+      catch (const InputError& error)
+      {
+        message = std::string("i") + error.what();
+      }
+      catch (const std::exception& error)
+      {
+        message = std::string("e") + error.what();
+      }
+    const std::vector<std::string> round =
+        dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, message);
+    for (unsigned int r = 0; r < ranks && first + r < n; ++r)
+    {
+      const std::string& received = round[r];
+      if (received.front() == 'i')
+        throw InputError(received.substr(1));
+      if (received.front() == 'e')
+        throw std::runtime_error(received.substr(1));
+      done(first + r, received.substr(1), r == rank);
+    }
+  }
 }
 
 void run_tasks(const unsigned int n,

@@ -1,3 +1,5 @@
+#include "spectrum_record.h"
+
 #include <sphfem/core/exact_spectrum.h>
 #include <sphfem/core/expression.h>
 #include <sphfem/core/field_output.h>
@@ -41,48 +43,6 @@ namespace sphfem
 {
 namespace
 {
-/// What a structural dynamicist reads off one spectrum.
-struct SpectrumFigures
-{
-  double omega_max = 0.0; ///< c sqrt(max |lambda|)
-  /// Complex, negative-real and near-zero-energy modes.
-  EigenvalueCounts counts;
-  unsigned int spurious = 0;
-  /// Fractions of the computed modes with a known exact frequency.
-  double within_1_percent = 0.0;
-  double within_10_percent = 0.0;
-  /// omega_h / omega above which a mode is an outlier frequency (NaN for a partial spectrum),
-  /// and how many modes are above it.
-  double outlier_threshold = std::numeric_limits<double>::quiet_NaN();
-  unsigned int outliers = 0;
-
-  /// Stability limit of the central-difference scheme, 2 / omega_max.
-  double critical_time_step() const { return 2.0 / omega_max; }
-
-  SpectrumFigures() = default;
-
-  /// `highest` is the largest eigenvalue when the spectrum is partial (NaN otherwise);
-  /// `lowest_wavenumber` the exact k_1 (NaN when unknown: no near-zero count).
-  SpectrumFigures(const FrequencyRatioSpectrum& spectrum,
-                  const double wave_speed,
-                  const double highest,
-                  const double lowest_wavenumber)
-  {
-    std::vector<std::complex<double>> eigenvalues;
-    for (const SpectrumMode& mode : spectrum.modes)
-      eigenvalues.push_back(mode.lambda);
-    counts = count_eigenvalues(eigenvalues, lowest_wavenumber * lowest_wavenumber, highest);
-    const double largest = counts.largest_magnitude;
-    spurious = spectrum.n_spurious();
-    omega_max = wave_speed * std::sqrt(std::isnan(highest) ? largest : highest);
-    outlier_threshold = sphfem::outlier_threshold(spectrum);
-    for (const SpectrumMode& mode : spectrum.modes)
-      outliers += !mode.spurious && mode.omega_ratio > outlier_threshold;
-    within_1_percent = spectrum.fraction_within(0.01);
-    within_10_percent = spectrum.fraction_within(0.1);
-  }
-};
-
 /// The first letters of the branches of a spectrum's physical modes (P and S of an elastic
 /// box, S and A of the Rayleigh-Lamb families), in order of appearance.
 std::vector<std::string> branch_groups(const FrequencyRatioSpectrum& spectrum)
@@ -157,23 +117,6 @@ struct ReferenceRecord
   };
   std::vector<Level> levels;
   bool converged = false;
-};
-
-/// One configuration's spectrum, as the study computed it.
-struct SpectrumRecord
-{
-  std::string label;
-  std::string description;
-  FrequencyRatioSpectrum spectrum;
-  SpectrumFigures figures;
-  /// For a partial spectrum: how the highest eigenvalue was found.
-  std::optional<HighestEigenvalue> highest;
-  /// VTU files and the contact sheet of the first modes.
-  std::vector<ResultFile> mode_shape_files;
-  /// The label in `Methods` the configuration comes from, and the entries its sweep sets
-  /// (empty if it is not swept: swept ones are drawn in the atlas).
-  std::string base_label;
-  std::vector<std::pair<std::string, std::string>> swept;
 };
 
 /// The most configurations spectrum.gp draws side by side; beyond, swept ones are left to the
@@ -396,37 +339,62 @@ public:
     // combinations'); empty for the others.
     std::vector<std::string> skipped(run.methods.size());
     log.begin("spectrum", run.methods.size());
-    run_tasks(
-        run.methods.size(), plan,
-        [&](const unsigned int c) {
-          const auto& configuration = run.methods[c];
-          // The exact spectrum extends its caches as it is queried: a copy per thread.
-          std::optional<ExactSpectrum<dim>> own;
-          if (plan.threads > 1)
-            own.emplace(exact);
-          const auto work = [&] { return compute(run, configuration, own ? *own : exact, log); };
-          if (!run.skip_invalid_combinations || configuration.swept.empty())
-            computed[c] = for_configuration(run, configuration, work);
-          else
-            try
+    const auto task = [&](const unsigned int c) {
+      const auto& configuration = run.methods[c];
+      // The exact spectrum extends its caches as it is queried: a copy per thread.
+      std::optional<ExactSpectrum<dim>> own;
+      if (plan.threads > 1)
+        own.emplace(exact);
+      const auto work = [&] { return compute(run, configuration, own ? *own : exact, log); };
+      if (!run.skip_invalid_combinations || configuration.swept.empty())
+        computed[c] = for_configuration(run, configuration, work);
+      else
+        try
+        {
+          computed[c] = work();
+        }
+        catch (const InputError& error)
+        {
+          skipped[c] = error.what();
+        }
+    };
+    const auto done = [&](const unsigned int c) {
+      if (!computed[c])
+      {
+        log.step_done(run.methods[c].label + ": skipped: " + skipped[c]);
+        return;
+      }
+      log.step_done(progress_line(*computed[c]));
+      for (const auto& warning : warnings(*computed[c]))
+        log.warning(warning);
+    };
+    if (plan.across_ranks)
+      run_tasks_across_ranks(
+          run.methods.size(),
+          [&](const unsigned int c) {
+            task(c);
+            // This configuration's stages, "spectrum/<label>" and its parts.
+            const std::string stage = "spectrum/" + run.methods[c].label;
+            ConfigurationResult result{computed[c], skipped[c], {}};
+            for (const auto& [name, seconds] : log.wall_times())
+              if (name == stage || name.rfind(stage + "/", 0) == 0)
+                result.times[name] = seconds;
+            return pack_configuration_result(result);
+          },
+          [&](const unsigned int c, const std::string& bytes, const bool computed_here) {
+            if (!computed_here)
             {
-              computed[c] = work();
+              ConfigurationResult result =
+                  unpack_configuration_result(bytes, run.domain.wave_speed(), exact.wavenumber(1));
+              computed[c] = std::move(result.record);
+              skipped[c] = result.skipped;
+              for (const auto& [name, seconds] : result.times)
+                log.add_time(name, seconds);
             }
-            catch (const InputError& error)
-            {
-              skipped[c] = error.what();
-            }
-        },
-        [&](const unsigned int c) {
-          if (!computed[c])
-          {
-            log.step_done(run.methods[c].label + ": skipped: " + skipped[c]);
-            return;
-          }
-          log.step_done(progress_line(*computed[c]));
-          for (const auto& warning : warnings(*computed[c]))
-            log.warning(warning);
-        });
+            done(c);
+          });
+    else
+      run_tasks(run.methods.size(), plan, task, done);
     std::vector<SpectrumRecord> records;
     for (auto& record : computed)
       if (record)
@@ -625,7 +593,6 @@ private:
                           configuration.base_label,
                           configuration.swept};
     Eigenpairs pairs;
-    double highest = std::numeric_limits<double>::quiet_NaN();
     if (!partial)
     {
       announce_dense_solve(configuration.label, problem, with_vectors, log);
@@ -677,10 +644,8 @@ private:
       }
       const auto highest_time = log.stage(stage + "/eigenvalues/highest mode");
       record.highest = highest_eigenvalue(problem, highest_method);
-      highest = std::abs(record.highest->value);
     }
-    record.figures =
-        SpectrumFigures(record.spectrum, domain.wave_speed(), highest, exact.wavenumber(1));
+    record.figures = figures_of(record, domain.wave_speed(), exact.wavenumber(1));
     if (n_mode_shapes > 0)
       record.mode_shape_files = mode_shapes(configuration.label, problem, pairs, record.spectrum);
     return record;

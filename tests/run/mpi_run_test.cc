@@ -231,6 +231,77 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialResultsOfParticlesIn2D)
 
 // A moment matrix singular at a particle of one rank stops every rank with the serial run's
 // message and advice (found on the whole set), exit code 2, nothing written.
+TEST_F(MpiRun, TwoRanksShareTheConfigurationsOfASweepWholeAndGiveTheSerialResults)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // Three small particle spectra (dense) and a finite element one (ARPACK, its highest mode
+  // and its mode shapes as VTU), each built and solved whole on one rank (the fourth on rank 1),
+  // gathered on every rank.
+  const std::string file =
+      "set Dimension = 2\nset Methods = mfpm, q1\n"
+      "subsection Study spectrum\n  set Mode shapes = 2\nend\n"
+      "subsection Method mfpm\n  set Kind = mfpm\n  set Number of particles = 11\n"
+      "  set Sweep = Smoothing length ratio as h: 1.6, 2, 2.5\nend\n"
+      "subsection Method q1\n  set Kind = fem\n  set Degree = 1\n"
+      "  set Number of elements = 60\nend\n";
+  write_text(work / "serial.prm", file + "set Output directory = serial\n");
+  write_text(work / "parallel.prm", file + "set Output directory = parallel\n");
+  ASSERT_EQ(sphfem("-q serial.prm").exit_code, 0);
+  const RunResult parallel = on_two_ranks("parallel.prm");
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.out;
+  EXPECT_NE(parallel.out.find("spectrum: whole configurations on the 2 ranks in turn, each "
+                              "built and solved on one"),
+            std::string::npos)
+      << parallel.out;
+  // Progress in configuration order, each line once.
+  std::size_t position = 0;
+  for (const std::string label : {"mfpm[h=1.6]", "mfpm[h=2]", "mfpm[h=2.5]", "q1 ("})
+  {
+    const std::size_t found = parallel.out.find("] " + label, position);
+    ASSERT_NE(found, std::string::npos) << label << "\n" << parallel.out;
+    EXPECT_EQ(parallel.out.find("] " + label, found + 1), std::string::npos) << label;
+    position = found;
+  }
+  expect_same_spectra(work / "serial", work / "parallel");
+  expect_same_csv(work / "serial" / "spectrum-summary.csv",
+                  work / "parallel" / "spectrum-summary.csv", 1e-9,
+                  [](const Csv&, std::size_t, const std::string&) { return 0.0; });
+  // The mode shapes of the configuration computed on rank 1, whole.
+  EXPECT_EQ(read_text(work / "parallel" / "modes-q1.vtu"),
+            read_text(work / "serial" / "modes-q1.vtu"));
+  EXPECT_FALSE(fs::exists(work / "parallel" / "modes-q1.pvtu"));
+  // run.json times the stages of configurations computed on either rank.
+  const std::string run_json = read_text(work / "parallel" / "run.json");
+  for (const std::string stage : {"spectrum/mfpm[h=1.6]/assemble", "spectrum/mfpm[h=2]/assemble",
+                                  "spectrum/q1/eigenvalues/highest mode"})
+    EXPECT_NE(run_json.find("\"" + stage + "\""), std::string::npos) << stage;
+}
+
+TEST_F(MpiRun, ASingularConfigurationOnTheSecondRankStopsEveryRankOrIsSkipped)
+{
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mpirun";
+  // The second configuration, computed on rank 1, has a singular moment matrix (h = 0.8 dx).
+  const std::string file = "set Dimension = 2\nset Output directory = results\nset Methods = fpm\n"
+                           "subsection Method fpm\n  set Kind = fpm\n"
+                           "  set Number of particles = 11\n"
+                           "  set Sweep = Smoothing length ratio as h: 2, 0.8\nend\n";
+  write_text(work / "stop.prm", file);
+  const RunResult stopped = on_two_ranks("-q stop.prm");
+  EXPECT_EQ(stopped.exit_code, 2) << stopped.out;
+  EXPECT_NE(stopped.out.find("fpm[h=0.8]"), std::string::npos) << stopped.out;
+  EXPECT_NE(stopped.out.find("moment matrix singular"), std::string::npos) << stopped.out;
+  EXPECT_FALSE(fs::exists(work / "results"));
+  write_text(work / "skip.prm", file + "set Skip invalid combinations = true\n");
+  const RunResult skipped = on_two_ranks("-q skip.prm");
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.out;
+  const Csv summary = read_csv(work / "results" / "spectrum-summary.csv");
+  ASSERT_EQ(summary.rows.size(), 1u);
+  EXPECT_EQ(summary.rows[0].at("method"), "fpm[h=2]");
+  EXPECT_NE(read_text(work / "results" / "summary.md").find("| fpm[h=0.8] | "), std::string::npos);
+}
+
 TEST_F(MpiRun, TwoRanksReportASingularMomentMatrixAsTheSerialRunDoes)
 {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0)

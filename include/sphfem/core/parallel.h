@@ -19,5 +19,17 @@ unsigned int n_ranks();
 
 /// Whether this is rank 0, which prints and writes.
 bool is_root();
+
+/// While one lives, this rank computes alone: n_ranks() is 1, so that every problem is built
+/// whole and solved serially here (configurations shared between the ranks, each whole on
+/// one). is_root() is unchanged: only rank 0 prints and writes.
+class RankAlone
+{
+public:
+  RankAlone();
+  ~RankAlone();
+  RankAlone(const RankAlone&) = delete;
+  RankAlone& operator=(const RankAlone&) = delete;
+};
 } // namespace parallel
 } // namespace sphfem

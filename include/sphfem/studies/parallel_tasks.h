@@ -12,16 +12,20 @@ struct RunDescription;
 struct ParallelPlan
 {
   unsigned int threads = 1;
+  /// Under MPI: whole configurations on the ranks in turn (run_tasks_across_ranks) instead of
+  /// each configuration's rows shared between them.
+  bool across_ranks = false;
   /// For the log: on how many threads, or why one after another.
   std::string description;
 };
 
-/// The plan for one computation per configuration of the run: as many threads as deal.II
-/// allows (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS) when the run's
-/// `Parallel configurations` asks for it (auto: when a configuration is swept), the run is on
-/// one MPI rank, there are several configurations and each is small (an estimate from its
-/// resolution of at most `largest_shared_problem` unknowns); else one after another, each
-/// with the cores to itself (and under MPI its rows shared between the ranks).
+/// The plan for one computation per configuration of the run, when the run's `Parallel
+/// configurations` asks for it (auto: when a configuration is swept), there are several
+/// configurations and each is small (an estimate from its resolution of at most
+/// `largest_shared_problem` unknowns): on one MPI rank as many threads as deal.II allows
+/// (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS), under MPI whole
+/// configurations on the ranks in turn; else one after another, each with the cores to itself
+/// (and under MPI its rows shared between the ranks).
 template <int dim>
 ParallelPlan plan_for_configurations(const RunDescription<dim>& run);
 
@@ -34,6 +38,16 @@ void run_tasks(unsigned int n,
                const ParallelPlan& plan,
                const std::function<void(unsigned int)>& task,
                const std::function<void(unsigned int)>& done);
+
+/// Under MPI, on every rank: task(i) for every i < n on rank i mod P, the rank alone
+/// (parallel::RankAlone: its problems built whole) and the BLAS on one thread; after each round
+/// of P tasks every rank receives their results and calls done(i, result, whether i was
+/// computed here) in increasing i. A task's exception is rethrown on every rank once the
+/// round's earlier tasks are done, an InputError as an InputError; no round starts after it.
+void run_tasks_across_ranks(
+    unsigned int n,
+    const std::function<std::string(unsigned int)>& task,
+    const std::function<void(unsigned int, const std::string&, bool)>& done);
 
 /// The largest problem, in unknowns, that plan_for_configurations shares the cores with others.
 constexpr unsigned int largest_shared_problem = 20000;
