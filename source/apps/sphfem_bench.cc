@@ -53,6 +53,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 
+#include <valgrind/callgrind.h>
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -450,6 +452,86 @@ void particle_assembly(Bench& bench)
   assembly_rates<2>(table, "assembly 2d", square,
                     quick ? std::vector<unsigned int>{31, 99}
                           : std::vector<unsigned int>{31, 99, 316, 499});
+}
+
+/// Instructions per particle of the 2D operator assembly (gradient and Laplacian), counted by
+/// callgrind, since wall time on these machines varies by 3x between days and instruction
+/// counts do not: the unit square's 101 x 101 lattice (N = 10201), h = 2 dx, each kind's second
+/// assembly (the first fills what is built once). This program runs itself again under
+/// `valgrind --tool=callgrind`, which counts only the assemblies and dumps each kind's count.
+void assembly_instructions(Bench& bench)
+{
+  const Domain<2> square;
+  const unsigned int intervals = 100;
+  if (RUNNING_ON_VALGRIND)
+  {
+    for (const auto& [name, kind] : MethodRegistry<2>::entries())
+    {
+      const auto method = create_method<2>(name);
+      const auto* particle_kind = dynamic_cast<const ParticleMethod<2>*>(method.get());
+      if (particle_kind == nullptr)
+        continue;
+      const ParticleSet<2> particles = particle_kind->particles(square, intervals);
+      particle_kind->operators(particles, square);
+      CALLGRIND_TOGGLE_COLLECT;
+      particle_kind->operators(particles, square);
+      CALLGRIND_TOGGLE_COLLECT;
+      CALLGRIND_DUMP_STATS_AT(name.c_str());
+    }
+    return;
+  }
+  std::cout << "\ninstructions per particle of the 2D assembly (callgrind, N = 10201, h = 2 "
+               "dx):\n";
+  if (std::system("command -v valgrind > /dev/null 2>&1") != 0)
+  {
+    std::cout << "  valgrind is not installed: not measured\n";
+    return;
+  }
+  const std::filesystem::path directory = std::filesystem::temp_directory_path() /
+                                          ("sphfem-bench-callgrind-" + std::to_string(getpid()));
+  std::filesystem::create_directories(directory);
+  const std::string command =
+      "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file='" +
+      (directory / "out").string() + "' '" + bench.program +
+      "' --only assembly-instructions --output '" + (directory / "child.csv").string() +
+      "' > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  // Each dump: "desc: Trigger: Client Request: <kind>" and "totals: <instructions>".
+  std::map<std::string, double> per_particle;
+  for (const auto& entry : std::filesystem::directory_iterator(directory))
+  {
+    std::ifstream in(entry.path());
+    std::string line, kind;
+    double total = -1;
+    while (std::getline(in, line))
+      if (line.rfind("desc: Trigger: Client Request: ", 0) == 0)
+        kind = line.substr(std::string("desc: Trigger: Client Request: ").size());
+      else if (line.rfind("totals: ", 0) == 0)
+        total = std::stod(line.substr(8));
+    if (!kind.empty() && total >= 0)
+      per_particle[kind] = total / std::pow(intervals + 1.0, 2);
+  }
+  std::filesystem::remove_all(directory);
+  if (status != 0 || per_particle.empty())
+  {
+    std::cout << "  the run under valgrind failed (status " << status << ")\n";
+    return;
+  }
+  // The targets, in instructions per particle.
+  const std::map<std::string, double> targets = {
+      {"sph-brookshaw", 8000}, {"mfpm", 20000}, {"mfpm-corrected", 30000}};
+  for (const auto& [kind, instructions] : per_particle)
+  {
+    const auto target = targets.find(kind);
+    add_row(bench.table, "assembly 2d instructions", kind, 10201u, std::nan(""), instructions,
+            target == targets.end() ? std::nan("") : instructions / target->second);
+    std::cout << "  " << std::setw(16) << std::left << kind << std::right << " "
+              << std::setprecision(4) << instructions / 1000 << "k"
+              << (target == targets.end()
+                      ? std::string()
+                      : " (target " + std::to_string(int(target->second / 1000)) + "k)")
+              << "\n";
+  }
 }
 
 /// The whole dense harness against the bare LAPACK call on the same matrix.
@@ -1064,6 +1146,9 @@ const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>>& bench
       {"particle-assembly",
        "operator assembly per particle, every particle kind, on the bar and the square",
        &particle_assembly},
+      {"assembly-instructions",
+       "instructions per particle of the 2D particle assembly, by callgrind",
+       &assembly_instructions},
       {"dense-spectrum", "the dense harness against the bare LAPACK call", &dense_spectrum},
       {"arpack-bar", "ARPACK, the 20 lowest modes of the bar", &arpack_bar},
       {"arpack-particles-2d", "ARPACK, the 20 lowest modes of particle kinds on the square",
