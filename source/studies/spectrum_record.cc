@@ -70,6 +70,9 @@ void write_record(Archive& archive, const SpectrumRecord& record)
     archive << record.mode_shape_files.size();
     for (const ResultFile& file : record.mode_shape_files)
       archive << file.name << file.content;
+    archive << record.reference_matches.size();
+    for (const ReferenceMatch& match : record.reference_matches)
+      archive << match.reference_mode << match.n << match.omega_ratio << match.mac;
   }
 }
 
@@ -113,6 +116,9 @@ read_record(Archive& archive, const double wave_speed, const double lowest_waven
   record.mode_shape_files.resize(read_size(archive));
   for (ResultFile& file : record.mode_shape_files)
     archive >> file.name >> file.content;
+  record.reference_matches.resize(read_size(archive));
+  for (ReferenceMatch& match : record.reference_matches)
+    archive >> match.reference_mode >> match.n >> match.omega_ratio >> match.mac;
   record.figures = figures_of(record, wave_speed, lowest_wavenumber);
   return record;
 }

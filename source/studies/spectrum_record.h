@@ -57,6 +57,18 @@ struct SpectrumFigures
   }
 };
 
+/// A mode of a reference discretisation found among a configuration's modes by its shape: the
+/// computed mode of largest MAC with the reference's sampled at the configuration's unknowns.
+struct ReferenceMatch
+{
+  /// The reference's mode number (from 1) and the computed mode's in sorted order.
+  unsigned int reference_mode;
+  unsigned int n;
+  /// omega_h of the computed mode over the reference's omega of its mode.
+  double omega_ratio;
+  double mac;
+};
+
 /// One configuration's spectrum, as the study computed it.
 struct SpectrumRecord
 {
@@ -72,6 +84,8 @@ struct SpectrumRecord
   /// (empty if it is not swept: swept ones are drawn in the atlas).
   std::string base_label;
   std::vector<std::pair<std::string, std::string>> swept;
+  /// With a reference configuration whose shapes are known: each reference mode's best match.
+  std::vector<ReferenceMatch> reference_matches;
 };
 
 /// The figures of `record`'s spectrum, with its highest eigenvalue where the spectrum is

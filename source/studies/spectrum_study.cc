@@ -5,6 +5,7 @@
 #include <sphfem/core/field_output.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/number_text.h>
+#include <sphfem/core/parallel.h>
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/run_description.h>
 #include <sphfem/core/run_log.h>
@@ -19,6 +20,7 @@
 #include <sphfem/studies/frequency_ratio_spectrum.h>
 #include <sphfem/studies/mode_shape_output.h>
 #include <sphfem/studies/parallel_tasks.h>
+#include <sphfem/studies/reference_shapes.h>
 #include <sphfem/studies/spectrum_atlas.h>
 #include <sphfem/studies/spectrum_verdict.h>
 
@@ -192,7 +194,9 @@ public:
         "each shows: a corner singularity lowers it below 2p), until the extrapolated ones "
         "change by less than 'Reference tolerance' (relative) from one resolution to the next; "
         "every configuration is then compared with them (sorted ordering), and "
-        "spectrum-reference.csv lists each resolution. Empty: none.");
+        "spectrum-reference.csv lists each resolution; on one rank each reference mode is also "
+        "found among every configuration's modes by its shape (largest MAC, in "
+        "spectrum-reference-matches.csv). Empty: none.");
     declare_entry(prm, "Reference modes", "6", dealii::Patterns::Integer(1, 200),
                   "How many of the lowest frequencies the reference converges.");
     declare_entry(prm, "Reference tolerance", "1e-6", PositiveDouble(),
@@ -318,12 +322,14 @@ public:
   {
     std::optional<ReferenceRecord> reference;
     std::optional<ExactSpectrum<dim>> reference_spectrum;
+    std::optional<ReferenceShapes<dim>> reference_shapes;
     if (!reference_label.empty())
     {
       for (const auto& configuration : run.methods)
         if (configuration.label == reference_label)
-          reference = for_configuration(
-              run, configuration, [&] { return converge_reference(run, configuration, log); });
+          reference = for_configuration(run, configuration, [&] {
+            return converge_reference(run, configuration, log, reference_shapes);
+          });
       const auto& finest = reference->levels.back();
       reference_spectrum = ExactSpectrum<dim>::reference(
           finest.extrapolated.empty() ? finest.wavenumbers : finest.extrapolated,
@@ -345,7 +351,10 @@ public:
       std::optional<ExactSpectrum<dim>> own;
       if (plan.threads > 1)
         own.emplace(exact);
-      const auto work = [&] { return compute(run, configuration, own ? *own : exact, log); };
+      const auto work = [&] {
+        return compute(run, configuration, own ? *own : exact,
+                       reference_shapes ? &*reference_shapes : nullptr, log);
+      };
       if (!run.skip_invalid_combinations || configuration.swept.empty())
         computed[c] = for_configuration(run, configuration, work);
       else
@@ -459,9 +468,12 @@ private:
 
   /// The lowest `reference_modes` wavenumbers of the configuration at its resolution, doubled
   /// until they change by less than the tolerance or the problem would outgrow the limit.
+  /// On one rank the finest level's mode shapes go to `shapes`, for identifying the other
+  /// configurations' modes.
   ReferenceRecord converge_reference(const RunDescription<dim>& run,
                                      const MethodConfiguration<dim>& configuration,
-                                     RunLog& log) const
+                                     RunLog& log,
+                                     std::optional<ReferenceShapes<dim>>& shapes) const
   {
     const Domain<dim>& domain = run.domain;
     const unsigned int n_rigid = domain.exact_spectrum().n_rigid_modes();
@@ -469,7 +481,9 @@ private:
     const double k = dealii::numbers::PI / domain.characteristic_length();
     for (unsigned int n = configuration.method->resolution(domain);; n *= 2)
     {
-      run.check_resolution(n, "Reference configuration");
+      // This configuration's resolutions only: the others keep their own.
+      domain.check_resolution(n, "Reference configuration");
+      configuration.method->check_resolution(domain, n, "Reference configuration");
       const DiscreteProblem<dim> problem = [&] {
         const auto timing = log.stage("spectrum/reference " + configuration.label + "/assemble");
         return configuration.method->eigenproblem(domain, n);
@@ -480,6 +494,24 @@ private:
           problem.size() <= largest_dense_problem
               ? compute_eigenpairs(problem, false)
               : arpack_eigenpairs(problem, std::min(wanted, problem.size() - 3), -0.5 * k * k);
+      const auto keep_shapes = [&] {
+        if (parallel::n_ranks() > 1)
+          return;
+        // A dense level solved again with its vectors: solved with them from the start, its
+        // lowest eigenvalues would move in the last digits LAPACK resolves (eps lambda_max).
+        const Eigenpairs with_vectors =
+            pairs.vectors.empty() ? compute_eigenpairs(problem, true) : Eigenpairs();
+        const Eigenpairs& shaped = pairs.vectors.empty() ? with_vectors : pairs;
+        std::vector<std::vector<double>> modes;
+        for (unsigned int m = n_rigid; m < std::min<std::size_t>(wanted, shaped.values.size()); ++m)
+        {
+          modes.emplace_back();
+          for (const auto& value : shaped.vectors[m])
+            modes.back().push_back(value.real());
+        }
+        shapes.emplace(problem.coordinates, problem.components, std::move(modes));
+      };
+
       ReferenceRecord::Level level;
       level.resolution = n;
       level.unknowns = problem.size();
@@ -525,6 +557,7 @@ private:
       if (level.change < reference_tolerance)
       {
         reference.converged = true;
+        keep_shapes();
         return reference;
       }
       if (problem.size() * std::pow(2.0, dim) > reference_unknowns)
@@ -535,6 +568,7 @@ private:
                     "change " +
                     (std::isfinite(level.change) ? printed(level.change) : "unknown") +
                     " above 'Reference tolerance'");
+        keep_shapes();
         return reference;
       }
     }
@@ -571,6 +605,7 @@ private:
   SpectrumRecord compute(const RunDescription<dim>& run,
                          const MethodConfiguration<dim>& configuration,
                          const ExactSpectrum<dim>& exact,
+                         const ReferenceShapes<dim>* reference_shapes,
                          RunLog& log) const
   {
     const std::string stage = "spectrum/" + configuration.label;
@@ -582,7 +617,7 @@ private:
     const auto timing = log.stage(stage + "/eigenvalues");
     const bool partial = solver == EigenSolver::arpack || (solver == EigenSolver::automatic &&
                                                            problem.size() > largest_dense_problem);
-    const bool with_vectors = matched || n_mode_shapes > 0;
+    const bool with_vectors = matched || n_mode_shapes > 0 || reference_shapes != nullptr;
 
     SpectrumRecord record{configuration.label,
                           configuration.method->description(domain),
@@ -591,7 +626,8 @@ private:
                           std::nullopt,
                           {},
                           configuration.base_label,
-                          configuration.swept};
+                          configuration.swept,
+                          {}};
     Eigenpairs pairs;
     if (!partial)
     {
@@ -646,9 +682,47 @@ private:
       record.highest = highest_eigenvalue(problem, highest_method);
     }
     record.figures = figures_of(record, domain.wave_speed(), exact.wavenumber(1));
+    if (reference_shapes)
+      record.reference_matches =
+          reference_matches(*reference_shapes, exact, problem, pairs, record.spectrum);
     if (n_mode_shapes > 0)
       record.mode_shape_files = mode_shapes(configuration.label, problem, pairs, record.spectrum);
     return record;
+  }
+
+  /// Each of the reference's modes, sampled at the problem's unknowns, against every computed
+  /// mode: the one of largest MAC |phi . psi|^2 / (|phi|^2 |psi|^2), psi its eigenvector's real
+  /// part.
+  static std::vector<ReferenceMatch> reference_matches(const ReferenceShapes<dim>& shapes,
+                                                       const ExactSpectrum<dim>& exact,
+                                                       const DiscreteProblem<dim>& problem,
+                                                       const Eigenpairs& pairs,
+                                                       const FrequencyRatioSpectrum& spectrum)
+  {
+    const Eigen::MatrixXd sampled = shapes.sampled(problem.coordinates, problem.components);
+    std::vector<ReferenceMatch> matches;
+    for (unsigned int m = 0; m < shapes.n_modes(); ++m)
+    {
+      const Eigen::VectorXd phi = sampled.col(m);
+      ReferenceMatch best{m + 1, 0, std::numeric_limits<double>::quiet_NaN(), -1.0};
+      for (std::size_t k = 0; k < spectrum.modes.size(); ++k)
+      {
+        const auto& vector = pairs.vectors[spectrum.eigenpair_of_mode[k]];
+        Eigen::VectorXd psi(vector.size());
+        for (std::size_t i = 0; i < vector.size(); ++i)
+          psi[i] = vector[i].real();
+        const double norms = phi.squaredNorm() * psi.squaredNorm();
+        const double mac = norms > 0.0 ? std::pow(phi.dot(psi), 2) / norms : 0.0;
+        if (mac > best.mac)
+          best = {m + 1, spectrum.modes[k].n,
+                  std::sqrt(std::max(spectrum.modes[k].lambda.real(), 0.0)) /
+                      exact.wavenumber(m + 1),
+                  mac};
+      }
+      if (best.n > 0)
+        matches.push_back(best);
+    }
+    return matches;
   }
 
   /// The `count` pairs nearest `shift`, in increasing real part.
@@ -798,7 +872,7 @@ private:
            "spectrum). Data: [spectrum.csv](spectrum.csv), "
            "[spectrum-summary.csv](spectrum-summary.csv).\n\n";
     if (reference)
-      summary << reference_section(run, *reference);
+      summary << reference_section(run, *reference) << reference_matches_section(records);
     else if (exact.n_known_modes() < std::numeric_limits<unsigned int>::max())
       summary << "No closed form is known for this domain: the exact eigenvalues are the "
               << exact.n_known_modes()
@@ -1012,10 +1086,60 @@ private:
                                                  : std::numeric_limits<double>::quiet_NaN())
               .add(level.change);
       output.files.push_back({"spectrum-reference.csv", levels.str()});
+      CsvTable matches({"method", "reference_mode", "n", "omega_ratio", "mac"});
+      bool any_match = false;
+      for (const SpectrumRecord& record : records)
+        for (const ReferenceMatch& match : record.reference_matches)
+          matches.new_row()
+              .add(record.label)
+              .add(match.reference_mode)
+              .add(match.n)
+              .add(match.omega_ratio)
+              .add(match.mac);
+      for (const SpectrumRecord& record : records)
+        any_match = any_match || !record.reference_matches.empty();
+      if (any_match)
+        output.files.push_back({"spectrum-reference-matches.csv", matches.str()});
     }
     output.plots.insert(output.plots.begin(), plot.name());
     output.summary = summary.str();
     return output;
+  }
+
+  /// Each reference mode's match by shape in every configuration, in the summary.
+  std::string reference_matches_section(const std::vector<SpectrumRecord>& records) const
+  {
+    std::size_t n_modes = 0;
+    for (const SpectrumRecord& record : records)
+      n_modes = std::max(n_modes, record.reference_matches.size());
+    if (n_modes == 0)
+      return {};
+    std::ostringstream text;
+    text << "Each mode of the reference found by its shape among every configuration's modes: "
+            "the computed mode of largest MAC with the reference's, sampled at the "
+            "configuration's unknowns (the value of the nearest reference node), as omega_h / "
+            "omega (its number in the sorted ordering, MAC). Where a configuration has modes "
+            "the reference does not (a particle form's short waves), the numbers differ and "
+            "the sorted comparison above pairs unlike modes. Data: "
+            "[spectrum-reference-matches.csv](spectrum-reference-matches.csv).\n\n| method |";
+    for (std::size_t m = 1; m <= n_modes; ++m)
+      text << " mode " << m << " |";
+    text << "\n|---|";
+    for (std::size_t m = 0; m < n_modes; ++m)
+      text << "---|";
+    text << "\n";
+    for (const SpectrumRecord& record : records)
+    {
+      if (record.reference_matches.empty())
+        continue;
+      text << "| " << record.label << " |";
+      for (const ReferenceMatch& match : record.reference_matches)
+        text << " " << std::fixed << std::setprecision(4) << match.omega_ratio << " (" << match.n
+             << ", " << std::setprecision(2) << match.mac << ") |" << std::defaultfloat;
+      text << "\n";
+    }
+    text << "\n";
+    return text.str();
   }
 
   /// The reference's table in the summary.

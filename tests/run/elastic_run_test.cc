@@ -407,6 +407,77 @@ TEST_F(ElasticRun, CantileverTipPeriodIsThatOfItsOwnLowestMode)
   const auto q3 = rows_where(spectrum, {{"method", "q3"}, {"n", "1"}});
   EXPECT_NEAR(spectrum.number(q3.at(0), "omega_ratio"), 1.0, 2e-3);
 }
+TEST_F(ElasticRun, ParticlePlateTipPeriodIsThatOfItsOwnLowestMode)
+{
+  // elastic-plate-particles.prm on a lattice of H / 5 (51 x 6 particles, FE_Q(1) on the same
+  // nodes, the reference from FE_Q(3) on 15 cells, settled to 1e-4), five periods of the tip.
+  write_text(work / "plate.prm",
+             read_text(source_dir / "parameter-files/elastic-plate-particles.prm") +
+                 "subsection Study spectrum\n  set Reference tolerance = 1e-4\n"
+                 "  set Mode shapes = 0\nend\n"
+                 "subsection Method q3\n  set Number of elements = 15\nend\n"
+                 "subsection Method q1\n  set Number of elements = 50\nend\n"
+                 "subsection Method classical\n  set Number of particles = 51\nend\n"
+                 "subsection Method corrected\n  set Number of particles = 51\nend\n"
+                 "subsection Method hourglass\n  set Number of particles = 51\nend\n");
+  const RunResult result = sphfem("-q plate.prm");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const fs::path output = work / "output/elastic-plate-particles";
+  const Csv transient = read_csv(output / "transient-summary.csv");
+  const Csv spectrum = read_csv(output / "spectrum.csv");
+  ASSERT_EQ(transient.rows.size(), 5u);
+  // The transient's period against the reference: 2 pi c_S / omega_1 of the converged FE_Q(3).
+  double reference_period = std::nan("");
+  for (std::size_t r = 0; r < transient.rows.size(); ++r)
+  {
+    const std::string method = transient.rows[r].at("method");
+    EXPECT_EQ(transient.rows[r].at("stable"), "1") << method;
+    // The tip released with the first beam mode's velocity profile: its period is 2 pi /
+    // omega_1 of the same discretisation's own lowest mode to 1e-4.
+    const double own = transient.number(r, "period_lowest_mode");
+    EXPECT_NEAR(transient.number(r, "period_measured") / own, 1.0, 1e-4) << method;
+    // The same omega_1 is the spectrum study's first mode, there against the reference: own
+    // period times omega_h / omega is the reference's period, for every configuration.
+    const auto first = rows_where(spectrum, {{"method", method}, {"n", "1"}});
+    ASSERT_EQ(first.size(), 1u) << method;
+    const double period = own * spectrum.number(first[0], "omega_ratio");
+    if (std::isnan(reference_period))
+      reference_period = period;
+    EXPECT_NEAR(period / reference_period, 1.0, 1e-6) << method;
+  }
+  // 2 pi c_S / omega_1 with the reference's omega_1, c_S = sqrt(mu / rho).
+  const Csv levels = read_csv(output / "spectrum-reference.csv");
+  const auto mode_1 = rows_where(levels, {{"mode", "1"}});
+  const double mu = 2e6 / (2 * (1 + 0.3975)), c_s = std::sqrt(mu / 1000);
+  EXPECT_NEAR(reference_period * levels.number(mode_1.back(), "omega_extrapolated") /
+                  (2 * std::acos(-1.0) * c_s),
+              1.0, 1e-6);
+  // The first three bending modes found by their shapes: FE's from above (a conforming
+  // element's Rayleigh quotients), the nested forms' among spurious short waves (the third
+  // bending mode is not their third), which hourglass control removes.
+  const Csv matches = read_csv(output / "spectrum-reference-matches.csv");
+  for (const std::string method : {"q3", "q1", "classical", "corrected", "hourglass"})
+    for (const std::string mode : {"1", "2", "3"})
+    {
+      const auto row = rows_where(matches, {{"method", method}, {"reference_mode", mode}});
+      ASSERT_EQ(row.size(), 1u) << method << " " << mode;
+      EXPECT_GT(matches.number(row[0], "mac"), 0.99) << method << " " << mode;
+      if (method == "q3" || method == "q1")
+      {
+        EXPECT_GT(matches.number(row[0], "omega_ratio"), 1.0) << method << " " << mode;
+        EXPECT_LT(matches.number(row[0], "omega_ratio"), 1.03) << method << " " << mode;
+      }
+      if (mode == "3")
+      {
+        const double n = matches.number(row[0], "n");
+        if (method == "classical" || method == "corrected")
+          EXPECT_GT(n, 3) << method;
+        else
+          EXPECT_LE(n, 4) << method;
+      }
+    }
+}
+
 // The particle formulations on the roller square: every one has FE_Q(1)'s 1150 unknowns; the
 // sum forms (the varied strain energy) are symmetric and positive semi-definite, so none has a
 // complex or a negative eigenvalue, truncated or not; with mirror ghosts there is no
