@@ -413,10 +413,11 @@ HighestEigenvalue highest_eigenvalue(const MatrixPair& problem, const HighestEig
                         problem.size() <= HighestEigenvalue::automatic_iteration_size);
   if (!iterate && std::isfinite(result.upper_bound))
   {
-    // A few restarts cost a few dozen products with A where no solve with B is needed, and
-    // pin down a top that is not clustered.
+    // Where no solve with B is needed, three restarts of Lanczos (24 vectors) or one of
+    // Arnoldi (60, each dearer: a cluster at the top of a non-symmetric spectrum needs them)
+    // pin down a top that is not clustered, for a small share of the lowest modes' time.
     if (how == HighestEigenvalueMethod::automatic && !needs_solves(problem) &&
-        take(regular(3), lanczos))
+        take(regular(problem.symmetric ? 3 : 1), lanczos))
       return result;
     // The bound, and how far below it the largest eigenvalue may lie: above the largest Ritz
     // value and the diagonal's quotients for a symmetric pair, above 0 otherwise.

@@ -172,8 +172,9 @@ public:
         "and Treharne, or Gershgorin's), at no cost; dt_crit is then a stable step below the "
         "critical one, printed as dt_crit >=. auto: iteration up to " +
             std::to_string(HighestEigenvalue::automatic_iteration_size) +
-            " unknowns; above, three restarts of the iteration where it needs no solve with "
-            "the mass matrix, and the bound where they do not pin the eigenvalue down.");
+            " unknowns; above, where the iteration needs no solve with the mass matrix, three "
+            "restarts of it (one for a non-symmetric operator), and the bound where they do not "
+            "pin the eigenvalue down.");
     declare_entry(prm, "Number of modes", "20", dealii::Patterns::Integer(1),
                   "arpack: how many modes to compute (the lowest ones, or those nearest 'Target "
                   "frequency'); modes not computed are absent from spectrum.csv.");
