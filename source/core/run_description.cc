@@ -80,8 +80,7 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "reaching across the body many times, say), listing it and the reason in the "
                 "log and the summary, and in the spectrum study also one whose moment matrix "
                 "turns out singular while it is assembled; false refuses the whole file.");
-  declare_entry(prm, "Parallel configurations", "auto",
-                dealii::Patterns::Selection("auto|true|false"),
+  declare_entry(prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
                 "Whether the spectrum study computes independent method configurations side by "
                 "side, one per core (DEAL_II_NUM_THREADS bounds the cores) or under mpirun "
                 "each whole on one rank in turn, the BLAS single-threaded in each, when every "
@@ -418,7 +417,8 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
       if (run.output_directory.empty())
         throw InputError("entry 'Output directory' is empty; name a directory for the results");
       run.overwrite = prm.get_bool("Overwrite");
-      run.parallel_configurations = prm.get("Parallel configurations");
+      run.parallel_configurations =
+          parallel_configurations_names().value(prm.get("Parallel configurations"));
       run.domain = Domain<dim>::from_parameters(prm);
       run.static_problem = StaticProblem<dim>::from_parameters(prm, run.domain);
       for (const auto& name : dealii::Utilities::split_string_list(prm.get("Study")))
@@ -486,6 +486,15 @@ void RunDescription<dim>::check_resolution(const unsigned int n, const std::stri
     {
       throw InputError("subsection 'Method " + configuration.label + "': " + error.what());
     }
+}
+
+const SelectionTable<ParallelConfigurations>& parallel_configurations_names()
+{
+  static const SelectionTable<ParallelConfigurations> names{
+      {"auto", ParallelConfigurations::automatic},
+      {"true", ParallelConfigurations::always},
+      {"false", ParallelConfigurations::never}};
+  return names;
 }
 
 template struct RunDescription<1>;

@@ -52,10 +52,11 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
   const bool swept =
       std::any_of(run.methods.begin(), run.methods.end(),
                   [](const auto& configuration) { return !configuration.swept.empty(); });
-  if (run.parallel_configurations == "false" || (run.parallel_configurations == "auto" && !swept))
+  if (run.parallel_configurations == ParallelConfigurations::never ||
+      (run.parallel_configurations == ParallelConfigurations::automatic && !swept))
   {
-    plan.description = "one after another" + shared_rows +
-                       " ('Parallel configurations = " + run.parallel_configurations +
+    plan.description = "one after another" + shared_rows + " ('Parallel configurations = " +
+                       parallel_configurations_names().name(run.parallel_configurations) +
                        (swept ? "'" : "' and no configuration is swept") + ")";
     return plan;
   }

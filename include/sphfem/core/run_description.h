@@ -3,6 +3,7 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
+#include <sphfem/core/selection_table.h>
 #include <sphfem/core/static_problem.h>
 #include <sphfem/core/study.h>
 
@@ -60,6 +61,19 @@ unsigned int read_dimension(const std::string& filename);
 /// misspelled entry or subsection is reported. A `subsection Method <label>` whose label is
 /// not in `Methods` is switched off: it is ignored, with a notice. A configuration with a
 /// `Sweep` becomes the configurations of its product, each parsed and checked as one of its own.
+/// `Parallel configurations`: whether independent configurations may be computed side by
+/// side (threads, or whole configurations on the MPI ranks).
+enum class ParallelConfigurations
+{
+  /// When a configuration is swept.
+  automatic,
+  always,
+  never
+};
+
+/// "auto", "true" and "false".
+const SelectionTable<ParallelConfigurations>& parallel_configurations_names();
+
 template <int dim>
 struct RunDescription
 {
@@ -79,8 +93,8 @@ struct RunDescription
   /// `Skip invalid combinations`: a study may also skip a configuration of a sweep that fails
   /// as bad input while it is computed (a moment matrix found singular), listing it.
   bool skip_invalid_combinations = false;
-  /// `Parallel configurations`: "auto" (side by side when the run sweeps), "true" or "false".
-  std::string parallel_configurations = "auto";
+  /// `Parallel configurations`.
+  ParallelConfigurations parallel_configurations = ParallelConfigurations::automatic;
   /// Labels of the method subsections that are not in `Methods`.
   std::vector<std::string> ignored_labels;
   /// The parameters actually used, as print_parameters writes them (parameters.prm).
