@@ -113,9 +113,10 @@ public:
                            ") has no linearisation about a pre-stress");
     }
     std::set<std::string> sized;
+    const auto parameters = nlohmann::json::parse(run.parameters_json);
     for (const auto& configuration : run.methods)
     {
-      const auto entries = entries_of(run, configuration);
+      const auto entries = entries_of(parameters, configuration);
       for (const std::string& entry : tabulated_entries)
         if (entries.count(entry) == 0)
           throw InputError("configuration '" + configuration.label + "' (kind " +
@@ -167,9 +168,10 @@ public:
                                             : prestressed_domain(run.domain, prestress));
     std::vector<MapPoint> points;
     log.begin("stability-map", run.methods.size() * states.size());
+    const auto parameters = nlohmann::json::parse(run.parameters_json);
     for (const auto& configuration : run.methods)
     {
-      const auto entries = entries_of(run, configuration);
+      const auto entries = entries_of(parameters, configuration);
       const std::string& kernel = entries.at("Kernel");
       const double ratio = std::stod(entries.at("Smoothing length ratio"));
       const auto& method = configuration.method;
@@ -238,12 +240,12 @@ private:
     return stressed;
   }
 
-  /// The entries of the configuration as the run used them (those of its subsection, with the
-  /// values its sweep sets), Kind and Sweep excluded.
+  /// The entries of the configuration as the run used them (those of its subsection in
+  /// `parameters`, the run's parameters as JSON, with the values its sweep sets), Kind and
+  /// Sweep excluded.
   static std::map<std::string, std::string>
-  entries_of(const RunDescription<dim>& run, const MethodConfiguration<dim>& configuration)
+  entries_of(const nlohmann::json& parameters, const MethodConfiguration<dim>& configuration)
   {
-    const auto parameters = nlohmann::json::parse(run.parameters_json);
     std::map<std::string, std::string> entries;
     for (const auto& [name, entry] : parameters.at("Method " + configuration.base_label).items())
       if (name != "Kind" && name != "Sweep" && entry.is_object() && entry.contains("value"))
