@@ -1139,6 +1139,53 @@ void elastic_lowest_modes(Bench& bench)
   lowest_case("3D FE_Q(2)", elastic_roller_box<3>(), 2, bench.quick ? 4 : 20);
 }
 
+/// The 20 lowest modes of the nested classical form of elasticity on the roller square's
+/// lattice (h = 1.3 dx, mirrored) against the scalar MFPM spectrum of the same lattice (its
+/// defaults; target: at most 3 times its time), and the elastic harness without its probe against
+/// the same CHOLMOD and ArpackSolver calls made bare (target: at most 1.10).
+void elastic_particles_lowest_modes(Bench& bench)
+{
+  std::cout << "\n20 lowest modes, the nested classical form on the roller square's lattice / "
+               "scalar MFPM on the same lattice; harness / bare calls (assembly excluded):\n";
+  const unsigned int edge = bench.quick ? 51 : 317;
+  const Domain<2> membrane;
+  const Domain<2> elastic = elastic_roller_box<2>();
+  const auto scalar_problem = create_method<2>("mfpm")->eigenproblem(membrane, edge - 1);
+  // As in elastic-particles-roller.prm: h = 1.3 dx, mirror ghosts at the rollers (cut faces
+  // leave zero-energy modes at the shift, which ARPACK cannot separate).
+  const auto elastic_problem = create_method<2>("sph-classical", {{"Smoothing length ratio", "1.3"},
+                                                                  {"Boundary treatment", "mirror"}})
+                                   ->eigenproblem(elastic, edge - 1);
+  const auto shift_of = [](const Domain<2>& domain) {
+    const double k1 = domain.exact_spectrum().wavenumber(1);
+    return -0.5 * k1 * k1;
+  };
+  ArpackOptions without_probe;
+  without_probe.resolve_multiplicities = false;
+  const double scalar =
+      seconds([&] { arpack_eigenpairs(scalar_problem, 20, shift_of(membrane)); }, 1);
+  double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
+  for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
+  {
+    bare = std::min(bare, bare_arpack_seconds(elastic_problem, shift_of(elastic), 20));
+    layer = std::min(
+        layer,
+        seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic), without_probe); },
+                1));
+    harness = std::min(
+        harness, seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
+  }
+  add_row(bench.table, "elastic particles lowest 20 over scalar mfpm", "sph-classical nested",
+          elastic_problem.size(), harness, scalar, harness / scalar);
+  add_row(bench.table, "elastic particles lowest 20 without probe", "sph-classical nested",
+          elastic_problem.size(), layer, bare, layer / bare);
+  std::cout << "  " << edge << " x " << edge << " particles: elastic " << elastic_problem.size()
+            << " unknowns " << harness << " s, scalar MFPM " << scalar_problem.size()
+            << " unknowns " << scalar << " s, ratio " << harness / scalar
+            << " (target 3); without the probe " << layer << " s, bare " << bare << " s, ratio "
+            << layer / bare << " (target 1.10)\n";
+}
+
 /// Every benchmark by the name --only takes, in the order they run.
 const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>>& benchmarks()
 {
@@ -1161,6 +1208,9 @@ const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>>& bench
       {"elastic-lowest-modes",
        "elasticity's 20 lowest modes against the membrane's and the bare calls",
        &elastic_lowest_modes},
+      {"elastic-particles-lowest-modes",
+       "the nested classical form's 20 lowest modes against scalar MFPM and the bare calls",
+       &elastic_particles_lowest_modes},
       {"highest-eigenvalue", "the highest eigenvalue (dt_crit) of 1e5 DoFs",
        &highest_eigenvalue_case},
       {"central-difference", "explicit time steps against the bare product", &central_difference},
