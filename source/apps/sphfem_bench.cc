@@ -1080,6 +1080,45 @@ void elastic_assembly(Bench& bench)
   assembly_case("3D FE_Q(2)", elastic_roller_box<3>(), 2, bench.quick ? 4 : 12);
 }
 
+/// The 20 lowest modes of an elastic problem against a scalar one, each at the shift below its
+/// domain's lowest exact mode: the scalar harness and its bare calls once; the elastic bare
+/// calls, the harness without its probe and the whole harness interleaved, the best of two
+/// where a run takes less than 10 s.
+struct ElasticAgainstScalar
+{
+  double scalar, scalar_bare, bare, layer, harness;
+};
+
+template <int dim>
+ElasticAgainstScalar elastic_against_scalar(const MatrixPair& elastic_problem,
+                                            const Domain<dim>& elastic,
+                                            const MatrixPair& scalar_problem,
+                                            const Domain<dim>& scalar)
+{
+  const auto shift_of = [](const Domain<dim>& domain) {
+    const double k1 = domain.exact_spectrum().wavenumber(1);
+    return -0.5 * k1 * k1;
+  };
+  ArpackOptions without_probe;
+  without_probe.resolve_multiplicities = false;
+  ElasticAgainstScalar times;
+  times.scalar = seconds([&] { arpack_eigenpairs(scalar_problem, 20, shift_of(scalar)); }, 1);
+  times.scalar_bare = bare_arpack_seconds(scalar_problem, shift_of(scalar), 20);
+  times.bare = times.layer = times.harness = std::numeric_limits<double>::max();
+  for (unsigned int round = 0; round < 2 && (round == 0 || times.bare < 10); ++round)
+  {
+    times.bare = std::min(times.bare, bare_arpack_seconds(elastic_problem, shift_of(elastic), 20));
+    times.layer = std::min(
+        times.layer,
+        seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic), without_probe); },
+                1));
+    times.harness =
+        std::min(times.harness,
+                 seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
+  }
+  return times;
+}
+
 /// The 20 lowest modes of elasticity on the roller box against the scalar membrane on the same
 /// mesh (target: at most 3 times its time), and the harness without its probe for missed
 /// copies against the same CHOLMOD and ArpackSolver calls made bare (target: at most 1.10),
@@ -1097,28 +1136,8 @@ void elastic_lowest_modes(Bench& bench)
     const Domain<dim> membrane;
     const auto scalar_problem = FiniteElementModel<dim>(membrane, settings).eigenproblem();
     const auto elastic_problem = FiniteElementModel<dim>(elastic, settings).eigenproblem();
-    const auto shift_of = [](const Domain<dim>& domain) {
-      const double k1 = domain.exact_spectrum().wavenumber(1);
-      return -0.5 * k1 * k1;
-    };
-    ArpackOptions without_probe;
-    without_probe.resolve_multiplicities = false;
-    const double scalar =
-        seconds([&] { arpack_eigenpairs(scalar_problem, 20, shift_of(membrane)); }, 1);
-    // The bare calls on the membrane too: what the factorisation itself costs on one
-    // component against dim.
-    const double scalar_bare = bare_arpack_seconds(scalar_problem, shift_of(membrane), 20);
-    double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
-    for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
-    {
-      bare = std::min(bare, bare_arpack_seconds(elastic_problem, shift_of(elastic), 20));
-      layer = std::min(
-          layer,
-          seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic), without_probe); },
-                  1));
-      harness = std::min(
-          harness, seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
-    }
+    const auto [scalar, scalar_bare, bare, layer, harness] =
+        elastic_against_scalar(elastic_problem, elastic, scalar_problem, membrane);
     add_row(bench.table, "elastic lowest 20 over scalar", label, elastic_problem.size(), harness,
             scalar, harness / scalar);
     add_row(bench.table, "elastic lowest 20 bare over scalar bare", label, elastic_problem.size(),
@@ -1156,25 +1175,8 @@ void elastic_particles_lowest_modes(Bench& bench)
   const auto elastic_problem = create_method<2>("sph-classical", {{"Smoothing length ratio", "1.3"},
                                                                   {"Boundary treatment", "mirror"}})
                                    ->eigenproblem(elastic, edge - 1);
-  const auto shift_of = [](const Domain<2>& domain) {
-    const double k1 = domain.exact_spectrum().wavenumber(1);
-    return -0.5 * k1 * k1;
-  };
-  ArpackOptions without_probe;
-  without_probe.resolve_multiplicities = false;
-  const double scalar =
-      seconds([&] { arpack_eigenpairs(scalar_problem, 20, shift_of(membrane)); }, 1);
-  double bare = std::numeric_limits<double>::max(), layer = bare, harness = bare;
-  for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
-  {
-    bare = std::min(bare, bare_arpack_seconds(elastic_problem, shift_of(elastic), 20));
-    layer = std::min(
-        layer,
-        seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic), without_probe); },
-                1));
-    harness = std::min(
-        harness, seconds([&] { arpack_eigenpairs(elastic_problem, 20, shift_of(elastic)); }, 1));
-  }
+  const auto [scalar, scalar_bare, bare, layer, harness] =
+      elastic_against_scalar(elastic_problem, elastic, scalar_problem, membrane);
   add_row(bench.table, "elastic particles lowest 20 over scalar mfpm", "sph-classical nested",
           elastic_problem.size(), harness, scalar, harness / scalar);
   add_row(bench.table, "elastic particles lowest 20 without probe", "sph-classical nested",
@@ -1182,8 +1184,9 @@ void elastic_particles_lowest_modes(Bench& bench)
   std::cout << "  " << edge << " x " << edge << " particles: elastic " << elastic_problem.size()
             << " unknowns " << harness << " s, scalar MFPM " << scalar_problem.size()
             << " unknowns " << scalar << " s, ratio " << harness / scalar
-            << " (target 3); without the probe " << layer << " s, bare " << bare << " s, ratio "
-            << layer / bare << " (target 1.10)\n";
+            << " (target 3; the bare calls " << bare << " s and " << scalar_bare << " s, ratio "
+            << bare / scalar_bare << "); without the probe " << layer << " s, bare " << bare
+            << " s, ratio " << layer / bare << " (target 1.10)\n";
 }
 
 /// Every benchmark by the name --only takes, in the order they run.
