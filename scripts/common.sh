@@ -9,11 +9,11 @@ build_dir="$project_dir/build"
 # Debian packages the build and the tests need. libopenblas0 gives LAPACK its speed
 # through Debian's alternatives; libsuitesparse-dev brings CHOLMOD; nlohmann-json3-dev writes
 # run.json; mpi-default-bin brings mpirun for the MPI run test; zlib1g-dev lets the run tests
-# read back the VTU files.
+# read back the VTU files; valgrind lets sphfem-bench count instructions (callgrind).
 required_packages=(
   cmake g++ make ccache
   libdeal.ii-dev libeigen3-dev libsuitesparse-dev nlohmann-json3-dev libgtest-dev zlib1g-dev
-  libopenblas0 gnuplot-nox numdiff mpi-default-bin
+  libopenblas0 gnuplot-nox numdiff mpi-default-bin valgrind
 )
 
 install_missing_packages() {

@@ -53,7 +53,12 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 
+#if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
+#define SPHFEM_HAS_CALLGRIND 1
+#else
+#define SPHFEM_HAS_CALLGRIND 0
+#endif
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -461,6 +466,11 @@ void particle_assembly(Bench& bench)
 /// `valgrind --tool=callgrind`, which counts only the assemblies and dumps each kind's count.
 void assembly_instructions(Bench& bench)
 {
+#if !SPHFEM_HAS_CALLGRIND
+  (void)bench;
+  std::cout << "\ninstructions per particle of the 2D assembly: built without valgrind's "
+               "headers (Debian's valgrind): not measured\n";
+#else
   const Domain<2> square;
   const unsigned int intervals = 100;
   if (RUNNING_ON_VALGRIND)
@@ -532,6 +542,7 @@ void assembly_instructions(Bench& bench)
                       : " (target " + std::to_string(int(target->second / 1000)) + "k)")
               << "\n";
   }
+#endif
 }
 
 /// The whole dense harness against the bare LAPACK call on the same matrix.
