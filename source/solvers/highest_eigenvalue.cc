@@ -19,6 +19,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <random>
 
@@ -236,6 +237,14 @@ RitzValue distributed_highest(const MatrixPair& problem, const int restarts)
                             restarts);
 }
 
+/// 0, 1, ..., n - 1: every row of a serial problem, for the row loops below.
+std::vector<unsigned int> all_rows(const MatrixPair& problem)
+{
+  std::vector<unsigned int> rows(problem.size());
+  std::iota(rows.begin(), rows.end(), 0u);
+  return rows;
+}
+
 /// Gershgorin's bound of a whole or distributed matrix: the largest row sum of |a_ij|, and for
 /// B the smallest a_ii - sum_j |a_ij|.
 template <typename Matrix, typename Rows>
@@ -277,9 +286,7 @@ UpperBound upper_bound_of(const MatrixPair& problem)
   }
   else
   {
-    std::vector<unsigned int> rows(problem.size());
-    for (unsigned int i = 0; i < rows.size(); ++i)
-      rows[i] = i;
+    const std::vector<unsigned int> rows = all_rows(problem);
     a_norm = row_bounds(problem.A, rows).first;
     if (!problem.has_identity_mass())
       b_lower = row_bounds(problem.B, rows).second;
@@ -310,9 +317,7 @@ double diagonal_lower_bound(const MatrixPair& problem)
                           problem.distributed->identity_mass ? nullptr : &problem.distributed->B,
                           problem.distributed->owned),
         MPI_COMM_WORLD);
-  std::vector<unsigned int> rows(problem.size());
-  for (unsigned int i = 0; i < rows.size(); ++i)
-    rows[i] = i;
+  const std::vector<unsigned int> rows = all_rows(problem);
   return diagonal_quotient(problem.A, problem.has_identity_mass() ? nullptr : &problem.B, rows);
 }
 } // namespace
@@ -355,9 +360,7 @@ std::optional<RitzValue> above_the_bound(const MatrixPair& problem, const double
     ax.add(-value.real(), bx);
     // ||r||_{B^-1} / ||x||_B <= ||r||_2 / (sqrt(lambda_min(B)) ||x||_B), lambda_min(B) from
     // Gershgorin.
-    std::vector<unsigned int> rows(problem.size());
-    for (unsigned int i = 0; i < rows.size(); ++i)
-      rows[i] = i;
+    const std::vector<unsigned int> rows = all_rows(problem);
     const double b_lower = problem.has_identity_mass() ? 1.0 : row_bounds(problem.B, rows).second;
     const double estimate = b_lower > 0.0 ? ax.l2_norm() / std::sqrt(b_lower * (x * bx))
                                           : std::numeric_limits<double>::infinity();

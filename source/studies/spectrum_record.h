@@ -86,6 +86,10 @@ struct SpectrumRecord
   std::vector<std::pair<std::string, std::string>> swept;
   /// With a reference configuration whose shapes are known: each reference mode's best match.
   std::vector<ReferenceMatch> reference_matches;
+
+  /// Whether dt_crit comes from the upper bound of the eigenvalues: a stable step below the
+  /// critical one.
+  bool dt_crit_is_lower_bound() const { return highest && highest->is_upper_bound; }
 };
 
 /// The figures of `record`'s spectrum, with its highest eigenvalue where the spectrum is

@@ -441,7 +441,7 @@ private:
     for (const SpectrumRecord& record : records)
       digests.push_back({record.label, record.base_label, record.swept, record.spectrum,
                          record.figures.counts, record.figures.critical_time_step(),
-                         record.highest && record.highest->is_upper_bound});
+                         record.dt_crit_is_lower_bound()});
     const std::vector<ResultFile> atlas = spectrum_atlas(digests, baseline_label, matched);
     if (!atlas.empty())
     {
@@ -701,28 +701,32 @@ private:
                                                        const FrequencyRatioSpectrum& spectrum)
   {
     const Eigen::MatrixXd sampled = shapes.sampled(problem.coordinates, problem.components);
-    std::vector<ReferenceMatch> matches;
+    std::vector<ReferenceMatch> best(shapes.n_modes());
     for (unsigned int m = 0; m < shapes.n_modes(); ++m)
+      best[m] = {m + 1, 0, std::numeric_limits<double>::quiet_NaN(), -1.0};
+    Eigen::VectorXd psi;
+    for (std::size_t k = 0; k < spectrum.modes.size(); ++k)
     {
-      const Eigen::VectorXd phi = sampled.col(m);
-      ReferenceMatch best{m + 1, 0, std::numeric_limits<double>::quiet_NaN(), -1.0};
-      for (std::size_t k = 0; k < spectrum.modes.size(); ++k)
+      const auto& vector = pairs.vectors[spectrum.eigenpair_of_mode[k]];
+      psi.resize(vector.size());
+      for (std::size_t i = 0; i < vector.size(); ++i)
+        psi[i] = vector[i].real();
+      const double psi_norm = psi.squaredNorm();
+      for (unsigned int m = 0; m < shapes.n_modes(); ++m)
       {
-        const auto& vector = pairs.vectors[spectrum.eigenpair_of_mode[k]];
-        Eigen::VectorXd psi(vector.size());
-        for (std::size_t i = 0; i < vector.size(); ++i)
-          psi[i] = vector[i].real();
-        const double norms = phi.squaredNorm() * psi.squaredNorm();
-        const double mac = norms > 0.0 ? std::pow(phi.dot(psi), 2) / norms : 0.0;
-        if (mac > best.mac)
-          best = {m + 1, spectrum.modes[k].n,
-                  std::sqrt(std::max(spectrum.modes[k].lambda.real(), 0.0)) /
-                      exact.wavenumber(m + 1),
-                  mac};
+        const double norms = sampled.col(m).squaredNorm() * psi_norm;
+        const double mac = norms > 0.0 ? std::pow(sampled.col(m).dot(psi), 2) / norms : 0.0;
+        if (mac > best[m].mac)
+          best[m] = {m + 1, spectrum.modes[k].n,
+                     std::sqrt(std::max(spectrum.modes[k].lambda.real(), 0.0)) /
+                         exact.wavenumber(m + 1),
+                     mac};
       }
-      if (best.n > 0)
-        matches.push_back(best);
     }
+    std::vector<ReferenceMatch> matches;
+    for (const ReferenceMatch& match : best)
+      if (match.n > 0)
+        matches.push_back(match);
     return matches;
   }
 
@@ -799,10 +803,10 @@ private:
     line << record.label << " (" << record.description << "): ";
     if (spectrum.n_modes() < N)
       line << spectrum.n_modes() << " of ";
-    line << N << " modes, dt_crit "
-         << (record.highest && record.highest->is_upper_bound ? ">= " : "") << std::setprecision(4)
-         << record.figures.critical_time_step() << ", " << record.figures.counts.complex / 2
-         << " complex pairs, " << record.figures.counts.negative_real << " with Re(lambda) < 0, "
+    line << N << " modes, dt_crit " << (record.dt_crit_is_lower_bound() ? ">= " : "")
+         << std::setprecision(4) << record.figures.critical_time_step() << ", "
+         << record.figures.counts.complex / 2 << " complex pairs, "
+         << record.figures.counts.negative_real << " with Re(lambda) < 0, "
          << record.figures.counts.near_zero << " near-zero";
     if (record.figures.counts.soft > 0)
       line << " (" << record.figures.counts.zero_energy << " zero-energy, "
@@ -825,7 +829,7 @@ private:
   std::vector<std::string> warnings(const SpectrumRecord& record) const
   {
     // A bound is what was asked for, and its dt_crit is stable: the summary gives its margin.
-    if (!record.highest || record.highest->converged || record.highest->is_upper_bound)
+    if (!record.highest || record.highest->converged || record.dt_crit_is_lower_bound())
       return {};
     std::ostringstream line;
     line << record.label << ": the highest eigenvalue " << std::setprecision(10)
@@ -950,8 +954,7 @@ private:
               << " | " << figures.counts.near_zero << " | " << figures.counts.zero_energy << " | "
               << figures.counts.soft << " | "
               << (matched ? std::to_string(figures.spurious) : std::string("-")) << " | "
-              << figures.omega_max << " | "
-              << (record.highest && record.highest->is_upper_bound ? ">= " : "")
+              << figures.omega_max << " | " << (record.dt_crit_is_lower_bound() ? ">= " : "")
               << figures.critical_time_step() << " | " << std::setprecision(3)
               << 100 * figures.within_1_percent << "% | " << 100 * figures.within_10_percent
               << "% | " << (whole ? std::to_string(figures.outliers) : std::string("-")) << " |\n";
@@ -960,7 +963,7 @@ private:
                                   "column(\"omega_ratio\") > " +
                                       csv_number(figures.outlier_threshold) +
                                       (matched ? " && column(\"spurious\") == 0" : ""));
-      if (record.highest && record.highest->is_upper_bound)
+      if (record.dt_crit_is_lower_bound())
       {
         const HighestEigenvalue& highest = *record.highest;
         const double lower = highest.upper_bound - highest.error_bound;
