@@ -175,6 +175,9 @@ public:
       const std::string& kernel = entries.at("Kernel");
       const double ratio = std::stod(entries.at("Smoothing length ratio"));
       const auto& method = configuration.method;
+      // W'' at the nearest neighbours, distance dx, q = 1 / ratio, for Swegle's prediction.
+      const double nearest_second_derivative =
+          create_kernel(kernel, dim)->second_derivative(1.0, ratio);
       for (std::size_t state = 0; state < states.size(); ++state)
       {
         const auto timing = log.stage("stability-map/" + configuration.label);
@@ -187,10 +190,8 @@ public:
         point.treatment = entries.at("Boundary treatment");
         point.ratio = ratio;
         point.prestress = prestress;
-        // The pair at distance dx, q = 1 / ratio: sigma_0 xx W'' (hydrostatic and
-        // uniaxial alike load it by value E).
-        point.swegle_unstable =
-            prestress.ratio * create_kernel(kernel, dim)->second_derivative(1.0, ratio) > 0.0;
+        // sigma_0 xx W'' (hydrostatic and uniaxial alike load it by value E).
+        point.swegle_unstable = prestress.ratio * nearest_second_derivative > 0.0;
         try
         {
           const auto problem = method->eigenproblem(domain, method->resolution(domain));
