@@ -7,14 +7,18 @@
 namespace sphfem
 {
 template <int dim>
-ParticleOperators<dim> fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel)
+ParticleOperators<dim>
+fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel, const bool with_hessian)
 {
   const auto unknowns = taylor_unknowns<dim>(0, 2);
-  return assemble_rows<dim>(particles, kernel, [unknowns](const Neighbourhood<dim>& nb) {
-    Eigen::MatrixXd psi(unknowns.size(), nb.size());
-    psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
-    return solve_moment_system<dim>(nb, psi, unknowns, false);
-  });
+  return assemble_rows<dim>(
+      particles, kernel,
+      [unknowns, with_hessian](const Neighbourhood<dim>& nb) {
+        Eigen::MatrixXd psi(unknowns.size(), nb.size());
+        psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
+        return solve_moment_system<dim>(nb, psi, unknowns, false, with_hessian);
+      },
+      with_hessian);
 }
 
 namespace
@@ -27,14 +31,15 @@ protected:
   ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                   const Kernel& kernel) const override
   {
-    return fpm_operators(particles, kernel);
+    return fpm_operators(particles, kernel, this->assembles_hessian());
   }
+  bool has_hessian() const override { return true; }
 };
 } // namespace
 
-template ParticleOperators<1> fpm_operators(const ParticleSet<1>&, const Kernel&);
-template ParticleOperators<2> fpm_operators(const ParticleSet<2>&, const Kernel&);
-template ParticleOperators<3> fpm_operators(const ParticleSet<3>&, const Kernel&);
+template ParticleOperators<1> fpm_operators(const ParticleSet<1>&, const Kernel&, bool);
+template ParticleOperators<2> fpm_operators(const ParticleSet<2>&, const Kernel&, bool);
+template ParticleOperators<3> fpm_operators(const ParticleSet<3>&, const Kernel&, bool);
 
 SPHFEM_REGISTER_METHOD(Fpm,
                        "fpm",

@@ -12,7 +12,7 @@ namespace
 /// traceless quadratic harmonics: the set that reduces to {W, W'} in 1D and whose even part
 /// keeps the seed's kernel W as the projection of the Laplacian (formulas section 9).
 template <int dim>
-OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb)
+OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb, const bool with_hessian)
 {
   Eigen::MatrixXd psi(dim + n_symmetric(dim), nb.size());
   const Eigen::MatrixXd even = mfpm_even_functions<dim>(nb);
@@ -20,7 +20,7 @@ OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb)
   psi.middleRows(1, dim) = nb.gradient.transpose();
   psi.bottomRows(n_symmetric(dim) - 1) = even.bottomRows(n_symmetric(dim) - 1);
   static const auto unknowns = taylor_unknowns<dim>(1, 2);
-  return projection_rows<dim>(nb, psi, unknowns);
+  return projection_rows<dim>(nb, psi, unknowns, with_hessian);
 }
 
 template <int dim>
@@ -34,8 +34,13 @@ protected:
   ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                   const Kernel& kernel) const override
   {
-    return assemble_rows<dim>(particles, kernel, mfpm_rows<dim>);
+    const bool with_hessian = this->assembles_hessian();
+    return assemble_rows<dim>(
+        particles, kernel,
+        [with_hessian](const Neighbourhood<dim>& nb) { return mfpm_rows<dim>(nb, with_hessian); },
+        with_hessian);
   }
+  bool has_hessian() const override { return true; }
 };
 } // namespace
 

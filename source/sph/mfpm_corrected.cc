@@ -65,19 +65,26 @@ ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
 
 template <int dim>
 ParticleOperators<dim> third_order_mfpm_operators(const ParticleSet<dim>& particles,
-                                                  const Kernel& kernel)
+                                                  const Kernel& kernel,
+                                                  const bool with_hessian)
 {
   static const auto unknowns = taylor_unknowns<dim>(1, 3);
-  return assemble_rows<dim>(particles, kernel, [](const Neighbourhood<dim>& nb) {
-    Eigen::MatrixXd psi(unknowns.size(), nb.size());
-    psi << mfpm_even_functions<dim>(nb), mfpm_third_order_odd_functions<dim>(nb);
-    return projection_rows<dim>(nb, psi, unknowns);
-  });
+  return assemble_rows<dim>(
+      particles, kernel,
+      [with_hessian](const Neighbourhood<dim>& nb) {
+        Eigen::MatrixXd psi(unknowns.size(), nb.size());
+        psi << mfpm_even_functions<dim>(nb), mfpm_third_order_odd_functions<dim>(nb);
+        return projection_rows<dim>(nb, psi, unknowns, with_hessian);
+      },
+      with_hessian);
 }
 
-template ParticleOperators<1> third_order_mfpm_operators(const ParticleSet<1>&, const Kernel&);
-template ParticleOperators<2> third_order_mfpm_operators(const ParticleSet<2>&, const Kernel&);
-template ParticleOperators<3> third_order_mfpm_operators(const ParticleSet<3>&, const Kernel&);
+template ParticleOperators<1>
+third_order_mfpm_operators(const ParticleSet<1>&, const Kernel&, bool);
+template ParticleOperators<2>
+third_order_mfpm_operators(const ParticleSet<2>&, const Kernel&, bool);
+template ParticleOperators<3>
+third_order_mfpm_operators(const ParticleSet<3>&, const Kernel&, bool);
 
 namespace
 {
@@ -127,8 +134,10 @@ protected:
     if constexpr (dim == 1)
       return mfpm_corrected_operators(particles, kernel, correction);
     else
-      return third_order_mfpm_operators<dim>(particles, kernel);
+      return third_order_mfpm_operators<dim>(particles, kernel, this->assembles_hessian());
   }
+  /// The direct form of elasticity exists in 2D and 3D, where the construction is third-order.
+  bool has_hessian() const override { return dim > 1; }
 
 private:
   MfpmCorrection correction = MfpmCorrection::third_order;

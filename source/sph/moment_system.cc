@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <array>
 #include <sstream>
 
@@ -64,13 +65,15 @@ using SmallMatrix = Eigen::
 /// The rows of the inverse of the moment matrix that select D_k A (columns k < dim) and
 /// sum D_kk A (column dim), divided by each row's scale: with the weights psi_k(r_j) V_j they
 /// give the gradient and the Laplacian. Each row of `moments` is first scaled to unit maximum,
-/// the scale the weights are divided by. Throws SingularMomentMatrix below
+/// the scale the weights are divided by. With `hessian_selected`, also those that select each
+/// second derivative, in the order of n_symmetric(), into it. Throws SingularMomentMatrix below
 /// minimum_reciprocal_condition.
 template <int dim>
 SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
                                      SmallMatrix moments,
                                      const std::vector<MultiIndex<dim>>& unknowns,
-                                     bool& has_laplacian)
+                                     bool& has_laplacian,
+                                     SmallMatrix* hessian_selected = nullptr)
 {
   const unsigned int m = unknowns.size();
   const double h = neighbourhood.h;
@@ -111,6 +114,23 @@ SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
   SmallMatrix selected = lu.transpose().solve(selection);
   for (unsigned int k = 0; k < m; ++k)
     selected.row(k) /= row_scale[k];
+
+  if (hessian_selected)
+  {
+    static const std::vector<MultiIndex<dim>> second_order = multi_indices_of_order<dim>(2);
+    SmallMatrix hessian_selection = SmallMatrix::Zero(m, n_symmetric(dim));
+    for (unsigned int s = 0; s < n_symmetric(dim); ++s)
+    {
+      const auto p = std::find(unknowns.begin(), unknowns.end(), second_order[s]);
+      if (p == unknowns.end())
+        throw std::logic_error("a Hessian asked of a moment system without every second "
+                               "derivative among its unknowns");
+      hessian_selection(p - unknowns.begin(), s) = 1.0 / (h * h);
+    }
+    *hessian_selected = lu.transpose().solve(hessian_selection);
+    for (unsigned int k = 0; k < m; ++k)
+      hessian_selected->row(k) /= row_scale[k];
+  }
   return selected;
 }
 
@@ -121,7 +141,8 @@ template <int dim, int size>
 OperatorRows<dim> solve_moment_system_of_size(const Neighbourhood<dim>& neighbourhood,
                                               const Eigen::MatrixXd& psi,
                                               const std::vector<MultiIndex<dim>>& unknowns,
-                                              const bool difference_form)
+                                              const bool difference_form,
+                                              const bool with_hessian)
 {
   constexpr int capacity = size == Eigen::Dynamic ? max_moment_unknowns : size;
   using Square = Eigen::Matrix<double, size, size, 0, capacity, capacity>;
@@ -172,8 +193,10 @@ OperatorRows<dim> solve_moment_system_of_size(const Neighbourhood<dim>& neighbou
     moments.noalias() += weight * taylor.transpose();
   }
   bool has_laplacian = false;
+  SmallMatrix hessian_selected;
   const Selection selected_inverse =
-      selected_rows_of_inverse<dim>(neighbourhood, SmallMatrix(moments), unknowns, has_laplacian);
+      selected_rows_of_inverse<dim>(neighbourhood, SmallMatrix(moments), unknowns, has_laplacian,
+                                    with_hessian ? &hessian_selected : nullptr);
   // Row c, neighbour j: V_j sum_k selected_inverse(k, c) psi_k(r_j), the sum over k unrolled
   // for the fixed sizes.
   OperatorRows<dim> result;
@@ -195,6 +218,17 @@ OperatorRows<dim> solve_moment_system_of_size(const Neighbourhood<dim>& neighbou
     if (has_laplacian)
       result.laplacian = to_difference_form(result.laplacian);
   }
+  if (with_hessian)
+  {
+    result.hessian.noalias() =
+        hessian_selected.transpose() * functions * neighbourhood.volume.asDiagonal();
+    if (difference_form)
+      for (unsigned int s = 0; s < n_symmetric(dim); ++s)
+      {
+        result.hessian(s, 0) = 0.0;
+        result.hessian(s, 0) = -result.hessian.row(s).sum();
+      }
+  }
   return result;
 }
 } // namespace
@@ -203,7 +237,8 @@ template <int dim>
 OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
                                       const Eigen::MatrixXd& psi,
                                       const std::vector<MultiIndex<dim>>& unknowns,
-                                      const bool difference_form)
+                                      const bool difference_form,
+                                      const bool with_hessian)
 {
   const unsigned int m = unknowns.size();
   Assert(psi.rows() == m && psi.cols() == neighbourhood.size(),
@@ -215,16 +250,16 @@ OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
   constexpr int third_order = second_order + multi_index_count(dim, 3);
   if (m == second_order)
     return solve_moment_system_of_size<dim, second_order>(neighbourhood, psi, unknowns,
-                                                          difference_form);
+                                                          difference_form, with_hessian);
   if (m == second_order + 1)
     return solve_moment_system_of_size<dim, second_order + 1>(neighbourhood, psi, unknowns,
-                                                              difference_form);
+                                                              difference_form, with_hessian);
   if constexpr (dim < 3)
     if (m == third_order)
       return solve_moment_system_of_size<dim, third_order>(neighbourhood, psi, unknowns,
-                                                           difference_form);
+                                                           difference_form, with_hessian);
   return solve_moment_system_of_size<dim, Eigen::Dynamic>(neighbourhood, psi, unknowns,
-                                                          difference_form);
+                                                          difference_form, with_hessian);
 }
 
 Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
@@ -236,9 +271,9 @@ Eigen::VectorXd to_difference_form(Eigen::VectorXd weights)
 }
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
-  template OperatorRows<dim> solve_moment_system<dim>(const Neighbourhood<dim>&,                   \
-                                                      const Eigen::MatrixXd&,                      \
-                                                      const std::vector<MultiIndex<dim>>&, bool);
+  template OperatorRows<dim> solve_moment_system<dim>(                                             \
+      const Neighbourhood<dim>&, const Eigen::MatrixXd&, const std::vector<MultiIndex<dim>>&,      \
+      bool, bool);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 
+#include "elastic_components.h"
 #include "mirror_signs.h"
 
 #include <array>
@@ -23,68 +24,13 @@
 
 namespace sphfem
 {
+using elastic::component_signs;
+using elastic::gradient_component_signs;
+using elastic::is_held;
+using elastic::stiffness_matrix;
+
 namespace
 {
-/// Whether a face with `condition`, face number `face`, holds displacement component c: a fixed
-/// face every component, a roller the one normal to it.
-bool holds_component(const BoundaryCondition condition,
-                     const unsigned int face,
-                     const unsigned int c)
-{
-  return condition == BoundaryCondition::fixed ||
-         (condition == BoundaryCondition::roller && face / 2 == c);
-}
-
-/// The signs of the ghosts of displacement component c across each face of a box: odd across
-/// the faces that hold it, even across the others; free faces have no ghosts and periodic ones
-/// images.
-template <int dim>
-std::array<double, 2 * dim> component_signs(const Domain<dim>& domain, const unsigned int c)
-{
-  std::array<double, 2 * dim> sign;
-  sign.fill(1.0);
-  if (domain.shape == Shape::box)
-    for (unsigned int face = 0; face < 2 * dim; ++face)
-      if (holds_component(domain.condition(face), face, c))
-        sign[face] = -1.0;
-  return sign;
-}
-
-/// The signs of the ghosts of the displacement gradient du_c/dx_l: those of u_c, times -1
-/// across the faces normal to axis l.
-template <int dim>
-std::array<double, 2 * dim>
-gradient_component_signs(const Domain<dim>& domain, const unsigned int c, const unsigned int l)
-{
-  std::array<double, 2 * dim> sign = component_signs(domain, c);
-  sign[2 * l] *= -1.0;
-  sign[2 * l + 1] *= -1.0;
-  return sign;
-}
-
-/// Whether component c of a particle on the faces `faces` is held.
-template <int dim>
-bool is_held(const Domain<dim>& domain, const unsigned int faces, const unsigned int c)
-{
-  for (unsigned int face = 0; face < 2 * dim; ++face)
-    if ((faces & (1u << face)) && holds_component(domain.condition(face), face, c))
-      return true;
-  return false;
-}
-
-/// C(a, j, c, l) / (rho c^2) as the matrix of the strain components (a, j) -> a dim + j.
-template <int dim>
-Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
-{
-  Eigen::MatrixXd C(dim * dim, dim * dim);
-  for (unsigned int a = 0; a < dim; ++a)
-    for (unsigned int j = 0; j < dim; ++j)
-      for (unsigned int c = 0; c < dim; ++c)
-        for (unsigned int l = 0; l < dim; ++l)
-          C(a * dim + j, c * dim + l) = equation.stiffness_coefficient(a, j, c, l);
-  return C;
-}
-
 /// The stress increment of a nested form about the pre-stress s = sigma_0 / mu, as the matrix
 /// of G_cl -> tau_aj (formulas section 14): total Lagrangian, the nominal stress of St
 /// Venant-Kirchhoff, C eps + G s; updated Lagrangian, sigma / rho^2 with the Truesdell rate and
@@ -140,6 +86,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
 
   // G_l for each component c, folded with that component's ghost signs: gradient[c][l].
   const Assembled assembly = assembled(set, domain, component_signs(domain, 0));
+  if (settings.elastic_form == ElasticForm::direct)
+    return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
   std::array<std::array<dealii::SparseMatrix<double>, dim>, dim> folded;
   std::array<std::array<const dealii::SparseMatrix<double>*, dim>, dim> gradient;
@@ -494,27 +442,31 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   }
   problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
 
-  // Under MPI every rank has assembled the whole problem; the solvers take it with the rows of
-  // the unknowns shared out in contiguous blocks.
-  if (parallel::n_ranks() > 1)
-  {
-    if (with_strain)
-      throw InputError("with 'Equation = elasticity' the particle kinds run transients on one MPI "
-                       "rank only");
-    const std::size_t ranks = parallel::n_ranks(),
-                      rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-    auto distributed = std::make_shared<DistributedMatrixPair>();
-    distributed->owned = dealii::IndexSet(n_unknowns);
-    distributed->owned.add_range(n_unknowns * rank / ranks, n_unknowns * (rank + 1) / ranks);
-    distribute(problem.A, distributed->owned, distributed->A);
-    distributed->identity_mass = problem.B.empty();
-    if (!problem.B.empty())
-      distribute(problem.B, distributed->owned, distributed->B);
-    problem.distributed = distributed;
-    problem.A.clear();
-    problem.B.clear();
-  }
+  elastic::share_rows_among_ranks(problem, with_strain);
   return problem;
+}
+
+template <int dim>
+void elastic::share_rows_among_ranks(DiscreteProblem<dim>& problem, const bool with_strain)
+{
+  if (parallel::n_ranks() == 1)
+    return;
+  if (with_strain)
+    throw InputError("with 'Equation = elasticity' the particle kinds run transients on one MPI "
+                     "rank only");
+  const unsigned int n_unknowns = problem.coordinates.size();
+  const std::size_t ranks = parallel::n_ranks(),
+                    rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  auto distributed = std::make_shared<DistributedMatrixPair>();
+  distributed->owned = dealii::IndexSet(n_unknowns);
+  distributed->owned.add_range(n_unknowns * rank / ranks, n_unknowns * (rank + 1) / ranks);
+  distribute(problem.A, distributed->owned, distributed->A);
+  distributed->identity_mass = problem.B.empty();
+  if (!problem.B.empty())
+    distribute(problem.B, distributed->owned, distributed->B);
+  problem.distributed = distributed;
+  problem.A.clear();
+  problem.B.clear();
 }
 
 template DiscreteProblem<1>
@@ -523,4 +475,7 @@ template DiscreteProblem<2>
 ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&, unsigned int, bool) const;
 template DiscreteProblem<3>
 ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&, unsigned int, bool) const;
+template void elastic::share_rows_among_ranks(DiscreteProblem<1>&, bool);
+template void elastic::share_rows_among_ranks(DiscreteProblem<2>&, bool);
+template void elastic::share_rows_among_ranks(DiscreteProblem<3>&, bool);
 } // namespace sphfem

@@ -60,7 +60,8 @@ const SelectionTable<ElasticForm>& elastic_form_names()
   static const SelectionTable<ElasticForm> names{
       {"nested", ElasticForm::nested},
       {"nested-difference", ElasticForm::nested_difference},
-      {"non-nested", ElasticForm::non_nested}};
+      {"non-nested", ElasticForm::non_nested},
+      {"direct", ElasticForm::direct}};
   return names;
 }
 
@@ -163,9 +164,14 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "one of cspm); nested-difference: G applied to the stresses in difference "
                 "form, -G C G; non-nested: mu lap u by the kind's own Laplacian (Brookshaw's "
                 "for sph-brookshaw, as SPHinXsys) plus (lambda + mu) grad div u nested in "
-                "difference form, for an isotropic material. A particle on a fixed face drops "
-                "out, the normal component of one on a roller face too; free faces are left as "
-                "they are.");
+                "difference form, for an isotropic material; direct: div sigma = C : hess u from "
+                "the kind's corrected second derivatives (kinds fpm, rkpm with the quadratic "
+                "basis, mfpm, mfpm-corrected and projection), mass the identity. A particle on "
+                "a fixed face drops out, the normal component of one on a roller face too; free "
+                "faces are left as they are, except by the direct form, which eliminates the "
+                "free components of a particle on a free face (or, truncated, a roller face) "
+                "through its traction rows sigma . n = 0, n the outward normal (at an edge or "
+                "a corner the normalised sum of its faces').");
   declare_entry(prm, "Lagrangian form", "total", lagrangian_form_names().pattern(),
                 "With a nested 'Elastic form' and 'Pre-stress' in subsection 'Equation "
                 "elasticity': how the particles are linearised about sigma_0 (formulas section "
@@ -255,10 +261,18 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
       throw InputError("entry 'Artificial stress' = " + printed(settings.artificial_stress) +
                        ": it counters the tensile instability of the updated-Lagrangian form; "
                        "set 'Lagrangian form = updated'");
-    if (settings.hourglass_control > 0.0 && settings.elastic_form == ElasticForm::non_nested)
+    if (settings.hourglass_control > 0.0 && (settings.elastic_form == ElasticForm::non_nested ||
+                                             settings.elastic_form == ElasticForm::direct))
       throw InputError("entry 'Hourglass control' = " + printed(settings.hourglass_control) +
-                       ": the non-nested form has no zero-energy modes to control; set it for "
-                       "a nested 'Elastic form'");
+                       ": the " + elastic_form_names().name(settings.elastic_form) +
+                       " form has no zero-energy modes to control; set it for a nested 'Elastic "
+                       "form'");
+    if (settings.elastic_form == ElasticForm::direct && !has_hessian())
+      throw InputError("entry 'Elastic form' = direct takes every second derivative from a "
+                       "moment system, and the " +
+                       operator_description() +
+                       " solves none (the kinds fpm, rkpm with the quadratic basis, mfpm, "
+                       "mfpm-corrected and projection do)");
     if (domain.shape != Shape::box)
       for (unsigned int part = 0; part < domain.n_boundary_parts(); ++part)
         if (domain.condition(part) == BoundaryCondition::roller)
@@ -379,6 +393,9 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
     if (settings.elastic_form == ElasticForm::non_nested)
       text << "non-nested: the " << operator_description() << " Laplacian and grad div on its "
            << "gradient";
+    else if (settings.elastic_form == ElasticForm::direct)
+      text << "direct: C : hess u from the " << operator_description()
+           << " second derivatives, traction rows on free faces";
     else
       text << (settings.elastic_form == ElasticForm::nested ? "nested sum form"
                                                             : "nested difference form")

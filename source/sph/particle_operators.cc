@@ -202,7 +202,8 @@ private:
 template <int dim>
 ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
                                      const Kernel& kernel,
-                                     const RowsOfNeighbourhood<dim>& rows_of)
+                                     const RowsOfNeighbourhood<dim>& rows_of,
+                                     const bool with_hessian)
 {
   const NeighbourList<dim> neighbours(particles, kernel.support_factor());
   const unsigned int n = particles.size();
@@ -214,6 +215,10 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
   // The Laplacian's rows have the same columns.
   operators.patterns.push_back(operators.patterns[0]);
   operators.laplacian.reinit(*operators.patterns[0]);
+  if (with_hessian)
+    operators.hessian.resize(n_symmetric(dim));
+  for (auto& second_derivative : operators.hessian)
+    second_derivative.reinit(*operators.patterns[0]);
   RowWriter writer(n);
   Neighbourhood<dim> neighbourhood;
   for (unsigned int i = 0; i < n; ++i)
@@ -226,6 +231,8 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
     for (unsigned int k = 0; k < dim; ++k)
       writer.write(operators.gradient[k], rows.gradient.row(k));
     writer.write(operators.laplacian, rows.laplacian);
+    for (unsigned int s = 0; s < operators.hessian.size(); ++s)
+      writer.write(operators.hessian[s], rows.hessian.row(s));
   }
   return operators;
 }
@@ -271,7 +278,7 @@ ParticleOperators<dim> assemble_iterated(
   template std::vector<MultiIndex<dim>> multi_indices_of_order<dim>(unsigned int);                 \
   template struct Neighbourhood<dim>;                                                              \
   template ParticleOperators<dim> assemble_rows<dim>(const ParticleSet<dim>&, const Kernel&,       \
-                                                     const RowsOfNeighbourhood<dim>&);             \
+                                                     const RowsOfNeighbourhood<dim>&, bool);       \
   template ParticleOperators<dim> assemble_iterated<dim>(                                          \
       const ParticleSet<dim>&, const Kernel&,                                                      \
       const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(                              \

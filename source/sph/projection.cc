@@ -116,21 +116,26 @@ Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>& functio
 template <int dim>
 OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
                                   const Eigen::MatrixXd& psi,
-                                  const std::vector<MultiIndex<dim>>& unknowns)
+                                  const std::vector<MultiIndex<dim>>& unknowns,
+                                  const bool with_hessian)
 {
-  return solve_moment_system<dim>(nb, psi, unknowns, true);
+  return solve_moment_system<dim>(nb, psi, unknowns, true, with_hessian);
 }
 
 template <int dim>
 ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
                                             const Kernel& kernel,
                                             const std::vector<ProjectionFunction>& functions,
-                                            const unsigned int taylor_order)
+                                            const unsigned int taylor_order,
+                                            const bool with_hessian)
 {
   const auto unknowns = taylor_unknowns<dim>(1, taylor_order);
-  return assemble_rows<dim>(particles, kernel, [&](const Neighbourhood<dim>& nb) {
-    return projection_rows<dim>(nb, projection_matrix(functions, nb), unknowns);
-  });
+  return assemble_rows<dim>(
+      particles, kernel,
+      [&](const Neighbourhood<dim>& nb) {
+        return projection_rows<dim>(nb, projection_matrix(functions, nb), unknowns, with_hessian);
+      },
+      with_hessian);
 }
 
 namespace
@@ -190,8 +195,9 @@ protected:
   ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                   const Kernel& kernel) const override
   {
-    return projection_operators(particles, kernel, functions, order);
+    return projection_operators(particles, kernel, functions, order, this->assembles_hessian());
   }
+  bool has_hessian() const override { return true; }
 
 private:
   std::vector<ProjectionFunction> functions;
@@ -204,11 +210,12 @@ private:
   template std::vector<MultiIndex<dim>> taylor_unknowns<dim>(unsigned int, unsigned int);          \
   template Eigen::MatrixXd projection_matrix(const std::vector<ProjectionFunction>&,               \
                                              const Neighbourhood<dim>&);                           \
-  template OperatorRows<dim> projection_rows<dim>(                                                 \
-      const Neighbourhood<dim>&, const Eigen::MatrixXd&, const std::vector<MultiIndex<dim>>&);     \
+  template OperatorRows<dim> projection_rows<dim>(const Neighbourhood<dim>&,                       \
+                                                  const Eigen::MatrixXd&,                          \
+                                                  const std::vector<MultiIndex<dim>>&, bool);      \
   template ParticleOperators<dim> projection_operators(const ParticleSet<dim>&, const Kernel&,     \
                                                        const std::vector<ProjectionFunction>&,     \
-                                                       unsigned int);
+                                                       unsigned int, bool);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

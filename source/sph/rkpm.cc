@@ -13,7 +13,8 @@ namespace sphfem
 template <int dim>
 ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
                                       const Kernel& kernel,
-                                      const unsigned int basis_degree)
+                                      const unsigned int basis_degree,
+                                      const bool with_hessian)
 {
   // Projecting the Taylor expansion (orders 0..n) on (r/h)^alpha W, |alpha| <= n, is the same
   // system as M^{-1} H W V with the factorials moved into the unknowns.
@@ -21,14 +22,15 @@ ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
   for (unsigned int k = 0; k <= basis_degree; ++k)
     basis.push_back({k, 0, true});
   const auto unknowns = taylor_unknowns<dim>(0, basis_degree);
-  const auto rows_of = [basis, unknowns](const Neighbourhood<dim>& nb) {
-    return solve_moment_system<dim>(nb, projection_matrix(basis, nb), unknowns, false);
+  const auto rows_of = [basis, unknowns, with_hessian](const Neighbourhood<dim>& nb) {
+    return solve_moment_system<dim>(nb, projection_matrix(basis, nb), unknowns, false,
+                                    with_hessian);
   };
   if (basis_degree < 2)
     return assemble_iterated<dim>(particles, kernel, [rows_of](const Neighbourhood<dim>& nb) {
       return rows_of(nb).gradient;
     });
-  return assemble_rows<dim>(particles, kernel, rows_of);
+  return assemble_rows<dim>(particles, kernel, rows_of, with_hessian);
 }
 
 namespace
@@ -63,8 +65,9 @@ protected:
   ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                   const Kernel& kernel) const override
   {
-    return rkpm_operators(particles, kernel, basis_degree);
+    return rkpm_operators(particles, kernel, basis_degree, this->assembles_hessian());
   }
+  bool has_hessian() const override { return basis_degree >= 2; }
   unsigned int laplacian_reach() const override { return basis_degree == 1 ? 2 : 1; }
 
 private:
@@ -72,9 +75,12 @@ private:
 };
 } // namespace
 
-template ParticleOperators<1> rkpm_operators(const ParticleSet<1>&, const Kernel&, unsigned int);
-template ParticleOperators<2> rkpm_operators(const ParticleSet<2>&, const Kernel&, unsigned int);
-template ParticleOperators<3> rkpm_operators(const ParticleSet<3>&, const Kernel&, unsigned int);
+template ParticleOperators<1>
+rkpm_operators(const ParticleSet<1>&, const Kernel&, unsigned int, bool);
+template ParticleOperators<2>
+rkpm_operators(const ParticleSet<2>&, const Kernel&, unsigned int, bool);
+template ParticleOperators<3>
+rkpm_operators(const ParticleSet<3>&, const Kernel&, unsigned int, bool);
 
 SPHFEM_REGISTER_METHOD(Rkpm,
                        "rkpm",

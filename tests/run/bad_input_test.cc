@@ -516,6 +516,21 @@ INSTANTIATE_TEST_SUITE_P(
                  "non-nested\n  set Hourglass control = 0.1\nend\n",
                  {"subsection 'Method b'", "entry 'Hourglass control' = 0.1",
                   "the non-nested form has no zero-energy modes"}},
+        BadInput{"DirectFormOnAKindWithoutSecondDerivatives",
+                 "input.prm",
+                 elastic_header + "set Methods = c\nsubsection Method c\n  set Kind = "
+                                  "sph-classical\n  set Elastic form = direct\nend\n",
+                 {"subsection 'Method c'", "entry 'Elastic form' = direct", "classical SPH",
+                  "solves none"}},
+        BadInput{"DirectFormWhoseTractionRowsAreSingular",
+                 "input.prm",
+                 "set Dimension = 2\nset Equation = elasticity\nset Output directory = results\n"
+                 "set Methods = r\nsubsection Domain\n  set Edge lengths = 2, 0.5\n"
+                 "  set Boundary = left: periodic, right: periodic, bottom: free, top: free\nend\n"
+                 "subsection Method r\n  set Kind = rkpm\n  set Number of particles = 25\n"
+                 "  set Smoothing length ratio = 2\n  set Elastic form = direct\nend\n",
+                 {"subsection 'Method r'", "traction rows sigma . n = 0 do not determine the 96",
+                  "RKPM (quadratic basis)", "'Smoothing length ratio' 2"}},
         BadInput{"PrestressOnTheNonNestedForm",
                  "input.prm",
                  prestressed_roller_square +

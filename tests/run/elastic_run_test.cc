@@ -167,7 +167,8 @@ TEST_F(ElasticRun, StaticSolutionFilesHoldTheDisplacementAndItsErrorComponentByC
 // FE_Q(2) converge at rates 2 and 4; the nested sum form on the classical gradient, whose free
 // surfaces are truncated sums, converges at a reduced rate between 1 and 2; the non-nested form,
 // whose Brookshaw Laplacian imposes no traction at a free surface, moves away from the lowest
-// root under refinement.
+// root under refinement; the direct form on MFPM, its surface eliminated by the traction rows,
+// converges to it faster than second order at these resolutions and is within 1% at the finest.
 TEST_F(ElasticRun, RayleighLambErrorsOfTheParticleFormulations)
 {
   std::string file = read_text(source_dir / "parameter-files" / "elastic-lamb-particles.prm");
@@ -204,6 +205,11 @@ TEST_F(ElasticRun, RayleighLambErrorsOfTheParticleFormulations)
       EXPECT_EQ(error[i] > error[i - 1], method == "non-nested") << method << ", resolution " << i;
   }
   EXPECT_GT(errors("non-nested").back(), 0.4);
+  const std::vector<double> direct = errors("mfpm-direct");
+  ASSERT_EQ(direct.size(), 3u);
+  EXPECT_LT(direct[1], direct[0]);
+  EXPECT_LT(direct[2], 0.01);
+  EXPECT_GT(finest_rate(frequencies, "mfpm-direct", "1"), 2.5);
 }
 
 // The dispersion study of a solid, from each configuration's matrices on the periodic box:
@@ -478,10 +484,13 @@ TEST_F(ElasticRun, ParticlePlateTipPeriodIsThatOfItsOwnLowestMode)
     }
 }
 
-// The particle formulations on the roller square: every one has FE_Q(1)'s 1150 unknowns; the
-// sum forms (the varied strain energy) are symmetric and positive semi-definite, so none has a
-// complex or a negative eigenvalue, truncated or not; with mirror ghosts there is no
-// zero-energy mode (the checkerboard needs u_x at k_x dx = pi, which the rollers hold).
+// The particle formulations on the roller square: every one has FE_Q(1)'s 1150 unknowns but the
+// truncated direct form, whose 92 tangential components on the faces are eliminated by their
+// traction rows; the sum forms (the varied strain energy) are symmetric and positive
+// semi-definite, so none has a complex or a negative eigenvalue, truncated or not; with mirror
+// ghosts there is no zero-energy mode (the checkerboard needs u_x at k_x dx = pi, which the
+// rollers hold), and the mirrored direct form, the lattice symbol at the box's wave vectors, is
+// real, positive and without near-zero or spurious modes.
 TEST_F(ElasticRun, ParticleFormulationsOnTheRollerSquare)
 {
   const fs::path output = run_parameter_file("elastic-particles-roller");
@@ -491,21 +500,25 @@ TEST_F(ElasticRun, ParticleFormulationsOnTheRollerSquare)
   };
   for (const std::string method :
        {"fe-q1", "classical", "classical-truncated", "difference-truncated", "corrected",
-        "corrected-truncated", "non-nested"})
+        "corrected-truncated", "non-nested", "direct"})
     EXPECT_EQ(figure(method, "computed"), 1150) << method;
+  EXPECT_EQ(figure("direct-truncated", "computed"), 1150 - 4 * 23);
+  for (const std::string column : {"complex", "negative_real", "near_zero", "spurious"})
+    EXPECT_EQ(figure("direct", column), 0) << column;
   for (const std::string method :
        {"classical", "classical-truncated", "corrected", "corrected-truncated"})
   {
     EXPECT_EQ(figure(method, "complex"), 0) << method;
     EXPECT_EQ(figure(method, "negative_real"), 0) << method;
   }
-  for (const std::string method : {"classical", "corrected", "non-nested"})
+  for (const std::string method : {"classical", "corrected", "non-nested", "direct"})
     EXPECT_EQ(figure(method, "zero_energy"), 0) << method;
 }
 
 // The periodic square: the nested forms' six checkerboard modes (three wave vectors, two
 // branches each) have zero energy with or without the correction, and hourglass control and the
-// non-nested form have none; the summary says so and the VTU holds the shapes of the first.
+// non-nested and the direct forms have none; the summary says so and the VTU holds the shapes
+// of the first.
 TEST_F(ElasticRun, HourglassModesOfThePeriodicLattice)
 {
   const fs::path output = run_parameter_file("elastic-hourglass");
@@ -515,7 +528,8 @@ TEST_F(ElasticRun, HourglassModesOfThePeriodicLattice)
   };
   EXPECT_EQ(zero_energy("classical"), 6);
   EXPECT_EQ(zero_energy("corrected"), 6);
-  for (const std::string method : {"fe-q1", "controlled-0.1", "controlled-1", "non-nested"})
+  for (const std::string method :
+       {"fe-q1", "controlled-0.1", "controlled-1", "non-nested", "direct"})
     EXPECT_EQ(zero_energy(method), 0) << method;
   EXPECT_TRUE(fs::exists(output / "modes-classical.vtu"));
 }

@@ -5,7 +5,11 @@
 #include <sphfem/core/static_problem.h>
 #include <sphfem/equations/elasticity_equation.h>
 #include <sphfem/kernels/kernel.h>
+#include <sphfem/particles/particle_set.h>
 #include <sphfem/solvers/dense_eigensolver.h>
+#include <sphfem/sph/fpm.h>
+#include <sphfem/sph/mfpm_corrected.h>
+#include <sphfem/sph/particle_operators.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/symmetric_tensor.h>
@@ -16,8 +20,11 @@
 
 #include "lattice_offsets.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <map>
 #include <string>
 #include <tuple>
@@ -204,6 +211,107 @@ TEST(ParticleElasticity, NonNestedShearHasNoCheckerboardMode)
   EXPECT_EQ(n_zero, 2);
 }
 
+/// The Hessian rows of the particle at the centre of a lattice of spacing 1 wide enough for its
+/// whole neighbourhood, assembled by the scalar operators of `kind` (fpm or the third-order
+/// mfpm-corrected) alone: each neighbour's offset and its coefficient per second derivative.
+template <int dim>
+std::vector<std::pair<dealii::Tensor<1, dim>, std::vector<double>>>
+centre_hessian_rows(const std::string& kind, const double h)
+{
+  const auto kernel = create_kernel("cubic-spline", dim);
+  const unsigned int n =
+      2 * static_cast<unsigned int>(std::ceil(kernel->support_factor() * 3.0)) + 1;
+  std::array<double, dim> edges;
+  edges.fill(n - 1.0);
+  ParticleSet<dim> lattice = ParticleSet<dim>::lattice(edges, n, false);
+  unsigned int centre = 0;
+  for (unsigned int i = 0; i < lattice.size(); ++i)
+  {
+    bool middle = true;
+    for (unsigned int d = 0; d < dim; ++d)
+      middle = middle && lattice.position[i][d] == (n - 1) / 2;
+    if (middle)
+      centre = i;
+  }
+  // The corners' moment systems need more neighbours than h = 1.3 gives them; only the centre's
+  // row is taken.
+  lattice.set_smoothing_lengths(3.0);
+  lattice.smoothing_length[centre] = h;
+  const ParticleOperators<dim> ops = kind == "fpm"
+                                         ? fpm_operators<dim>(lattice, *kernel, true)
+                                         : third_order_mfpm_operators<dim>(lattice, *kernel, true);
+  std::vector<std::pair<dealii::Tensor<1, dim>, std::vector<double>>> rows;
+  for (auto entry = ops.hessian[0].begin(centre); entry != ops.hessian[0].end(centre); ++entry)
+  {
+    std::vector<double> coefficients;
+    for (const auto& second_derivative : ops.hessian)
+      coefficients.push_back(second_derivative.el(centre, entry->column()));
+    rows.emplace_back(lattice.position[entry->column()] - lattice.position[centre], coefficients);
+  }
+  return rows;
+}
+
+/// The direct form's plane-wave matrix per unit mu on the lattice of spacing 1, from the scalar
+/// Hessian rows: a plane wave u = a e^(i k . x) has the Hessian -H(k) u with H_jl(k) = -sum_r
+/// c_jl(r) e^(i k . r), so that C : hess u is -(tr(H) I + (lambda / mu + 1) H) u.
+template <int dim>
+Eigen::MatrixXd
+direct_symbol(const dealii::Tensor<1, dim>& k,
+              const std::vector<std::pair<dealii::Tensor<1, dim>, std::vector<double>>>& rows)
+{
+  // The position of d^2 / dx_j dx_l among the second derivatives: xx, yy, zz, xy, xz, yz.
+  const unsigned int position[3][3] = {
+      {0, dim == 2 ? 2u : 3u, 4}, {dim == 2 ? 2u : 3u, 1, 5}, {4, 5, 2}};
+  Eigen::MatrixXcd hessian = Eigen::MatrixXcd::Zero(dim, dim);
+  for (const auto& [r, coefficients] : rows)
+    for (unsigned int j = 0; j < dim; ++j)
+      for (unsigned int l = 0; l < dim; ++l)
+        hessian(j, l) -= coefficients[position[j][l]] * std::exp(std::complex<double>(0, k * r));
+  // The rows are even in r on a lattice: the symbol is real.
+  EXPECT_LT(hessian.imag().norm(), 1e-12 * (1 + hessian.real().norm()));
+  return hessian.trace().real() * Eigen::MatrixXd::Identity(dim, dim) +
+         (lame_ratio + 1) * hessian.real();
+}
+
+/// Formulas section 14: the direct form on a periodic lattice, whose spectrum is the eigenvalues
+/// of direct_symbol() over the lattice's wave vectors. Nothing but the translations costs no
+/// energy: no checkerboard.
+template <int dim>
+void expect_direct_form_on_the_periodic_lattice(const std::string& kind, const unsigned int n)
+{
+  std::array<double, dim> lengths;
+  lengths.fill(1.0);
+  const Domain<dim> torus = elastic_box<dim>(lengths, std::vector<BC>(2 * dim, BC::periodic));
+  const double dx = 1.0 / (n - 1);
+  const auto method = create_method<dim>(kind, {{"Number of particles", std::to_string(n)},
+                                                {"Smoothing length ratio", "1.3"},
+                                                {"Elastic form", "direct"}});
+  const std::vector<double> computed = sorted_eigenvalues(*method, torus);
+
+  const auto rows = centre_hessian_rows<dim>(kind, 1.3);
+  std::vector<double> expected;
+  for_each_periodic_wave<dim>(n - 1, [&](const dealii::Tensor<1, dim>& k) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> branches(direct_symbol<dim>(k, rows));
+    for (unsigned int b = 0; b < dim; ++b)
+      expected.push_back(branches.eigenvalues()[b] / (dx * dx));
+  });
+  std::sort(expected.begin(), expected.end());
+  ASSERT_EQ(computed.size(), expected.size()) << kind;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    ASSERT_NEAR(computed[i], expected[i], 1e-10 * expected.back()) << kind << ", eigenvalue " << i;
+  const auto n_zero = std::count_if(computed.begin(), computed.end(), [&](const double lambda) {
+    return std::abs(lambda) < 1e-8 * computed.back();
+  });
+  EXPECT_EQ(n_zero, dim) << kind;
+}
+
+TEST(ParticleElasticity, DirectFormOnThePeriodicLatticeIsCOfTheScalarHessianSymbol)
+{
+  expect_direct_form_on_the_periodic_lattice<2>("fpm", 13);
+  expect_direct_form_on_the_periodic_lattice<2>("mfpm-corrected", 13);
+  expect_direct_form_on_the_periodic_lattice<3>("fpm", 7);
+}
+
 /// Ganzenmueller's linearised penalty on a plane wave of the lattice of spacing 1, over mu and
 /// the mass: (alpha E / mu) sum_r W(r) / |r|^2 r^ r^T [(1 - cos k . r) - (s . r) sin(k . r) / 2],
 /// from e_ab = u_a - u_b - (H_a + H_b) X_ab / 2 with H = i a s^T.
@@ -230,29 +338,17 @@ dealii::Tensor<2, 2> hourglass_symbol(const dealii::Tensor<1, 2>& k,
   return symbol;
 }
 
-/// The eigenvalues (omega / c_S)^2 of the roller square of N spacings of 1 under a form whose
-/// plane-wave matrix is M(k) = shear(k) I + (lambda / mu + 1) s(k) s(k)^T: the reflections
-/// across the rollers make it a cell of a periodic lattice of period 2N, whose symmetric modes
-/// are u_a = b_a sin(k_a x_a) prod_{d != a} cos(k_d x_d), k = pi (m, n) / N. Component a needs
-/// 0 < m_a < N (its sine vanishes at the lattice points otherwise): where both indices are
-/// inside, both eigenvalues of M; where one is 0 or N, M_aa of the component that moves.
-template <typename Shear>
-std::vector<double> roller_square_spectrum(const unsigned int N,
-                                           const Shear& shear,
-                                           const double h,
-                                           const double alpha_E_over_mu = 0.0)
+/// The eigenvalues of the roller square of N spacings of 1 for a form whose plane-wave matrix
+/// is symbol(k), k = pi (m, n) / N, as below.
+template <typename Symbol>
+std::vector<double> roller_square_spectrum_of_symbol(const unsigned int N, const Symbol& symbol)
 {
   std::vector<double> values;
   for (unsigned int m = 0; m <= N; ++m)
     for (unsigned int n = 0; n <= N; ++n)
     {
-      const dealii::Tensor<1, 2> k({pi * m / N, pi * n / N});
-      const dealii::Tensor<1, 2> s = lattice_symbol<2>(k, h, false);
-      const double c = lame_ratio + 1, diagonal = shear(k);
-      const dealii::Tensor<2, 2> penalty = hourglass_symbol(k, s, alpha_E_over_mu, h);
-      const double M00 = diagonal + c * s[0] * s[0] + penalty[0][0],
-                   M11 = diagonal + c * s[1] * s[1] + penalty[1][1],
-                   M01 = c * s[0] * s[1] + penalty[0][1];
+      const Eigen::Matrix2d M = symbol(dealii::Tensor<1, 2>({pi * m / N, pi * n / N}));
+      const double M00 = M(0, 0), M11 = M(1, 1), M01 = M(0, 1);
       const bool x_moves = m > 0 && m<N, y_moves = n> 0 && n < N;
       if (x_moves && y_moves)
       {
@@ -269,10 +365,34 @@ std::vector<double> roller_square_spectrum(const unsigned int N,
   return values;
 }
 
+/// The eigenvalues (omega / c_S)^2 of the roller square of N spacings of 1 under a form whose
+/// plane-wave matrix is M(k) = shear(k) I + (lambda / mu + 1) s(k) s(k)^T: the reflections
+/// across the rollers make it a cell of a periodic lattice of period 2N, whose symmetric modes
+/// are u_a = b_a sin(k_a x_a) prod_{d != a} cos(k_d x_d), k = pi (m, n) / N. Component a needs
+/// 0 < m_a < N (its sine vanishes at the lattice points otherwise): where both indices are
+/// inside, both eigenvalues of M; where one is 0 or N, M_aa of the component that moves.
+template <typename Shear>
+std::vector<double> roller_square_spectrum(const unsigned int N,
+                                           const Shear& shear,
+                                           const double h,
+                                           const double alpha_E_over_mu = 0.0)
+{
+  return roller_square_spectrum_of_symbol(N, [&](const dealii::Tensor<1, 2>& k) {
+    const dealii::Tensor<1, 2> s = lattice_symbol<2>(k, h, false);
+    const double c = lame_ratio + 1, diagonal = shear(k);
+    const dealii::Tensor<2, 2> penalty = hourglass_symbol(k, s, alpha_E_over_mu, h);
+    Eigen::Matrix2d M;
+    M(0, 0) = diagonal + c * s[0] * s[0] + penalty[0][0];
+    M(1, 1) = diagonal + c * s[1] * s[1] + penalty[1][1];
+    M(0, 1) = M(1, 0) = c * s[0] * s[1] + penalty[0][1];
+    return M;
+  });
+}
+
 // On the roller square with mirror ghosts every particle sees a complete lattice and the
 // spectrum is the lattice symbol at the roller box's wave vectors, for the nested forms (sum
-// and difference, and with hourglass control) and the non-nested one, the free surfaces' and
-// fixed faces' errors absent.
+// and difference, and with hourglass control), the non-nested one and the direct one, the free
+// surfaces' and fixed faces' errors absent.
 TEST(ParticleElasticity, MirroredRollerSquareIsTheLatticeSymbol)
 {
   const unsigned int N = 12;
@@ -305,6 +425,20 @@ TEST(ParticleElasticity, MirroredRollerSquareIsTheLatticeSymbol)
       ASSERT_NEAR(computed[i], expected[i] * N * N, 1e-10 * expected.back() * N * N)
           << form << ", eigenvalue " << i;
   }
+
+  // The direct form on FPM's Hessian: the same cell of the reflected lattice.
+  const auto rows = centre_hessian_rows<2>("fpm", 1.3);
+  const std::vector<double> direct = roller_square_spectrum_of_symbol(
+      N, [&](const dealii::Tensor<1, 2>& k) { return Eigen::Matrix2d(direct_symbol<2>(k, rows)); });
+  const auto method = create_method<2>("fpm", {{"Number of particles", std::to_string(N + 1)},
+                                               {"Smoothing length ratio", "1.3"},
+                                               {"Boundary treatment", "mirror"},
+                                               {"Elastic form", "direct"}});
+  const std::vector<double> computed = sorted_eigenvalues(*method, square);
+  ASSERT_EQ(computed.size(), direct.size());
+  for (std::size_t i = 0; i < direct.size(); ++i)
+    ASSERT_NEAR(computed[i], direct[i] * N * N, 1e-10 * direct.back() * N * N)
+        << "direct, eigenvalue " << i;
 }
 
 // Hourglass control on the periodic lattice: each wave vector's 2 x 2 matrix is the nested
@@ -492,6 +626,24 @@ TEST(ParticleElasticity, RefusesWhatItCannotDo)
   EXPECT_THROW(controlled->check(Domain<2>()), InputError);
   EXPECT_THROW(create_method<2>("sph-classical", {{"Elastic form", "nested-difference"}})
                    ->check(Domain<2>()),
+               InputError);
+  // The direct form on a kind without second derivatives, or with hourglass control.
+  for (const std::string kind : {"sph-classical", "sph-brookshaw", "cspm"})
+    try
+    {
+      create_method<2>(kind, {{"Elastic form", "direct"}})->check(square);
+      ADD_FAILURE() << kind << " took the direct form";
+    }
+    catch (const InputError& error)
+    {
+      EXPECT_NE(std::string(error.what()).find("solves none"), std::string::npos) << error.what();
+    }
+  EXPECT_THROW(
+      create_method<2>("rkpm", {{"Elastic form", "direct"}, {"Basis", "linear"}})->check(square),
+      InputError);
+  EXPECT_NO_THROW(create_method<2>("rkpm", {{"Elastic form", "direct"}})->check(square));
+  EXPECT_THROW(create_method<2>("fpm", {{"Elastic form", "direct"}, {"Hourglass control", "0.1"}})
+                   ->check(square),
                InputError);
 }
 } // namespace

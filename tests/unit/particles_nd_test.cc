@@ -215,23 +215,28 @@ TEST(NeighbourhoodInTwoAndThreeDimensions, GradientAndHessianOfTheKernelMatchFin
   expect_gradient_and_hessian_of_the_kernel<3>();
 }
 
-/// The operator families that reproduce quadratics at every particle, boundary included.
+/// The operator families that reproduce quadratics at every particle, boundary included, with
+/// their Hessian rows.
 template <int dim>
 std::vector<
     std::pair<std::string,
               std::function<ParticleOperators<dim>(const ParticleSet<dim>&, const Kernel&)>>>
 quadratic_reproducing_kinds()
 {
-  return {
-      {"fpm", [](const auto& p, const auto& k) { return fpm_operators<dim>(p, k); }},
-      {"rkpm quadratic", [](const auto& p, const auto& k) { return rkpm_operators<dim>(p, k, 2); }},
-      {"projection {W', W''}",
-       [](const auto& p, const auto& k) {
-         return projection_operators<dim>(p, k, {{0, 1}, {0, 2}}, 2);
-       }},
-      {"projection m = 3 {W', W'', r^3 W}", [](const auto& p, const auto& k) {
-         return projection_operators<dim>(p, k, {{0, 1}, {0, 2}, {3, 0, true}}, 3);
-       }}};
+  return {{"fpm", [](const auto& p, const auto& k) { return fpm_operators<dim>(p, k, true); }},
+          {"rkpm quadratic",
+           [](const auto& p, const auto& k) { return rkpm_operators<dim>(p, k, 2, true); }},
+          {"projection {W', W''}",
+           [](const auto& p, const auto& k) {
+             return projection_operators<dim>(p, k, {{0, 1}, {0, 2}}, 2, true);
+           }},
+          {"projection m = 3 {W', W'', r^3 W}",
+           [](const auto& p, const auto& k) {
+             return projection_operators<dim>(p, k, {{0, 1}, {0, 2}, {3, 0, true}}, 3, true);
+           }},
+          {"mfpm-corrected third-order", [](const auto& p, const auto& k) {
+             return third_order_mfpm_operators<dim>(p, k, true);
+           }}};
 }
 
 template <int dim>
@@ -248,9 +253,20 @@ void expect_quadratics_reproduced(const ParticleSet<dim>& particles, const std::
     return value;
   };
   const double laplacian = dim == 1 ? 2.0 : dim == 2 ? 0.0 : 4.0;
+  // Its second derivatives in the order of n_symmetric(): xx, yy, zz, then xy, xz, yz.
+  const std::vector<double> hessian =
+      dim == 2 ? std::vector<double>{2, -2, 3} : std::vector<double>{2, -2, 4, 3, 0, 0};
   for (const auto& [name, build] : quadratic_reproducing_kinds<dim>())
   {
     const ParticleOperators<dim> ops = build(particles, *kernel);
+    ASSERT_EQ(ops.hessian.size(), hessian.size()) << name;
+    for (unsigned int s = 0; s < hessian.size(); ++s)
+    {
+      const auto second_derivative = apply<dim>(ops.hessian[s], particles, u);
+      for (unsigned int i = 0; i < particles.size(); ++i)
+        ASSERT_NEAR(second_derivative[i], hessian[s], 1e-9)
+            << name << ", " << set_name << ", particle " << i << ", second derivative " << s;
+    }
     const auto lap = apply<dim>(ops.laplacian, particles, u);
     const auto gradient = apply_gradient<dim>(ops, particles, u);
     for (unsigned int i = 0; i < particles.size(); ++i)

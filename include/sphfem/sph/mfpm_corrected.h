@@ -22,8 +22,10 @@ ParticleOperators<1> mfpm_corrected_operators(const ParticleSet<1>& particles,
 
 /// (b) in d dimensions (formulas section 9): m = 3, the even functions of the d-dimensional
 /// MFPM for the second derivatives and W'(|r|) q^alpha / |q|, |alpha| = 1 and 3, for the first
-/// and the third; on the bar the span of {W, W', q^2 W'}.
+/// and the third; on the bar the span of {W, W', q^2 W'}. `with_hessian`: also the Hessian
+/// rows.
 template <int dim>
 ParticleOperators<dim> third_order_mfpm_operators(const ParticleSet<dim>& particles,
-                                                  const Kernel& kernel);
+                                                  const Kernel& kernel,
+                                                  bool with_hessian = false);
 } // namespace sphfem

@@ -47,7 +47,10 @@ enum class ElasticForm
   nested_difference,
   /// mu lap u by the kind's own Laplacian and (lambda + mu) grad div u nested in difference
   /// form, as SPHinXsys' solids with Brookshaw's Laplacian: no zero-energy short waves.
-  non_nested
+  non_nested,
+  /// div sigma = C : hess u from the kind's corrected second derivatives (FPM, RKPM, MFPM and
+  /// the projections), with the traction rows sigma . n = 0 eliminating the free surfaces.
+  direct
 };
 
 /// How a nested form is linearised about a pre-stress sigma_0 (formulas section 14).
@@ -179,6 +182,11 @@ protected:
   /// Whether the gradient is the classical one, G_i u = sum_j V_j (u_j - u_i) grad_i W_ij,
   /// which the updated-Lagrangian linearisation moves with the particles.
   virtual bool has_kernel_gradient() const { return false; }
+  /// Whether the kind's moment system yields every second derivative, which the direct form
+  /// of elasticity takes.
+  virtual bool has_hessian() const { return false; }
+  /// Whether assemble() is to give the Hessian rows too: for the direct form.
+  bool assembles_hessian() const { return settings.elastic_form == ElasticForm::direct; }
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
   /// How many supports away the particles are that a Laplacian row takes: 1, or 2 for the
@@ -223,6 +231,13 @@ private:
   /// strain du_x/dx at every particle.
   DiscreteProblem<dim>
   elastic_eigenproblem(const Domain<dim>& domain, unsigned int intervals, bool with_strain) const;
+
+  /// The direct form's eigenproblem (ElasticForm::direct), on the operators `assembly` of
+  /// `set` gave.
+  DiscreteProblem<dim> direct_elastic_eigenproblem(const Domain<dim>& domain,
+                                                   const ParticleSet<dim>& set,
+                                                   const Assembled& assembly,
+                                                   bool with_strain) const;
 
   /// Whether a resolution means what it means for the domain's mesh (cells per edge,
   /// refinements of a ball), as for mesh nodes and every particle set on a ball, rather than

@@ -22,12 +22,15 @@ struct ParticleSet;
 
 /// The derivative operators of a particle method, one row per particle:
 /// (gradient[k] A)_i ~ dA/dx_k (x_i) and (laplacian A)_i ~ lap A (x_i); in 1D A' and A''.
+/// Where asked of a kind that has them, (hessian[s] A)_i ~ the second derivatives of A in the
+/// order of n_symmetric(); otherwise `hessian` is empty.
 template <int dim>
 struct ParticleOperators
 {
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
   std::array<dealii::SparseMatrix<double>, dim> gradient;
   dealii::SparseMatrix<double> laplacian;
+  std::vector<dealii::SparseMatrix<double>> hessian;
 };
 
 /// d(d+1)/2, the independent components of a symmetric d x d tensor, ordered as deal.II
@@ -116,12 +119,14 @@ public:
 /// row to unit maximum and each unknown D^alpha A by h^|alpha|) falls below this are refused.
 constexpr double minimum_reciprocal_condition = 1e-8;
 
-/// The rows of one particle, one coefficient per neighbour: gradient.row(k) and laplacian.
+/// The rows of one particle, one coefficient per neighbour: gradient.row(k), laplacian and,
+/// where asked for, hessian.row(s) in the order of n_symmetric().
 template <int dim>
 struct OperatorRows
 {
   Eigen::Matrix<double, dim, Eigen::Dynamic> gradient;
   Eigen::VectorXd laplacian;
+  Eigen::MatrixXd hessian = Eigen::MatrixXd();
 };
 
 /// The most unknowns a moment system may have: D^alpha A up to |alpha| = 3 in 3D, with A_i.
@@ -134,13 +139,15 @@ constexpr unsigned int max_moment_unknowns = 20;
 /// where w_j = A_j - A_i (difference form, orders from 1) or w_j = A_j (orders from 0).
 /// Returns the rows of D_k A_i and, if every D_kk A is an unknown, of their sum, the
 /// Laplacian (empty otherwise), one coefficient per neighbour; in difference form the
-/// particle's own coefficient makes each row sum to zero. Throws SingularMomentMatrix below
+/// particle's own coefficient makes each row sum to zero. `with_hessian` (every D_kl A must be
+/// an unknown): also the rows of every second derivative. Throws SingularMomentMatrix below
 /// minimum_reciprocal_condition.
 template <int dim>
 OperatorRows<dim> solve_moment_system(const Neighbourhood<dim>& neighbourhood,
                                       const Eigen::MatrixXd& psi,
                                       const std::vector<MultiIndex<dim>>& unknowns,
-                                      bool difference_form);
+                                      bool difference_form,
+                                      bool with_hessian = false);
 
 /// `weights` (one per neighbour, the particle itself first) in difference form: the
 /// particle's own coefficient becomes minus the sum of the others, so that the row applied to
@@ -154,11 +161,13 @@ using RowsOfNeighbourhood = std::function<OperatorRows<dim>(const Neighbourhood<
 
 /// The one loop over the particles that every kind shares: the neighbour search, the
 /// neighbourhood of each particle with its kernel values, `rows_of` it, and the sparse
-/// assembly of the gradient and the Laplacian. Ghost particles get empty rows.
+/// assembly of the gradient and the Laplacian, and with `with_hessian` of the Hessian rows
+/// `rows_of` then gives. Ghost particles get empty rows.
 template <int dim>
 ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
                                      const Kernel& kernel,
-                                     const RowsOfNeighbourhood<dim>& rows_of);
+                                     const RowsOfNeighbourhood<dim>& rows_of,
+                                     bool with_hessian = false);
 
 /// The gradient alone, from `gradient_rows_of`; the Laplacian is its divergence,
 /// sum_k G_k G_k, the iterated second derivative of classical SPH (seed eq. 3.3). A ghost gets

@@ -52,12 +52,15 @@ template <int dim>
 ParticleOperators<dim> projection_operators(const ParticleSet<dim>& particles,
                                             const Kernel& kernel,
                                             const std::vector<ProjectionFunction>& functions,
-                                            unsigned int taylor_order);
+                                            unsigned int taylor_order,
+                                            bool with_hessian = false);
 
 /// The difference-form rows of particle `nb` from its projection functions `psi` (one row
-/// each) and the Taylor unknowns (taylor_unknowns(1, m)).
+/// each) and the Taylor unknowns (taylor_unknowns(1, m)); `with_hessian`: also the Hessian
+/// rows.
 template <int dim>
 OperatorRows<dim> projection_rows(const Neighbourhood<dim>& nb,
                                   const Eigen::MatrixXd& psi,
-                                  const std::vector<MultiIndex<dim>>& unknowns);
+                                  const std::vector<MultiIndex<dim>>& unknowns,
+                                  bool with_hessian = false);
 } // namespace sphfem

@@ -10,8 +10,10 @@ namespace sphfem
 /// from the corrected kernel through the derivative reproducing conditions (implicit
 /// gradients): D^alpha_ij = alpha! e_alpha^T M^{-1} H(r_ij) W_ij V_j. A linear basis gives
 /// the gradient, and the Laplacian is then its divergence; a quadratic basis gives both
-/// directly.
+/// directly, and with `with_hessian` every second derivative.
 template <int dim>
-ParticleOperators<dim>
-rkpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel, unsigned int basis_degree);
+ParticleOperators<dim> rkpm_operators(const ParticleSet<dim>& particles,
+                                      const Kernel& kernel,
+                                      unsigned int basis_degree,
+                                      bool with_hessian = false);
 } // namespace sphfem

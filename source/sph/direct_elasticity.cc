@@ -1,0 +1,287 @@
+#include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
+#include <sphfem/core/input_error.h>
+#include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/output/point_cloud_output.h>
+#include <sphfem/particles/particle_set.h>
+#include <sphfem/sph/particle_method.h>
+
+#include <Eigen/Dense>
+
+#include "elastic_components.h"
+#include "mirror_signs.h"
+
+#include <algorithm>
+#include <memory>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+namespace sphfem
+{
+namespace
+{
+/// The position of the second derivative d^2 / dx_j dx_l in the order of n_symmetric().
+template <int dim>
+unsigned int symmetric_index(const unsigned int j, const unsigned int l)
+{
+  if (j == l)
+    return j;
+  const unsigned int low = std::min(j, l), high = std::max(j, l);
+  unsigned int index = dim;
+  for (unsigned int k = 0; k < low; ++k)
+    index += dim - 1 - k;
+  return index + high - low - 1;
+}
+
+/// The reciprocal condition number below which the traction rows are refused.
+constexpr double minimum_traction_condition = 1e-12;
+} // namespace
+
+template <int dim>
+DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Domain<dim>& domain,
+                                                                      const ParticleSet<dim>& set,
+                                                                      const Assembled& assembly,
+                                                                      const bool with_strain) const
+{
+  const unsigned int n = set.size();
+  const Eigen::MatrixXd C = elastic::stiffness_matrix(*domain.equation);
+
+  // An operator as assembled, on the set or on its extension by ghosts, for component c: folded
+  // with the signs of c's ghosts where there are ghosts.
+  const ParticleOperators<dim>& assembled_on =
+      assembly.extension ? assembly.on_extension : assembly.operators;
+  std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
+  std::vector<std::unique_ptr<dealii::SparseMatrix<double>>> folded;
+  const auto for_component = [&](const dealii::SparseMatrix<double>& op,
+                                 const unsigned int c) -> const dealii::SparseMatrix<double>* {
+    if (!assembly.extension)
+      return &op;
+    patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    folded.push_back(std::make_unique<dealii::SparseMatrix<double>>());
+    assembly.extension->fold(op, elastic::component_signs(domain, c), *patterns.back(),
+                             *folded.back());
+    return folded.back().get();
+  };
+  // gradient[c][l] and hessian[c][s], as the rows of div sigma and of the tractions take them.
+  std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> gradient, hessian;
+  for (unsigned int c = 0; c < dim; ++c)
+  {
+    for (unsigned int l = 0; l < dim; ++l)
+      gradient[c].push_back(for_component(assembled_on.gradient[l], c));
+    for (unsigned int s = 0; s < n_symmetric(dim); ++s)
+      hessian[c].push_back(for_component(assembled_on.hessian[s], c));
+  }
+
+  // The faces whose particles carry traction rows: the free ones, and the rollers the mirror
+  // does not treat; periodic faces have images.
+  const unsigned int mirrored = settings.boundary_treatment == BoundaryTreatment::mirror
+                                    ? mirror::mirrored_faces(domain)
+                                    : 0u;
+  unsigned int traction_faces = 0;
+  for (unsigned int part = 0; part < domain.n_boundary_parts() && part < 32; ++part)
+    if ((domain.condition(part) == BoundaryCondition::free ||
+         domain.condition(part) == BoundaryCondition::roller) &&
+        !(mirrored & (1u << part)))
+      traction_faces |= 1u << part;
+
+  // Each component of each particle is held (zero), eliminated through its traction row, or
+  // kept with its row of div sigma: index[i][c] numbers it among its own.
+  enum class Role
+  {
+    held,
+    eliminated,
+    kept
+  };
+  std::vector<std::array<Role, dim>> role(n);
+  std::vector<std::array<int, dim>> index(n);
+  std::vector<std::pair<unsigned int, unsigned int>> kept, eliminated;
+  DiscreteProblem<dim> problem;
+  problem.n_components = dim;
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int c = 0; c < dim; ++c)
+    {
+      if (elastic::is_held(domain, set.faces[i], c))
+      {
+        role[i][c] = Role::held;
+        index[i][c] = -1;
+      }
+      else if (set.faces[i] & traction_faces)
+      {
+        role[i][c] = Role::eliminated;
+        index[i][c] = eliminated.size();
+        eliminated.emplace_back(i, c);
+      }
+      else
+      {
+        role[i][c] = Role::kept;
+        index[i][c] = kept.size();
+        kept.emplace_back(i, c);
+        problem.coordinates.push_back(set.position[i]);
+        problem.components.push_back(c);
+      }
+    }
+  const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
+
+  // sum_c sum_m coefficient[c][m] (operators[c][m] u_c) at particle i, as (unknown, value)
+  // pairs: kept ones into `on_kept`, eliminated ones into `on_eliminated`, held ones dropped.
+  using Entries = std::vector<std::pair<unsigned int, double>>;
+  const auto row_of =
+      [&](const unsigned int i,
+          const std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>& operators,
+          const std::array<std::vector<double>, dim>& coefficient, Entries& on_kept,
+          Entries& on_eliminated) {
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int m = 0; m < operators[c].size(); ++m)
+            if (coefficient[c][m] != 0.0)
+              for (auto entry = operators[c][m]->begin(i); entry != operators[c][m]->end(i);
+                   ++entry)
+              {
+                const unsigned int p = entry->column();
+                const double value = coefficient[c][m] * entry->value();
+                if (role[p][c] == Role::kept)
+                  on_kept.emplace_back(index[p][c], value);
+                else if (role[p][c] == Role::eliminated)
+                  on_eliminated.emplace_back(index[p][c], value);
+              }
+      };
+  // The traction rows t_a = n_j C_ajcl G_l u_c = 0 of the eliminated components, n the outward
+  // normal of the particle's traction faces: T_EE u_E + T_EK u_K = 0, so u_E = P u_K with
+  // P = -T_EE^-1 T_EK on the kept unknowns the rows reach.
+  Eigen::MatrixXd t_ee = Eigen::MatrixXd::Zero(n_eliminated, n_eliminated);
+  std::vector<Entries> t_ek(n_eliminated);
+  for (unsigned int e = 0; e < n_eliminated; ++e)
+  {
+    const auto [i, a] = eliminated[e];
+    dealii::Tensor<1, dim> normal;
+    if (domain.shape == Shape::box)
+    {
+      for (unsigned int face = 0; face < 2 * dim; ++face)
+        if (set.faces[i] & traction_faces & (1u << face))
+          normal[face / 2] += face % 2 == 0 ? -1.0 : 1.0;
+      normal /= normal.norm();
+    }
+    else
+      normal = set.outward_normal(i);
+    std::array<std::vector<double>, dim> coefficient;
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int l = 0; l < dim; ++l)
+      {
+        double sum = 0.0;
+        for (unsigned int j = 0; j < dim; ++j)
+          sum += normal[j] * C(a * dim + j, c * dim + l);
+        coefficient[c].push_back(sum);
+      }
+    Entries on_eliminated;
+    row_of(i, gradient, coefficient, t_ek[e], on_eliminated);
+    for (const auto& [f, value] : on_eliminated)
+      t_ee(e, f) += value;
+  }
+  std::vector<unsigned int> reached;
+  {
+    std::vector<bool> is_reached(n_kept, false);
+    for (const Entries& row : t_ek)
+      for (const auto& entry : row)
+        is_reached[entry.first] = true;
+    for (unsigned int k = 0; k < n_kept; ++k)
+      if (is_reached[k])
+        reached.push_back(k);
+  }
+  std::vector<Entries> elimination(n_eliminated);
+  if (n_eliminated > 0)
+  {
+    std::vector<int> reached_index(n_kept, -1);
+    for (unsigned int t = 0; t < reached.size(); ++t)
+      reached_index[reached[t]] = t;
+    Eigen::MatrixXd right = Eigen::MatrixXd::Zero(n_eliminated, reached.size());
+    for (unsigned int e = 0; e < n_eliminated; ++e)
+      for (const auto& [k, value] : t_ek[e])
+        right(e, reached_index[k]) -= value;
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(t_ee);
+    const double rcond = lu.rcond();
+    if (!(rcond >= minimum_traction_condition))
+    {
+      std::ostringstream message;
+      message << "entry 'Elastic form' = direct: the traction rows sigma . n = 0 do not "
+                 "determine the "
+              << n_eliminated
+              << " displacement components on the free faces they eliminate (estimated "
+                 "reciprocal condition number "
+              << rcond << " < " << minimum_traction_condition << ") with the "
+              << operator_description() << " gradient and 'Smoothing length ratio' "
+              << settings.smoothing_length_ratio << "; another ratio or kind may";
+      throw InputError(message.str());
+    }
+    const Eigen::MatrixXd product = lu.solve(right);
+    for (unsigned int e = 0; e < n_eliminated; ++e)
+      for (unsigned int t = 0; t < reached.size(); ++t)
+        if (product(e, t) != 0.0)
+          elimination[e].emplace_back(reached[t], product(e, t));
+  }
+
+  // -div sigma_a = -C_ajcl d_j d_l u_c at the kept components, the eliminated ones through P.
+  SparseRowBuilder a_rows(n_kept, n_kept);
+  for (unsigned int k = 0; k < n_kept; ++k)
+  {
+    const auto [i, a] = kept[k];
+    std::array<std::vector<double>, dim> coefficient;
+    for (unsigned int c = 0; c < dim; ++c)
+    {
+      coefficient[c].assign(n_symmetric(dim), 0.0);
+      for (unsigned int j = 0; j < dim; ++j)
+        for (unsigned int l = 0; l < dim; ++l)
+          coefficient[c][symmetric_index<dim>(j, l)] -= C(a * dim + j, c * dim + l);
+    }
+    Entries on_kept, on_eliminated;
+    row_of(i, hessian, coefficient, on_kept, on_eliminated);
+    for (const auto& [column, value] : on_kept)
+      a_rows.add(k, column, value);
+    for (const auto& [e, value] : on_eliminated)
+      for (const auto& [column, factor] : elimination[e])
+        a_rows.add(k, column, value * factor);
+  }
+  problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+  a_rows.build(*problem.patterns.back(), problem.A);
+  problem.symmetric = false;
+
+  // The strain du_x/dx at every particle, fixed ones included, from its gradient row.
+  if (with_strain)
+  {
+    std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> x_derivative;
+    std::array<std::vector<double>, dim> coefficient;
+    x_derivative[0] = {gradient[0][0]};
+    coefficient[0] = {1.0};
+    SparseRowBuilder strain_rows(n, n_kept);
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      Entries on_kept, on_eliminated;
+      row_of(p, x_derivative, coefficient, on_kept, on_eliminated);
+      for (const auto& [column, value] : on_kept)
+        strain_rows.add(p, column, value);
+      for (const auto& [e, value] : on_eliminated)
+        for (const auto& [column, factor] : elimination[e])
+          strain_rows.add(p, column, value * factor);
+    }
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    strain_rows.build(*problem.patterns.back(), problem.strain);
+    problem.strain_points = set.position;
+    problem.strain_of_boundary_load.resize(domain.n_boundary_parts());
+  }
+  problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
+  elastic::share_rows_among_ranks(problem, with_strain);
+  return problem;
+}
+
+template DiscreteProblem<1> ParticleMethod<1>::direct_elastic_eigenproblem(const Domain<1>&,
+                                                                           const ParticleSet<1>&,
+                                                                           const Assembled&,
+                                                                           bool) const;
+template DiscreteProblem<2> ParticleMethod<2>::direct_elastic_eigenproblem(const Domain<2>&,
+                                                                           const ParticleSet<2>&,
+                                                                           const Assembled&,
+                                                                           bool) const;
+template DiscreteProblem<3> ParticleMethod<3>::direct_elastic_eigenproblem(const Domain<3>&,
+                                                                           const ParticleSet<3>&,
+                                                                           const Assembled&,
+                                                                           bool) const;
+} // namespace sphfem

@@ -1,0 +1,81 @@
+#pragma once
+
+// What the particle forms of elasticity share: which displacement components the faces hold, the
+// signs their mirror ghosts carry, the stiffness as a matrix of strain components, and the rows
+// shared among MPI ranks; not a public header.
+
+#include <sphfem/core/boundary_condition.h>
+#include <sphfem/core/discrete_problem.h>
+#include <sphfem/core/domain.h>
+#include <sphfem/core/equation.h>
+
+#include <Eigen/Dense>
+
+#include <array>
+
+namespace sphfem::elastic
+{
+/// Whether a face with `condition`, face number `face`, holds displacement component c: a fixed
+/// face every component, a roller the one normal to it.
+inline bool
+holds_component(const BoundaryCondition condition, const unsigned int face, const unsigned int c)
+{
+  return condition == BoundaryCondition::fixed ||
+         (condition == BoundaryCondition::roller && face / 2 == c);
+}
+
+/// The signs of the ghosts of displacement component c across each face of a box: odd across
+/// the faces that hold it, even across the others; free faces have no ghosts and periodic ones
+/// images.
+template <int dim>
+std::array<double, 2 * dim> component_signs(const Domain<dim>& domain, const unsigned int c)
+{
+  std::array<double, 2 * dim> sign;
+  sign.fill(1.0);
+  if (domain.shape == Shape::box)
+    for (unsigned int face = 0; face < 2 * dim; ++face)
+      if (holds_component(domain.condition(face), face, c))
+        sign[face] = -1.0;
+  return sign;
+}
+
+/// The signs of the ghosts of the displacement gradient du_c/dx_l: those of u_c, times -1
+/// across the faces normal to axis l.
+template <int dim>
+std::array<double, 2 * dim>
+gradient_component_signs(const Domain<dim>& domain, const unsigned int c, const unsigned int l)
+{
+  std::array<double, 2 * dim> sign = component_signs(domain, c);
+  sign[2 * l] *= -1.0;
+  sign[2 * l + 1] *= -1.0;
+  return sign;
+}
+
+/// Whether component c of a particle on the faces `faces` is held.
+template <int dim>
+bool is_held(const Domain<dim>& domain, const unsigned int faces, const unsigned int c)
+{
+  for (unsigned int face = 0; face < 2 * dim; ++face)
+    if ((faces & (1u << face)) && holds_component(domain.condition(face), face, c))
+      return true;
+  return false;
+}
+
+/// C(a, j, c, l) / (rho c^2) as the matrix of the strain components (a, j) -> a dim + j.
+template <int dim>
+Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
+{
+  Eigen::MatrixXd C(dim * dim, dim * dim);
+  for (unsigned int a = 0; a < dim; ++a)
+    for (unsigned int j = 0; j < dim; ++j)
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int l = 0; l < dim; ++l)
+          C(a * dim + j, c * dim + l) = equation.stiffness_coefficient(a, j, c, l);
+  return C;
+}
+
+/// Under MPI, where every rank has assembled the whole problem: the rows of the unknowns shared
+/// out in contiguous blocks for the solvers. `with_strain` is refused there.
+template <int dim>
+void share_rows_among_ranks(DiscreteProblem<dim>& problem, bool with_strain);
+} // namespace sphfem::elastic
