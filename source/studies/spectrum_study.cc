@@ -899,6 +899,8 @@ private:
     std::vector<std::tuple<std::size_t, std::size_t, std::string>> outlier_rows;
     const bool swept_drawn = records.size() <= most_curves;
     std::size_t first_row = 0;
+    // With branches, each drawn configuration's colour: the linetype of its place among them.
+    unsigned int n_drawn = 0;
     for (const SpectrumRecord& record : records)
     {
       const FrequencyRatioSpectrum& spectrum = record.spectrum;
@@ -1002,13 +1004,20 @@ private:
         plot.curve_of_rows("spectrum.csv", first, last, "\"n_over_N\":(" + physical + ")",
                            "with lines linewidth 2", record.label);
       else if (drawn)
+      {
         // One set of points per branch (P and S; the Rayleigh-Lamb families S and A): the
         // branches interleave in n, so that a line through one would be cut at the other's.
+        // A configuration keeps one colour; S points are dots, P and A ones triangles.
+        ++n_drawn;
         for (const std::string& group : branch_groups(spectrum))
-          plot.curve_of_rows("spectrum.csv", first, last,
-                             "\"n_over_N\":(strcol(\"branch\")[1:1] eq \"" + group + "\" ? " +
-                                 physical + " : 1/0)",
-                             "with points pointtype 7 pointsize 0.4", record.label + " " + group);
+          plot.curve_of_rows(
+              "spectrum.csv", first, last,
+              "\"n_over_N\":(strcol(\"branch\")[1:1] eq \"" + group + "\" ? " + physical +
+                  " : 1/0)",
+              "with points linetype " + std::to_string(n_drawn) +
+                  (group == "S" ? " pointtype 7 pointsize 0.4" : " pointtype 9 pointsize 0.55"),
+              record.label + " " + group);
+      }
 
       output.add_files(record.mode_shape_files);
     }
