@@ -422,13 +422,15 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
           .add(stable ? result.period_measured : none)
           .add(period_lowest_mode);
       if (std::isfinite(period_lowest_mode))
-        period_notes.push_back(configuration.label + ", " + scheme_name +
-                               ": the period of u at "
-                               "station 1 is " +
-                               (stable ? printed(result.period_measured) : std::string("-")) +
-                               ", 2 pi / omega_1 of its lowest mode " +
-                               printed(period_lowest_mode) + " (relative difference " +
-                               printed(result.period_measured / period_lowest_mode - 1.0) + ")");
+        period_notes.push_back(
+            configuration.label + ", " + scheme_name + ": " +
+            (stable ? "the period of u at station 1 is " + printed(result.period_measured) +
+                          ", 2 pi / omega_1 of its lowest mode " + printed(period_lowest_mode) +
+                          " (relative difference " +
+                          printed(result.period_measured / period_lowest_mode - 1.0) + ")"
+                    : "the run grew without bound, so no period is measured against 2 pi / "
+                      "omega_1 of its lowest mode, " +
+                          printed(period_lowest_mode)));
       const auto shown = [&](const double value) {
         return stable && std::isfinite(value) ? printed(value) : std::string("-");
       };

@@ -425,18 +425,29 @@ TEST_F(ElasticRun, ParticlePlateTipPeriodIsThatOfItsOwnLowestMode)
                  "subsection Method q1\n  set Number of elements = 50\nend\n"
                  "subsection Method classical\n  set Number of particles = 51\nend\n"
                  "subsection Method corrected\n  set Number of particles = 51\nend\n"
-                 "subsection Method hourglass\n  set Number of particles = 51\nend\n");
+                 "subsection Method hourglass\n  set Number of particles = 51\nend\n"
+                 "subsection Method direct\n  set Number of particles = 51\nend\n");
   const RunResult result = sphfem("-q plate.prm");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const fs::path output = work / "output/elastic-plate-particles";
   const Csv transient = read_csv(output / "transient-summary.csv");
   const Csv spectrum = read_csv(output / "spectrum.csv");
-  ASSERT_EQ(transient.rows.size(), 5u);
+  ASSERT_EQ(transient.rows.size(), 6u);
   // The transient's period against the reference: 2 pi c_S / omega_1 of the converged FE_Q(3).
   double reference_period = std::nan("");
   for (std::size_t r = 0; r < transient.rows.size(); ++r)
   {
     const std::string method = transient.rows[r].at("method");
+    // The direct form's complex eigenvalues: each pair holds a growing solution of u'' = -A u,
+    // which the time integration follows.
+    if (method == "direct")
+    {
+      EXPECT_EQ(transient.rows[r].at("stable"), "0");
+      EXPECT_NE(read_text(output / "summary.md")
+                    .find("direct, average-acceleration: the run grew without bound"),
+                std::string::npos);
+      continue;
+    }
     EXPECT_EQ(transient.rows[r].at("stable"), "1") << method;
     // The tip released with the first beam mode's velocity profile: its period is 2 pi /
     // omega_1 of the same discretisation's own lowest mode to 1e-4.
@@ -462,6 +473,13 @@ TEST_F(ElasticRun, ParticlePlateTipPeriodIsThatOfItsOwnLowestMode)
   // element's Rayleigh quotients), the nested forms' among spurious short waves (the third
   // bending mode is not their third), which hourglass control removes.
   const Csv matches = read_csv(output / "spectrum-reference-matches.csv");
+  // The direct form has no short waves below them: its bending modes are its first three.
+  for (const std::string mode : {"1", "2", "3"})
+  {
+    const auto row = rows_where(matches, {{"method", "direct"}, {"reference_mode", mode}});
+    ASSERT_EQ(row.size(), 1u) << mode;
+    EXPECT_EQ(matches.number(row[0], "n"), std::stod(mode));
+  }
   for (const std::string method : {"q3", "q1", "classical", "corrected", "hourglass"})
     for (const std::string mode : {"1", "2", "3"})
     {
