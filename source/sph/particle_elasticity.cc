@@ -33,23 +33,33 @@ namespace
 {
 /// The stress increment of a nested form about the pre-stress s = sigma_0 / mu, as the matrix
 /// of G_cl -> tau_aj (formulas section 14): total Lagrangian, the nominal stress of St
-/// Venant-Kirchhoff, C eps + G s; updated Lagrangian, sigma / rho^2 with the Truesdell rate and
-/// the density of the continuity equation, C eps + G s + s G^T + tr(G) s.
+/// Venant-Kirchhoff, C eps + G s; updated Lagrangian, sigma / rho^2 with the density of the
+/// continuity equation (2 tr(G) s) and the Truesdell rate, C eps + G s + s G^T + tr(G) s, or the
+/// Jaumann rate, C eps + W s - s W + 2 tr(G) s with W = (G - G^T) / 2.
 template <int dim>
 Eigen::MatrixXd prestressed_stiffness_matrix(const Eigen::MatrixXd& C,
                                              const Eigen::MatrixXd& s,
-                                             const LagrangianForm form)
+                                             const LagrangianForm form,
+                                             const StressRate rate)
 {
   Eigen::MatrixXd D = C;
+  const auto delta = [](const unsigned int p, const unsigned int q) { return p == q ? 1.0 : 0.0; };
   for (unsigned int a = 0; a < dim; ++a)
     for (unsigned int j = 0; j < dim; ++j)
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int l = 0; l < dim; ++l)
         {
           double& entry = D(a * dim + j, c * dim + l);
-          entry += (a == c ? s(l, j) : 0.0);
-          if (form == LagrangianForm::updated)
-            entry += (j == c ? s(a, l) : 0.0) + (c == l ? s(a, j) : 0.0);
+          if (form == LagrangianForm::total || rate == StressRate::truesdell)
+          {
+            entry += delta(a, c) * s(l, j);
+            if (form == LagrangianForm::updated)
+              entry += delta(j, c) * s(a, l) + delta(c, l) * s(a, j);
+          }
+          else
+            entry += 0.5 * (delta(a, c) * s(l, j) - delta(a, l) * s(c, j) - s(a, c) * delta(l, j) +
+                            s(a, l) * delta(c, j)) +
+                     2.0 * delta(c, l) * s(a, j);
         }
   return D;
 }
@@ -141,7 +151,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   const Eigen::MatrixXd C =
       domain.equation->prestressed()
           ? prestressed_stiffness_matrix<dim>(stiffness_matrix(*domain.equation), prestress,
-                                              settings.lagrangian_form)
+                                              settings.lagrangian_form, settings.stress_rate)
           : stiffness_matrix(*domain.equation);
 
   // With mirror ghosts the body is one cell of its reflections, and a particle on m mirror

@@ -72,6 +72,13 @@ const SelectionTable<LagrangianForm>& lagrangian_form_names()
   return names;
 }
 
+const SelectionTable<StressRate>& stress_rate_names()
+{
+  static const SelectionTable<StressRate> names{{"truesdell", StressRate::truesdell},
+                                                {"jaumann", StressRate::jaumann}};
+  return names;
+}
+
 const std::string graded_on_the_bar_only =
     "entry 'Particle distribution': graded particles exist on the bar only";
 
@@ -183,6 +190,14 @@ void ParticleMethod<dim>::declare_particle_parameters(dealii::ParameterHandler& 
                 "H(W) of the pairs' relative displacement: the tensile instability of Swegle, "
                 "Hicks and Attaway (1995). The classical kernel gradient only (kinds "
                 "sph-classical and sph-brookshaw). Without a pre-stress both are the nested form.");
+  declare_entry(prm, "Stress rate", "truesdell", stress_rate_names().pattern(),
+                "With 'Lagrangian form = updated': the objective rate the stress is integrated "
+                "with (formulas section 14). truesdell: sigma' = C : D + L sigma + sigma L^T - "
+                "tr(L) sigma, whose long waves are the pre-stressed continuum of the exact "
+                "spectra; jaumann: sigma' = C : D + W sigma - sigma W (W the spin), as many SPH "
+                "solid codes integrate it, whose long waves are another continuum: a shear wave "
+                "along a uniaxial stress gains half of (k . sigma_0 . k), a pressure wave nothing, "
+                "and a hydrostatic stress changes no wave.");
   declare_entry(prm, "Artificial stress", "0", dealii::Patterns::Double(0.0),
                 "With 'Lagrangian form = updated': epsilon of Monaghan's artificial stress "
                 "(JCP 159, 2000; Gray, Monaghan and Swift 2001 use 0.3), a pair force (R_a + "
@@ -218,6 +233,7 @@ void ParticleMethod<dim>::parse_parameters(dealii::ParameterHandler& prm)
   settings.elastic_form = elastic_form_names().value(prm.get("Elastic form"));
   settings.hourglass_control = prm.get_double("Hourglass control");
   settings.lagrangian_form = lagrangian_form_names().value(prm.get("Lagrangian form"));
+  settings.stress_rate = stress_rate_names().value(prm.get("Stress rate"));
   settings.artificial_stress = prm.get_double("Artificial stress");
   settings.artificial_stress_exponent = prm.get_double("Artificial stress exponent");
   parse_operator_parameters(prm);
@@ -257,6 +273,11 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
           "on the classical kernel gradient (kinds sph-classical and sph-brookshaw), where "
           "the kernel's motion is all that moves; this is the " +
           description(domain));
+    if (settings.stress_rate != StressRate::truesdell &&
+        settings.lagrangian_form != LagrangianForm::updated)
+      throw InputError("entry 'Stress rate' = " + stress_rate_names().name(settings.stress_rate) +
+                       ": the rate of the updated-Lagrangian form; set 'Lagrangian form = "
+                       "updated'");
     if (settings.artificial_stress > 0.0 && settings.lagrangian_form != LagrangianForm::updated)
       throw InputError("entry 'Artificial stress' = " + printed(settings.artificial_stress) +
                        ": it counters the tensile instability of the updated-Lagrangian form; "
@@ -408,6 +429,8 @@ std::string ParticleMethod<dim>::description(const Domain<dim>& domain) const
     if (domain.equation->prestressed())
       text << (settings.lagrangian_form == LagrangianForm::total
                    ? ", total Lagrangian about the pre-stress"
+               : settings.stress_rate == StressRate::jaumann
+                   ? ", updated Lagrangian with the Jaumann rate about the pre-stress"
                    : ", updated Lagrangian about the pre-stress");
   }
   else

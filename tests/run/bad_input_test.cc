@@ -544,6 +544,12 @@ INSTANTIATE_TEST_SUITE_P(
                      "set Study = static\nset Methods = c\n"
                      "subsection Method c\n  set Kind = sph-classical\nend\n",
                  {"subsection 'Study static'", "the study computes no spectrum"}},
+        BadInput{"JaumannRateOnTheTotalLagrangianForm",
+                 "input.prm",
+                 prestressed_roller_square + "set Methods = c\nsubsection Method c\n  set Kind = "
+                                             "sph-classical\n  set Stress rate = jaumann\nend\n",
+                 {"subsection 'Method c'", "entry 'Stress rate' = jaumann",
+                  "set 'Lagrangian form = updated'"}},
         BadInput{"UpdatedLagrangianOnTheCorrectedGradient",
                  "input.prm",
                  prestressed_roller_square + "set Methods = c\nsubsection Method c\n  set Kind = "

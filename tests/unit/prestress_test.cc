@@ -142,6 +142,18 @@ Eigen::MatrixXd updated_lagrangian_symbol(const Eigen::VectorXd& s,
   return total_lagrangian_symbol(s, sigma, ratio) + 2 * (sigma * s) * s.transpose() - 2 * sigma * Q;
 }
 
+/// What the Jaumann rate changes in the updated-Lagrangian plane-wave matrix: its stress
+/// increment lacks D sigma + sigma D - tr(D) sigma, D = sym(G) = i sym(a s^T), of the Truesdell
+/// one, whose divergence i (.) s adds -(1/2) [(s . sigma . s) I + s s^T sigma + |s|^2 sigma] +
+/// (1/2) sigma s s^T.
+Eigen::MatrixXd jaumann_correction(const Eigen::VectorXd& s, const Eigen::MatrixXd& sigma)
+{
+  const Eigen::Index dim = s.size();
+  return -0.5 * (s.dot(sigma * s) * Eigen::MatrixXd::Identity(dim, dim) +
+                 s * s.transpose() * sigma + s.squaredNorm() * sigma) +
+         0.5 * sigma * s * s.transpose();
+}
+
 /// The eigenvalues of a periodic lattice of N^dim particles of spacing dx whose plane wave
 /// e^(i k . x) has the matrix symbol(k) / dx^2, k dx = 2 pi m / N.
 template <int dim, typename Symbol>
@@ -195,16 +207,19 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbol)
     {
       std::string kind, form;
       double artificial_stress;
+      std::string rate = "truesdell";
     };
     for (const Case& configuration :
          {Case{"sph-classical", "total", 0}, Case{"cspm", "total", 0},
-          Case{"sph-classical", "updated", 0}, Case{"sph-classical", "updated", epsilon}})
+          Case{"sph-classical", "updated", 0}, Case{"sph-classical", "updated", epsilon},
+          Case{"sph-classical", "updated", 0, "jaumann"}})
     {
       const auto method = create_method<2>(
           configuration.kind,
           {{"Number of particles", std::to_string(n)},
            {"Smoothing length ratio", "1.3"},
            {"Lagrangian form", configuration.form},
+           {"Stress rate", configuration.rate},
            {"Artificial stress", std::to_string(configuration.artificial_stress)}});
       const std::vector<double> computed = sorted_eigenvalues(*method, torus);
       // Bonet and Lok's correction divides s by the lattice's moment L (a multiple of I).
@@ -218,13 +233,16 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbol)
             if (configuration.form == "total")
               return Eigen::MatrixXd(total_lagrangian_symbol(sums.s / moment, sigma, ratio));
             return Eigen::MatrixXd(updated_lagrangian_symbol(sums.s, sums.Q, sigma, ratio) -
-                                   2 * configuration.artificial_stress / epsilon * R * sums.A);
+                                   2 * configuration.artificial_stress / epsilon * R * sums.A +
+                                   (configuration.rate == "jaumann"
+                                        ? jaumann_correction(sums.s, sigma)
+                                        : Eigen::MatrixXd::Zero(2, 2)));
           });
       ASSERT_EQ(computed.size(), expected.size());
       for (std::size_t i = 0; i < expected.size(); ++i)
         ASSERT_NEAR(computed[i], expected[i], 1e-10 * expected.back())
             << configuration.kind << " " << configuration.form << " "
-            << configuration.artificial_stress << ", eigenvalue " << i
+            << configuration.artificial_stress << " " << configuration.rate << ", eigenvalue " << i
             << ", sigma_0 xx = " << stress[0][0];
     }
   }
@@ -394,13 +412,15 @@ TEST(Prestress, SweglesRelationInOneDimension)
 /// on particles at X + u: a_i = sum_j m_j (sigma_i / rho_i^2 + sigma_j / rho_j^2) grad_i W_ij
 /// with the kernel at the current positions, the density of the continuity equation to first
 /// order, rho_i = rho_0 (1 - tr G_i), and sigma = sigma_0 + C : eps + G sigma_0 + sigma_0 G^T
-/// - tr(G) sigma_0, the Truesdell rate integrated over a small step; rho_0 = 1.
+/// - tr(G) sigma_0, the Truesdell rate integrated over a small step, or with `jaumann`
+/// sigma_0 + C : eps + W sigma_0 - sigma_0 W, W = (G - G^T) / 2; rho_0 = 1.
 Eigen::VectorXd updated_lagrangian_accelerations(const ParticleSet<2>& set,
                                                  const Kernel& kernel,
                                                  const Eigen::VectorXd& u,
                                                  const Eigen::Matrix2d& sigma_0,
                                                  const double lambda,
-                                                 const double mu)
+                                                 const double mu,
+                                                 const bool jaumann = false)
 {
   const unsigned int n = set.size();
   std::vector<Eigen::Vector2d> x(n);
@@ -423,9 +443,12 @@ Eigen::VectorXd updated_lagrangian_accelerations(const ParticleSet<2>& set,
              gradient_of_kernel(i, j).transpose();
     const Eigen::Matrix2d eps = 0.5 * (G + G.transpose());
     const double trace = G.trace();
-    const Eigen::Matrix2d sigma = sigma_0 + lambda * trace * Eigen::Matrix2d::Identity() +
-                                  2 * mu * eps + G * sigma_0 + sigma_0 * G.transpose() -
-                                  trace * sigma_0;
+    const Eigen::Matrix2d W = 0.5 * (G - G.transpose());
+    const Eigen::Matrix2d rate_terms =
+        jaumann ? Eigen::Matrix2d(W * sigma_0 - sigma_0 * W)
+                : Eigen::Matrix2d(G * sigma_0 + sigma_0 * G.transpose() - trace * sigma_0);
+    const Eigen::Matrix2d sigma =
+        sigma_0 + lambda * trace * Eigen::Matrix2d::Identity() + 2 * mu * eps + rate_terms;
     const double rho = 1 - trace;
     stress_over_rho2[i] = sigma / (rho * rho);
   }
@@ -441,48 +464,54 @@ Eigen::VectorXd updated_lagrangian_accelerations(const ParticleSet<2>& set,
 // The updated-Lagrangian rows are the Jacobian of the nonlinear momentum equation, also at a
 // truncated free surface where the neighbourhoods are incomplete and the pre-stressed state is
 // no equilibrium (the Jacobian is taken there all the same): central differences of the
-// nonlinear accelerations against the assembled operator, all of whose rows are accelerations.
+// nonlinear accelerations against the assembled operator, all of whose rows are accelerations;
+// with the Truesdell and with the Jaumann rate.
 TEST(Prestress, UpdatedLagrangianRowsAreTheJacobianOfTheMomentumEquation)
 {
   const double nu = 0.3, mu = 1 / (2 * (1 + nu)), lambda = 2 * mu * nu / (1 - 2 * nu);
   const std::array<std::array<double, 3>, 3> stress{{{0.04, -0.01, 0}, {-0.01, -0.02, 0}}};
   const Domain<2> box =
       prestressed_box<2>({1.0, 0.8}, std::vector<BC>(4, BC::free), 1.0, nu, stress);
-  const auto method = create_method<2>("sph-classical", {{"Number of particles", "6"},
-                                                         {"Smoothing length ratio", "1.3"},
-                                                         {"Lagrangian form", "updated"}});
-  const auto& particle_method = dynamic_cast<const ParticleMethod<2>&>(*method);
-  const ParticleSet<2> set = particle_method.particles(box, method->resolution(box));
-  const DiscreteProblem<2> problem = method->eigenproblem(box, method->resolution(box));
-  const unsigned int n_unknowns = 2 * set.size();
-  ASSERT_EQ(problem.A.m(), n_unknowns);
-  ASSERT_TRUE(problem.B.empty()) << "rows that are accelerations have the identity as mass";
-
-  const auto kernel = create_kernel("cubic-spline", 2);
-  Eigen::Matrix2d sigma_0;
-  sigma_0 << stress[0][0], stress[0][1], stress[1][0], stress[1][1];
-  const double step = 1e-6 * (1.0 / 5);
-  double largest = 0.0, worst = 0.0;
-  for (unsigned int column = 0; column < n_unknowns; ++column)
+  for (const bool jaumann : {false, true})
   {
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(n_unknowns);
-    u[column] = step;
-    const Eigen::VectorXd forward =
-        updated_lagrangian_accelerations(set, *kernel, u, sigma_0, lambda, mu);
-    u[column] = -step;
-    const Eigen::VectorXd backward =
-        updated_lagrangian_accelerations(set, *kernel, u, sigma_0, lambda, mu);
-    const Eigen::VectorXd derivative = (forward - backward) / (2 * step);
-    for (unsigned int row = 0; row < n_unknowns; ++row)
+    const auto method =
+        create_method<2>("sph-classical", {{"Number of particles", "6"},
+                                           {"Smoothing length ratio", "1.3"},
+                                           {"Lagrangian form", "updated"},
+                                           {"Stress rate", jaumann ? "jaumann" : "truesdell"}});
+    const auto& particle_method = dynamic_cast<const ParticleMethod<2>&>(*method);
+    const ParticleSet<2> set = particle_method.particles(box, method->resolution(box));
+    const DiscreteProblem<2> problem = method->eigenproblem(box, method->resolution(box));
+    const unsigned int n_unknowns = 2 * set.size();
+    ASSERT_EQ(problem.A.m(), n_unknowns);
+    ASSERT_TRUE(problem.B.empty()) << "rows that are accelerations have the identity as mass";
+
+    const auto kernel = create_kernel("cubic-spline", 2);
+    Eigen::Matrix2d sigma_0;
+    sigma_0 << stress[0][0], stress[0][1], stress[1][0], stress[1][1];
+    const double step = 1e-6 * (1.0 / 5);
+    double largest = 0.0, worst = 0.0;
+    for (unsigned int column = 0; column < n_unknowns; ++column)
     {
-      // A = -(d a / d u) / mu: lambda = omega^2 / c_S^2 with rho = 1.
-      const double expected = -derivative[row] / mu;
-      largest = std::max(largest, std::abs(expected));
-      worst = std::max(worst, std::abs(problem.A.el(row, column) - expected));
+      Eigen::VectorXd u = Eigen::VectorXd::Zero(n_unknowns);
+      u[column] = step;
+      const Eigen::VectorXd forward =
+          updated_lagrangian_accelerations(set, *kernel, u, sigma_0, lambda, mu, jaumann);
+      u[column] = -step;
+      const Eigen::VectorXd backward =
+          updated_lagrangian_accelerations(set, *kernel, u, sigma_0, lambda, mu, jaumann);
+      const Eigen::VectorXd derivative = (forward - backward) / (2 * step);
+      for (unsigned int row = 0; row < n_unknowns; ++row)
+      {
+        // A = -(d a / d u) / mu: lambda = omega^2 / c_S^2 with rho = 1.
+        const double expected = -derivative[row] / mu;
+        largest = std::max(largest, std::abs(expected));
+        worst = std::max(worst, std::abs(problem.A.el(row, column) - expected));
+      }
     }
+    EXPECT_GT(largest, 1.0);
+    EXPECT_LT(worst, 1e-6 * largest) << (jaumann ? "jaumann" : "truesdell");
   }
-  EXPECT_GT(largest, 1.0);
-  EXPECT_LT(worst, 1e-6 * largest);
 }
 
 // The long waves of the corrected total-Lagrangian form converge to the pre-stressed

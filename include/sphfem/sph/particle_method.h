@@ -63,6 +63,17 @@ enum class LagrangianForm
   updated
 };
 
+/// The objective stress rate of the updated-Lagrangian form (formulas section 14).
+enum class StressRate
+{
+  /// sigma' = C : D + L sigma + sigma L^T - tr(L) sigma: the long waves are the pre-stressed
+  /// continuum of St Venant-Kirchhoff that the exact spectra hold.
+  truesdell,
+  /// sigma' = C : D + W sigma - sigma W, W the spin, as many SPH solid codes integrate it:
+  /// another continuum.
+  jaumann
+};
+
 struct ParticleSettings
 {
   unsigned int n_particles = 101;
@@ -82,6 +93,7 @@ struct ParticleSettings
   /// alpha of Ganzenmueller's hourglass penalty on a nested form; 0: none.
   double hourglass_control = 0.0;
   LagrangianForm lagrangian_form = LagrangianForm::total;
+  StressRate stress_rate = StressRate::truesdell;
   /// epsilon and n of Monaghan's artificial stress on the updated form; epsilon 0: none.
   double artificial_stress = 0.0;
   double artificial_stress_exponent = 4.0;
