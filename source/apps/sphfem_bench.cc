@@ -74,6 +74,7 @@
 #include <iostream>
 #include <map>
 #include <thread>
+#include <tuple>
 
 namespace
 {
@@ -459,11 +460,34 @@ void particle_assembly(Bench& bench)
                           : std::vector<unsigned int>{31, 99, 316, 499});
 }
 
+/// The unit box on rollers with linear elasticity (E = 1, nu = 0.3, rho = 1).
+template <int dim>
+Domain<dim> elastic_roller_box()
+{
+  Domain<dim> domain;
+  domain.conditions.assign(2 * dim, BoundaryCondition::roller);
+  domain.equation = make_elasticity<dim>(1.0, 0.3);
+  return domain;
+}
+
+/// The elastic forms whose assembly is counted: label, kind, 'Elastic form', 'Boundary
+/// treatment'. Cut at the rollers, the direct form eliminates the tangential components of the
+/// faces' particles through their traction rows, whose inverse couples all of them.
+const std::vector<std::tuple<std::string, std::string, std::string, std::string>>
+    elastic_assembly_cases = {
+        {"elastic sph-classical nested", "sph-classical", "nested", "truncated"},
+        {"elastic mfpm direct", "mfpm", "direct", "mirror"},
+        {"elastic mfpm-corrected direct", "mfpm-corrected", "direct", "mirror"},
+        {"elastic mfpm-corrected direct cut", "mfpm-corrected", "direct", "truncated"}};
+
 /// Instructions per particle of the 2D operator assembly (gradient and Laplacian), counted by
 /// callgrind, since wall time on these machines varies by 3x between days and instruction
 /// counts do not: the unit square's 101 x 101 lattice (N = 10201), h = 2 dx, each kind's second
-/// assembly (the first fills what is built once). This program runs itself again under
-/// `valgrind --tool=callgrind`, which counts only the assemblies and dumps each kind's count.
+/// assembly (the first fills what is built once); and the whole elastic eigenproblem of the
+/// same lattice on the roller square for the nested form on the classical gradient and the
+/// direct forms, against the scalar rows the issue sets them beside. This program runs
+/// itself again under `valgrind --tool=callgrind`, which counts only the assemblies and dumps
+/// each one's count.
 void assembly_instructions(Bench& bench)
 {
 #if !SPHFEM_HAS_CALLGRIND
@@ -487,6 +511,18 @@ void assembly_instructions(Bench& bench)
       particle_kind->operators(particles, square);
       CALLGRIND_TOGGLE_COLLECT;
       CALLGRIND_DUMP_STATS_AT(name.c_str());
+    }
+    const Domain<2> roller_square = elastic_roller_box<2>();
+    for (const auto& [label, kind, form, treatment] : elastic_assembly_cases)
+    {
+      const auto method =
+          create_method<2>(kind, {{"Elastic form", form}, {"Boundary treatment", treatment}});
+      method->check(roller_square);
+      method->eigenproblem(roller_square, intervals);
+      CALLGRIND_TOGGLE_COLLECT;
+      method->eigenproblem(roller_square, intervals);
+      CALLGRIND_TOGGLE_COLLECT;
+      CALLGRIND_DUMP_STATS_AT(label.c_str());
     }
     return;
   }
@@ -532,6 +568,8 @@ void assembly_instructions(Bench& bench)
       {"sph-brookshaw", 8000}, {"mfpm", 20000}, {"mfpm-corrected", 30000}};
   for (const auto& [kind, instructions] : per_particle)
   {
+    if (kind.rfind("elastic ", 0) == 0)
+      continue;
     const auto target = targets.find(kind);
     add_row(bench.table, "assembly 2d instructions", kind, 10201u, std::nan(""), instructions,
             target == targets.end() ? std::nan("") : instructions / target->second);
@@ -541,6 +579,21 @@ void assembly_instructions(Bench& bench)
                       ? std::string()
                       : " (target " + std::to_string(int(target->second / 1000)) + "k)")
               << "\n";
+  }
+  std::cout << "the whole elastic eigenproblem on the roller square against a scalar kind's "
+               "operators:\n";
+  for (const auto& [label, kind, form, treatment] : elastic_assembly_cases)
+  {
+    const std::string baseline = form == "nested" ? "sph-brookshaw" : "mfpm-corrected";
+    const double target = form == "nested" ? 4.0 : 2.0;
+    if (!per_particle.count(label) || !per_particle.count(baseline))
+      continue;
+    const double ratio = per_particle.at(label) / per_particle.at(baseline);
+    add_row(bench.table, "elastic assembly 2d instructions", label, 10201u, per_particle.at(label),
+            per_particle.at(baseline), ratio);
+    std::cout << "  " << std::setw(30) << std::left << label << std::right << " "
+              << std::setprecision(4) << per_particle.at(label) / 1000 << "k, " << ratio << " x "
+              << baseline << " (target " << target << ")\n";
   }
 #endif
 }
@@ -985,16 +1038,6 @@ void start_up(Bench& bench)
   }
 }
 
-/// The unit box on rollers with linear elasticity (E = 1, nu = 0.3, rho = 1).
-template <int dim>
-Domain<dim> elastic_roller_box()
-{
-  Domain<dim> domain;
-  domain.conditions.assign(2 * dim, BoundaryCondition::roller);
-  domain.equation = make_elasticity<dim>(1.0, 0.3);
-  return domain;
-}
-
 /// The elastic K and M as deal.II's step-8 assembles them on the same mesh, with the same
 /// Gauss rule: FEValues per cell, the loop over i, j and the quadrature points, the rollers'
 /// normal components as constraints, distribute_local_to_global into the global matrices
@@ -1169,35 +1212,42 @@ void elastic_lowest_modes(Bench& bench)
   lowest_case("3D FE_Q(2)", elastic_roller_box<3>(), 2, bench.quick ? 4 : 20);
 }
 
-/// The 20 lowest modes of the nested classical form of elasticity on the roller square's
-/// lattice (h = 1.3 dx, mirrored) against the scalar MFPM spectrum of the same lattice (its
-/// defaults; target: at most 3 times its time), and the elastic harness without its probe against
-/// the same CHOLMOD and ArpackSolver calls made bare (target: at most 1.10).
+/// The 20 lowest modes of the nested classical form and of the direct form on MFPM on the roller
+/// square's lattice (h = 1.3 dx, mirrored) against the scalar MFPM spectrum of the same lattice
+/// (its defaults; target: at most 3 times its time), and the elastic harness without its probe
+/// against the same factorisation (CHOLMOD; UMFPACK for the direct form's unsymmetric rows) and
+/// ArpackSolver calls made bare (target: at most 1.10).
 void elastic_particles_lowest_modes(Bench& bench)
 {
-  std::cout << "\n20 lowest modes, the nested classical form on the roller square's lattice / "
+  std::cout << "\n20 lowest modes, elastic particle forms on the roller square's lattice / "
                "scalar MFPM on the same lattice; harness / bare calls (assembly excluded):\n";
   const unsigned int edge = bench.quick ? 51 : 317;
   const Domain<2> membrane;
   const Domain<2> elastic = elastic_roller_box<2>();
   const auto scalar_problem = create_method<2>("mfpm")->eigenproblem(membrane, edge - 1);
   // As in elastic-particles-roller.prm: h = 1.3 dx, mirror ghosts at the rollers (cut faces
-  // leave zero-energy modes at the shift, which ARPACK cannot separate).
-  const auto elastic_problem = create_method<2>("sph-classical", {{"Smoothing length ratio", "1.3"},
-                                                                  {"Boundary treatment", "mirror"}})
-                                   ->eigenproblem(elastic, edge - 1);
-  const auto [scalar, scalar_bare, bare, layer, harness] =
-      elastic_against_scalar(elastic_problem, elastic, scalar_problem, membrane);
-  add_row(bench.table, "elastic particles lowest 20 over scalar mfpm", "sph-classical nested",
-          elastic_problem.size(), harness, scalar, harness / scalar);
-  add_row(bench.table, "elastic particles lowest 20 without probe", "sph-classical nested",
-          elastic_problem.size(), layer, bare, layer / bare);
-  std::cout << "  " << edge << " x " << edge << " particles: elastic " << elastic_problem.size()
-            << " unknowns " << harness << " s, scalar MFPM " << scalar_problem.size()
-            << " unknowns " << scalar << " s, ratio " << harness / scalar
-            << " (target 3; the bare calls " << bare << " s and " << scalar_bare << " s, ratio "
-            << bare / scalar_bare << "); without the probe " << layer << " s, bare " << bare
-            << " s, ratio " << layer / bare << " (target 1.10)\n";
+  // leave the nested forms zero-energy modes at the shift, which ARPACK cannot separate).
+  for (const auto& [label, kind, form] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"sph-classical nested", "sph-classical", "nested"}, {"mfpm direct", "mfpm", "direct"}})
+  {
+    const auto elastic_problem = create_method<2>(kind, {{"Smoothing length ratio", "1.3"},
+                                                         {"Boundary treatment", "mirror"},
+                                                         {"Elastic form", form}})
+                                     ->eigenproblem(elastic, edge - 1);
+    const auto [scalar, scalar_bare, bare, layer, harness] =
+        elastic_against_scalar(elastic_problem, elastic, scalar_problem, membrane);
+    add_row(bench.table, "elastic particles lowest 20 over scalar mfpm", label,
+            elastic_problem.size(), harness, scalar, harness / scalar);
+    add_row(bench.table, "elastic particles lowest 20 without probe", label, elastic_problem.size(),
+            layer, bare, layer / bare);
+    std::cout << "  " << label << ", " << edge << " x " << edge << " particles: elastic "
+              << elastic_problem.size() << " unknowns " << harness << " s, scalar MFPM "
+              << scalar_problem.size() << " unknowns " << scalar << " s, ratio " << harness / scalar
+              << " (target 3; the bare calls " << bare << " s and " << scalar_bare << " s, ratio "
+              << bare / scalar_bare << "); without the probe " << layer << " s, bare " << bare
+              << " s, ratio " << layer / bare << " (target 1.10)\n";
+  }
 }
 
 /// Every benchmark by the name --only takes, in the order they run.

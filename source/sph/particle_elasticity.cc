@@ -12,12 +12,15 @@
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
 
 #include <Eigen/Dense>
 
 #include "elastic_components.h"
 #include "mirror_signs.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -231,15 +234,41 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   if (settings.elastic_form == ElasticForm::nested)
   {
     // K = sum_p V_p eps_p^T C eps_p over every particle, held ones included: their strain
-    // stores energy too.
+    // stores energy too. Assembled as a finite element matrix, particle by particle into the
+    // pattern of the unknowns their strains share: a row takes the contributions of every
+    // particle within a support, which a list of them would hold many times over.
+    dealii::DynamicSparsityPattern shared_strain(n_unknowns);
+    std::vector<dealii::types::global_dof_index> sorted;
+    for (unsigned int p = 0; p < n; ++p)
+    {
+      gather_strain(p);
+      sorted.assign(columns.begin(), columns.end());
+      std::sort(sorted.begin(), sorted.end());
+      for (const unsigned int row : columns)
+        shared_strain.add_entries(row, sorted.begin(), sorted.end(), true);
+    }
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    problem.patterns.back()->copy_from(shared_strain);
+    dealii::SparseMatrix<double> nested_stiffness(*problem.patterns.back());
+    std::vector<dealii::types::global_dof_index> indices;
+    dealii::FullMatrix<double> local;
     for (unsigned int p = 0; p < n; ++p)
     {
       gather_strain(p);
       const Eigen::MatrixXd stiffness = share[p] * set.volume[p] * strain.transpose() * C * strain;
+      local.reinit(columns.size(), columns.size());
       for (unsigned int s = 0; s < columns.size(); ++s)
         for (unsigned int t = 0; t < columns.size(); ++t)
-          a_rows.add(columns[s], columns[t], row_scale[columns[s]] * stiffness(s, t));
+          local(s, t) = row_scale[columns[s]] * stiffness(s, t);
+      indices.assign(columns.begin(), columns.end());
+      nested_stiffness.add(indices, local, false);
     }
+    if (acceleration_rows)
+      for (unsigned int row = 0; row < n_unknowns; ++row)
+        for (auto entry = nested_stiffness.begin(row); entry != nested_stiffness.end(row); ++entry)
+          a_rows.add(row, entry->column(), entry->value());
+    else
+      problem.A = std::move(nested_stiffness);
     if (!acceleration_rows)
     {
       SparseRowBuilder mass(n_unknowns, n_unknowns);
@@ -432,8 +461,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     }
     problem.symmetric = false;
   }
-  problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-  a_rows.build(*problem.patterns.back(), problem.A);
+  if (settings.elastic_form != ElasticForm::nested || acceleration_rows)
+  {
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    a_rows.build(*problem.patterns.back(), problem.A);
+  }
 
   // The strain du_x/dx at every particle, fixed ones included, from its strain row (0, 0).
   if (with_strain)

@@ -364,8 +364,9 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialSpectraOfElasticParticles)
     GTEST_SKIP() << "no mpirun";
   // Every rank assembles the whole particle problem and the solver shares its rows: the
   // roller square's lowest modes for the nested forms (mirrored, corrected, with hourglass
-  // control, updated Lagrangian about a pre-stress) and the non-nested one, and the roller
-  // cube's, as the serial run finds them.
+  // control, updated Lagrangian about a pre-stress, its Jaumann rate), the non-nested one and
+  // the direct one, mirrored and cut with traction rows, and the roller cube's, as the serial
+  // run finds them.
   const std::string particles = "  set Number of particles = 13\n  set Smoothing length ratio = "
                                 "1.3\n  set Boundary treatment = mirror\n";
   const std::string spectrum = "set Study = spectrum\nsubsection Domain\n  set Boundary = "
@@ -373,23 +374,29 @@ TEST_F(MpiRun, TwoRanksGiveTheSerialSpectraOfElasticParticles)
                                "arpack\n  set Number of modes = 12\n  set Mode shapes = 0\nend\n";
   const std::string square =
       "set Dimension = 2\nset Equation = elasticity\n" + spectrum +
-      "set Methods = classical, corrected, hourglass, non-nested\n"
+      "set Methods = classical, corrected, hourglass, non-nested, direct, direct-cut\n"
       "subsection Method classical\n  set Kind = sph-classical\n" +
       particles + "end\n" + "subsection Method corrected\n  set Kind = cspm\n" + particles +
       "end\n" + "subsection Method hourglass\n  set Kind = sph-classical\n" + particles +
       "  set Hourglass control = 0.1\nend\n" +
       "subsection Method non-nested\n  set Kind = sph-brookshaw\n  set Number of particles = "
-      "13\n  set Smoothing length ratio = 1.3\n  set Elastic form = non-nested\nend\n";
+      "13\n  set Smoothing length ratio = 1.3\n  set Elastic form = non-nested\nend\n"
+      "subsection Method direct\n  set Kind = mfpm\n" +
+      particles + "  set Elastic form = direct\nend\n" +
+      "subsection Method direct-cut\n  set Kind = mfpm\n  set Number of particles = 13\n"
+      "  set Smoothing length ratio = 1.3\n  set Elastic form = direct\nend\n";
   ASSERT_EQ(run_serial_and_on_two_ranks(square, "serial", "parallel"), "");
   expect_same_csv(work / "serial/spectrum.csv", work / "parallel/spectrum.csv", 1e-9,
                   [](const Csv&, std::size_t, const std::string&) { return 1e-12; });
   const std::string prestressed =
       "set Dimension = 2\nset Equation = elasticity\n" + spectrum +
       "subsection Equation elasticity\n  set Pre-stress = 0.001, 0, 0\nend\n"
-      "set Methods = total, updated\n"
+      "set Methods = total, updated, jaumann\n"
       "subsection Method total\n  set Kind = sph-classical\n" +
       particles + "end\n" + "subsection Method updated\n  set Kind = sph-classical\n" + particles +
-      "  set Lagrangian form = updated\nend\n";
+      "  set Lagrangian form = updated\nend\n" +
+      "subsection Method jaumann\n  set Kind = sph-classical\n" + particles +
+      "  set Lagrangian form = updated\n  set Stress rate = jaumann\nend\n";
   ASSERT_EQ(run_serial_and_on_two_ranks(prestressed, "serial-prestressed", "parallel-prestressed"),
             "");
   expect_same_csv(work / "serial-prestressed/spectrum.csv",
