@@ -21,12 +21,13 @@ EigenvalueCounts count_eigenvalues(const std::vector<std::complex<double>>& eige
     counts.negative_real +=
         lambda.real() < 0.0 &&
         !(real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest);
-    counts.near_zero += real && lambda.real() >= 0.0 && lambda.real() < 0.1 * lowest_exact;
-    counts.zero_energy +=
-        real && std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
+    const bool zero = std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
+    // A zero counts whichever sign its round-off gave it.
+    counts.near_zero +=
+        real && (lambda.real() >= 0.0 || zero) && lambda.real() < 0.1 * lowest_exact;
+    counts.zero_energy += real && zero;
     // Below half the lowest exact one, where no physical mode of a resolved spectrum lies (a
     // lumped FE_Q(1) bar's first mode is a little below exact, not soft).
-    const bool zero = std::abs(lambda.real()) < EigenvalueCounts::zero_energy_tolerance * largest;
     counts.soft += real && (lambda.real() >= 0.0 || zero) &&
                    lambda.real() < EigenvalueCounts::soft_tolerance * largest &&
                    lambda.real() < 0.5 * lowest_exact;

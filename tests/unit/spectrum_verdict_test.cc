@@ -1,3 +1,4 @@
+#include <sphfem/studies/eigenvalue_counts.h>
 #include <sphfem/studies/spectrum_verdict.h>
 
 #include <gtest/gtest.h>
@@ -22,6 +23,22 @@ SpectrumDigest digest(const std::string& label,
     d.spectrum.modes.push_back({static_cast<unsigned int>(n + 1), {ratios[n], 0.0}, ratios[n]});
   d.dt_crit = dt;
   return d;
+}
+
+// The counts a spectrum's summary gives: a zero that round-off made -1e-14 is a zero-energy and
+// a near-zero mode, not a negative one; a truly negative or complex mode is counted as such.
+TEST(EigenvalueCounts, AZeroCountsWhateverTheSignOfItsRoundOff)
+{
+  const double lowest_exact = 10.0;
+  const std::vector<std::complex<double>> eigenvalues = {
+      {-1e-14, 0.0}, {1e-14, 0.0}, {0.5, 0.0},   {-0.5, 0.0},  {3.0, 0.0},
+      {12.0, 0.0},   {20.0, 1.0},  {20.0, -1.0}, {1000.0, 0.0}};
+  const EigenvalueCounts counts = count_eigenvalues(eigenvalues, lowest_exact);
+  EXPECT_EQ(counts.zero_energy, 2u);
+  EXPECT_EQ(counts.near_zero, 3u) << "the two zeros and 0.5";
+  EXPECT_EQ(counts.negative_real, 1u) << "-0.5 only";
+  EXPECT_EQ(counts.complex, 2u);
+  EXPECT_EQ(counts.soft, 3u) << "the zeros and 0.5, below 1e-3 of 1000 and half of 10";
 }
 
 TEST(SpectrumVerdict, PairsEachConfigurationWithTheBaselineOfItsSize)

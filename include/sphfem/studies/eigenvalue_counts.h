@@ -15,8 +15,9 @@ struct EigenvalueCounts
   unsigned int complex = 0;
   /// Modes with Re lambda < 0, but for the real ones within the zero-energy tolerance.
   unsigned int negative_real = 0;
-  /// Real modes with 0 <= lambda < lambda_1 / 10, less than a tenth of the lowest exact
-  /// mode's energy: the zero-energy (hourglass) modes of a particle operator.
+  /// Real modes with 0 <= lambda (or a zero-energy one, whatever the sign of its round-off)
+  /// below lambda_1 / 10, less than a tenth of the lowest exact mode's energy: the zero-energy
+  /// (hourglass) modes of a particle operator and the short waves next to them.
   unsigned int near_zero = 0;
   /// Real modes with |lambda| below zero_energy_tolerance times the largest |lambda| of the
   /// whole spectrum: modes without energy, rigid-body modes not among them (the harness sets
