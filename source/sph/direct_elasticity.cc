@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -219,7 +220,22 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
           elimination[e].emplace_back(reached[t], product(e, t));
   }
 
-  // -div sigma_a = -C_ajcl d_j d_l u_c at the kept components, the eliminated ones through P.
+  // Row `row` of `builder`: row_of() at particle i on the kept unknowns, the eliminated ones
+  // through P.
+  const auto add_row =
+      [&](SparseRowBuilder& builder, const unsigned int row, const unsigned int i,
+          const std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>& operators,
+          const std::array<std::vector<double>, dim>& coefficient) {
+        Entries on_kept, on_eliminated;
+        row_of(i, operators, coefficient, on_kept, on_eliminated);
+        for (const auto& [column, value] : on_kept)
+          builder.add(row, column, value);
+        for (const auto& [e, value] : on_eliminated)
+          for (const auto& [column, factor] : elimination[e])
+            builder.add(row, column, value * factor);
+      };
+
+  // -div sigma_a = -C_ajcl d_j d_l u_c at the kept components.
   SparseRowBuilder a_rows(n_kept, n_kept);
   for (unsigned int k = 0; k < n_kept; ++k)
   {
@@ -232,13 +248,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
         for (unsigned int l = 0; l < dim; ++l)
           coefficient[c][symmetric_index<dim>(j, l)] -= C(a * dim + j, c * dim + l);
     }
-    Entries on_kept, on_eliminated;
-    row_of(i, hessian, coefficient, on_kept, on_eliminated);
-    for (const auto& [column, value] : on_kept)
-      a_rows.add(k, column, value);
-    for (const auto& [e, value] : on_eliminated)
-      for (const auto& [column, factor] : elimination[e])
-        a_rows.add(k, column, value * factor);
+    add_row(a_rows, k, i, hessian, coefficient);
   }
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
   a_rows.build(*problem.patterns.back(), problem.A);
@@ -253,22 +263,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
     coefficient[0] = {1.0};
     SparseRowBuilder strain_rows(n, n_kept);
     for (unsigned int p = 0; p < n; ++p)
-    {
-      Entries on_kept, on_eliminated;
-      row_of(p, x_derivative, coefficient, on_kept, on_eliminated);
-      for (const auto& [column, value] : on_kept)
-        strain_rows.add(p, column, value);
-      for (const auto& [e, value] : on_eliminated)
-        for (const auto& [column, factor] : elimination[e])
-          strain_rows.add(p, column, value * factor);
-    }
-    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-    strain_rows.build(*problem.patterns.back(), problem.strain);
-    problem.strain_points = set.position;
-    problem.strain_of_boundary_load.resize(domain.n_boundary_parts());
+      add_row(strain_rows, p, p, x_derivative, coefficient);
+    elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   }
-  problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
-  elastic::share_rows_among_ranks(problem, with_strain);
+  else
+    elastic::finish(problem, std::nullopt, set.position, domain.n_boundary_parts());
   return problem;
 }
 

@@ -8,10 +8,13 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
+#include <sphfem/core/sparse_row_builder.h>
 
 #include <Eigen/Dense>
 
 #include <array>
+#include <optional>
+#include <vector>
 
 namespace sphfem::elastic
 {
@@ -74,8 +77,13 @@ Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
   return C;
 }
 
-/// Under MPI, where every rank has assembled the whole problem: the rows of the unknowns shared
-/// out in contiguous blocks for the solvers. `with_strain` is refused there.
+/// What every elastic form does last: the strain rows, if given, with their points (every
+/// particle's `positions`); the field output of the unknowns; under MPI, where every rank has
+/// assembled the whole problem, the rows of the unknowns shared out in contiguous blocks for the
+/// solvers (strain rows are refused there).
 template <int dim>
-void share_rows_among_ranks(DiscreteProblem<dim>& problem, bool with_strain);
+void finish(DiscreteProblem<dim>& problem,
+            std::optional<SparseRowBuilder> strain_rows,
+            const std::vector<dealii::Point<dim>>& positions,
+            unsigned int n_boundary_parts);
 } // namespace sphfem::elastic

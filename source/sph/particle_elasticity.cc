@@ -13,7 +13,6 @@
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/full_matrix.h>
 
 #include <Eigen/Dense>
 
@@ -23,6 +22,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
+#include <optional>
 #include <vector>
 
 namespace sphfem
@@ -86,6 +87,29 @@ double isotropic_lame_ratio(const Eigen::MatrixXd& C)
                              "div u holds for an isotropic material only");
         }
   return ratio;
+}
+/// The rows of the unknowns shared out among the MPI ranks in contiguous blocks.
+template <int dim>
+void share_rows_among_ranks(DiscreteProblem<dim>& problem, const bool with_strain)
+{
+  if (parallel::n_ranks() == 1)
+    return;
+  if (with_strain)
+    throw InputError("with 'Equation = elasticity' the particle kinds run transients on one MPI "
+                     "rank only");
+  const unsigned int n_unknowns = problem.coordinates.size();
+  const std::size_t ranks = parallel::n_ranks(),
+                    rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  auto distributed = std::make_shared<DistributedMatrixPair>();
+  distributed->owned = dealii::IndexSet(n_unknowns);
+  distributed->owned.add_range(n_unknowns * rank / ranks, n_unknowns * (rank + 1) / ranks);
+  distribute(problem.A, distributed->owned, distributed->A);
+  distributed->identity_mass = problem.B.empty();
+  if (!problem.B.empty())
+    distribute(problem.B, distributed->owned, distributed->B);
+  problem.distributed = distributed;
+  problem.A.clear();
+  problem.B.clear();
 }
 } // namespace
 
@@ -250,18 +274,31 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
     problem.patterns.back()->copy_from(shared_strain);
     dealii::SparseMatrix<double> nested_stiffness(*problem.patterns.back());
+    // Each particle's columns in increasing order, so that deal.II merges a row into the matrix's
+    // instead of searching for every entry.
+    std::vector<unsigned int> order;
     std::vector<dealii::types::global_dof_index> indices;
-    dealii::FullMatrix<double> local;
+    std::vector<double> row_values;
     for (unsigned int p = 0; p < n; ++p)
     {
       gather_strain(p);
       const Eigen::MatrixXd stiffness = share[p] * set.volume[p] * strain.transpose() * C * strain;
-      local.reinit(columns.size(), columns.size());
-      for (unsigned int s = 0; s < columns.size(); ++s)
-        for (unsigned int t = 0; t < columns.size(); ++t)
-          local(s, t) = row_scale[columns[s]] * stiffness(s, t);
-      indices.assign(columns.begin(), columns.end());
-      nested_stiffness.add(indices, local, false);
+      const unsigned int m = columns.size();
+      order.resize(m);
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+        return columns[a] < columns[b];
+      });
+      indices.resize(m);
+      row_values.resize(m);
+      for (unsigned int t = 0; t < m; ++t)
+        indices[t] = columns[order[t]];
+      for (unsigned int s = 0; s < m; ++s)
+      {
+        for (unsigned int t = 0; t < m; ++t)
+          row_values[t] = row_scale[columns[s]] * stiffness(s, order[t]);
+        nested_stiffness.add(columns[s], m, indices.data(), row_values.data(), false, true);
+      }
     }
     if (acceleration_rows)
       for (unsigned int row = 0; row < n_unknowns; ++row)
@@ -477,38 +514,28 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
       for (unsigned int t = 0; t < columns.size(); ++t)
         strain_rows.add(p, columns[t], strain(0, t));
     }
-    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-    strain_rows.build(*problem.patterns.back(), problem.strain);
-    problem.strain_points = set.position;
-    problem.strain_of_boundary_load.resize(domain.n_boundary_parts());
+    elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   }
-  problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
-
-  elastic::share_rows_among_ranks(problem, with_strain);
+  else
+    elastic::finish(problem, std::nullopt, set.position, domain.n_boundary_parts());
   return problem;
 }
 
 template <int dim>
-void elastic::share_rows_among_ranks(DiscreteProblem<dim>& problem, const bool with_strain)
+void elastic::finish(DiscreteProblem<dim>& problem,
+                     std::optional<SparseRowBuilder> strain_rows,
+                     const std::vector<dealii::Point<dim>>& positions,
+                     const unsigned int n_boundary_parts)
 {
-  if (parallel::n_ranks() == 1)
-    return;
-  if (with_strain)
-    throw InputError("with 'Equation = elasticity' the particle kinds run transients on one MPI "
-                     "rank only");
-  const unsigned int n_unknowns = problem.coordinates.size();
-  const std::size_t ranks = parallel::n_ranks(),
-                    rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  auto distributed = std::make_shared<DistributedMatrixPair>();
-  distributed->owned = dealii::IndexSet(n_unknowns);
-  distributed->owned.add_range(n_unknowns * rank / ranks, n_unknowns * (rank + 1) / ranks);
-  distribute(problem.A, distributed->owned, distributed->A);
-  distributed->identity_mass = problem.B.empty();
-  if (!problem.B.empty())
-    distribute(problem.B, distributed->owned, distributed->B);
-  problem.distributed = distributed;
-  problem.A.clear();
-  problem.B.clear();
+  if (strain_rows)
+  {
+    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+    strain_rows->build(*problem.patterns.back(), problem.strain);
+    problem.strain_points = positions;
+    problem.strain_of_boundary_load.resize(n_boundary_parts);
+  }
+  problem.field_output = make_point_cloud_output<dim>(problem.coordinates, problem.components, dim);
+  share_rows_among_ranks(problem, strain_rows.has_value());
 }
 
 template DiscreteProblem<1>
@@ -517,7 +544,16 @@ template DiscreteProblem<2>
 ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&, unsigned int, bool) const;
 template DiscreteProblem<3>
 ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&, unsigned int, bool) const;
-template void elastic::share_rows_among_ranks(DiscreteProblem<1>&, bool);
-template void elastic::share_rows_among_ranks(DiscreteProblem<2>&, bool);
-template void elastic::share_rows_among_ranks(DiscreteProblem<3>&, bool);
+template void elastic::finish(DiscreteProblem<1>&,
+                              std::optional<SparseRowBuilder>,
+                              const std::vector<dealii::Point<1>>&,
+                              unsigned int);
+template void elastic::finish(DiscreteProblem<2>&,
+                              std::optional<SparseRowBuilder>,
+                              const std::vector<dealii::Point<2>>&,
+                              unsigned int);
+template void elastic::finish(DiscreteProblem<3>&,
+                              std::optional<SparseRowBuilder>,
+                              const std::vector<dealii::Point<3>>&,
+                              unsigned int);
 } // namespace sphfem
