@@ -257,9 +257,12 @@ void ParticleMethod<dim>::check(const Domain<dim>& domain) const
                      ": the penalty acts on a displacement, and 'Equation = " +
                      domain.equation->name() + "' has a scalar field");
   if (!domain.equation->is_displacement() &&
-      (settings.lagrangian_form != LagrangianForm::total || settings.artificial_stress > 0.0))
+      (settings.lagrangian_form != LagrangianForm::total || settings.artificial_stress > 0.0 ||
+       settings.stress_rate != StressRate::truesdell))
     throw InputError(std::string("entry '") +
-                     (settings.artificial_stress > 0.0 ? "Artificial stress" : "Lagrangian form") +
+                     (settings.artificial_stress > 0.0                    ? "Artificial stress"
+                      : settings.lagrangian_form != LagrangianForm::total ? "Lagrangian form"
+                                                                          : "Stress rate") +
                      "' linearises a solid about its pre-stress, and 'Equation = " +
                      domain.equation->name() + "' has a scalar field");
   if (domain.n_components() > 1)

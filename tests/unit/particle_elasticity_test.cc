@@ -627,6 +627,9 @@ TEST(ParticleElasticity, RefusesWhatItCannotDo)
   EXPECT_THROW(create_method<2>("sph-classical", {{"Elastic form", "nested-difference"}})
                    ->check(Domain<2>()),
                InputError);
+  // The Jaumann rate on a scalar field.
+  EXPECT_THROW(create_method<2>("sph-classical", {{"Stress rate", "jaumann"}})->check(Domain<2>()),
+               InputError);
   // The direct form on a kind without second derivatives, or with hourglass control.
   for (const std::string kind : {"sph-classical", "sph-brookshaw", "cspm"})
     try
