@@ -47,6 +47,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
 {
   const unsigned int n = set.size();
   const Eigen::MatrixXd C = elastic::stiffness_matrix(*domain.equation);
+  // Per displacement component c, the operators applied to u_c.
+  using ComponentOperators = std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>;
 
   // An operator as assembled, on the set or on its extension by ghosts, for component c: folded
   // with the signs of c's ghosts where there are ghosts.
@@ -64,16 +66,6 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
                              *folded.back());
     return folded.back().get();
   };
-  // gradient[c][l] and hessian[c][s], as the rows of div sigma and of the tractions take them.
-  std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> gradient, hessian;
-  for (unsigned int c = 0; c < dim; ++c)
-  {
-    for (unsigned int l = 0; l < dim; ++l)
-      gradient[c].push_back(for_component(assembled_on.gradient[l], c));
-    for (unsigned int s = 0; s < n_symmetric(dim); ++s)
-      hessian[c].push_back(for_component(assembled_on.hessian[s], c));
-  }
-
   // The faces whose particles carry traction rows: the free ones, and the rollers the mirror
   // does not treat; periodic faces have images.
   const unsigned int mirrored = settings.boundary_treatment == BoundaryTreatment::mirror
@@ -124,28 +116,37 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
     }
   const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
 
+  // hessian[c][s] for the rows of div sigma; gradient[c][l] for the traction and strain rows,
+  // where there are any.
+  ComponentOperators gradient, hessian;
+  for (unsigned int c = 0; c < dim; ++c)
+  {
+    for (unsigned int s = 0; s < n_symmetric(dim); ++s)
+      hessian[c].push_back(for_component(assembled_on.hessian[s], c));
+    if (n_eliminated > 0 || with_strain)
+      for (unsigned int l = 0; l < dim; ++l)
+        gradient[c].push_back(for_component(assembled_on.gradient[l], c));
+  }
+
   // sum_c sum_m coefficient[c][m] (operators[c][m] u_c) at particle i, as (unknown, value)
   // pairs: kept ones into `on_kept`, eliminated ones into `on_eliminated`, held ones dropped.
   using Entries = std::vector<std::pair<unsigned int, double>>;
-  const auto row_of =
-      [&](const unsigned int i,
-          const std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>& operators,
-          const std::array<std::vector<double>, dim>& coefficient, Entries& on_kept,
-          Entries& on_eliminated) {
-        for (unsigned int c = 0; c < dim; ++c)
-          for (unsigned int m = 0; m < operators[c].size(); ++m)
-            if (coefficient[c][m] != 0.0)
-              for (auto entry = operators[c][m]->begin(i); entry != operators[c][m]->end(i);
-                   ++entry)
-              {
-                const unsigned int p = entry->column();
-                const double value = coefficient[c][m] * entry->value();
-                if (role[p][c] == Role::kept)
-                  on_kept.emplace_back(index[p][c], value);
-                else if (role[p][c] == Role::eliminated)
-                  on_eliminated.emplace_back(index[p][c], value);
-              }
-      };
+  const auto row_of = [&](const unsigned int i, const ComponentOperators& operators,
+                          const std::array<std::vector<double>, dim>& coefficient, Entries& on_kept,
+                          Entries& on_eliminated) {
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int m = 0; m < operators[c].size(); ++m)
+        if (coefficient[c][m] != 0.0)
+          for (auto entry = operators[c][m]->begin(i); entry != operators[c][m]->end(i); ++entry)
+          {
+            const unsigned int p = entry->column();
+            const double value = coefficient[c][m] * entry->value();
+            if (role[p][c] == Role::kept)
+              on_kept.emplace_back(index[p][c], value);
+            else if (role[p][c] == Role::eliminated)
+              on_eliminated.emplace_back(index[p][c], value);
+          }
+  };
   // The traction rows t_a = n_j C_ajcl G_l u_c = 0 of the eliminated components, n the outward
   // normal of the particle's traction faces: T_EE u_E + T_EK u_K = 0, so u_E = P u_K with
   // P = -T_EE^-1 T_EK on the kept unknowns the rows reach.
@@ -222,18 +223,17 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
 
   // Row `row` of `builder`: row_of() at particle i on the kept unknowns, the eliminated ones
   // through P.
-  const auto add_row =
-      [&](SparseRowBuilder& builder, const unsigned int row, const unsigned int i,
-          const std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>& operators,
-          const std::array<std::vector<double>, dim>& coefficient) {
-        Entries on_kept, on_eliminated;
-        row_of(i, operators, coefficient, on_kept, on_eliminated);
-        for (const auto& [column, value] : on_kept)
-          builder.add(row, column, value);
-        for (const auto& [e, value] : on_eliminated)
-          for (const auto& [column, factor] : elimination[e])
-            builder.add(row, column, value * factor);
-      };
+  const auto add_row = [&](SparseRowBuilder& builder, const unsigned int row, const unsigned int i,
+                           const ComponentOperators& operators,
+                           const std::array<std::vector<double>, dim>& coefficient) {
+    Entries on_kept, on_eliminated;
+    row_of(i, operators, coefficient, on_kept, on_eliminated);
+    for (const auto& [column, value] : on_kept)
+      builder.add(row, column, value);
+    for (const auto& [e, value] : on_eliminated)
+      for (const auto& [column, factor] : elimination[e])
+        builder.add(row, column, value * factor);
+  };
 
   // -div sigma_a = -C_ajcl d_j d_l u_c at the kept components.
   SparseRowBuilder a_rows(n_kept, n_kept);
@@ -255,19 +255,18 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
   problem.symmetric = false;
 
   // The strain du_x/dx at every particle, fixed ones included, from its gradient row.
+  std::optional<SparseRowBuilder> strain_rows;
   if (with_strain)
   {
-    std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> x_derivative;
+    ComponentOperators x_derivative;
     std::array<std::vector<double>, dim> coefficient;
     x_derivative[0] = {gradient[0][0]};
     coefficient[0] = {1.0};
-    SparseRowBuilder strain_rows(n, n_kept);
+    strain_rows.emplace(n, n_kept);
     for (unsigned int p = 0; p < n; ++p)
-      add_row(strain_rows, p, p, x_derivative, coefficient);
-    elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
+      add_row(*strain_rows, p, p, x_derivative, coefficient);
   }
-  else
-    elastic::finish(problem, std::nullopt, set.position, domain.n_boundary_parts());
+  elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   return problem;
 }
 

@@ -83,7 +83,7 @@ Eigen::MatrixXd stiffness_matrix(const Equation<dim>& equation)
 /// solvers (strain rows are refused there).
 template <int dim>
 void finish(DiscreteProblem<dim>& problem,
-            std::optional<SparseRowBuilder> strain_rows,
+            std::optional<SparseRowBuilder>& strain_rows,
             const std::vector<dealii::Point<dim>>& positions,
             unsigned int n_boundary_parts);
 } // namespace sphfem::elastic

@@ -305,9 +305,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
         for (auto entry = nested_stiffness.begin(row); entry != nested_stiffness.end(row); ++entry)
           a_rows.add(row, entry->column(), entry->value());
     else
-      problem.A = std::move(nested_stiffness);
-    if (!acceleration_rows)
     {
+      problem.A = std::move(nested_stiffness);
       SparseRowBuilder mass(n_unknowns, n_unknowns);
       for (unsigned int i = 0; i < n; ++i)
         for (unsigned int c = 0; c < dim; ++c)
@@ -498,32 +497,32 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     }
     problem.symmetric = false;
   }
-  if (settings.elastic_form != ElasticForm::nested || acceleration_rows)
+  // The rows gathered in a_rows, unless K alone is A.
+  if (problem.A.empty())
   {
     problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
     a_rows.build(*problem.patterns.back(), problem.A);
   }
 
   // The strain du_x/dx at every particle, fixed ones included, from its strain row (0, 0).
+  std::optional<SparseRowBuilder> strain_rows;
   if (with_strain)
   {
-    SparseRowBuilder strain_rows(n, n_unknowns);
+    strain_rows.emplace(n, n_unknowns);
     for (unsigned int p = 0; p < n; ++p)
     {
       gather_strain(p);
       for (unsigned int t = 0; t < columns.size(); ++t)
-        strain_rows.add(p, columns[t], strain(0, t));
+        strain_rows->add(p, columns[t], strain(0, t));
     }
-    elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   }
-  else
-    elastic::finish(problem, std::nullopt, set.position, domain.n_boundary_parts());
+  elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   return problem;
 }
 
 template <int dim>
 void elastic::finish(DiscreteProblem<dim>& problem,
-                     std::optional<SparseRowBuilder> strain_rows,
+                     std::optional<SparseRowBuilder>& strain_rows,
                      const std::vector<dealii::Point<dim>>& positions,
                      const unsigned int n_boundary_parts)
 {
@@ -545,15 +544,15 @@ ParticleMethod<2>::elastic_eigenproblem(const Domain<2>&, unsigned int, bool) co
 template DiscreteProblem<3>
 ParticleMethod<3>::elastic_eigenproblem(const Domain<3>&, unsigned int, bool) const;
 template void elastic::finish(DiscreteProblem<1>&,
-                              std::optional<SparseRowBuilder>,
+                              std::optional<SparseRowBuilder>&,
                               const std::vector<dealii::Point<1>>&,
                               unsigned int);
 template void elastic::finish(DiscreteProblem<2>&,
-                              std::optional<SparseRowBuilder>,
+                              std::optional<SparseRowBuilder>&,
                               const std::vector<dealii::Point<2>>&,
                               unsigned int);
 template void elastic::finish(DiscreteProblem<3>&,
-                              std::optional<SparseRowBuilder>,
+                              std::optional<SparseRowBuilder>&,
                               const std::vector<dealii::Point<3>>&,
                               unsigned int);
 } // namespace sphfem
