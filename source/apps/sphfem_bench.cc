@@ -67,6 +67,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -93,6 +94,18 @@ double seconds(const std::function<void()>& work, const unsigned int repeats = 3
         best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   return best;
+}
+
+/// Processor seconds of all the process's threads over wall seconds while `work` runs: 1
+/// where one core works, more where BLAS threads work or spin beside it.
+double cores_busy(const std::function<void()>& work)
+{
+  const std::clock_t processor = std::clock();
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return double(std::clock() - processor) / CLOCKS_PER_SEC / wall;
 }
 
 /// Least-squares slope of log t against log N: the cost grows like N^slope.
@@ -808,13 +821,19 @@ void lowest_modes(Bench& bench)
       // alone for the first touch of its memory or a slow moment of the machine.
       double bare = std::numeric_limits<double>::max(), bare_with_probe = bare, layer = bare,
              harness = bare;
+      // The cores each keeps busy (its last round): the harness runs its solves on one BLAS
+      // thread, the bare calls on as many as OpenBLAS starts.
+      double harness_cores = 0.0, bare_cores = 0.0;
       for (unsigned int round = 0; round < 2 && (round == 0 || bare < 10); ++round)
       {
-        bare = std::min(bare, bare_arpack_seconds(problem, shift, 20));
+        bare_cores =
+            cores_busy([&] { bare = std::min(bare, bare_arpack_seconds(problem, shift, 20)); });
         bare_with_probe = std::min(bare_with_probe, bare_arpack_seconds(problem, shift, 20, true));
         layer = std::min(layer,
                          seconds([&] { arpack_eigenpairs(problem, 20, shift, without_probe); }, 1));
-        harness = std::min(harness, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
+        harness_cores = cores_busy([&] {
+          harness = std::min(harness, seconds([&] { arpack_eigenpairs(problem, 20, shift); }, 1));
+        });
       }
       dofs.push_back(problem.size());
       times.push_back(harness);
@@ -824,6 +843,8 @@ void lowest_modes(Bench& bench)
               harness / bare);
       add_row(table, "arpack lowest 20 without probe", label, problem.size(), layer, bare,
               layer / bare);
+      add_row(table, "arpack lowest 20 cores busy, harness / bare", label, problem.size(),
+              harness_cores, bare_cores, harness_cores / bare_cores);
       // dt_crit beside the modes, as the spectrum study's default finds it (target: 0.1).
       HighestEigenvalue highest;
       const double highest_time = seconds(
@@ -837,7 +858,8 @@ void lowest_modes(Bench& bench)
                 << harness / bare << "; the harness without its probe " << layer << " s, ratio "
                 << layer / bare << "; the highest mode (auto: "
                 << (highest.is_upper_bound ? "the bound" : "the iteration") << ") " << highest_time
-                << " s, ratio " << highest_time / harness << " (target 0.1)\n";
+                << " s, ratio " << highest_time / harness << " (target 0.1); cores busy: harness "
+                << harness_cores << ", bare calls " << bare_cores << "\n";
     }
     if (dofs.size() > 1)
     {
@@ -1273,7 +1295,7 @@ const std::vector<std::tuple<std::string, std::string, void (*)(Bench&)>>& bench
        "elasticity's 20 lowest modes against the membrane's and the bare calls",
        &elastic_lowest_modes},
       {"elastic-particles-lowest-modes",
-       "the nested classical form's 20 lowest modes against scalar MFPM and the bare calls",
+       "the nested and direct forms' 20 lowest modes against scalar MFPM and the bare calls",
        &elastic_particles_lowest_modes},
       {"highest-eigenvalue", "the highest eigenvalue (dt_crit) of 1e5 DoFs",
        &highest_eigenvalue_case},
@@ -1295,7 +1317,7 @@ int main(int argc, char** argv)
     std::cerr << "usage: sphfem-bench [--quick] [--only NAME[,NAME...]] [--output FILE]\n"
                  "benchmarks:\n";
     for (const auto& [name, description, run] : benchmarks())
-      std::cerr << "  " << std::setw(22) << std::left << name << description << "\n";
+      std::cerr << "  " << std::setw(32) << std::left << name << description << "\n";
     return 2;
   };
   for (int k = 1; k < argc; ++k)

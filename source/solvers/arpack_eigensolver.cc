@@ -3,6 +3,7 @@
 #include <sphfem/core/parallel.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/blas_threads.h>
 #include <sphfem/solvers/distributed_matrix.h>
 #include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/solvers/shifted_inverse.h>
@@ -151,6 +152,8 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
     start[i] = arpack_start_component(i, scrambled_start);
   solver.set_initial_vector(start);
   const std::lock_guard<std::mutex> one_at_a_time(arpack_mutex);
+  // Every step of the iteration is level-2 BLAS: a solve and an orthogonalisation.
+  const BlasThreads one_blas_thread(1);
   if (problem.has_identity_mass())
     solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
   else
@@ -230,6 +233,7 @@ std::vector<dealii::Vector<double>> parallel_arpack(const MatrixPair& problem,
   start.compress(dealii::VectorOperation::insert);
   solver.set_initial_vector(start);
   std::vector<Vector> distributed(n_wanted + 1, Vector(pair.owned, MPI_COMM_WORLD));
+  const BlasThreads one_blas_thread(1);
   if (problem.has_identity_mass())
     solver.solve(*pair.a, dealii::IdentityMatrix(problem.size()), inverse, values, distributed,
                  n_wanted);

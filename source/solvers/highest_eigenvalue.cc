@@ -1,6 +1,7 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/distributed_matrix_pair.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
+#include <sphfem/solvers/blas_threads.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
@@ -51,6 +52,8 @@ RitzValue largest_ritz_value(const unsigned int n_local,
                              const unsigned int n_total,
                              const int restarts)
 {
+  // Products and orthogonalisations: level-2 BLAS, for one thread.
+  const BlasThreads one_blas_thread(1);
   int ido = 0, info = 1;
   char bmat[2] = {mass ? 'G' : 'I', '\0'};
   // The largest (algebraic) eigenvalue of a symmetric pair; the largest in modulus otherwise.

@@ -1,5 +1,6 @@
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/solvers/blas_threads.h>
 #include <sphfem/solvers/matrix_tools.h>
 #include <sphfem/solvers/shifted_inverse.h>
 
@@ -117,6 +118,9 @@ ShiftedInverse::~ShiftedInverse() = default;
 
 void ShiftedInverse::vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const
 {
+  // A solve with the factors is level-2 BLAS (one right-hand side), which a second BLAS thread
+  // does not speed up: it would spin in sched_yield between the supernodes' calls.
+  const BlasThreads one_blas_thread(1);
   if (!implementation->cholesky && !implementation->wide_lu)
   {
     implementation->lu.vmult(dst, src);
