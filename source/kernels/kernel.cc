@@ -54,11 +54,48 @@ double by_dimension(const unsigned int dimension,
   return dimension == 1 ? sigma_1 : dimension == 2 ? sigma_2 : sigma_3;
 }
 
-/// Monaghan's cubic B-spline, support 2h.
-class CubicSplineKernel : public Kernel
+/// A kernel whose shape functions the compiler sees: Kernel::radial over a neighbourhood with
+/// them inlined (they are public in Shape for that). Each value is the product radial(r, h)
+/// forms, in the same order.
+template <class Shape>
+class InlinedKernel : public Kernel
 {
 public:
   using Kernel::Kernel;
+  using Kernel::radial;
+  void radial(const double* r,
+              const unsigned int n,
+              const double h,
+              double* value,
+              double* first,
+              double* second) const final
+  {
+    const Shape& shape = static_cast<const Shape&>(*this);
+    const double support = shape.Shape::support_factor();
+    const double scale = shape.Shape::normalisation();
+    const double volume = volume_scale(h);
+    const double of_value = scale / volume, of_first = scale / (volume * h),
+                 of_second = scale / (volume * h * h);
+    for (unsigned int j = 0; j < n; ++j)
+    {
+      const double q = r[j] / h;
+      if (!(q < support))
+      {
+        value[j] = first[j] = second[j] = 0.0;
+        continue;
+      }
+      value[j] = of_value * shape.Shape::shape(q);
+      first[j] = of_first * shape.Shape::shape_first_derivative(q);
+      second[j] = of_second * shape.Shape::shape_second_derivative(q);
+    }
+  }
+};
+
+/// Monaghan's cubic B-spline, support 2h.
+class CubicSplineKernel : public InlinedKernel<CubicSplineKernel>
+{
+public:
+  using InlinedKernel::InlinedKernel;
   double support_factor() const override { return 2.0; }
   double normalisation() const override
   {
@@ -66,7 +103,6 @@ public:
   }
   std::string name() const override { return "cubic-spline"; }
 
-protected:
   double shape(const double q) const override
   {
     return q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * integer_power(2.0 - q, 3);
@@ -82,10 +118,10 @@ protected:
 };
 
 /// The quintic spline of Morris, support 3h: sum of c_k (k - q)^5 over the positive terms.
-class QuinticSplineKernel : public Kernel
+class QuinticSplineKernel : public InlinedKernel<QuinticSplineKernel>
 {
 public:
-  using Kernel::Kernel;
+  using InlinedKernel::InlinedKernel;
   double support_factor() const override { return 3.0; }
   double normalisation() const override
   {
@@ -93,7 +129,6 @@ public:
   }
   std::string name() const override { return "quintic-spline"; }
 
-protected:
   double shape(const double q) const override { return sum(q, 0); }
   double shape_first_derivative(const double q) const override { return sum(q, 1); }
   double shape_second_derivative(const double q) const override { return sum(q, 2); }
@@ -114,7 +149,7 @@ private:
 
 /// Wendland's functions f(q) = (1 - q/2)^k P(q) on q < 2 (the 1D forms in 1D, the 2D/3D forms
 /// otherwise: a different k and P).
-class WendlandKernel : public Kernel
+class WendlandKernel : public InlinedKernel<WendlandKernel>
 {
 public:
   WendlandKernel(const unsigned int dimension,
@@ -122,7 +157,7 @@ public:
                  const unsigned int k,
                  std::vector<double> p,
                  const double sigma)
-    : Kernel(dimension)
+    : InlinedKernel(dimension)
     , kernel_name(std::move(name))
     , k(k)
     , p(std::move(p))
@@ -133,7 +168,6 @@ public:
   double normalisation() const override { return sigma; }
   std::string name() const override { return kernel_name; }
 
-protected:
   // With s = 1 - q/2: f = s^k P, f' = s^k P' - (k/2) s^(k-1) P,
   // f'' = s^k P'' - k s^(k-1) P' + k (k-1)/4 s^(k-2) P.
   double shape(const double q) const override { return integer_power(s(q), k) * polynomial(q, 0); }
@@ -173,10 +207,10 @@ private:
 };
 
 /// exp(-q^2), truncated at q = 3 (its mass there falls short of one by erfc(3) = 2.2e-5).
-class GaussianKernel : public Kernel
+class GaussianKernel : public InlinedKernel<GaussianKernel>
 {
 public:
-  using Kernel::Kernel;
+  using InlinedKernel::InlinedKernel;
   double support_factor() const override { return 3.0; }
   double normalisation() const override
   {
@@ -184,7 +218,6 @@ public:
   }
   std::string name() const override { return "gaussian"; }
 
-protected:
   double shape(const double q) const override { return std::exp(-q * q); }
   double shape_first_derivative(const double q) const override
   {

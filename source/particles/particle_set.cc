@@ -301,32 +301,59 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
   int n_cells = 1;
   for (unsigned int k = 0; k < dim; ++k)
     n_cells *= cells[k];
-  std::vector<std::vector<unsigned int>> members(n_cells);
+  // The particles sorted by cell (a counting sort, increasing index within a cell), with their
+  // positions beside them: the cells of one row along x are then one contiguous range.
+  std::vector<unsigned int> cell_start(n_cells + 1, 0), home_cell(n);
   for (unsigned int i = 0; i < n; ++i)
-    members[flat(cell_of(particles.position[i]))].push_back(i);
+  {
+    home_cell[i] = flat(cell_of(particles.position[i]));
+    ++cell_start[home_cell[i] + 1];
+  }
+  for (int c = 0; c < n_cells; ++c)
+    cell_start[c + 1] += cell_start[c];
+  std::vector<unsigned int> member(n);
+  std::vector<dealii::Point<dim>> member_position(n);
+  {
+    std::vector<unsigned int> next(cell_start.begin(), cell_start.end() - 1);
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      const unsigned int slot = next[home_cell[i]]++;
+      member[slot] = i;
+      member_position[slot] = particles.position[i];
+    }
+  }
 
-  int n_offsets = 1;
-  for (unsigned int k = 0; k < dim; ++k)
-    n_offsets *= 3;
+  // The rows of cells around a cell: 3^(d - 1) offsets across x, each a run of up to three
+  // cells along x.
+  int n_rows = 1;
+  for (unsigned int k = 1; k < dim; ++k)
+    n_rows *= 3;
+  neighbours.reserve(std::size_t(n) * 8);
   for (unsigned int i = 0; i < n; ++i)
   {
     const double radius = support_factor * particles.smoothing_length[i];
-    const std::array<int, dim> home = cell_of(particles.position[i]);
+    const dealii::Point<dim>& x = particles.position[i];
+    const std::array<int, dim> home = cell_of(x);
     neighbours.push_back(i);
     const std::size_t first_other = neighbours.size();
-    for (int offset = 0; offset < n_offsets; ++offset)
+    for (int row = 0; row < n_rows; ++row)
     {
-      std::array<int, dim> c;
+      std::array<int, dim> low = home, high = home;
       bool inside = true;
-      for (int k = 0, rest = offset; k < dim; ++k, rest /= 3)
+      for (int k = 1, rest = row; k < dim; ++k, rest /= 3)
       {
-        c[k] = home[k] + rest % 3 - 1;
-        inside = inside && c[k] >= 0 && c[k] < cells[k];
+        low[k] = high[k] = home[k] + rest % 3 - 1;
+        inside = inside && low[k] >= 0 && low[k] < cells[k];
       }
-      if (inside)
-        for (const unsigned int j : members[flat(c)])
-          if (j != i && particles.position[i].distance(particles.position[j]) < radius)
-            neighbours.push_back(j);
+      if (!inside)
+        continue;
+      low[0] = std::max(0, home[0] - 1);
+      high[0] = std::min(cells[0] - 1, home[0] + 1);
+      const unsigned int last = cell_start[flat(high) + 1];
+      for (unsigned int slot = cell_start[flat(low)]; slot < last; ++slot)
+        // |x_j - x_i| as Point::distance computes it.
+        if (member[slot] != i && x.distance(member_position[slot]) < radius)
+          neighbours.push_back(member[slot]);
     }
     std::sort(neighbours.begin() + first_other, neighbours.end());
     start.push_back(neighbours.size());

@@ -5,6 +5,7 @@
 #include <sphfem/sph/particle_operators.h>
 
 #include <deal.II/base/array_view.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <algorithm>
 #include <array>
@@ -98,13 +99,13 @@ void Neighbourhood<dim>::gather(const unsigned int i,
     }
     distance[j] = dim == 1 ? std::abs(offset[0]) : std::sqrt(norm_square);
     volume[j] = particles.volume[index[j]];
-    const Kernel::Radial w = kernel.radial(distance[j], h);
-    value[j] = w.value;
-    radial_first[j] = w.first;
-    radial_second[j] = w.second;
+  }
+  kernel.radial(distance.data(), n, h, value.data(), radial_first.data(), radial_second.data());
+  for (unsigned int j = 0; j < n; ++j)
+  {
     if constexpr (dim == 1)
     {
-      gradient(j, 0) = (offset[0] < 0 ? -1.0 : 1.0) * radial_first[j];
+      gradient(j, 0) = (r(j, 0) < 0 ? -1.0 : 1.0) * radial_first[j];
       hessian(j, 0) = radial_second[j];
       continue;
     }
@@ -117,7 +118,7 @@ void Neighbourhood<dim>::gather(const unsigned int i,
     {
       const double inverse_distance = 1.0 / distance[j];
       for (unsigned int k = 0; k < dim; ++k)
-        e[k] = offset[k] * inverse_distance;
+        e[k] = r(j, k) * inverse_distance;
     }
     for (unsigned int k = 0; k < dim; ++k)
     {
@@ -147,13 +148,24 @@ ParticleOperators<dim> gradients_on_neighbour_pattern(const NeighbourList<dim>& 
                                                       const std::vector<bool>& has_row)
 {
   const unsigned int n = has_row.size();
-  std::vector<dealii::ArrayView<const unsigned int>> rows(n);
+  // Through a DynamicSparsityPattern of sorted rows, which deal.II copies without compressing
+  // (sorting and compacting every row again).
+  dealii::DynamicSparsityPattern sorted_rows(n, n);
+  std::vector<unsigned int> row;
   for (unsigned int i = 0; i < n; ++i)
     if (has_row[i])
-      rows[i] = neighbours.of(i);
+    {
+      // Particle i first, then the others: in increasing index in 2D and 3D, in x in 1D.
+      const dealii::ArrayView<const unsigned int> list = neighbours.of(i);
+      row.assign(list.begin(), list.end());
+      if (!std::is_sorted(row.begin() + 1, row.end()))
+        std::sort(row.begin() + 1, row.end());
+      std::rotate(row.begin(), row.begin() + 1, std::lower_bound(row.begin() + 1, row.end(), i));
+      sorted_rows.add_entries(i, row.begin(), row.end(), true);
+    }
   ParticleOperators<dim> operators;
   operators.patterns.assign(dim, std::make_shared<dealii::SparsityPattern>());
-  operators.patterns[0]->copy_from(n, n, rows.begin(), rows.end());
+  operators.patterns[0]->copy_from(sorted_rows);
   for (auto& gradient : operators.gradient)
     gradient.reinit(*operators.patterns[0]);
   return operators;

@@ -30,6 +30,15 @@ public:
   };
   Radial radial(double r, double h) const;
 
+  /// radial(r[j], h) for j < n, into value[j], first[j] and second[j]: one dispatch for a whole
+  /// neighbourhood, the shape inlined and its factors sigma_d / h^d computed once.
+  virtual void radial(const double* r,
+                      unsigned int n,
+                      double h,
+                      double* value,
+                      double* first,
+                      double* second) const = 0;
+
   /// W vanishes for r >= support_factor() h.
   virtual double support_factor() const = 0;
 
