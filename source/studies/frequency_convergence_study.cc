@@ -11,13 +11,16 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/convergence_tools.h>
 #include <sphfem/studies/frequency_ratio_spectrum.h>
+#include <sphfem/studies/parallel_tasks.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace sphfem
@@ -97,56 +100,84 @@ public:
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
     const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
-    std::vector<FrequencyRecord> records;
+    ParallelPlan plan =
+        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end()));
+    // Its records are not sent between ranks: under MPI the rows are shared, as by default.
+    if (plan.across_ranks)
+      plan = {1, false, "one after another, the rows of each shared between the ranks"};
+    if (run.methods.size() > 1)
+      log.message("frequency-convergence: " + plan.description);
+    std::vector<FrequencyRecord> records(run.methods.size());
+    // Each configuration's progress lines, written in the order of the configurations.
+    std::vector<std::vector<std::string>> lines(run.methods.size());
     log.begin("frequency-convergence", run.methods.size() * resolutions.size());
-    for (const auto& configuration : run.methods)
-    {
-      FrequencyRecord record{configuration.label,
-                             configuration.method->polynomial_degree(),
-                             {},
-                             {},
-                             std::vector<std::vector<double>>(n_modes),
-                             {},
-                             {}};
-      for (const unsigned int n : resolutions)
-      {
-        const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
-          const auto timing = log.stage("frequency-convergence/" + configuration.label);
-          const DiscreteProblem<dim> problem = configuration.method->eigenproblem(run.domain, n);
-          return spectrum_of(exact, run.domain, problem);
-        });
-        record.h.push_back(run.domain.spacing(n));
-        record.n_unknowns.push_back(spectrum.total_modes);
-        // Physical modes come first, by exact mode number.
-        unsigned int within = 0;
-        for (const auto& mode : spectrum.modes)
-          if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
-            ++within;
-        record.within.push_back(within);
-        // Every mode compared was within 1%: the lowest ones of a partial spectrum, or all the
-        // reference values of a domain without a closed form (the L-shape's five).
-        record.at_least.push_back(
-            (spectrum.n_modes() < spectrum.total_modes && within == spectrum.n_modes()) ||
-            within >= exact.n_known_modes());
-        for (unsigned int m = 1; m <= n_modes; ++m)
-        {
-          double ratio = std::numeric_limits<double>::quiet_NaN();
-          for (const auto& mode : spectrum.modes)
-            if (!mode.spurious && mode.n == m)
-              ratio = mode.omega_ratio;
-          record.ratios[m - 1].push_back(ratio);
-        }
-        std::ostringstream line;
-        line << configuration.label << ", " << record.n_unknowns.back() << " modes: " << within
-             << " lowest within 1%, mode 1 error " << error_text(record.ratios[0].back());
-        log.step_done(line.str());
-      }
-      records.push_back(std::move(record));
-    }
+    const auto task = [&](const unsigned int c) {
+      const auto& configuration = run.methods[c];
+      // The exact spectrum extends its caches as it is queried: a copy per thread.
+      std::optional<ExactSpectrum<dim>> own;
+      if (plan.threads > 1)
+        own.emplace(exact);
+      records[c] = converged_record(run, configuration, own ? *own : exact, log, lines[c]);
+    };
+    const auto done = [&](const unsigned int c) {
+      for (const std::string& line : lines[c])
+        log.step_done(line);
+    };
+    run_tasks(run.methods.size(), plan, task, done);
     return render(run, records);
   }
 
 private:
+  /// One configuration at every resolution, with a progress line for each.
+  FrequencyRecord converged_record(const RunDescription<dim>& run,
+                                   const MethodConfiguration<dim>& configuration,
+                                   const ExactSpectrum<dim>& exact,
+                                   RunLog& log,
+                                   std::vector<std::string>& lines) const
+  {
+    FrequencyRecord record{configuration.label,
+                           configuration.method->polynomial_degree(),
+                           {},
+                           {},
+                           std::vector<std::vector<double>>(n_modes),
+                           {},
+                           {}};
+    for (const unsigned int n : resolutions)
+    {
+      const FrequencyRatioSpectrum spectrum = for_configuration(run, configuration, [&] {
+        const auto timing = log.stage("frequency-convergence/" + configuration.label);
+        const DiscreteProblem<dim> problem = configuration.method->eigenproblem(run.domain, n);
+        return spectrum_of(exact, run.domain, problem);
+      });
+      record.h.push_back(run.domain.spacing(n));
+      record.n_unknowns.push_back(spectrum.total_modes);
+      // Physical modes come first, by exact mode number.
+      unsigned int within = 0;
+      for (const auto& mode : spectrum.modes)
+        if (!mode.spurious && mode.n == within + 1 && std::abs(mode.omega_ratio - 1.0) <= 0.01)
+          ++within;
+      record.within.push_back(within);
+      // Every mode compared was within 1%: the lowest ones of a partial spectrum, or all the
+      // reference values of a domain without a closed form (the L-shape's five).
+      record.at_least.push_back(
+          (spectrum.n_modes() < spectrum.total_modes && within == spectrum.n_modes()) ||
+          within >= exact.n_known_modes());
+      for (unsigned int m = 1; m <= n_modes; ++m)
+      {
+        double ratio = std::numeric_limits<double>::quiet_NaN();
+        for (const auto& mode : spectrum.modes)
+          if (!mode.spurious && mode.n == m)
+            ratio = mode.omega_ratio;
+        record.ratios[m - 1].push_back(ratio);
+      }
+      std::ostringstream line;
+      line << configuration.label << ", " << record.n_unknowns.back() << " modes: " << within
+           << " lowest within 1%, mode 1 error " << error_text(record.ratios[0].back());
+      lines.push_back(line.str());
+    }
+    return record;
+  }
+
   /// The lowest modes of `problem` against the exact ones: every mode of a bar by the dense
   /// solver, matched by shape as the bar's numbers have always been; in 2D and 3D every mode
   /// up to 400 unknowns (dense), the lowest max(3 Modes + 30, 100) above (ARPACK), matched by

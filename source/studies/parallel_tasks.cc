@@ -23,12 +23,15 @@ namespace sphfem
 {
 namespace
 {
-/// About how many unknowns the configuration has: nodes along an edge to the power dim, times
-/// the components (a ball's resolution is its refinements, 4 x 2^level cells across).
+/// About how many unknowns the configuration has at `resolution` (0: its own): nodes along an
+/// edge to the power dim, times the components (a ball's resolution is its refinements,
+/// 4 x 2^level cells across).
 template <int dim>
-double estimated_unknowns(const Domain<dim>& domain, const Method<dim>& method)
+double estimated_unknowns(const Domain<dim>& domain,
+                          const Method<dim>& method,
+                          const unsigned int resolution)
 {
-  const unsigned int n = method.resolution(domain);
+  const unsigned int n = resolution > 0 ? resolution : method.resolution(domain);
   const double across = domain.resolution_is_refinement_level()
                             ? 4.0 * std::pow(2.0, n)
                             : double(n) * std::max(1u, method.polynomial_degree());
@@ -37,7 +40,7 @@ double estimated_unknowns(const Domain<dim>& domain, const Method<dim>& method)
 } // namespace
 
 template <int dim>
-ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
+ParallelPlan plan_for_configurations(const RunDescription<dim>& run, const unsigned int resolution)
 {
   const unsigned int cores = dealii::MultithreadInfo::n_threads();
   const unsigned int ranks = parallel::n_ranks();
@@ -62,7 +65,7 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run)
   }
   for (const auto& configuration : run.methods)
   {
-    const double unknowns = estimated_unknowns(run.domain, *configuration.method);
+    const double unknowns = estimated_unknowns(run.domain, *configuration.method, resolution);
     if (unknowns > largest_shared_problem)
     {
       plan.description = "one after another" + shared_rows + ": " + configuration.label +
@@ -172,7 +175,7 @@ void run_tasks(const unsigned int n,
       std::rethrow_exception(error);
 }
 
-template ParallelPlan plan_for_configurations(const RunDescription<1>&);
-template ParallelPlan plan_for_configurations(const RunDescription<2>&);
-template ParallelPlan plan_for_configurations(const RunDescription<3>&);
+template ParallelPlan plan_for_configurations(const RunDescription<1>&, unsigned int);
+template ParallelPlan plan_for_configurations(const RunDescription<2>&, unsigned int);
+template ParallelPlan plan_for_configurations(const RunDescription<3>&, unsigned int);
 } // namespace sphfem

@@ -182,6 +182,47 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
     EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << one.rows[r].at("method") << " mode " << r;
   }
 
+  // The frequency-convergence study shares the cores the same way, judged by its finest
+  // resolution, and gives the serial rows.
+  write_text(work / "convergence.prm",
+             "set Dimension = 2\nset Output directory = converged\nset Overwrite = true\n"
+             "set Study = frequency-convergence\nset Methods = p, fe\n"
+             "subsection Domain\n  set Boundary = fixed\nend\n"
+             "subsection Study frequency-convergence\n  set Resolutions = 8, 16\nend\n"
+             "subsection Method p\n  set Kind = mfpm\n"
+             "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
+             "wendland-c2\nend\n"
+             "subsection Method fe\n  set Kind = fem\nend\n");
+  ::setenv("DEAL_II_NUM_THREADS", "1", 1);
+  const RunResult serial_convergence = sphfem("convergence.prm");
+  ::unsetenv("DEAL_II_NUM_THREADS");
+  ASSERT_EQ(serial_convergence.exit_code, 0) << serial_convergence.err;
+  EXPECT_NE(serial_convergence.out.find("frequency-convergence: one after another, on one thread"),
+            std::string::npos)
+      << serial_convergence.out;
+  const Csv rows_one = read_csv(work / "converged" / "frequency-convergence.csv");
+  const RunResult shared_convergence = sphfem("convergence.prm");
+  ASSERT_EQ(shared_convergence.exit_code, 0) << shared_convergence.err;
+  EXPECT_NE(shared_convergence.out.find(
+                "frequency-convergence: 2 configurations at a time, one per thread"),
+            std::string::npos)
+      << shared_convergence.out;
+  EXPECT_LT(shared_convergence.out.find("] p[h=1.6;kernel=cubic-spline], "),
+            shared_convergence.out.find("] fe, "))
+      << shared_convergence.out;
+  const Csv rows_two = read_csv(work / "converged" / "frequency-convergence.csv");
+  ASSERT_EQ(rows_one.rows.size(), rows_two.rows.size());
+  ASSERT_GT(rows_one.rows.size(), 0u);
+  for (std::size_t r = 0; r < rows_one.rows.size(); ++r)
+  {
+    EXPECT_EQ(rows_one.rows[r].at("method"), rows_two.rows[r].at("method"));
+    EXPECT_EQ(rows_one.rows[r].at("mode"), rows_two.rows[r].at("mode"));
+    const double a = rows_one.number(r, "omega_ratio"), b = rows_two.number(r, "omega_ratio");
+    if (std::isnan(a) && std::isnan(b))
+      continue;
+    EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << rows_one.rows[r].at("method") << " row " << r;
+  }
+
   // Without a sweep the configurations keep to one after another, each with the BLAS's own
   // threads, so that their last digits are those of a run of earlier versions; unless asked.
   const std::string by_hand = "set Output directory = by-hand\nset Overwrite = true\n"

@@ -21,13 +21,13 @@ struct ParallelPlan
 
 /// The plan for one computation per configuration of the run, when the run's `Parallel
 /// configurations` asks for it (auto: when a configuration is swept), there are several
-/// configurations and each is small (an estimate from its resolution of at most
-/// `largest_shared_problem` unknowns): on one MPI rank as many threads as deal.II allows
-/// (MultithreadInfo::n_threads(): the cores, or DEAL_II_NUM_THREADS), under MPI whole
-/// configurations on the ranks in turn; else one after another, each with the cores to itself
-/// (and under MPI its rows shared between the ranks).
+/// configurations and each is small (an estimate from its resolution, or from `resolution`
+/// where it is not 0, of at most `largest_shared_problem` unknowns): on one MPI rank as many
+/// threads as deal.II allows (MultithreadInfo::n_threads(): the cores, or
+/// DEAL_II_NUM_THREADS), under MPI whole configurations on the ranks in turn; else one after
+/// another, each with the cores to itself (and under MPI its rows shared between the ranks).
 template <int dim>
-ParallelPlan plan_for_configurations(const RunDescription<dim>& run);
+ParallelPlan plan_for_configurations(const RunDescription<dim>& run, unsigned int resolution = 0);
 
 /// Runs task(i) for every i < n on plan.threads threads, the BLAS single-threaded meanwhile
 /// (each task its own thread instead of all queuing for the BLAS's); done(i) is called one at
