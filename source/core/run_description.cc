@@ -5,6 +5,7 @@
 #include <sphfem/core/parameter_declaration.h>
 #include <sphfem/core/parameter_file.h>
 #include <sphfem/core/run_description.h>
+#include <sphfem/core/run_sweep.h>
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -27,6 +28,9 @@ std::string method_subsection(const std::string& label)
 {
   return method_prefix + label;
 }
+
+/// The subsection of an equation's material entries, "Equation <name>".
+const std::string equation_prefix = "Equation ";
 
 std::string study_subsection(const std::string& name)
 {
@@ -73,18 +77,21 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "entries; labels use letters, digits, '_', '.', '+' and '-'. A method "
                 "subsection whose label is not listed here is ignored (switched off).");
   declare_entry(prm, "Maximum configurations", "1000", dealii::Patterns::Integer(1),
-                "The most method configurations the sweeps may expand into, over all labels; a "
-                "run asking for more is refused before anything is computed.");
+                "The most method configurations the sweeps may expand into, over all labels, "
+                "and the most runs the sweeps of the domain's, the equation's and the studies' "
+                "entries may; a file asking for more is refused before anything is computed.");
   declare_entry(prm, "Skip invalid combinations", "false", dealii::Patterns::Bool(),
                 "Skip a configuration of a sweep that its method's checks refuse (a support "
                 "reaching across the body many times, say), listing it and the reason in the "
                 "log and the summary, and in the spectrum study also one whose moment matrix "
                 "turns out singular while it is assembled; false refuses the whole file.");
   declare_entry(prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
-                "Whether the spectrum study computes independent method configurations side by "
-                "side, one per core (DEAL_II_NUM_THREADS bounds the cores) or under mpirun "
-                "each whole on one rank in turn, the BLAS single-threaded in each, when every "
-                "configuration is small (about 20000 unknowns): true; false: one after another, "
+                "Whether the spectrum and frequency-convergence studies compute independent "
+                "method configurations side by side, one per core (DEAL_II_NUM_THREADS bounds "
+                "the cores) or, for the spectrum study under mpirun, each whole on one rank in "
+                "turn, the BLAS single-threaded in each, when every configuration is small "
+                "(about 20000 unknowns, at the finest of frequency-convergence's 'Resolutions'): "
+                "true; false: one after another, "
                 "each with the BLAS's own threads (under mpirun its rows shared between the "
                 "ranks); auto: side by side when a configuration is swept. "
                 "A dense solve with another number of BLAS threads differs in the last digits "
@@ -96,6 +103,25 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
   {
     prm.enter_subsection(study_subsection(name));
     study.declare_parameters(prm);
+    prm.leave_subsection();
+  }
+  std::vector<std::string> swept_subsections{"Domain"};
+  if (dim == 1)
+    swept_subsections.push_back("Bar");
+  for (const auto& [name, equation] : EquationRegistry<dim>::entries())
+    swept_subsections.push_back(equation_prefix + name);
+  for (const auto& [name, study] : StudyRegistry<dim>::entries())
+    swept_subsections.push_back(study_subsection(name));
+  for (const auto& subsection : swept_subsections)
+  {
+    prm.enter_subsection(subsection);
+    declare_entry(
+        prm, "Sweep", "", dealii::Patterns::Anything(),
+        "Entries of this subsection to sweep, as a method subsection's 'Sweep' ('Entry [as "
+        "name]: value, ...', entries separated by ';'): each point of the product of all such "
+        "sweeps of the file is a run of its own, in the subdirectory '<name>=<value>,...' of "
+        "'Output directory', which gets a summary of the runs and the CSV files they all wrote, "
+        "joined (doc/parameter-files.md, 'Sweeps of whole runs').");
     prm.leave_subsection();
   }
 }
@@ -343,6 +369,81 @@ void read_method_configurations(dealii::ParameterHandler& prm,
                      run.skipped.front().label + "': " + run.skipped.front().reason);
 }
 
+/// The subsections whose `Sweep` makes whole runs: the domain, the bar in 1D, the equation the
+/// file chooses and the studies it lists.
+template <int dim>
+std::vector<std::string> run_swept_subsections(dealii::ParameterHandler& prm)
+{
+  std::vector<std::string> subsections{"Domain"};
+  if (dim == 1)
+    subsections.push_back("Bar");
+  subsections.push_back(equation_prefix + prm.get("Equation"));
+  for (const auto& name : dealii::Utilities::split_string_list(prm.get("Study")))
+    subsections.push_back(study_subsection(name));
+  return subsections;
+}
+
+/// Every `Sweep` of those subsections; throws InputError naming the subsection.
+template <int dim>
+std::vector<RunSweptEntry> run_sweeps(dealii::ParameterHandler& prm)
+{
+  std::vector<RunSweptEntry> entries;
+  for (const auto& subsection : run_swept_subsections<dim>(prm))
+  {
+    prm.enter_subsection(subsection);
+    const std::string text = prm.get("Sweep");
+    prm.leave_subsection();
+    const std::string where = "subsection '" + subsection + "': ";
+    std::vector<SweptEntry> sweep;
+    try
+    {
+      sweep = parse_sweep(text);
+    }
+    catch (const InputError& error)
+    {
+      throw InputError(where + error.what());
+    }
+    if (sweep.empty())
+      continue;
+    const auto declared = declared_entries(prm, {subsection});
+    for (auto& swept : sweep)
+    {
+      if (declared.count(swept.entry) == 0)
+      {
+        std::string names;
+        for (const auto& [name, pattern] : declared)
+          if (name != "Sweep")
+            names += (names.empty() ? "'" : ", '") + name + "'";
+        throw InputError(where + "entry 'Sweep': '" + swept.entry +
+                         "' is not an entry of this subsection; its entries are " + names);
+      }
+      entries.push_back({subsection, std::move(swept)});
+    }
+  }
+  return entries;
+}
+
+/// Sets the entries of one run of the sweeps outside the method subsections, each subsection's
+/// `Sweep` emptied, so that parameters.prm describes that run alone.
+void set_run_point(dealii::ParameterHandler& prm, const RunSweepPoint& point)
+{
+  for (const auto& value : point.values)
+  {
+    const auto declared = declared_entries(prm, {value.subsection});
+    prm.enter_subsection(value.subsection);
+    try
+    {
+      set_swept_entry(prm, declared, value.entry, value.value);
+    }
+    catch (const InputError& error)
+    {
+      throw InputError("subsection '" + value.subsection + "': " + error.what());
+    }
+    prm.set("Sweep", "");
+    prm.leave_subsection();
+  }
+}
+
 /// Runs `read` and turns what deal.II cannot convert (a double below the smallest normal
 /// one, say) into bad input naming the file and the entry.
 template <typename Read>
@@ -371,7 +472,8 @@ unsigned int read_dimension(const std::string& filename)
 }
 
 template <int dim>
-RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
+RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename,
+                                                   const RunSweepPoint* point)
 {
   // Pass 1: the labels, and the method subsections that are switched off.
   std::vector<std::string> labels;
@@ -410,6 +512,12 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
     }
     prm.leave_subsection();
   };
+  const auto record_parameters = [&] {
+    std::ostringstream parameters;
+    prm.print_parameters(parameters, dealii::ParameterHandler::PRM);
+    run.parameters_prm = parameters.str();
+    run.parameters_json = declared_parameters_as_json(prm);
+  };
   try
   {
     with_conversions_checked(filename, [&] {
@@ -417,6 +525,27 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
       if (run.output_directory.empty())
         throw InputError("entry 'Output directory' is empty; name a directory for the results");
       run.overwrite = prm.get_bool("Overwrite");
+      const std::vector<RunSweptEntry> run_sweep = run_sweeps<dim>(prm);
+      if (point == nullptr && !run_sweep.empty())
+      {
+        run.run_points = expand_run_sweep(run_sweep);
+        const auto maximum = static_cast<std::size_t>(prm.get_integer("Maximum configurations"));
+        if (run.run_points.size() > maximum)
+          throw InputError("the sweeps of the domain's, the equation's and the studies' entries "
+                           "expand into " +
+                           std::to_string(run.run_points.size()) +
+                           " runs, more than entry 'Maximum configurations' = " +
+                           std::to_string(maximum) + "; raise it to run them all");
+        return;
+      }
+      if (point != nullptr)
+      {
+        set_run_point(prm, *point);
+        run.point = *point;
+        run.output_directory += "/" + point->label;
+        // Its parameters.prm is then a file of that run alone.
+        prm.set("Output directory", run.output_directory);
+      }
       run.parallel_configurations =
           parallel_configurations_names().value(prm.get("Parallel configurations"));
       run.domain = Domain<dim>::from_parameters(prm);
@@ -428,11 +557,18 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
         run.studies.push_back(std::move(study));
       }
       read_method_configurations(prm, labels, kinds, run);
+      if (point != nullptr)
+        for (const auto& value : point->values)
+          for (const auto& entry : run.swept_entries)
+            if (swept_column(entry) == swept_column(value.entry))
+              throw InputError("subsection '" + value.subsection + "': entry 'Sweep', '" +
+                               value.entry +
+                               "': a method subsection sweeps an entry of that name too; their "
+                               "CSV columns would be one");
     });
-    std::ostringstream parameters;
-    prm.print_parameters(parameters, dealii::ParameterHandler::PRM);
-    run.parameters_prm = parameters.str();
-    run.parameters_json = declared_parameters_as_json(prm);
+    record_parameters();
+    if (!run.run_points.empty())
+      return run;
     // Every study checks its input before any of them runs (a study may read the parameters
     // the run uses).
     for (const auto& study : run.studies)
@@ -452,7 +588,8 @@ RunDescription<dim> RunDescription<dim>::from_file(const std::string& filename)
   }
   catch (const InputError& error)
   {
-    throw InputError(filename + ": " + error.what());
+    throw InputError(filename + ": " + (point ? "run '" + point->label + "': " : std::string()) +
+                     error.what());
   }
 
   return run;

@@ -15,6 +15,9 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -120,29 +123,48 @@ std::vector<std::string> skipped_notices(const RunDescription<dim>& description)
 }
 
 /// The CSV files with a column per swept entry after their 'method' column, holding each
-/// configuration's value, so that a long-format table needs no parsing of labels.
+/// configuration's value, so that a long-format table needs no parsing of labels. In a run of a
+/// sweep outside the method subsections every CSV file has a column per entry of that sweep,
+/// in front where the table names no configuration.
 template <int dim>
 void add_swept_columns(const RunDescription<dim>& description, std::vector<ResultFile>& files)
 {
-  if (description.swept_entries.empty())
+  if (description.swept_entries.empty() && !description.point)
     return;
   std::vector<std::string> columns;
   for (const auto& entry : description.swept_entries)
     columns.push_back(swept_column(entry));
+  // A run of a sweep outside the method subsections: its values in every configuration's rows.
+  std::vector<std::string> point_values;
+  if (description.point)
+    for (const auto& value : description.point->values)
+    {
+      columns.push_back(swept_column(value.entry));
+      point_values.push_back(value.value);
+    }
   std::map<std::string, std::vector<std::string>> values_of;
   std::set<std::string> swept_labels;
   for (const auto& configuration : description.methods)
   {
     values_of[configuration.label] = configuration.swept_entry_values;
-    if (!configuration.swept.empty())
+    values_of[configuration.label].insert(values_of[configuration.label].end(),
+                                          point_values.begin(), point_values.end());
+    if (!configuration.swept.empty() || description.point)
       swept_labels.insert(configuration.label);
   }
   // A table that names no swept configuration (the stability map's rows name their label in
   // Methods beside the swept values) is left as it is.
+  std::vector<std::string> point_columns(columns.end() - point_values.size(), columns.end());
   for (auto& file : files)
-    if (file.name.size() > 4 && file.name.compare(file.name.size() - 4, 4, ".csv") == 0 &&
-        column_holds_any(file.content, "method", swept_labels))
+  {
+    if (file.name.size() <= 4 || file.name.compare(file.name.size() - 4, 4, ".csv") != 0)
+      continue;
+    if (column_holds_any(file.content, "method", swept_labels))
       file.content = with_columns_after(file.content, "method", columns, values_of);
+    else if (description.point)
+      // Rows of no configuration (a map's, say) still tell which run they are of.
+      file.content = with_leading_columns(file.content, point_columns, point_values);
+  }
 }
 
 /// summary.md: the run, its method configurations, then each study's section with its plots.
@@ -183,17 +205,11 @@ std::string summary_markdown(const RunDescription<dim>& description,
   return md.str();
 }
 
+/// The output directory of `description`, checked on rank 0 before anything runs; under MPI
+/// the other ranks learn whether it is usable (and hold none).
 template <int dim>
-int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
+std::optional<OutputDirectory> checked_output(const RunDescription<dim>& description)
 {
-  interrupt::install_handler();
-  RunLog log(out, err, command_line.quiet);
-  RunRecord record{command_line.file, RunRecord::now(), {}, {}};
-  const RunDescription<dim> description = [&] {
-    const auto timing = log.stage("read parameters");
-    return RunDescription<dim>::from_file(command_line.file);
-  }();
-  // The output directory is rank 0's; under MPI the other ranks learn whether it is usable.
   std::optional<OutputDirectory> output;
   std::string refusal;
   if (parallel::is_root())
@@ -210,8 +226,20 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
     refusal = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, refusal, 0);
   if (!refusal.empty())
     throw InputError(refusal);
-  log.message(std::string("sphfem ") + version + " (" + git_revision + "): " + command_line.file +
-              ", " + std::to_string(description.methods.size()) + " method configurations" +
+  return output;
+}
+
+/// Every study of `description` on every configuration, the results written to `output`.
+template <int dim>
+void run_studies(const RunDescription<dim>& description,
+                 const std::optional<OutputDirectory>& output,
+                 RunLog& log,
+                 RunRecord& record)
+{
+  log.message(std::string("sphfem ") + version + " (" + git_revision +
+              "): " + description.parameter_file +
+              (description.point ? " [" + description.point->label + "]" : std::string()) + ", " +
+              std::to_string(description.methods.size()) + " method configurations" +
               (description.skipped.empty()
                    ? std::string()
                    : " (" + std::to_string(description.skipped.size()) + " skipped)") +
@@ -245,15 +273,177 @@ int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
                                    {OutputDirectory::record_name, record.json()}};
   };
   if (!parallel::is_root())
-    return 0;
+    return;
   output->write(files, plots, finalize, log);
 
   std::string written;
   for (const auto& name : record.files)
     written += (written.empty() ? "" : ", ") + name;
   log.message("wrote " + output->path() + ": " + written);
+}
+
+/// The files in `directory` of every run of a sweep outside the method subsections, read back:
+/// name -> one content per run, for the CSV files every run wrote.
+std::map<std::string, std::vector<std::string>>
+csv_files_of_every_run(const std::vector<std::string>& directories)
+{
+  std::map<std::string, std::vector<std::string>> contents;
+  for (const auto& directory : directories)
+  {
+    for (const auto& entry : std::filesystem::directory_iterator(directory))
+      if (entry.path().extension() == ".csv")
+      {
+        std::ifstream in(entry.path());
+        std::ostringstream text;
+        text << in.rdbuf();
+        contents[entry.path().filename().string()].push_back(text.str());
+      }
+  }
+  for (auto file = contents.begin(); file != contents.end();)
+    file = file->second.size() == directories.size() ? std::next(file) : contents.erase(file);
+  return contents;
+}
+
+/// The runs of a sweep outside the method subsections: every point read and checked, and every
+/// output directory, before the first runs; then each in its subdirectory, and in the output
+/// directory a summary of the runs and each CSV file they all wrote with one header, joined.
+template <int dim>
+void run_points(const RunDescription<dim>& sweep,
+                const CommandLine& command_line,
+                RunLog& log,
+                RunRecord& record,
+                std::ostream& out,
+                std::ostream& err)
+{
+  std::vector<RunDescription<dim>> points;
+  {
+    const auto timing = log.stage("read parameters of every run");
+    for (const auto& point : sweep.run_points)
+      points.push_back(RunDescription<dim>::from_file(sweep.parameter_file, &point));
+  }
+  const std::optional<OutputDirectory> output = checked_output(sweep);
+  std::vector<std::optional<OutputDirectory>> outputs;
+  for (const auto& point : points)
+    outputs.push_back(checked_output(point));
+  log.message(std::string("sphfem ") + version + " (" + git_revision +
+              "): " + sweep.parameter_file + ", a sweep of " + std::to_string(points.size()) +
+              " runs, each in " + sweep.output_directory + "/<its label>");
+
+  std::vector<std::string> directories;
+  // An interrupt ends the process with the finished runs complete and the others absent.
+  const std::string interrupted = interrupt::current_message();
+  std::string complete;
+  for (std::size_t p = 0; p < points.size(); ++p)
+  {
+    std::string rest;
+    for (std::size_t q = p + 1; q < points.size(); ++q)
+      rest += (rest.empty() ? "" : ", ") + points[q].point->label;
+    interrupt::set_message(
+        interrupted + " (in run '" + points[p].point->label +
+        "' of a sweep: runs complete: " + (complete.empty() ? "none" : complete) +
+        "; not run: " + (rest.empty() ? "none" : rest) + ")");
+    log.message("run " + std::to_string(p + 1) + "/" + std::to_string(points.size()) + ": " +
+                points[p].point->label);
+    RunLog point_log(out, err, command_line.quiet);
+    RunRecord point_record{command_line.file, RunRecord::now(), {}, {}};
+    run_studies(points[p], outputs[p], point_log, point_record);
+    for (const auto& [name, seconds] : point_log.wall_times())
+      log.add_time(points[p].point->label + "/" + name, seconds);
+    directories.push_back(points[p].output_directory);
+    complete += (complete.empty() ? "" : ", ") + points[p].point->label;
+  }
+  interrupt::set_message(interrupted + " (every run of the sweep complete; " +
+                         sweep.output_directory + "'s summary not written)");
+  if (!parallel::is_root())
+    return;
+
+  // The columns of the swept entries are in every run's CSV files already: the files join.
+  std::vector<ResultFile> files;
+  std::vector<std::string> joined, not_joined;
+  for (const auto& [name, contents] : csv_files_of_every_run(directories))
+  {
+    const std::string header = contents.front().substr(0, contents.front().find('\n'));
+    std::string all = header + "\n";
+    bool one_header = true;
+    for (const auto& content : contents)
+    {
+      const std::size_t end_of_header = content.find('\n');
+      one_header = one_header && content.substr(0, end_of_header) == header;
+      if (end_of_header != std::string::npos)
+        all += content.substr(end_of_header + 1);
+    }
+    if (!one_header)
+    {
+      not_joined.push_back(name);
+      continue;
+    }
+    files.push_back({name, all});
+    joined.push_back(name);
+  }
+  files.push_back({"parameters.prm", sweep.parameters_prm});
+  std::ostringstream md;
+  md << "# sphfem results: " << sweep.parameter_file << "\n\n"
+     << "sphfem " << version << " (" << git_revision << "), started " << record.started
+     << ". A sweep of " << points.size()
+     << " runs, each with its own results in its directory; the parameters of the file are in "
+        "[parameters.prm](parameters.prm), those of each run in its own.\n\n| run |";
+  for (const auto& value : points.front().point->values)
+    md << " " << value.entry << " |";
+  md << " summary |\n|---|";
+  for (std::size_t v = 0; v < points.front().point->values.size(); ++v)
+    md << "---|";
+  md << "---|\n";
+  for (const auto& point : points)
+  {
+    md << "| " << point.point->label << " |";
+    for (const auto& value : point.point->values)
+      md << " " << value.value << " |";
+    md << " [summary.md](" << point.point->label << "/summary.md) |\n";
+  }
+  md << "\nThe CSV files every run wrote, their rows one after the other, each with a column per "
+        "swept entry: ";
+  for (std::size_t f = 0; f < joined.size(); ++f)
+    md << (f ? ", " : "") << "[" << joined[f] << "](" << joined[f] << ")";
+  if (joined.empty())
+    md << "none";
+  md << ".\n";
+  if (!not_joined.empty())
+  {
+    md << "\nNot joined, their headers differing from run to run:";
+    for (const auto& name : not_joined)
+      md << " " << name;
+    md << ".\n";
+  }
+  const auto finalize = [&](const std::vector<std::string>& names) {
+    record.wall_times = log.wall_times();
+    record.files = names;
+    record.files.push_back("summary.md");
+    record.files.push_back(OutputDirectory::record_name);
+    return std::vector<ResultFile>{{"summary.md", md.str()},
+                                   {OutputDirectory::record_name, record.json()}};
+  };
+  output->write(files, {}, finalize, log);
+  log.message("wrote " + output->path() + ": summary.md, parameters.prm, run.json and " +
+              std::to_string(joined.size()) + " joined CSV files");
+}
+
+template <int dim>
+int run(const CommandLine& command_line, std::ostream& out, std::ostream& err)
+{
+  interrupt::install_handler();
+  RunLog log(out, err, command_line.quiet);
+  RunRecord record{command_line.file, RunRecord::now(), {}, {}};
+  const RunDescription<dim> description = [&] {
+    const auto timing = log.stage("read parameters");
+    return RunDescription<dim>::from_file(command_line.file);
+  }();
+  if (!description.run_points.empty())
+    run_points(description, command_line, log, record, out, err);
+  else
+    run_studies(description, checked_output(description), log, record);
   return 0;
 }
+
 /// What the command line asks for, below the one line where the dimension is chosen.
 template <int dim>
 int run_in(const CommandLine& command_line, std::ostream& out, std::ostream& err)
@@ -340,7 +530,7 @@ int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& 
     }
     catch (const Interrupted&)
     {
-      err << "sphfem: interrupted; nothing written" << std::endl;
+      err << interrupt::current_message() << std::endl;
       return 130;
     }
 
@@ -364,7 +554,7 @@ int run_application(int argc, char** argv, std::ostream& all_out, std::ostream& 
     }
     catch (const Interrupted&)
     {
-      err << interrupted << std::endl;
+      err << interrupt::current_message() << std::endl;
       return 130;
     }
     (status == 0 ? complete : status == 2 ? refused : failed).push_back(command_line.file);

@@ -141,4 +141,25 @@ std::string with_columns_after(const std::string& csv,
   }
   return out.str();
 }
+
+std::string with_leading_columns(const std::string& csv,
+                                 const std::vector<std::string>& columns,
+                                 const std::vector<std::string>& values)
+{
+  std::istringstream in(csv);
+  std::string line;
+  if (columns.empty() || !std::getline(in, line))
+    return csv;
+  const std::vector<std::string> header = fields_of(line);
+  std::vector<std::string> names;
+  for (const auto& column : columns)
+    names.push_back(
+        std::find(header.begin(), header.end(), column) == header.end() ? column : "run_" + column);
+  std::ostringstream out;
+  out << line_of(names) << ',' << line << '\n';
+  const std::string leading = line_of(values);
+  while (std::getline(in, line))
+    out << leading << ',' << line << '\n';
+  return out.str();
+}
 } // namespace sphfem

@@ -46,6 +46,12 @@ void set_message(const std::string& line)
   sigprocmask(SIG_SETMASK, &previous, nullptr);
 }
 
+std::string current_message()
+{
+  // Without the newlines around it.
+  return std::string(message + 1, message_length - 2);
+}
+
 void install_handler()
 {
   struct sigaction action = {};

@@ -197,6 +197,27 @@ TEST_F(StudyOutputRun, InterruptedBatchKeepsTheFilesDone)
   EXPECT_FALSE(fs::exists(work / "long"));
 }
 
+// So does an interrupt in a sweep of whole runs: the runs done are complete, the one running
+// and the sweep's own summary absent.
+TEST_F(StudyOutputRun, InterruptedSweepOfRunsKeepsTheRunsDone)
+{
+  std::string text = "set Output directory = long\nset Methods = a, b, c, d\n"
+                     "subsection Study spectrum\n  set Sweep = Eigen solver: arpack, dense\nend\n";
+  for (const std::string label : {"a", "b", "c", "d"})
+    text += "subsection Method " + label +
+            "\n  set Kind = fem\n  set Number of elements = 1500\nend\n";
+  write_text(work / "long.prm", text);
+  EXPECT_EQ(interrupted_run(work, {"long.prm"}, "run 2/2"), 130) << read_text(work / "stderr.txt");
+  EXPECT_NE(read_text(work / "stderr.txt")
+                .find("(in run 'eigen-solver=dense' of a sweep: runs complete: "
+                      "eigen-solver=arpack; not run: none)"),
+            std::string::npos)
+      << read_text(work / "stderr.txt");
+  EXPECT_TRUE(fs::exists(work / "long/eigen-solver=arpack/summary.md"));
+  EXPECT_FALSE(fs::exists(work / "long/eigen-solver=dense"));
+  EXPECT_FALSE(fs::exists(work / "long/summary.md"));
+}
+
 TEST_F(StudyOutputRun, StudyEntriesAreChecked)
 {
   write_text(work / "decreasing.prm",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 namespace sphfem::testing
@@ -240,6 +241,108 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   const RunResult asked = sphfem("asked.prm");
   ASSERT_EQ(asked.exit_code, 0) << asked.err;
   EXPECT_NE(asked.out.find("spectrum: 2 configurations at a time"), std::string::npos) << asked.out;
+}
+
+/// A 2D run of FE_Q(1) and MFPM on the unit square, with `domain` and `study` lines in the
+/// Domain and Study spectrum subsections.
+std::string
+square_run(const std::string& directory, const std::string& domain, const std::string& study)
+{
+  return "set Dimension = 2\nset Output directory = " + directory +
+         "\nset Methods = fe, p\n"
+         "subsection Domain\n" +
+         domain +
+         "end\n"
+         "subsection Study spectrum\n" +
+         study +
+         "end\n"
+         "subsection Method fe\n  set Kind = fem\n  set Number of elements = 8\nend\n"
+         "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 9\nend\n";
+}
+
+TEST_F(SweepRun, DomainAndStudyEntriesSweepWholeRuns)
+{
+  write_text(work / "runs.prm",
+             square_run("runs", "  set Sweep = Boundary: fixed, free\n",
+                        "  set Sweep = Highest eigenvalue as top: iteration, bound\n"));
+  const RunResult swept = sphfem("runs.prm");
+  ASSERT_EQ(swept.exit_code, 0) << swept.err;
+  EXPECT_NE(swept.out.find("a sweep of 4 runs"), std::string::npos) << swept.out;
+  const std::vector<std::string> labels = {
+      "boundary=fixed,top=iteration", "boundary=fixed,top=bound", "boundary=free,top=iteration",
+      "boundary=free,top=bound"};
+  // The first entry varies slowest; each run in its directory, the joined table beside them.
+  EXPECT_LT(swept.out.find("run 1/4: " + labels[0]), swept.out.find("run 4/4: " + labels[3]));
+  const Csv joined = read_csv(work / "runs" / "spectrum.csv");
+  ASSERT_GE(joined.header.size(), 3u);
+  EXPECT_EQ(joined.header[1], "boundary");
+  EXPECT_EQ(joined.header[2], "highest_eigenvalue");
+  std::size_t rows = 0;
+  for (const auto& label : labels)
+  {
+    const Csv own = read_csv(work / "runs" / label / "spectrum.csv");
+    rows += own.rows.size();
+    ASSERT_FALSE(own.rows.empty()) << label;
+    EXPECT_EQ(own.header, joined.header) << label;
+  }
+  EXPECT_EQ(joined.rows.size(), rows);
+  EXPECT_NE(
+      read_text(work / "runs" / "summary.md").find("| boundary=free,top=bound | free | bound |"),
+      std::string::npos);
+
+  // A run of the sweep is the run of a file that sets its values by hand.
+  write_text(work / "by-hand.prm", square_run("by-hand", "  set Boundary = free\n",
+                                              "  set Highest eigenvalue = bound\n"));
+  ASSERT_EQ(sphfem("-q by-hand.prm").exit_code, 0);
+  for (const std::string table : {"spectrum.csv", "spectrum-summary.csv"})
+  {
+    const Csv hand = read_csv(work / "by-hand" / table);
+    const Csv run = read_csv(work / "runs" / labels[3] / table);
+    ASSERT_EQ(run.rows.size(), hand.rows.size()) << table;
+    for (std::size_t r = 0; r < hand.rows.size(); ++r)
+    {
+      EXPECT_EQ(run.rows[r].at("boundary"), "free") << table;
+      for (const auto& column : hand.header)
+        EXPECT_EQ(run.rows[r].at(column), hand.rows[r].at(column)) << table << " " << column;
+    }
+  }
+  // Its parameters.prm is that file: the values set, no sweep left, its own directory.
+  const std::string parameters = read_text(work / "runs" / labels[3] / "parameters.prm");
+  EXPECT_EQ(parameters.find("fixed, free"), std::string::npos) << parameters;
+  EXPECT_NE(parameters.find("runs/" + labels[3]), std::string::npos) << parameters;
+  EXPECT_NE(read_text(work / "runs" / "parameters.prm").find("Boundary: fixed, free"),
+            std::string::npos);
+}
+
+TEST_F(SweepRun, SweepsOfWholeRunsRefuseBadInputBeforeAnythingRuns)
+{
+  const auto refused = [&](const std::string& domain, const std::string& study,
+                           const std::string& message, const std::string& extra = "") {
+    write_text(work / "bad.prm", extra + square_run("bad", domain, study));
+    const RunResult result = sphfem("bad.prm");
+    EXPECT_EQ(result.exit_code, 2) << domain << study;
+    EXPECT_NE(result.err.find(message), std::string::npos) << result.err;
+    EXPECT_FALSE(std::filesystem::exists(work / "bad")) << "nothing is written";
+  };
+  refused("  set Sweep = Colour: red, blue\n", "",
+          "subsection 'Domain': entry 'Sweep': 'Colour' is not an entry of this subsection");
+  refused("  set Sweep = Boundary:\n", "",
+          "subsection 'Domain': entry 'Sweep', 'Boundary': the list of values is empty");
+  // Each run is read as a file of its own would be: its values are checked there.
+  refused("  set Sweep = Boundary: fixed, sticky\n", "", "run 'boundary=sticky': ");
+  refused("  set Sweep = Boundary: fixed, sticky\n", "", "'sticky' is not allowed");
+  refused("", "  set Sweep = Number of modes: 5, many\n",
+          "run 'number-of-modes=many': subsection 'Study spectrum': entry 'Sweep', 'Number of "
+          "modes': value 'many' is not allowed");
+  refused("  set Sweep = Boundary: fixed, fixed\n", "", "value 'fixed' is listed twice");
+  refused("  set Sweep = Shape: box, a/b\n", "",
+          "value 'a/b' cannot be part of the name of the run's directory");
+  refused("  set Sweep = Boundary: fixed, free\n",
+          "  set Sweep = Mode ordering as boundary: sorted\n",
+          "its name in the labels, 'boundary', is that of an entry swept in another subsection");
+  refused("  set Sweep = Boundary: fixed, free\n", "",
+          "expand into 2 runs, more than entry 'Maximum configurations' = 1",
+          "set Maximum configurations = 1\n");
 }
 } // namespace
 } // namespace sphfem::testing

@@ -3,12 +3,14 @@
 #include <sphfem/core/domain.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/method.h>
+#include <sphfem/core/run_sweep.h>
 #include <sphfem/core/selection_table.h>
 #include <sphfem/core/static_problem.h>
 #include <sphfem/core/study.h>
 
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -97,14 +99,25 @@ struct RunDescription
   ParallelConfigurations parallel_configurations = ParallelConfigurations::automatic;
   /// Labels of the method subsections that are not in `Methods`.
   std::vector<std::string> ignored_labels;
+  /// The runs of the sweeps of entries outside the method subsections (the `Sweep` of the
+  /// domain, the bar, the equation or a study), when this describes the file as a whole: each
+  /// point is read with from_file(filename, &point) and runs on its own. Empty: no such sweep,
+  /// and this is the run.
+  std::vector<RunSweepPoint> run_points;
+  /// For the run of one such point: its label and values, the values a column of every CSV
+  /// beside those of the method sweeps.
+  std::optional<RunSweepPoint> point;
   /// The parameters actually used, as print_parameters writes them (parameters.prm).
   std::string parameters_prm;
   /// The same in deal.II's JSON style.
   std::string parameters_json;
 
   /// Throws InputError naming the file and the entry for anything wrong in it, including what
-  /// each study's and method's check() finds.
-  static RunDescription from_file(const std::string& filename);
+  /// each study's and method's check() finds. A file that sweeps entries outside the method
+  /// subsections gives its `run_points` and output directory alone; `point`, one of them, gives
+  /// that run, its swept entries set and its results in a subdirectory named by its label.
+  static RunDescription from_file(const std::string& filename,
+                                  const RunSweepPoint* point = nullptr);
 
   /// Checks resolution `n` of a study's entry `entry` against the domain and against every
   /// method configuration; throws InputError naming the configuration.

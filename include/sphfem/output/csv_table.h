@@ -26,6 +26,12 @@ std::string with_columns_after(const std::string& csv,
                                const std::vector<std::string>& columns,
                                const std::map<std::string, std::vector<std::string>>& values_of);
 
+/// `csv` with `columns` in front of its own, every row holding `values` in them. A column whose
+/// name the table has already is named "run_<name>".
+std::string with_leading_columns(const std::string& csv,
+                                 const std::vector<std::string>& columns,
+                                 const std::vector<std::string>& values);
+
 /// A comma-separated table with a header line; numbers as csv_number() writes them.
 class CsvTable
 {

@@ -14,6 +14,8 @@ void install_handler();
 /// The line an interrupt during a computation prints before the process ends (a batch names
 /// the files already complete); "sphfem: interrupted; nothing written" unless set.
 void set_message(const std::string& line);
+/// The line set_message() set last.
+std::string current_message();
 
 /// Staging starts: an interrupt is recorded rather than acted on.
 void begin_staging();
