@@ -509,7 +509,9 @@ void assembly_instructions(Bench& bench)
                "headers (Debian's valgrind): not measured\n";
 #else
   const Domain<2> square;
-  const unsigned int intervals = 100;
+  // --quick counts a 31 x 31 lattice, to check that the count works in seconds.
+  const unsigned int intervals = bench.quick ? 30 : 100;
+  const unsigned int n_particles = (intervals + 1) * (intervals + 1);
   if (RUNNING_ON_VALGRIND)
   {
     for (const auto& [name, kind] : MethodRegistry<2>::entries())
@@ -539,8 +541,8 @@ void assembly_instructions(Bench& bench)
     }
     return;
   }
-  std::cout << "\ninstructions per particle of the 2D assembly (callgrind, N = 10201, h = 2 "
-               "dx):\n";
+  std::cout << "\ninstructions per particle of the 2D assembly (callgrind, N = " << n_particles
+            << ", h = 2 dx):\n";
   if (std::system("command -v valgrind > /dev/null 2>&1") != 0)
   {
     std::cout << "  valgrind is not installed: not measured\n";
@@ -551,8 +553,8 @@ void assembly_instructions(Bench& bench)
   std::filesystem::create_directories(directory);
   const std::string command =
       "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file='" +
-      (directory / "out").string() + "' '" + bench.program +
-      "' --only assembly-instructions --output '" + (directory / "child.csv").string() +
+      (directory / "out").string() + "' '" + bench.program + "' --only assembly-instructions" +
+      (bench.quick ? " --quick" : "") + " --output '" + (directory / "child.csv").string() +
       "' > /dev/null 2>&1";
   const int status = std::system(command.c_str());
   // Each dump: "desc: Trigger: Client Request: <kind>" and "totals: <instructions>".
@@ -584,7 +586,7 @@ void assembly_instructions(Bench& bench)
     if (kind.rfind("elastic ", 0) == 0)
       continue;
     const auto target = targets.find(kind);
-    add_row(bench.table, "assembly 2d instructions", kind, 10201u, std::nan(""), instructions,
+    add_row(bench.table, "assembly 2d instructions", kind, n_particles, std::nan(""), instructions,
             target == targets.end() ? std::nan("") : instructions / target->second);
     std::cout << "  " << std::setw(16) << std::left << kind << std::right << " "
               << std::setprecision(4) << instructions / 1000 << "k"
@@ -602,8 +604,8 @@ void assembly_instructions(Bench& bench)
     if (!per_particle.count(label) || !per_particle.count(baseline))
       continue;
     const double ratio = per_particle.at(label) / per_particle.at(baseline);
-    add_row(bench.table, "elastic assembly 2d instructions", label, 10201u, per_particle.at(label),
-            per_particle.at(baseline), ratio);
+    add_row(bench.table, "elastic assembly 2d instructions", label, n_particles,
+            per_particle.at(label), per_particle.at(baseline), ratio);
     std::cout << "  " << std::setw(30) << std::left << label << std::right << " "
               << std::setprecision(4) << per_particle.at(label) / 1000 << "k, " << ratio << " x "
               << baseline << " (target " << target << ")\n";
@@ -843,7 +845,7 @@ void lowest_modes(Bench& bench)
               harness / bare);
       add_row(table, "arpack lowest 20 without probe", label, problem.size(), layer, bare,
               layer / bare);
-      add_row(table, "arpack lowest 20 cores busy, harness / bare", label, problem.size(),
+      add_row(table, "arpack lowest 20 cores busy harness over bare", label, problem.size(),
               harness_cores, bare_cores, harness_cores / bare_cores);
       // dt_crit beside the modes, as the spectrum study's default finds it (target: 0.1).
       HighestEigenvalue highest;
