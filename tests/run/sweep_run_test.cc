@@ -145,6 +145,12 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
 {
   if (std::thread::hardware_concurrency() < 2)
     GTEST_SKIP() << "one core: the configurations run one after another anyway";
+  const auto on_one_thread = [&](const std::string& file) {
+    ::setenv("DEAL_II_NUM_THREADS", "1", 1);
+    const RunResult result = sphfem(file);
+    ::unsetenv("DEAL_II_NUM_THREADS");
+    return result;
+  };
   write_text(work / "sweep.prm",
              "set Dimension = 2\nset Output directory = results\nset Overwrite = true\n"
              "set Methods = p, fe\n"
@@ -154,9 +160,7 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "  set Sweep = Smoothing length ratio as h: 1.6, 2, 2.5; Kernel: cubic-spline, "
              "wendland-c2\nend\n"
              "subsection Method fe\n  set Kind = fem\n  set Number of elements = 10\nend\n");
-  ::setenv("DEAL_II_NUM_THREADS", "1", 1);
-  const RunResult serial = sphfem("sweep.prm");
-  ::unsetenv("DEAL_II_NUM_THREADS");
+  const RunResult serial = on_one_thread("sweep.prm");
   ASSERT_EQ(serial.exit_code, 0) << serial.err;
   EXPECT_EQ(serial.out.find("at a time"), std::string::npos) << serial.out;
   const Csv one = read_csv(work / "results" / "spectrum.csv");
@@ -194,9 +198,7 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
              "wendland-c2\nend\n"
              "subsection Method fe\n  set Kind = fem\nend\n");
-  ::setenv("DEAL_II_NUM_THREADS", "1", 1);
-  const RunResult serial_convergence = sphfem("convergence.prm");
-  ::unsetenv("DEAL_II_NUM_THREADS");
+  const RunResult serial_convergence = on_one_thread("convergence.prm");
   ASSERT_EQ(serial_convergence.exit_code, 0) << serial_convergence.err;
   EXPECT_NE(serial_convergence.out.find("frequency-convergence: one after another, on one thread"),
             std::string::npos)
