@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 
 namespace sphfem
@@ -16,17 +17,22 @@ namespace sphfem
 namespace
 {
 /// Keeps std::cerr quiet while it lives: deal.II's FunctionParser prints muparser's diagnosis
-/// there before throwing, and the user is to get one line.
+/// there before throwing, and the user is to get one line. One at a time: two that overlapped
+/// in two threads would leave std::cerr writing into the buffer of the one gone first. (What
+/// another thread writes to std::cerr meanwhile is lost; a study's tasks write nothing there.)
 class QuietStandardError
 {
 public:
   QuietStandardError()
-    : saved(std::cerr.rdbuf(discarded.rdbuf()))
+    : one_at_a_time(mutex)
+    , saved(std::cerr.rdbuf(discarded.rdbuf()))
   {
   }
   ~QuietStandardError() { std::cerr.rdbuf(saved); }
 
 private:
+  static inline std::mutex mutex;
+  std::lock_guard<std::mutex> one_at_a_time;
   std::ostringstream discarded;
   std::streambuf* saved;
 };
