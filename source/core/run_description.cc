@@ -86,11 +86,12 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "log and the summary, and in the spectrum study also one whose moment matrix "
                 "turns out singular while it is assembled; false refuses the whole file.");
   declare_entry(prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
-                "Whether the spectrum and frequency-convergence studies compute independent "
-                "method configurations side by side, one per core (DEAL_II_NUM_THREADS bounds "
-                "the cores) or, for the spectrum study under mpirun, each whole on one rank in "
-                "turn, the BLAS single-threaded in each, when every configuration is small "
-                "(about 20000 unknowns, at the finest of frequency-convergence's 'Resolutions'): "
+                "Whether the spectrum, frequency-convergence, operator-consistency and convergence "
+                "studies compute independent method configurations side by side, one per core "
+                "(DEAL_II_NUM_THREADS bounds the cores) or, for the spectrum study under "
+                "mpirun, each whole on one rank in turn, the BLAS single-threaded in each, when "
+                "every configuration is small (about 20000 unknowns, at the finest of the "
+                "resolution studies' 'Resolutions'): "
                 "true; false: one after another, "
                 "each with the BLAS's own threads (under mpirun its rows shared between the "
                 "ranks); auto: side by side when a configuration is swept. "

@@ -8,11 +8,13 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
 #include <sphfem/studies/convergence_tools.h>
+#include <sphfem/studies/parallel_tasks.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -99,28 +101,35 @@ public:
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
-    const auto [f, df, ddf] = functions(run);
-    std::vector<ConsistencyRecord> records;
+    // Parsed once, for every configuration (a FunctionParser is evaluated by any thread).
+    const Functions exact = functions(run);
+    const ParallelPlan plan = on_threads_only(
+        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
+    if (run.methods.size() > 1)
+      log.message("operator-consistency: " + plan.description);
     log.begin("operator-consistency", run.methods.size() * resolutions.size());
-    for (const auto& configuration : run.methods)
-    {
-      ConsistencyRecord record{
-          configuration.label, configuration.method->polynomial_degree(), {}, {}};
-      for (const unsigned int n : resolutions)
-      {
-        const DerivativeSample<dim> sample = for_configuration(run, configuration, [&] {
-          const auto timing = log.stage("operator-consistency/" + configuration.label);
-          return configuration.method->derivatives(run.domain, *f, n);
+    const std::vector<ConsistencyRecord> records = records_of_configurations<ConsistencyRecord>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& [f, df, ddf] = exact;
+          const auto& configuration = run.methods[c];
+          ConsistencyRecord record{
+              configuration.label, configuration.method->polynomial_degree(), {}, {}};
+          for (const unsigned int n : resolutions)
+          {
+            const DerivativeSample<dim> sample = for_configuration(run, configuration, [&] {
+              const auto timing = log.stage("operator-consistency/" + configuration.label);
+              return configuration.method->derivatives(run.domain, *f, n);
+            });
+            record.h.push_back(run.domain.spacing(n));
+            record.errors.push_back(errors_of(sample, *df, *ddf));
+            std::ostringstream line;
+            line << configuration.label << ", N = " << record.errors.back().n_points
+                 << ": D2 max error " << std::setprecision(3) << record.errors.back().second_all;
+            lines.push_back(line.str());
+          }
+          return record;
         });
-        record.h.push_back(run.domain.spacing(n));
-        record.errors.push_back(errors_of(sample, *df, *ddf));
-        std::ostringstream line;
-        line << configuration.label << ", N = " << record.errors.back().n_points
-             << ": D2 max error " << std::setprecision(3) << record.errors.back().second_all;
-        log.step_done(line.str());
-      }
-      records.push_back(std::move(record));
-    }
     return render(records);
   }
 

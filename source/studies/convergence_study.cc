@@ -7,15 +7,18 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
 #include <sphfem/studies/convergence_tools.h>
+#include <sphfem/studies/parallel_tasks.h>
 #include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/convergence_table.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 namespace sphfem
 {
@@ -70,31 +73,50 @@ public:
 
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
-    std::vector<ConvergenceRecord<dim>> records;
+    // Each case's problem once, for every configuration.
+    std::vector<StaticProblem<dim>> problems;
+    for (const auto& case_name : cases)
+      problems.push_back(problem_of(run, case_name));
+    const ParallelPlan plan = on_threads_only(
+        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
+    if (run.methods.size() > 1)
+      log.message("convergence: " + plan.description);
     log.begin("convergence", run.methods.size() * cases.size() * resolutions.size());
-    for (const auto& configuration : run.methods)
-      for (const auto& case_name : cases)
-      {
-        const StaticProblem<dim> problem = problem_of(run, case_name);
-        ConvergenceRecord<dim> record{configuration.label,
-                                      case_name,
-                                      configuration.method->polynomial_degree(),
-                                      resolutions,
-                                      {}};
-        for (const unsigned int n : resolutions)
-        {
-          record.solutions.push_back(for_configuration(run, configuration, [&] {
-            const auto timing = log.stage("convergence/" + configuration.label + "/" + case_name);
-            return solve_static(*configuration.method, run.domain, problem, n);
-          }));
-          std::ostringstream line;
-          line << configuration.label << ", " << case_name
-               << ", N = " << record.solutions.back().n_unknowns << ": max error "
-               << std::setprecision(3) << record.solutions.back().error_max;
-          log.step_done(line.str());
-        }
-        records.push_back(std::move(record));
-      }
+    using Records = std::vector<ConvergenceRecord<dim>>;
+    const std::vector<Records> by_configuration = records_of_configurations<Records>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          Records records;
+          for (std::size_t k = 0; k < cases.size(); ++k)
+          {
+            const std::string& case_name = cases[k];
+            const StaticProblem<dim>& problem = problems[k];
+            ConvergenceRecord<dim> record{configuration.label,
+                                          case_name,
+                                          configuration.method->polynomial_degree(),
+                                          resolutions,
+                                          {}};
+            for (const unsigned int n : resolutions)
+            {
+              record.solutions.push_back(for_configuration(run, configuration, [&] {
+                const auto timing =
+                    log.stage("convergence/" + configuration.label + "/" + case_name);
+                return solve_static(*configuration.method, run.domain, problem, n);
+              }));
+              std::ostringstream line;
+              line << configuration.label << ", " << case_name
+                   << ", N = " << record.solutions.back().n_unknowns << ": max error "
+                   << std::setprecision(3) << record.solutions.back().error_max;
+              lines.push_back(line.str());
+            }
+            records.push_back(std::move(record));
+          }
+          return records;
+        });
+    Records records;
+    for (const auto& of_configuration : by_configuration)
+      records.insert(records.end(), of_configuration.begin(), of_configuration.end());
     return render(run, records);
   }
 

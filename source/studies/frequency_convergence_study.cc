@@ -100,30 +100,20 @@ public:
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
     const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
-    ParallelPlan plan =
-        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end()));
-    // Its records are not sent between ranks: under MPI the rows are shared, as by default.
-    if (plan.across_ranks)
-      plan = {1, false, "one after another, the rows of each shared between the ranks"};
+    const ParallelPlan plan = on_threads_only(
+        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
     if (run.methods.size() > 1)
       log.message("frequency-convergence: " + plan.description);
-    std::vector<FrequencyRecord> records(run.methods.size());
-    // Each configuration's progress lines, written in the order of the configurations.
-    std::vector<std::vector<std::string>> lines(run.methods.size());
     log.begin("frequency-convergence", run.methods.size() * resolutions.size());
-    const auto task = [&](const unsigned int c) {
-      const auto& configuration = run.methods[c];
-      // The exact spectrum extends its caches as it is queried: a copy per thread.
-      std::optional<ExactSpectrum<dim>> own;
-      if (plan.threads > 1)
-        own.emplace(exact);
-      records[c] = converged_record(run, configuration, own ? *own : exact, log, lines[c]);
-    };
-    const auto done = [&](const unsigned int c) {
-      for (const std::string& line : lines[c])
-        log.step_done(line);
-    };
-    run_tasks(run.methods.size(), plan, task, done);
+    const std::vector<FrequencyRecord> records = records_of_configurations<FrequencyRecord>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          // The exact spectrum extends its caches as it is queried: a copy per thread.
+          std::optional<ExactSpectrum<dim>> own;
+          if (plan.threads > 1)
+            own.emplace(exact);
+          return converged_record(run, run.methods[c], own ? *own : exact, log, lines);
+        });
     return render(run, records);
   }
 

@@ -86,6 +86,13 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run, const unsig
   return plan;
 }
 
+ParallelPlan on_threads_only(ParallelPlan plan)
+{
+  if (plan.across_ranks)
+    plan = {1, false, "one after another, the rows of each shared between the ranks"};
+  return plan;
+}
+
 void run_tasks_across_ranks(const unsigned int n,
                             const std::function<std::string(unsigned int)>& task,
                             const std::function<void(unsigned int, const std::string&, bool)>& done)

@@ -191,9 +191,12 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   // resolution, and gives the serial rows.
   write_text(work / "convergence.prm",
              "set Dimension = 2\nset Output directory = converged\nset Overwrite = true\n"
-             "set Study = frequency-convergence\nset Methods = p, fe\n"
+             "set Study = frequency-convergence, operator-consistency, convergence\n"
+             "set Methods = p, fe\n"
              "subsection Domain\n  set Boundary = fixed\nend\n"
              "subsection Study frequency-convergence\n  set Resolutions = 8, 16\nend\n"
+             "subsection Study operator-consistency\n  set Resolutions = 8, 16\nend\n"
+             "subsection Study convergence\n  set Resolutions = 8, 16\nend\n"
              "subsection Method p\n  set Kind = mfpm\n"
              "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
              "wendland-c2\nend\n"
@@ -204,12 +207,14 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
             std::string::npos)
       << serial_convergence.out;
   const Csv rows_one = read_csv(work / "converged" / "frequency-convergence.csv");
+  const Csv consistency_one = read_csv(work / "converged" / "consistency.csv");
+  const Csv static_one = read_csv(work / "converged" / "convergence.csv");
   const RunResult shared_convergence = sphfem("convergence.prm");
   ASSERT_EQ(shared_convergence.exit_code, 0) << shared_convergence.err;
-  EXPECT_NE(shared_convergence.out.find(
-                "frequency-convergence: 2 configurations at a time, one per thread"),
-            std::string::npos)
-      << shared_convergence.out;
+  for (const std::string study : {"frequency-convergence", "operator-consistency", "convergence"})
+    EXPECT_NE(shared_convergence.out.find(study + ": 2 configurations at a time, one per thread"),
+              std::string::npos)
+        << shared_convergence.out;
   EXPECT_LT(shared_convergence.out.find("] p[h=1.6;kernel=cubic-spline], "),
             shared_convergence.out.find("] fe, "))
       << shared_convergence.out;
@@ -225,6 +230,20 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
       continue;
     EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << rows_one.rows[r].at("method") << " row " << r;
   }
+  // The derivatives' and the static solutions' errors: deal.II's own threads (off in the
+  // serial run) sum a norm in another order, no more.
+  const auto same_errors = [](const Csv& one, const Csv& two, const std::string& column) {
+    ASSERT_EQ(one.rows.size(), two.rows.size()) << column;
+    for (std::size_t r = 0; r < one.rows.size(); ++r)
+    {
+      EXPECT_EQ(one.rows[r].at("method"), two.rows[r].at("method")) << column;
+      const double a = one.number(r, column), b = two.number(r, column);
+      if (!(std::isnan(a) && std::isnan(b)))
+        EXPECT_NEAR(a, b, 1e-10 * std::abs(a)) << column << " row " << r;
+    }
+  };
+  same_errors(consistency_one, read_csv(work / "converged" / "consistency.csv"), "error_d2_max");
+  same_errors(static_one, read_csv(work / "converged" / "convergence.csv"), "error_max");
 
   // Without a sweep the configurations keep to one after another, each with the BLAS's own
   // threads, so that their last digits are those of a run of earlier versions; unless asked.

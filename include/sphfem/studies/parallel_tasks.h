@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace sphfem
 {
@@ -48,6 +49,31 @@ void run_tasks_across_ranks(
     unsigned int n,
     const std::function<std::string(unsigned int)>& task,
     const std::function<void(unsigned int, const std::string&, bool)>& done);
+
+/// `plan` for a study whose results are not sent between ranks: whole configurations on the
+/// ranks become one after another, their rows shared between the ranks.
+ParallelPlan on_threads_only(ParallelPlan plan);
+
+/// The record of every configuration c < n, record_of(c, lines), computed on `plan` (see
+/// run_tasks): returned in the order of the configurations, the progress lines each collects
+/// in `lines` passed to step_done in that order too.
+template <typename Record>
+std::vector<Record> records_of_configurations(
+    const unsigned int n,
+    const ParallelPlan& plan,
+    const std::function<void(const std::string&)>& step_done,
+    const std::function<Record(unsigned int, std::vector<std::string>&)>& record_of)
+{
+  std::vector<Record> records(n);
+  std::vector<std::vector<std::string>> lines(n);
+  run_tasks(
+      n, plan, [&](const unsigned int c) { records[c] = record_of(c, lines[c]); },
+      [&](const unsigned int c) {
+        for (const std::string& line : lines[c])
+          step_done(line);
+      });
+  return records;
+}
 
 /// The largest problem, in unknowns, that plan_for_configurations shares the cores with others.
 constexpr unsigned int largest_shared_problem = 20000;
