@@ -229,12 +229,13 @@ std::optional<OutputDirectory> checked_output(const RunDescription<dim>& descrip
   return output;
 }
 
-/// Every study of `description` on every configuration, the results written to `output`.
+/// Every study of `description` on every configuration, the results written to `output`;
+/// returns the names of the files written (on rank 0; none on the others).
 template <int dim>
-void run_studies(const RunDescription<dim>& description,
-                 const std::optional<OutputDirectory>& output,
-                 RunLog& log,
-                 RunRecord& record)
+std::vector<std::string> run_studies(const RunDescription<dim>& description,
+                                     const std::optional<OutputDirectory>& output,
+                                     RunLog& log,
+                                     RunRecord& record)
 {
   log.message(std::string("sphfem ") + version + " (" + git_revision +
               "): " + description.parameter_file +
@@ -273,32 +274,32 @@ void run_studies(const RunDescription<dim>& description,
                                    {OutputDirectory::record_name, record.json()}};
   };
   if (!parallel::is_root())
-    return;
+    return {};
   output->write(files, plots, finalize, log);
 
   std::string written;
   for (const auto& name : record.files)
     written += (written.empty() ? "" : ", ") + name;
   log.message("wrote " + output->path() + ": " + written);
+  return record.files;
 }
 
-/// The files in `directory` of every run of a sweep outside the method subsections, read back:
-/// name -> one content per run, for the CSV files every run wrote.
+/// The CSV files that every run of a sweep outside the method subsections wrote (`written`,
+/// the names each wrote into its directory), read back: name -> one content per run.
 std::map<std::string, std::vector<std::string>>
-csv_files_of_every_run(const std::vector<std::string>& directories)
+csv_files_of_every_run(const std::vector<std::string>& directories,
+                       const std::vector<std::vector<std::string>>& written)
 {
   std::map<std::string, std::vector<std::string>> contents;
-  for (const auto& directory : directories)
-  {
-    for (const auto& entry : std::filesystem::directory_iterator(directory))
-      if (entry.path().extension() == ".csv")
+  for (std::size_t run = 0; run < directories.size(); ++run)
+    for (const auto& name : written[run])
+      if (std::filesystem::path(name).extension() == ".csv")
       {
-        std::ifstream in(entry.path());
+        std::ifstream in(std::filesystem::path(directories[run]) / name);
         std::ostringstream text;
         text << in.rdbuf();
-        contents[entry.path().filename().string()].push_back(text.str());
+        contents[name].push_back(text.str());
       }
-  }
   for (auto file = contents.begin(); file != contents.end();)
     file = file->second.size() == directories.size() ? std::next(file) : contents.erase(file);
   return contents;
@@ -330,6 +331,7 @@ void run_points(const RunDescription<dim>& sweep,
               " runs, each in " + sweep.output_directory + "/<its label>");
 
   std::vector<std::string> directories;
+  std::vector<std::vector<std::string>> written;
   // An interrupt ends the process with the finished runs complete and the others absent.
   const std::string interrupted = interrupt::current_message();
   std::string complete;
@@ -346,7 +348,7 @@ void run_points(const RunDescription<dim>& sweep,
                 points[p].point->label);
     RunLog point_log(out, err, command_line.quiet);
     RunRecord point_record{command_line.file, RunRecord::now(), {}, {}};
-    run_studies(points[p], outputs[p], point_log, point_record);
+    written.push_back(run_studies(points[p], outputs[p], point_log, point_record));
     for (const auto& [name, seconds] : point_log.wall_times())
       log.add_time(points[p].point->label + "/" + name, seconds);
     directories.push_back(points[p].output_directory);
@@ -360,7 +362,7 @@ void run_points(const RunDescription<dim>& sweep,
   // The columns of the swept entries are in every run's CSV files already: the files join.
   std::vector<ResultFile> files;
   std::vector<std::string> joined, not_joined;
-  for (const auto& [name, contents] : csv_files_of_every_run(directories))
+  for (const auto& [name, contents] : csv_files_of_every_run(directories, written))
   {
     const std::string header = contents.front().substr(0, contents.front().find('\n'));
     std::string all = header + "\n";

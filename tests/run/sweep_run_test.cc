@@ -307,6 +307,12 @@ TEST_F(SweepRun, DomainAndStudyEntriesSweepWholeRuns)
     EXPECT_EQ(own.header, joined.header) << label;
   }
   EXPECT_EQ(joined.rows.size(), rows);
+  // Only what the runs wrote is joined: not a CSV file left in their directories.
+  for (const auto& label : labels)
+    write_text(work / "runs" / label / "stale.csv", "method,x\nold,1\n");
+  ASSERT_EQ(sphfem("-q runs.prm").exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(work / "runs" / "stale.csv"));
+  EXPECT_EQ(read_csv(work / "runs" / "spectrum.csv").rows.size(), rows);
   EXPECT_NE(
       read_text(work / "runs" / "summary.md").find("| boundary=free,top=bound | free | bound |"),
       std::string::npos);
