@@ -85,19 +85,21 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "reaching across the body many times, say), listing it and the reason in the "
                 "log and the summary, and in the spectrum study also one whose moment matrix "
                 "turns out singular while it is assembled; false refuses the whole file.");
-  declare_entry(prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
-                "Whether the spectrum, frequency-convergence, operator-consistency and convergence "
-                "studies compute independent method configurations side by side, one per core "
-                "(DEAL_II_NUM_THREADS bounds the cores) or, for the spectrum study under "
-                "mpirun, each whole on one rank in turn, the BLAS single-threaded in each, when "
-                "every configuration is small (about 20000 unknowns, at the finest of the "
-                "resolution studies' 'Resolutions'): "
-                "true; false: one after another, "
-                "each with the BLAS's own threads (under mpirun its rows shared between the "
-                "ranks); auto: side by side when a configuration is swept. "
-                "A dense solve with another number of BLAS threads differs in the last digits "
-                "(1e-12 of the lowest eigenvalues), so auto keeps runs without sweeps as they "
-                "were.");
+  declare_entry(
+      prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
+      "Whether the spectrum, frequency-convergence, operator-consistency, convergence and "
+      "stability-map studies compute independent method configurations side by side, "
+      "one per core "
+      "(DEAL_II_NUM_THREADS bounds the cores) or, for the spectrum study under "
+      "mpirun, each whole on one rank in turn, the BLAS single-threaded in each, when "
+      "every configuration is small (about 20000 unknowns, at the finest of the "
+      "resolution studies' 'Resolutions'): "
+      "true; false: one after another, "
+      "each with the BLAS's own threads (under mpirun its rows shared between the "
+      "ranks); auto: side by side when a configuration is swept. "
+      "A dense solve with another number of BLAS threads differs in the last digits "
+      "(1e-12 of the lowest eigenvalues), so auto keeps runs without sweeps as they "
+      "were.");
   Domain<dim>::declare_parameters(prm);
   StaticProblem<dim>::declare_parameters(prm);
   for (const auto& [name, study] : StudyRegistry<dim>::entries())

@@ -10,6 +10,7 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/solvers/dense_eigensolver.h>
 #include <sphfem/studies/eigenvalue_counts.h>
+#include <sphfem/studies/parallel_tasks.h>
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -166,61 +167,81 @@ public:
     for (const PrestressPoint& prestress : states)
       domains.push_back(prestresses.empty() ? run.domain
                                             : prestressed_domain(run.domain, prestress));
-    std::vector<MapPoint> points;
+    // The exact lambda_1 of each state, here: the exact spectrum extends its caches as it is
+    // queried, and the configurations may be computed side by side.
+    std::vector<double> exact_lambda_1;
+    std::vector<unsigned int> n_rigid;
+    for (const Domain<dim>& domain : domains)
+    {
+      exact_lambda_1.push_back(std::pow(domain.exact_spectrum().wavenumber(1), 2));
+      n_rigid.push_back(domain.n_rigid_modes());
+    }
+    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
+    if (run.methods.size() > 1)
+      log.message("stability-map: " + plan.description);
     log.begin("stability-map", run.methods.size() * states.size());
     const auto parameters = nlohmann::json::parse(run.parameters_json);
-    for (const auto& configuration : run.methods)
-    {
-      const auto entries = entries_of(parameters, configuration);
-      const std::string& kernel = entries.at("Kernel");
-      const double ratio = std::stod(entries.at("Smoothing length ratio"));
-      const auto& method = configuration.method;
-      // W'' at the nearest neighbours, distance dx, q = 1 / ratio, for Swegle's prediction.
-      const double nearest_second_derivative =
-          create_kernel(kernel, dim)->second_derivative(1.0, ratio);
-      for (std::size_t state = 0; state < states.size(); ++state)
-      {
-        const auto timing = log.stage("stability-map/" + configuration.label);
-        const PrestressPoint& prestress = states[state];
-        const Domain<dim>& domain = domains[state];
-        const double exact_lambda_1 = std::pow(domain.exact_spectrum().wavenumber(1), 2);
-        MapPoint point;
-        point.label = configuration.base_label;
-        point.kernel = kernel;
-        point.treatment = entries.at("Boundary treatment");
-        point.ratio = ratio;
-        point.prestress = prestress;
-        // sigma_0 xx W'' (hydrostatic and uniaxial alike load it by value E).
-        point.swegle_unstable = prestress.ratio * nearest_second_derivative > 0.0;
-        try
-        {
-          const auto problem = method->eigenproblem(domain, method->resolution(domain));
-          point.n_unknowns = problem.size();
-          const auto eigenvalues = compute_all_eigenvalues(problem);
-          point.counts = count_eigenvalues(eigenvalues, exact_lambda_1);
-          double nearest = std::numeric_limits<double>::infinity();
-          for (const auto& lambda : eigenvalues)
-            if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
-                std::abs(lambda.real() - exact_lambda_1) < std::abs(nearest - exact_lambda_1))
-              nearest = lambda.real();
-          point.lambda_1_error = std::abs(nearest / exact_lambda_1 - 1.0);
-          // The rigid modes are the zeros nearest zero.
-          std::vector<std::complex<double>> by_magnitude(eigenvalues.begin(), eigenvalues.end());
-          std::sort(by_magnitude.begin(), by_magnitude.end(),
-                    [](const auto& a, const auto& b) { return std::abs(a) < std::abs(b); });
-          double lowest = std::numeric_limits<double>::infinity();
-          for (std::size_t i = domain.n_rigid_modes(); i < by_magnitude.size(); ++i)
-            lowest = std::min(lowest, by_magnitude[i].real());
-          point.lowest_over_exact = lowest / exact_lambda_1;
-        }
-        catch (const InputError& singular)
-        {
-          point.refusal = singular.what();
-        }
-        log.step_done(progress_line(point));
-        points.push_back(point);
-      }
-    }
+    using Points = std::vector<MapPoint>;
+    const std::vector<Points> by_configuration = records_of_configurations<Points>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          const auto entries = entries_of(parameters, configuration);
+          const std::string& kernel = entries.at("Kernel");
+          const double ratio = std::stod(entries.at("Smoothing length ratio"));
+          const auto& method = configuration.method;
+          // W'' at the nearest neighbours, distance dx, q = 1 / ratio, for Swegle's prediction.
+          const double nearest_second_derivative =
+              create_kernel(kernel, dim)->second_derivative(1.0, ratio);
+          Points points;
+          for (std::size_t state = 0; state < states.size(); ++state)
+          {
+            const auto timing = log.stage("stability-map/" + configuration.label);
+            const PrestressPoint& prestress = states[state];
+            const Domain<dim>& domain = domains[state];
+            MapPoint point;
+            point.label = configuration.base_label;
+            point.kernel = kernel;
+            point.treatment = entries.at("Boundary treatment");
+            point.ratio = ratio;
+            point.prestress = prestress;
+            // sigma_0 xx W'' (hydrostatic and uniaxial alike load it by value E).
+            point.swegle_unstable = prestress.ratio * nearest_second_derivative > 0.0;
+            try
+            {
+              const auto problem = method->eigenproblem(domain, method->resolution(domain));
+              point.n_unknowns = problem.size();
+              const auto eigenvalues = compute_all_eigenvalues(problem);
+              point.counts = count_eigenvalues(eigenvalues, exact_lambda_1[state]);
+              double nearest = std::numeric_limits<double>::infinity();
+              for (const auto& lambda : eigenvalues)
+                if (EigenvalueCounts::is_real(lambda, point.counts.largest_magnitude) &&
+                    std::abs(lambda.real() - exact_lambda_1[state]) <
+                        std::abs(nearest - exact_lambda_1[state]))
+                  nearest = lambda.real();
+              point.lambda_1_error = std::abs(nearest / exact_lambda_1[state] - 1.0);
+              // The rigid modes are the zeros nearest zero.
+              std::vector<std::complex<double>> by_magnitude(eigenvalues.begin(),
+                                                             eigenvalues.end());
+              std::sort(by_magnitude.begin(), by_magnitude.end(),
+                        [](const auto& a, const auto& b) { return std::abs(a) < std::abs(b); });
+              double lowest = std::numeric_limits<double>::infinity();
+              for (std::size_t i = n_rigid[state]; i < by_magnitude.size(); ++i)
+                lowest = std::min(lowest, by_magnitude[i].real());
+              point.lowest_over_exact = lowest / exact_lambda_1[state];
+            }
+            catch (const InputError& singular)
+            {
+              point.refusal = singular.what();
+            }
+            lines.push_back(progress_line(point));
+            points.push_back(point);
+          }
+          return points;
+        });
+    std::vector<MapPoint> points;
+    for (const auto& of_configuration : by_configuration)
+      points.insert(points.end(), of_configuration.begin(), of_configuration.end());
     return render(points);
   }
 

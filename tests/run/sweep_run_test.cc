@@ -245,6 +245,33 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   same_errors(consistency_one, read_csv(work / "converged" / "consistency.csv"), "error_d2_max");
   same_errors(static_one, read_csv(work / "converged" / "convergence.csv"), "error_max");
 
+  // The stability map too: the same counts, lambda_1 to round-off.
+  write_text(work / "map.prm",
+             "set Dimension = 2\nset Output directory = map\nset Overwrite = true\n"
+             "set Study = stability-map\nset Methods = p\n"
+             "subsection Domain\n  set Boundary = fixed\nend\n"
+             "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 9\n"
+             "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
+             "wendland-c2\nend\n");
+  ASSERT_EQ(on_one_thread("map.prm").exit_code, 0);
+  const Csv map_one = read_csv(work / "map" / "stability-map.csv");
+  const RunResult shared_map = sphfem("map.prm");
+  ASSERT_EQ(shared_map.exit_code, 0) << shared_map.err;
+  EXPECT_NE(shared_map.out.find("stability-map: 2 configurations at a time, one per thread"),
+            std::string::npos)
+      << shared_map.out;
+  const Csv map_two = read_csv(work / "map" / "stability-map.csv");
+  ASSERT_EQ(map_one.rows.size(), 4u);
+  ASSERT_EQ(map_two.rows.size(), 4u);
+  for (std::size_t r = 0; r < 4; ++r)
+    for (const auto& column : map_one.header)
+      if (column == "lambda_1_error" || column == "lowest_over_exact")
+        EXPECT_NEAR(map_one.number(r, column), map_two.number(r, column),
+                    1e-10 * std::abs(map_one.number(r, column)))
+            << column << " row " << r;
+      else
+        EXPECT_EQ(map_one.rows[r].at(column), map_two.rows[r].at(column)) << column << " row " << r;
+
   // Without a sweep the configurations keep to one after another, each with the BLAS's own
   // threads, so that their last digits are those of a run of earlier versions; unless asked.
   const std::string by_hand = "set Output directory = by-hand\nset Overwrite = true\n"
