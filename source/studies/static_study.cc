@@ -6,6 +6,7 @@
 #include <sphfem/core/study.h>
 #include <sphfem/output/csv_table.h>
 #include <sphfem/studies/mode_shape_output.h>
+#include <sphfem/studies/parallel_tasks.h>
 #include <sphfem/studies/solve_static.h>
 
 #include <deal.II/base/function.h>
@@ -49,24 +50,27 @@ public:
       std::string description;
       StaticSolution<dim> solution;
     };
-    std::vector<Record> records;
+    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
+    if (run.methods.size() > 1)
+      log.message("static: " + plan.description);
     log.begin("static", run.methods.size());
-    for (const auto& configuration : run.methods)
-    {
-      records.push_back({configuration.label, configuration.method->description(run.domain),
-                         for_configuration(run, configuration, [&] {
-                           const auto timing = log.stage("static/" + configuration.label);
-                           return solve_static(*configuration.method, run.domain,
-                                               run.static_problem,
-                                               configuration.method->resolution(run.domain));
-                         })});
-      const StaticSolution<dim>& solution = records.back().solution;
-      std::ostringstream line;
-      line << configuration.label << " (" << records.back().description << "), "
-           << run.static_problem.case_name() << ": max nodal error " << solution.error_max
-           << ", L2 error " << solution.error_l2;
-      log.step_done(line.str());
-    }
+    const std::vector<Record> records = records_of_configurations<Record>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          Record record{configuration.label, configuration.method->description(run.domain),
+                        for_configuration(run, configuration, [&] {
+                          const auto timing = log.stage("static/" + configuration.label);
+                          return solve_static(*configuration.method, run.domain, run.static_problem,
+                                              configuration.method->resolution(run.domain));
+                        })};
+          std::ostringstream line;
+          line << configuration.label << " (" << record.description << "), "
+               << run.static_problem.case_name() << ": max nodal error "
+               << record.solution.error_max << ", L2 error " << record.solution.error_l2;
+          lines.push_back(line.str());
+          return record;
+        });
 
     // The records rendered.
     // The columns other tools read; the H1 error, where a method has one, is in the summary.

@@ -191,7 +191,7 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   // resolution, and gives the serial rows.
   write_text(work / "convergence.prm",
              "set Dimension = 2\nset Output directory = converged\nset Overwrite = true\n"
-             "set Study = frequency-convergence, operator-consistency, convergence\n"
+             "set Study = frequency-convergence, operator-consistency, convergence, static\n"
              "set Methods = p, fe\n"
              "subsection Domain\n  set Boundary = fixed\nend\n"
              "subsection Study frequency-convergence\n  set Resolutions = 8, 16\nend\n"
@@ -209,9 +209,11 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   const Csv rows_one = read_csv(work / "converged" / "frequency-convergence.csv");
   const Csv consistency_one = read_csv(work / "converged" / "consistency.csv");
   const Csv static_one = read_csv(work / "converged" / "convergence.csv");
+  const Csv solutions_one = read_csv(work / "converged" / "static.csv");
   const RunResult shared_convergence = sphfem("convergence.prm");
   ASSERT_EQ(shared_convergence.exit_code, 0) << shared_convergence.err;
-  for (const std::string study : {"frequency-convergence", "operator-consistency", "convergence"})
+  for (const std::string study :
+       {"frequency-convergence", "operator-consistency", "convergence", "static"})
     EXPECT_NE(shared_convergence.out.find(study + ": 2 configurations at a time, one per thread"),
               std::string::npos)
         << shared_convergence.out;
@@ -231,7 +233,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
     EXPECT_NEAR(a, b, 1e-12 * std::abs(a)) << rows_one.rows[r].at("method") << " row " << r;
   }
   // The derivatives' and the static solutions' errors: deal.II's own threads (off in the
-  // serial run) sum a norm in another order, no more.
+  // serial run) sum a norm in another order, the sparse factorisation's BLAS has another
+  // number of threads, no more (the solutions are of order one: round-off of 1e-13 at most).
   const auto same_errors = [](const Csv& one, const Csv& two, const std::string& column) {
     ASSERT_EQ(one.rows.size(), two.rows.size()) << column;
     for (std::size_t r = 0; r < one.rows.size(); ++r)
@@ -239,11 +242,12 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
       EXPECT_EQ(one.rows[r].at("method"), two.rows[r].at("method")) << column;
       const double a = one.number(r, column), b = two.number(r, column);
       if (!(std::isnan(a) && std::isnan(b)))
-        EXPECT_NEAR(a, b, 1e-10 * std::abs(a)) << column << " row " << r;
+        EXPECT_NEAR(a, b, 1e-10 * std::abs(a) + 1e-13) << column << " row " << r;
     }
   };
   same_errors(consistency_one, read_csv(work / "converged" / "consistency.csv"), "error_d2_max");
   same_errors(static_one, read_csv(work / "converged" / "convergence.csv"), "error_max");
+  same_errors(solutions_one, read_csv(work / "converged" / "static.csv"), "error_max");
 
   // The stability map too: the same counts, lambda_1 to round-off.
   write_text(work / "map.prm",
