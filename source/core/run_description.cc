@@ -87,8 +87,9 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
                 "turns out singular while it is assembled; false refuses the whole file.");
   declare_entry(
       prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
-      "Whether the spectrum, frequency-convergence, operator-consistency, convergence, static "
-      "and stability-map studies compute independent method configurations side by side, "
+      "Whether the spectrum, frequency-convergence, operator-consistency, convergence, static, "
+      "dispersion and stability-map studies compute independent method configurations side by "
+      "side, "
       "one per core "
       "(DEAL_II_NUM_THREADS bounds the cores) or, for the spectrum study under "
       "mpirun, each whole on one rank in turn, the BLAS single-threaded in each, when "

@@ -9,6 +9,7 @@
 #include <sphfem/output/csv_table.h>
 #include <sphfem/output/gnuplot_script.h>
 #include <sphfem/studies/bloch_symbol.h>
+#include <sphfem/studies/parallel_tasks.h>
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
@@ -48,7 +49,6 @@ public:
   {
     if (run.domain.n_components() > 1)
       return run_solid(run, log);
-    const double pi = dealii::numbers::PI;
     const auto directions = wave_directions();
 
     CsvTable table({"method", "direction", "k_dx", "lambda_ratio", "omega_ratio"});
@@ -64,34 +64,53 @@ public:
         << "| method | direction | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n|---|---|---|---|---|---|\n";
     std::vector<GnuplotScript> plots = dispersion_plots(directions, "");
 
-    log.begin("dispersion", run.methods.size());
-    for (const auto& configuration : run.methods)
+    // The symbols first, configurations side by side where the plan says so; then the tables.
+    struct Symbols
     {
-      const auto timing = log.stage("dispersion/" + configuration.label);
-      const auto* symbol_source =
-          dynamic_cast<const InteriorSymbol<dim>*>(configuration.method.get());
-      if (symbol_source == nullptr)
-      {
-        refusals << "- " << configuration.label << ": no interior symbol.\n";
-        log.step_done(configuration.label + ": no interior symbol");
-        continue;
-      }
-      for (std::size_t d = 0; d < directions.size(); ++d)
+      /// lambda_h at the wave numbers of each direction, up to the first that has none.
+      std::vector<std::vector<double>> lambda;
+      /// Why the configuration has no symbol (from that direction on); empty if it has.
+      std::string refusal;
+    };
+    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
+    if (run.methods.size() > 1)
+      log.message("dispersion: " + plan.description);
+    log.begin("dispersion", run.methods.size());
+    const std::vector<Symbols> symbols = records_of_configurations<Symbols>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          const auto timing = log.stage("dispersion/" + configuration.label);
+          Symbols result;
+          const auto* symbol_source =
+              dynamic_cast<const InteriorSymbol<dim>*>(configuration.method.get());
+          if (symbol_source == nullptr)
+          {
+            result.refusal = "no interior symbol";
+            lines.push_back(configuration.label + ": no interior symbol");
+            return result;
+          }
+          for (const auto& [name, unit] : directions)
+            try
+            {
+              result.lambda.push_back(symbol_source->interior_symbol(wave_vectors(unit)));
+            }
+            catch (const InputError& no_symbol)
+            {
+              result.refusal = no_symbol.what();
+              break;
+            }
+          lines.push_back(configuration.label);
+          return result;
+        });
+    for (std::size_t c = 0; c < run.methods.size(); ++c)
+    {
+      const auto& configuration = run.methods[c];
+      for (std::size_t d = 0; d < symbols[c].lambda.size(); ++d)
       {
         const auto& [name, unit] = directions[d];
-        std::vector<dealii::Tensor<1, dim>> k_dx;
-        for (unsigned int j = 0; j < n_wave_numbers; ++j)
-          k_dx.push_back(pi * (j + 1) / n_wave_numbers * unit);
-        std::vector<double> lambda;
-        try
-        {
-          lambda = symbol_source->interior_symbol(k_dx);
-        }
-        catch (const InputError& no_symbol)
-        {
-          refusals << "- " << configuration.label << ": " << no_symbol.what() << ".\n";
-          break;
-        }
+        const std::vector<dealii::Tensor<1, dim>> k_dx = wave_vectors(unit);
+        const std::vector<double>& lambda = symbols[c].lambda[d];
         summary << "| " << configuration.label << " | " << name << " |";
         for (unsigned int j = 0; j < n_wave_numbers; ++j)
         {
@@ -124,7 +143,8 @@ public:
                            "\" ? column(\"k_dx\") / pi : 1/0):(column(\"omega_ratio\"))",
                        "with lines linewidth 2", configuration.label);
       }
-      log.step_done(configuration.label);
+      if (!symbols[c].refusal.empty())
+        refusals << "- " << configuration.label << ": " << symbols[c].refusal << ".\n";
     }
     if (!refusals.str().empty())
       summary << "\nWithout a single symbol:\n\n" << refusals.str();
@@ -133,6 +153,15 @@ public:
   }
 
 private:
+  /// |k| dx = pi j / n along `unit`, j = 1..n.
+  std::vector<dealii::Tensor<1, dim>> wave_vectors(const dealii::Tensor<1, dim>& unit) const
+  {
+    std::vector<dealii::Tensor<1, dim>> k_dx;
+    for (unsigned int j = 0; j < n_wave_numbers; ++j)
+      k_dx.push_back(dealii::numbers::PI * (j + 1) / n_wave_numbers * unit);
+    return k_dx;
+  }
+
   /// One plot per direction of omega_h / omega against |k| dx / pi, the exact 1 dashed;
   /// `what` qualifies the title ("of the solid ").
   static std::vector<GnuplotScript>
@@ -187,7 +216,6 @@ private:
   /// (c_P / c_S)^2 |k|^2 and |k|^2 plus (k . sigma_0 . k) / mu of a pre-stress.
   StudyOutput run_solid(const RunDescription<dim>& run, RunLog& log) const
   {
-    const double pi = dealii::numbers::PI;
     const auto directions = wave_directions();
     const Equation<dim>& equation = *run.domain.equation;
     const double ratio2 = std::pow(equation.longitudinal_speed_ratio(), 2);
@@ -204,26 +232,46 @@ private:
             << "| method | direction | branch | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n"
                "|---|---|---|---|---|---|---|\n";
     std::vector<GnuplotScript> plots = dispersion_plots(directions, "of the solid ");
-    log.begin("dispersion", run.methods.size());
-    for (const auto& configuration : run.methods)
+    // The symbols first, configurations side by side where the plan says so; then the tables.
+    struct Symbols
     {
-      const auto timing = log.stage("dispersion/" + configuration.label);
-      for (std::size_t d = 0; d < directions.size(); ++d)
+      /// The Bloch waves of each direction, up to the first that has none.
+      std::vector<BlochSymbol<dim>> of_direction;
+      /// Why the configuration has none (from that direction on); empty if it has.
+      std::string refusal;
+    };
+    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
+    if (run.methods.size() > 1)
+      log.message("dispersion: " + plan.description);
+    log.begin("dispersion", run.methods.size());
+    const std::vector<Symbols> symbols = records_of_configurations<Symbols>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          const auto timing = log.stage("dispersion/" + configuration.label);
+          Symbols result;
+          for (const auto& [name, unit] : directions)
+            try
+            {
+              result.of_direction.push_back(
+                  elastic_bloch_symbol(*configuration.method, run.domain, wave_vectors(unit)));
+            }
+            catch (const InputError& no_symbol)
+            {
+              result.refusal = no_symbol.what();
+              break;
+            }
+          lines.push_back(configuration.label);
+          return result;
+        });
+    for (std::size_t c = 0; c < run.methods.size(); ++c)
+    {
+      const auto& configuration = run.methods[c];
+      for (std::size_t d = 0; d < symbols[c].of_direction.size(); ++d)
       {
         const auto& [name, unit] = directions[d];
-        std::vector<dealii::Tensor<1, dim>> k_dx;
-        for (unsigned int j = 0; j < n_wave_numbers; ++j)
-          k_dx.push_back(pi * (j + 1) / n_wave_numbers * unit);
-        BlochSymbol<dim> symbol;
-        try
-        {
-          symbol = elastic_bloch_symbol(*configuration.method, run.domain, k_dx);
-        }
-        catch (const InputError& no_symbol)
-        {
-          refusals << "- " << configuration.label << ": " << no_symbol.what() << ".\n";
-          break;
-        }
+        const std::vector<dealii::Tensor<1, dim>> k_dx = wave_vectors(unit);
+        const BlochSymbol<dim>& symbol = symbols[c].of_direction[d];
         // The rows of one branch together, so that a plot's lines join them.
         std::vector<std::string> rows(dim);
         for (unsigned int b = 0; b < dim; ++b)
@@ -279,7 +327,8 @@ private:
               configuration.label + " " + branch);
         }
       }
-      log.step_done(configuration.label);
+      if (!symbols[c].refusal.empty())
+        refusals << "- " << configuration.label << ": " << symbols[c].refusal << ".\n";
     }
     if (!refusals.str().empty())
       summary << "\nWithout Bloch waves:\n\n" << refusals.str();

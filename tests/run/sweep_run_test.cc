@@ -191,7 +191,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   // resolution, and gives the serial rows.
   write_text(work / "convergence.prm",
              "set Dimension = 2\nset Output directory = converged\nset Overwrite = true\n"
-             "set Study = frequency-convergence, operator-consistency, convergence, static\n"
+             "set Study = frequency-convergence, operator-consistency, convergence, static, "
+             "dispersion\n"
              "set Methods = p, fe\n"
              "subsection Domain\n  set Boundary = fixed\nend\n"
              "subsection Study frequency-convergence\n  set Resolutions = 8, 16\nend\n"
@@ -210,10 +211,11 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   const Csv consistency_one = read_csv(work / "converged" / "consistency.csv");
   const Csv static_one = read_csv(work / "converged" / "convergence.csv");
   const Csv solutions_one = read_csv(work / "converged" / "static.csv");
+  const std::string symbols_one = read_text(work / "converged" / "dispersion.csv");
   const RunResult shared_convergence = sphfem("convergence.prm");
   ASSERT_EQ(shared_convergence.exit_code, 0) << shared_convergence.err;
   for (const std::string study :
-       {"frequency-convergence", "operator-consistency", "convergence", "static"})
+       {"frequency-convergence", "operator-consistency", "convergence", "static", "dispersion"})
     EXPECT_NE(shared_convergence.out.find(study + ": 2 configurations at a time, one per thread"),
               std::string::npos)
         << shared_convergence.out;
@@ -248,6 +250,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   same_errors(consistency_one, read_csv(work / "converged" / "consistency.csv"), "error_d2_max");
   same_errors(static_one, read_csv(work / "converged" / "convergence.csv"), "error_max");
   same_errors(solutions_one, read_csv(work / "converged" / "static.csv"), "error_max");
+  // A symbol is a sum over a lattice row: the same arithmetic in any thread.
+  EXPECT_EQ(read_text(work / "converged" / "dispersion.csv"), symbols_one);
 
   // The stability map too: the same counts, lambda_1 to round-off.
   write_text(work / "map.prm",
