@@ -64,53 +64,23 @@ public:
         << "| method | direction | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n|---|---|---|---|---|---|\n";
     std::vector<GnuplotScript> plots = dispersion_plots(directions, "");
 
-    // The symbols first, configurations side by side where the plan says so; then the tables.
-    struct Symbols
-    {
-      /// lambda_h at the wave numbers of each direction, up to the first that has none.
-      std::vector<std::vector<double>> lambda;
-      /// Why the configuration has no symbol (from that direction on); empty if it has.
-      std::string refusal;
-    };
-    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
-    if (run.methods.size() > 1)
-      log.message("dispersion: " + plan.description);
-    log.begin("dispersion", run.methods.size());
-    const std::vector<Symbols> symbols = records_of_configurations<Symbols>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
-          const auto& configuration = run.methods[c];
-          const auto timing = log.stage("dispersion/" + configuration.label);
-          Symbols result;
+    const auto symbols = symbols_of<std::vector<double>>(
+        run, log,
+        [&](const MethodConfiguration<dim>& configuration, const dealii::Tensor<1, dim>& unit) {
           const auto* symbol_source =
               dynamic_cast<const InteriorSymbol<dim>*>(configuration.method.get());
           if (symbol_source == nullptr)
-          {
-            result.refusal = "no interior symbol";
-            lines.push_back(configuration.label + ": no interior symbol");
-            return result;
-          }
-          for (const auto& [name, unit] : directions)
-            try
-            {
-              result.lambda.push_back(symbol_source->interior_symbol(wave_vectors(unit)));
-            }
-            catch (const InputError& no_symbol)
-            {
-              result.refusal = no_symbol.what();
-              break;
-            }
-          lines.push_back(configuration.label);
-          return result;
+            throw InputError("no interior symbol");
+          return symbol_source->interior_symbol(wave_vectors(unit));
         });
     for (std::size_t c = 0; c < run.methods.size(); ++c)
     {
       const auto& configuration = run.methods[c];
-      for (std::size_t d = 0; d < symbols[c].lambda.size(); ++d)
+      for (std::size_t d = 0; d < symbols[c].of_direction.size(); ++d)
       {
         const auto& [name, unit] = directions[d];
         const std::vector<dealii::Tensor<1, dim>> k_dx = wave_vectors(unit);
-        const std::vector<double>& lambda = symbols[c].lambda[d];
+        const std::vector<double>& lambda = symbols[c].of_direction[d];
         summary << "| " << configuration.label << " | " << name << " |";
         for (unsigned int j = 0; j < n_wave_numbers; ++j)
         {
@@ -153,6 +123,49 @@ public:
   }
 
 private:
+  /// A configuration's symbols along each direction, up to the first that has none.
+  template <typename Symbol>
+  struct Symbols
+  {
+    std::vector<Symbol> of_direction;
+    /// Why it has none from that direction on; empty if it has them all.
+    std::string refusal;
+  };
+
+  /// of_direction(configuration, unit) for every configuration and direction, configurations
+  /// side by side where the plan says so; an InputError ends a configuration's directions.
+  template <typename Symbol, typename OfDirection>
+  std::vector<Symbols<Symbol>>
+  symbols_of(const RunDescription<dim>& run, RunLog& log, const OfDirection& of_direction) const
+  {
+    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
+    if (run.methods.size() > 1)
+      log.message("dispersion: " + plan.description);
+    log.begin("dispersion", run.methods.size());
+    return records_of_configurations<Symbols<Symbol>>(
+        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
+        [&](const unsigned int c, std::vector<std::string>& lines) {
+          const auto& configuration = run.methods[c];
+          const auto timing = log.stage("dispersion/" + configuration.label);
+          Symbols<Symbol> result;
+          for (const auto& [name, unit] : wave_directions())
+            try
+            {
+              result.of_direction.push_back(of_direction(configuration, unit));
+            }
+            catch (const InputError& no_symbol)
+            {
+              result.refusal = no_symbol.what();
+              break;
+            }
+          lines.push_back(configuration.label +
+                          (result.of_direction.empty() && !result.refusal.empty()
+                               ? ": " + result.refusal
+                               : std::string()));
+          return result;
+        });
+  }
+
   /// |k| dx = pi j / n along `unit`, j = 1..n.
   std::vector<dealii::Tensor<1, dim>> wave_vectors(const dealii::Tensor<1, dim>& unit) const
   {
@@ -232,37 +245,10 @@ private:
             << "| method | direction | branch | k dx = pi/4 | pi/2 | 3 pi/4 | pi |\n"
                "|---|---|---|---|---|---|---|\n";
     std::vector<GnuplotScript> plots = dispersion_plots(directions, "of the solid ");
-    // The symbols first, configurations side by side where the plan says so; then the tables.
-    struct Symbols
-    {
-      /// The Bloch waves of each direction, up to the first that has none.
-      std::vector<BlochSymbol<dim>> of_direction;
-      /// Why the configuration has none (from that direction on); empty if it has.
-      std::string refusal;
-    };
-    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
-    if (run.methods.size() > 1)
-      log.message("dispersion: " + plan.description);
-    log.begin("dispersion", run.methods.size());
-    const std::vector<Symbols> symbols = records_of_configurations<Symbols>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
-          const auto& configuration = run.methods[c];
-          const auto timing = log.stage("dispersion/" + configuration.label);
-          Symbols result;
-          for (const auto& [name, unit] : directions)
-            try
-            {
-              result.of_direction.push_back(
-                  elastic_bloch_symbol(*configuration.method, run.domain, wave_vectors(unit)));
-            }
-            catch (const InputError& no_symbol)
-            {
-              result.refusal = no_symbol.what();
-              break;
-            }
-          lines.push_back(configuration.label);
-          return result;
+    const auto symbols = symbols_of<BlochSymbol<dim>>(
+        run, log,
+        [&](const MethodConfiguration<dim>& configuration, const dealii::Tensor<1, dim>& unit) {
+          return elastic_bloch_symbol(*configuration.method, run.domain, wave_vectors(unit));
         });
     for (std::size_t c = 0; c < run.methods.size(); ++c)
     {
