@@ -103,14 +103,11 @@ public:
   {
     // Parsed once, for every configuration (a FunctionParser is evaluated by any thread).
     const Functions exact = functions(run);
-    const ParallelPlan plan = on_threads_only(
-        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
-    if (run.methods.size() > 1)
-      log.message("operator-consistency: " + plan.description);
-    log.begin("operator-consistency", run.methods.size() * resolutions.size());
+    const ParallelPlan plan =
+        announced_plan(run, log, "operator-consistency", run.methods.size() * resolutions.size(),
+                       *std::max_element(resolutions.begin(), resolutions.end()));
     const std::vector<ConsistencyRecord> records = records_of_configurations<ConsistencyRecord>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           const auto& [f, df, ddf] = exact;
           const auto& configuration = run.methods[c];
           ConsistencyRecord record{

@@ -77,15 +77,12 @@ public:
     std::vector<StaticProblem<dim>> problems;
     for (const auto& case_name : cases)
       problems.push_back(problem_of(run, case_name));
-    const ParallelPlan plan = on_threads_only(
-        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
-    if (run.methods.size() > 1)
-      log.message("convergence: " + plan.description);
-    log.begin("convergence", run.methods.size() * cases.size() * resolutions.size());
+    const ParallelPlan plan = announced_plan(
+        run, log, "convergence", run.methods.size() * cases.size() * resolutions.size(),
+        *std::max_element(resolutions.begin(), resolutions.end()));
     using Records = std::vector<ConvergenceRecord<dim>>;
     const std::vector<Records> by_configuration = records_of_configurations<Records>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           const auto& configuration = run.methods[c];
           Records records;
           for (std::size_t k = 0; k < cases.size(); ++k)

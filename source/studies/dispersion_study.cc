@@ -138,13 +138,9 @@ private:
   std::vector<Symbols<Symbol>>
   symbols_of(const RunDescription<dim>& run, RunLog& log, const OfDirection& of_direction) const
   {
-    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
-    if (run.methods.size() > 1)
-      log.message("dispersion: " + plan.description);
-    log.begin("dispersion", run.methods.size());
+    const ParallelPlan plan = announced_plan(run, log, "dispersion", run.methods.size());
     return records_of_configurations<Symbols<Symbol>>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           const auto& configuration = run.methods[c];
           const auto timing = log.stage("dispersion/" + configuration.label);
           Symbols<Symbol> result;

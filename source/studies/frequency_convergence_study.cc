@@ -100,14 +100,11 @@ public:
   StudyOutput run(const RunDescription<dim>& run, RunLog& log) const override
   {
     const ExactSpectrum<dim>& exact = run.domain.exact_spectrum();
-    const ParallelPlan plan = on_threads_only(
-        plan_for_configurations(run, *std::max_element(resolutions.begin(), resolutions.end())));
-    if (run.methods.size() > 1)
-      log.message("frequency-convergence: " + plan.description);
-    log.begin("frequency-convergence", run.methods.size() * resolutions.size());
+    const ParallelPlan plan =
+        announced_plan(run, log, "frequency-convergence", run.methods.size() * resolutions.size(),
+                       *std::max_element(resolutions.begin(), resolutions.end()));
     const std::vector<FrequencyRecord> records = records_of_configurations<FrequencyRecord>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           // The exact spectrum extends its caches as it is queried: a copy per thread.
           std::optional<ExactSpectrum<dim>> own;
           if (plan.threads > 1)

@@ -93,6 +93,20 @@ ParallelPlan on_threads_only(ParallelPlan plan)
   return plan;
 }
 
+template <int dim>
+ParallelPlan announced_plan(const RunDescription<dim>& run,
+                            RunLog& log,
+                            const std::string& study,
+                            const unsigned int steps,
+                            const unsigned int resolution)
+{
+  const ParallelPlan plan = on_threads_only(plan_for_configurations(run, resolution));
+  if (run.methods.size() > 1)
+    log.message(study + ": " + plan.description);
+  log.begin(study, steps);
+  return plan;
+}
+
 void run_tasks_across_ranks(const unsigned int n,
                             const std::function<std::string(unsigned int)>& task,
                             const std::function<void(unsigned int, const std::string&, bool)>& done)
@@ -183,6 +197,12 @@ void run_tasks(const unsigned int n,
 }
 
 template ParallelPlan plan_for_configurations(const RunDescription<1>&, unsigned int);
+template ParallelPlan
+announced_plan(const RunDescription<1>&, RunLog&, const std::string&, unsigned int, unsigned int);
 template ParallelPlan plan_for_configurations(const RunDescription<2>&, unsigned int);
+template ParallelPlan
+announced_plan(const RunDescription<2>&, RunLog&, const std::string&, unsigned int, unsigned int);
 template ParallelPlan plan_for_configurations(const RunDescription<3>&, unsigned int);
+template ParallelPlan
+announced_plan(const RunDescription<3>&, RunLog&, const std::string&, unsigned int, unsigned int);
 } // namespace sphfem

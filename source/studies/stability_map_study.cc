@@ -176,15 +176,12 @@ public:
       exact_lambda_1.push_back(std::pow(domain.exact_spectrum().wavenumber(1), 2));
       n_rigid.push_back(domain.n_rigid_modes());
     }
-    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
-    if (run.methods.size() > 1)
-      log.message("stability-map: " + plan.description);
-    log.begin("stability-map", run.methods.size() * states.size());
+    const ParallelPlan plan =
+        announced_plan(run, log, "stability-map", run.methods.size() * states.size());
     const auto parameters = nlohmann::json::parse(run.parameters_json);
     using Points = std::vector<MapPoint>;
     const std::vector<Points> by_configuration = records_of_configurations<Points>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           const auto& configuration = run.methods[c];
           const auto entries = entries_of(parameters, configuration);
           const std::string& kernel = entries.at("Kernel");

@@ -50,13 +50,9 @@ public:
       std::string description;
       StaticSolution<dim> solution;
     };
-    const ParallelPlan plan = on_threads_only(plan_for_configurations(run));
-    if (run.methods.size() > 1)
-      log.message("static: " + plan.description);
-    log.begin("static", run.methods.size());
+    const ParallelPlan plan = announced_plan(run, log, "static", run.methods.size());
     const std::vector<Record> records = records_of_configurations<Record>(
-        run.methods.size(), plan, [&](const std::string& line) { log.step_done(line); },
-        [&](const unsigned int c, std::vector<std::string>& lines) {
+        run.methods.size(), plan, log, [&](const unsigned int c, std::vector<std::string>& lines) {
           const auto& configuration = run.methods[c];
           Record record{configuration.label, configuration.method->description(run.domain),
                         for_configuration(run, configuration, [&] {

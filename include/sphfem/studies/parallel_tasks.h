@@ -1,5 +1,7 @@
 #pragma once
 
+#include <sphfem/core/run_log.h>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -54,14 +56,24 @@ void run_tasks_across_ranks(
 /// ranks become one after another, their rows shared between the ranks.
 ParallelPlan on_threads_only(ParallelPlan plan);
 
+/// The plan of such a study: on_threads_only(plan_for_configurations(run, resolution)), said
+/// in `log` under the study's name `study` where there are several configurations, and the
+/// log's count of the study's `steps` begun.
+template <int dim>
+ParallelPlan announced_plan(const RunDescription<dim>& run,
+                            RunLog& log,
+                            const std::string& study,
+                            unsigned int steps,
+                            unsigned int resolution = 0);
+
 /// The record of every configuration c < n, record_of(c, lines), computed on `plan` (see
 /// run_tasks): returned in the order of the configurations, the progress lines each collects
-/// in `lines` passed to step_done in that order too.
+/// in `lines` written to `log` as steps in that order too.
 template <typename Record>
 std::vector<Record> records_of_configurations(
     const unsigned int n,
     const ParallelPlan& plan,
-    const std::function<void(const std::string&)>& step_done,
+    RunLog& log,
     const std::function<Record(unsigned int, std::vector<std::string>&)>& record_of)
 {
   std::vector<Record> records(n);
@@ -70,7 +82,7 @@ std::vector<Record> records_of_configurations(
       n, plan, [&](const unsigned int c) { records[c] = record_of(c, lines[c]); },
       [&](const unsigned int c) {
         for (const std::string& line : lines[c])
-          step_done(line);
+          log.step_done(line);
       });
   return records;
 }
