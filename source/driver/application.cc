@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -205,6 +204,15 @@ std::string summary_markdown(const RunDescription<dim>& description,
   return md.str();
 }
 
+/// "a.prm, b.prm", or "none".
+std::string listed(const std::vector<std::string>& files)
+{
+  std::string text;
+  for (const auto& file : files)
+    text += (text.empty() ? "" : ", ") + file;
+  return text.empty() ? "none" : text;
+}
+
 /// The output directory of `description`, checked on rank 0 before anything runs; under MPI
 /// the other ranks learn whether it is usable (and hold none).
 template <int dim>
@@ -230,12 +238,12 @@ std::optional<OutputDirectory> checked_output(const RunDescription<dim>& descrip
 }
 
 /// Every study of `description` on every configuration, the results written to `output`;
-/// returns the names of the files written (on rank 0; none on the others).
+/// returns the CSV files written, as written (on rank 0; none on the others).
 template <int dim>
-std::vector<std::string> run_studies(const RunDescription<dim>& description,
-                                     const std::optional<OutputDirectory>& output,
-                                     RunLog& log,
-                                     RunRecord& record)
+std::vector<ResultFile> run_studies(const RunDescription<dim>& description,
+                                    const std::optional<OutputDirectory>& output,
+                                    RunLog& log,
+                                    RunRecord& record)
 {
   log.message(std::string("sphfem ") + version + " (" + git_revision +
               "): " + description.parameter_file +
@@ -281,27 +289,24 @@ std::vector<std::string> run_studies(const RunDescription<dim>& description,
   for (const auto& name : record.files)
     written += (written.empty() ? "" : ", ") + name;
   log.message("wrote " + output->path() + ": " + written);
-  return record.files;
+  std::vector<ResultFile> tables;
+  for (const auto& file : files)
+    if (std::filesystem::path(file.name).extension() == ".csv")
+      tables.push_back(file);
+  return tables;
 }
 
 /// The CSV files that every run of a sweep outside the method subsections wrote (`written`,
-/// the names each wrote into its directory), read back: name -> one content per run.
+/// each run's): name -> one content per run.
 std::map<std::string, std::vector<std::string>>
-csv_files_of_every_run(const std::vector<std::string>& directories,
-                       const std::vector<std::vector<std::string>>& written)
+csv_files_of_every_run(const std::vector<std::vector<ResultFile>>& written)
 {
   std::map<std::string, std::vector<std::string>> contents;
-  for (std::size_t run = 0; run < directories.size(); ++run)
-    for (const auto& name : written[run])
-      if (std::filesystem::path(name).extension() == ".csv")
-      {
-        std::ifstream in(std::filesystem::path(directories[run]) / name);
-        std::ostringstream text;
-        text << in.rdbuf();
-        contents[name].push_back(text.str());
-      }
+  for (const auto& of_run : written)
+    for (const auto& file : of_run)
+      contents[file.name].push_back(file.content);
   for (auto file = contents.begin(); file != contents.end();)
-    file = file->second.size() == directories.size() ? std::next(file) : contents.erase(file);
+    file = file->second.size() == written.size() ? std::next(file) : contents.erase(file);
   return contents;
 }
 
@@ -330,29 +335,25 @@ void run_points(const RunDescription<dim>& sweep,
               "): " + sweep.parameter_file + ", a sweep of " + std::to_string(points.size()) +
               " runs, each in " + sweep.output_directory + "/<its label>");
 
-  std::vector<std::string> directories;
-  std::vector<std::vector<std::string>> written;
+  std::vector<std::vector<ResultFile>> written;
   // An interrupt ends the process with the finished runs complete and the others absent.
   const std::string interrupted = interrupt::current_message();
-  std::string complete;
+  std::vector<std::string> labels;
+  for (const auto& point : points)
+    labels.push_back(point.point->label);
   for (std::size_t p = 0; p < points.size(); ++p)
   {
-    std::string rest;
-    for (std::size_t q = p + 1; q < points.size(); ++q)
-      rest += (rest.empty() ? "" : ", ") + points[q].point->label;
     interrupt::set_message(
-        interrupted + " (in run '" + points[p].point->label +
-        "' of a sweep: runs complete: " + (complete.empty() ? "none" : complete) +
-        "; not run: " + (rest.empty() ? "none" : rest) + ")");
+        interrupted + " (in run '" + labels[p] +
+        "' of a sweep: runs complete: " + listed({labels.begin(), labels.begin() + p}) +
+        "; not run: " + listed({labels.begin() + p + 1, labels.end()}) + ")");
     log.message("run " + std::to_string(p + 1) + "/" + std::to_string(points.size()) + ": " +
-                points[p].point->label);
+                labels[p]);
     RunLog point_log(out, err, command_line.quiet);
     RunRecord point_record{command_line.file, RunRecord::now(), {}, {}};
     written.push_back(run_studies(points[p], outputs[p], point_log, point_record));
     for (const auto& [name, seconds] : point_log.wall_times())
-      log.add_time(points[p].point->label + "/" + name, seconds);
-    directories.push_back(points[p].output_directory);
-    complete += (complete.empty() ? "" : ", ") + points[p].point->label;
+      log.add_time(labels[p] + "/" + name, seconds);
   }
   interrupt::set_message(interrupted + " (every run of the sweep complete; " +
                          sweep.output_directory + "'s summary not written)");
@@ -362,7 +363,7 @@ void run_points(const RunDescription<dim>& sweep,
   // The columns of the swept entries are in every run's CSV files already: the files join.
   std::vector<ResultFile> files;
   std::vector<std::string> joined, not_joined;
-  for (const auto& [name, contents] : csv_files_of_every_run(directories, written))
+  for (const auto& [name, contents] : csv_files_of_every_run(written))
   {
     const std::string header = contents.front().substr(0, contents.front().find('\n'));
     std::string all = header + "\n";
@@ -497,15 +498,6 @@ int run_one(const CommandLine& command_line, std::ostream& out, std::ostream& er
     err << "sphfem: failed: " << error.what() << std::endl;
     return 1;
   }
-}
-
-/// "a.prm, b.prm", or "none".
-std::string listed(const std::vector<std::string>& files)
-{
-  std::string text;
-  for (const auto& file : files)
-    text += (text.empty() ? "" : ", ") + file;
-  return text.empty() ? "none" : text;
 }
 } // namespace
 
