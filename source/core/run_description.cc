@@ -172,10 +172,11 @@ void set_swept_entry(dealii::ParameterHandler& prm,
   }
 }
 
-/// Refuses a swept entry that the configuration's kind does not declare.
+/// Refuses a swept entry that `declared` (the entries of `owner`: "kind 'fem'", "this
+/// subsection") does not hold.
 void check_swept_entries(const std::vector<SweptEntry>& sweep,
                          const std::map<std::string, std::string>& declared,
-                         const std::string& kind)
+                         const std::string& owner)
 {
   for (const auto& swept : sweep)
     if (declared.count(swept.entry) == 0)
@@ -184,8 +185,8 @@ void check_swept_entries(const std::vector<SweptEntry>& sweep,
       for (const auto& [name, pattern] : declared)
         if (name != "Kind" && name != "Sweep")
           entries += (entries.empty() ? "'" : ", '") + name + "'";
-      throw InputError("entry 'Sweep': '" + swept.entry + "' is not an entry of kind '" + kind +
-                       "'; its entries are " + entries);
+      throw InputError("entry 'Sweep': '" + swept.entry + "' is not an entry of " + owner +
+                       "; its entries are " + entries);
     }
 }
 
@@ -314,7 +315,7 @@ void read_method_configurations(dealii::ParameterHandler& prm,
       if (!sweeps[i].empty())
       {
         declared[i] = declared_entries(prm, {method_subsection(labels[i])});
-        check_swept_entries(sweeps[i], declared[i], kinds[i]);
+        check_swept_entries(sweeps[i], declared[i], "kind '" + kinds[i] + "'");
       }
       for (const auto& swept : sweeps[i])
         if (std::find(run.swept_entries.begin(), run.swept_entries.end(), swept.entry) ==
@@ -402,27 +403,15 @@ std::vector<RunSweptEntry> run_sweeps(dealii::ParameterHandler& prm)
     try
     {
       sweep = parse_sweep(text);
+      if (!sweep.empty())
+        check_swept_entries(sweep, declared_entries(prm, {subsection}), "this subsection");
     }
     catch (const InputError& error)
     {
       throw InputError(where + error.what());
     }
-    if (sweep.empty())
-      continue;
-    const auto declared = declared_entries(prm, {subsection});
     for (auto& swept : sweep)
-    {
-      if (declared.count(swept.entry) == 0)
-      {
-        std::string names;
-        for (const auto& [name, pattern] : declared)
-          if (name != "Sweep")
-            names += (names.empty() ? "'" : ", '") + name + "'";
-        throw InputError(where + "entry 'Sweep': '" + swept.entry +
-                         "' is not an entry of this subsection; its entries are " + names);
-      }
       entries.push_back({subsection, std::move(swept)});
-    }
   }
   return entries;
 }
