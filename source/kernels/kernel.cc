@@ -32,13 +32,9 @@ double Kernel::second_derivative(const double r, const double h) const
 
 Kernel::Radial Kernel::radial(const double r, const double h) const
 {
-  const double q = r / h;
-  if (!(q < support_factor()))
-    return {0.0, 0.0, 0.0};
-  const double scale = normalisation();
-  const double volume = volume_scale(h);
-  return {scale / volume * shape(q), scale / (volume * h) * shape_first_derivative(q),
-          scale / (volume * h * h) * shape_second_derivative(q)};
+  Radial w;
+  radial(&r, 1, h, &w.value, &w.first, &w.second);
+  return w;
 }
 
 namespace
@@ -55,8 +51,9 @@ double by_dimension(const unsigned int dimension,
 }
 
 /// A kernel whose shape functions the compiler sees: Kernel::radial over a neighbourhood with
-/// them inlined (they are public in Shape for that). Each value is the product radial(r, h)
-/// forms, in the same order.
+/// them inlined, W = sigma_d / h^d f(q) and its derivatives. Shape has f(q), f'(q) and f''(q)
+/// for 0 <= q < support_factor() as public members shape, shape_first_derivative and
+/// shape_second_derivative.
 template <class Shape>
 class InlinedKernel : public Kernel
 {
@@ -103,15 +100,15 @@ public:
   }
   std::string name() const override { return "cubic-spline"; }
 
-  double shape(const double q) const override
+  double shape(const double q) const
   {
     return q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * integer_power(2.0 - q, 3);
   }
-  double shape_first_derivative(const double q) const override
+  double shape_first_derivative(const double q) const
   {
     return q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * ((2.0 - q) * (2.0 - q));
   }
-  double shape_second_derivative(const double q) const override
+  double shape_second_derivative(const double q) const
   {
     return q < 1.0 ? -3.0 + 4.5 * q : 1.5 * (2.0 - q);
   }
@@ -129,9 +126,9 @@ public:
   }
   std::string name() const override { return "quintic-spline"; }
 
-  double shape(const double q) const override { return sum(q, 0); }
-  double shape_first_derivative(const double q) const override { return sum(q, 1); }
-  double shape_second_derivative(const double q) const override { return sum(q, 2); }
+  double shape(const double q) const { return sum(q, 0); }
+  double shape_first_derivative(const double q) const { return sum(q, 1); }
+  double shape_second_derivative(const double q) const { return sum(q, 2); }
 
 private:
   /// The d-th derivative of sum_k c_k (k - q)_+^5.
@@ -170,13 +167,13 @@ public:
 
   // With s = 1 - q/2: f = s^k P, f' = s^k P' - (k/2) s^(k-1) P,
   // f'' = s^k P'' - k s^(k-1) P' + k (k-1)/4 s^(k-2) P.
-  double shape(const double q) const override { return integer_power(s(q), k) * polynomial(q, 0); }
-  double shape_first_derivative(const double q) const override
+  double shape(const double q) const { return integer_power(s(q), k) * polynomial(q, 0); }
+  double shape_first_derivative(const double q) const
   {
     return integer_power(s(q), k) * polynomial(q, 1) -
            0.5 * k * integer_power(s(q), k - 1) * polynomial(q, 0);
   }
-  double shape_second_derivative(const double q) const override
+  double shape_second_derivative(const double q) const
   {
     return integer_power(s(q), k) * polynomial(q, 2) -
            k * integer_power(s(q), k - 1) * polynomial(q, 1) +
@@ -218,12 +215,9 @@ public:
   }
   std::string name() const override { return "gaussian"; }
 
-  double shape(const double q) const override { return std::exp(-q * q); }
-  double shape_first_derivative(const double q) const override
-  {
-    return -2.0 * q * std::exp(-q * q);
-  }
-  double shape_second_derivative(const double q) const override
+  double shape(const double q) const { return std::exp(-q * q); }
+  double shape_first_derivative(const double q) const { return -2.0 * q * std::exp(-q * q); }
+  double shape_second_derivative(const double q) const
   {
     return (4.0 * q * q - 2.0) * std::exp(-q * q);
   }

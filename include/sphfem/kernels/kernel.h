@@ -30,8 +30,8 @@ public:
   };
   Radial radial(double r, double h) const;
 
-  /// radial(r[j], h) for j < n, into value[j], first[j] and second[j]: one dispatch for a whole
-  /// neighbourhood, the shape inlined and its factors sigma_d / h^d computed once.
+  /// The same at r[j] for j < n, into value[j], first[j] and second[j]: one dispatch for a
+  /// whole neighbourhood, the shape inlined and its factors sigma_d / h^d computed once.
   virtual void radial(const double* r,
                       unsigned int n,
                       double h,
@@ -53,11 +53,6 @@ public:
 protected:
   /// h^d.
   double volume_scale(double h) const;
-
-  /// The shape f(q) and its derivatives for 0 <= q < support_factor().
-  virtual double shape(double q) const = 0;
-  virtual double shape_first_derivative(double q) const = 0;
-  virtual double shape_second_derivative(double q) const = 0;
 };
 
 /// "cubic-spline|quintic-spline|wendland-c2|wendland-c4|wendland-c6|gaussian".
