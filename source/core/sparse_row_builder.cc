@@ -1,5 +1,7 @@
 #include <sphfem/core/sparse_row_builder.h>
 
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
 #include <algorithm>
 
 namespace sphfem
@@ -23,11 +25,22 @@ void SparseRowBuilder::reserve(const unsigned int row, const unsigned int n)
 
 void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMatrix<double>& matrix)
 {
-  // Each row sorted by column, repeated columns summed in that order.
-  for (auto& row : rows)
+  // Each row sorted by column, repeated columns summed in that order. A row whose columns
+  // already increase strictly is left as it is, which is what sorting it would give.
+  const auto by_column = [](const auto& a, const auto& b) { return a.first < b.first; };
+  const auto strictly_increasing = [](const std::vector<std::pair<unsigned int, double>>& row) {
+    for (std::size_t k = 1; k < row.size(); ++k)
+      if (row[k - 1].first >= row[k].first)
+        return false;
+    return true;
+  };
+  dealii::DynamicSparsityPattern sorted_rows(rows.size(), n_columns);
+  std::vector<unsigned int> columns;
+  for (unsigned int r = 0; r < rows.size(); ++r)
   {
-    std::sort(row.begin(), row.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    auto& row = rows[r];
+    if (!strictly_increasing(row))
+      std::sort(row.begin(), row.end(), by_column);
     std::size_t kept = 0;
     for (std::size_t k = 0; k < row.size(); ++k)
       if (kept > 0 && row[kept - 1].first == row[k].first)
@@ -35,10 +48,34 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
       else
         row[kept++] = {row[k].first, 0.0 + row[k].second}; // as added to a zero (-0 to +0)
     row.resize(kept);
+    columns.resize(kept);
+    for (std::size_t k = 0; k < kept; ++k)
+      columns[k] = row[k].first;
+    sorted_rows.add_entries(r, columns.begin(), columns.end(), true);
   }
-  // deal.II reads the columns and then the values from the rows of (column, value) pairs.
-  pattern.copy_from(rows.size(), n_columns, rows.begin(), rows.end());
+  // deal.II copies a pattern of sorted rows without sorting and compacting them again.
+  pattern.copy_from(sorted_rows);
   matrix.reinit(pattern);
-  matrix.copy_from(rows.begin(), rows.end());
+  // A square matrix keeps its diagonal first in each row, then the other columns in increasing
+  // order; a diagonal no row gave stays zero.
+  for (unsigned int r = 0; r < rows.size(); ++r)
+  {
+    auto value = rows[r].begin();
+    for (auto entry = matrix.begin(r); entry != matrix.end(r); ++entry)
+    {
+      const unsigned int column = entry->column();
+      if (pattern.n_rows() == pattern.n_cols() && column == r)
+      {
+        const auto diagonal =
+            std::lower_bound(rows[r].begin(), rows[r].end(), std::make_pair(r, 0.0), by_column);
+        if (diagonal != rows[r].end() && diagonal->first == r)
+          entry->value() = diagonal->second;
+        continue;
+      }
+      while (value->first != column)
+        ++value;
+      entry->value() = value->second;
+    }
+  }
 }
 } // namespace sphfem

@@ -1,0 +1,79 @@
+#include <sphfem/core/sparse_row_builder.h>
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <utility>
+
+using namespace sphfem;
+
+namespace
+{
+/// Entries added out of order with repeated columns, in rows with and without their diagonal:
+/// the matrix holds their sums (small integers, so that any order of summation is exact), the
+/// pattern exactly the columns given plus, in a square matrix, every diagonal (zero where no
+/// row gave it).
+void check_rows(const unsigned int n_rows, const unsigned int n_columns)
+{
+  std::mt19937 random(7);
+  std::uniform_int_distribution<unsigned int> row_of(0, n_rows - 1);
+  std::uniform_int_distribution<unsigned int> column_of(0, n_columns - 1);
+  std::uniform_int_distribution<int> value_of(-4, 4);
+  SparseRowBuilder builder(n_rows, n_columns);
+  std::map<std::pair<unsigned int, unsigned int>, double> expected;
+  for (unsigned int k = 0; k < 400; ++k)
+  {
+    const unsigned int row = row_of(random);
+    // Row 3 is kept without its diagonal.
+    unsigned int column = column_of(random);
+    if (row == 3 && column == 3)
+      column = (column + 1) % n_columns;
+    const double value = value_of(random);
+    builder.add(row, column, value);
+    expected[{row, column}] += value;
+  }
+  // A row whose columns already increase, diagonal included.
+  for (unsigned int column = 0; column < n_columns; column += 3)
+  {
+    builder.add(n_rows - 1, column, 1.0 + column);
+    expected[{n_rows - 1, column}] += 1.0 + column;
+  }
+  dealii::SparsityPattern pattern;
+  dealii::SparseMatrix<double> matrix;
+  builder.build(pattern, matrix);
+
+  const bool square = n_rows == n_columns;
+  std::size_t n_diagonals_added = 0;
+  if (square)
+    for (unsigned int i = 0; i < n_rows; ++i)
+      n_diagonals_added += expected.count({i, i}) == 0;
+  EXPECT_EQ(pattern.n_nonzero_elements(), expected.size() + n_diagonals_added);
+  for (const auto& [entry, value] : expected)
+  {
+    ASSERT_TRUE(pattern.exists(entry.first, entry.second));
+    EXPECT_EQ(matrix.el(entry.first, entry.second), value)
+        << "(" << entry.first << ", " << entry.second << ")";
+  }
+  for (unsigned int i = 0; i < n_rows; ++i)
+    for (auto entry = matrix.begin(i); entry != matrix.end(i); ++entry)
+    {
+      if (expected.count({i, entry->column()}))
+        continue;
+      EXPECT_TRUE(square && entry->column() == i);
+      EXPECT_EQ(entry->value(), 0.0);
+    }
+  EXPECT_TRUE(!square || expected.count({3u, 3u}) == 0);
+}
+} // namespace
+
+TEST(SparseRowBuilder, SquareRowsSumTheirEntriesAndKeepEveryDiagonal)
+{
+  check_rows(30, 30);
+}
+
+TEST(SparseRowBuilder, RectangularRowsSumTheirEntries)
+{
+  check_rows(30, 17);
+  check_rows(12, 41);
+}
