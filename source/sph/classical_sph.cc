@@ -76,6 +76,13 @@ protected:
   {
     return classical_sph_operators(particles, kernel, second_derivative);
   }
+  ParticleOperators<dim> assemble_gradient(const ParticleSet<dim>& particles,
+                                           const Kernel& kernel) const override
+  {
+    // Either Laplacian's rows are the gradient's, and the iterated one costs several times
+    // what they do.
+    return assemble_iterated<dim>(particles, kernel, classical_gradient_rows<dim>, false);
+  }
   unsigned int laplacian_reach() const override
   {
     return second_derivative == ClassicalSecondDerivative::iterated ? 2 : 1;

@@ -139,9 +139,13 @@ template <int dim>
 typename ParticleMethod<dim>::Assembled
 ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
                                const Domain<dim>& domain,
-                               const std::array<double, 2 * dim>& face_sign) const
+                               const std::array<double, 2 * dim>& face_sign,
+                               const bool gradient_only) const
 {
   const auto kernel = create_kernel(settings.kernel, dim);
+  const auto assemble_on = [&](const ParticleSet<dim>& set) {
+    return gradient_only ? assemble_gradient(set, *kernel) : assemble(set, *kernel);
+  };
   const auto build = [&](const ParticleSet<dim>& set) {
     Assembled result;
     const std::array<bool, dim> periodic = mirror::periodic_axes(domain);
@@ -150,7 +154,7 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
                                       : 0u;
     if (mirrored == 0 && std::none_of(periodic.begin(), periodic.end(), [](bool p) { return p; }))
     {
-      result.operators = assemble(set, *kernel);
+      result.operators = assemble_on(set);
       return result;
     }
     const double largest_h =
@@ -158,14 +162,15 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
     const double layer = mirror::ghost_layer(kernel->support_factor(), largest_h);
     result.extension = std::make_unique<MirrorExtension<dim>>(set, domain.edge_lengths, face_sign,
                                                               layer, periodic, mirrored);
-    result.on_extension = assemble(result.extension->particles(), *kernel);
+    result.on_extension = assemble_on(result.extension->particles());
     for (unsigned int k = 0; k <= dim; ++k)
       result.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
     for (unsigned int k = 0; k < dim; ++k)
       result.extension->fold(result.on_extension.gradient[k], *result.operators.patterns[k],
                              result.operators.gradient[k]);
-    result.extension->fold(result.on_extension.laplacian, *result.operators.patterns[dim],
-                           result.operators.laplacian);
+    if (!gradient_only)
+      result.extension->fold(result.on_extension.laplacian, *result.operators.patterns[dim],
+                             result.operators.laplacian);
     return result;
   };
   try
@@ -207,7 +212,8 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
       const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&,             \
       const ParticlePartition<dim>&, const std::vector<GhostOffset>&) const;                       \
   template ParticleMethod<dim>::Assembled ParticleMethod<dim>::assembled(                          \
-      const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&) const;
+      const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&, bool)       \
+      const;
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

@@ -12,12 +12,12 @@
 #include <sphfem/sph/particle_method.h>
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <Eigen/Dense>
 
 #include "elastic_components.h"
 #include "mirror_signs.h"
+#include "nested_stiffness.h"
 
 #include <algorithm>
 #include <array>
@@ -122,7 +122,9 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   const unsigned int n = set.size();
 
   // G_l for each component c, folded with that component's ghost signs: gradient[c][l].
-  const Assembled assembly = assembled(set, domain, component_signs(domain, 0));
+  // The nested forms take the gradient alone.
+  const Assembled assembly = assembled(set, domain, component_signs(domain, 0),
+                                       settings.elastic_form == ElasticForm::nested);
   if (settings.elastic_form == ElasticForm::direct)
     return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
@@ -258,55 +260,27 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   if (settings.elastic_form == ElasticForm::nested)
   {
     // K = sum_p V_p eps_p^T C eps_p over every particle, held ones included: their strain
-    // stores energy too. Assembled as a finite element matrix, particle by particle into the
-    // pattern of the unknowns their strains share: a row takes the contributions of every
-    // particle within a support, which a list of them would hold many times over.
-    dealii::DynamicSparsityPattern shared_strain(n_unknowns);
-    std::vector<dealii::types::global_dof_index> sorted;
+    // stores energy too.
+    std::vector<double> weight(n);
     for (unsigned int p = 0; p < n; ++p)
-    {
-      gather_strain(p);
-      sorted.assign(columns.begin(), columns.end());
-      std::sort(sorted.begin(), sorted.end());
-      for (const unsigned int row : columns)
-        shared_strain.add_entries(row, sorted.begin(), sorted.end(), true);
-    }
-    problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-    problem.patterns.back()->copy_from(shared_strain);
-    dealii::SparseMatrix<double> nested_stiffness(*problem.patterns.back());
-    // Each particle's columns in increasing order, so that deal.II merges a row into the matrix's
-    // instead of searching for every entry.
-    std::vector<unsigned int> order;
-    std::vector<dealii::types::global_dof_index> indices;
-    std::vector<double> row_values;
-    for (unsigned int p = 0; p < n; ++p)
-    {
-      gather_strain(p);
-      const Eigen::MatrixXd stiffness = share[p] * set.volume[p] * strain.transpose() * C * strain;
-      const unsigned int m = columns.size();
-      order.resize(m);
-      std::iota(order.begin(), order.end(), 0u);
-      std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
-        return columns[a] < columns[b];
-      });
-      indices.resize(m);
-      row_values.resize(m);
-      for (unsigned int t = 0; t < m; ++t)
-        indices[t] = columns[order[t]];
-      for (unsigned int s = 0; s < m; ++s)
-      {
-        for (unsigned int t = 0; t < m; ++t)
-          row_values[t] = row_scale[columns[s]] * stiffness(s, order[t]);
-        nested_stiffness.add(columns[s], m, indices.data(), row_values.data(), false, true);
-      }
-    }
+      weight[p] = share[p] * set.volume[p];
+    const elastic::StrainColumns<dim> strain_of =
+        elastic::strain_columns<dim>(gradient, unknown, n_unknowns);
+    const elastic::UpperRows stiffness =
+        elastic::nested_stiffness(strain_of, problem.components, weight, C);
     if (acceleration_rows)
-      for (unsigned int row = 0; row < n_unknowns; ++row)
-        for (auto entry = nested_stiffness.begin(row); entry != nested_stiffness.end(row); ++entry)
-          a_rows.add(row, entry->column(), entry->value());
+      for (unsigned int u = 0; u < n_unknowns; ++u)
+        for (unsigned int k = stiffness.start[u]; k < stiffness.start[u + 1]; ++k)
+        {
+          const unsigned int v = stiffness.column[k];
+          a_rows.add(u, v, row_scale[u] * stiffness.value[k]);
+          if (v != u)
+            a_rows.add(v, u, row_scale[v] * stiffness.value[k]);
+        }
     else
     {
-      problem.A = std::move(nested_stiffness);
+      problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+      elastic::symmetric_matrix(stiffness, *problem.patterns.back(), problem.A);
       SparseRowBuilder mass(n_unknowns, n_unknowns);
       for (unsigned int i = 0; i < n; ++i)
         for (unsigned int c = 0; c < dim; ++c)

@@ -254,7 +254,8 @@ ParticleOperators<dim> assemble_iterated(
     const ParticleSet<dim>& particles,
     const Kernel& kernel,
     const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(const Neighbourhood<dim>&)>&
-        gradient_rows_of)
+        gradient_rows_of,
+    const bool with_laplacian)
 {
   const NeighbourList<dim> neighbours(particles, kernel.support_factor());
   const unsigned int n = particles.size();
@@ -263,8 +264,12 @@ ParticleOperators<dim> assemble_iterated(
   std::vector<bool> needed(n, false);
   for (unsigned int i = 0; i < n; ++i)
     if (!particles.is_ghost(i))
-      for (const unsigned int j : neighbours.of(i))
-        needed[j] = true;
+    {
+      needed[i] = true;
+      if (with_laplacian)
+        for (const unsigned int j : neighbours.of(i))
+          needed[j] = true;
+    }
   ParticleOperators<dim> operators = gradients_on_neighbour_pattern(neighbours, needed);
   RowWriter writer(n);
   Neighbourhood<dim> neighbourhood;
@@ -278,6 +283,8 @@ ParticleOperators<dim> assemble_iterated(
     for (unsigned int k = 0; k < dim; ++k)
       writer.write(operators.gradient[k], rows.row(k));
   }
+  if (!with_laplacian)
+    return operators;
   std::vector<const dealii::SparseMatrix<double>*> factors;
   for (const auto& gradient : operators.gradient)
     factors.push_back(&gradient);
@@ -293,8 +300,8 @@ ParticleOperators<dim> assemble_iterated(
                                                      const RowsOfNeighbourhood<dim>&, bool);       \
   template ParticleOperators<dim> assemble_iterated<dim>(                                          \
       const ParticleSet<dim>&, const Kernel&,                                                      \
-      const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(                              \
-          const Neighbourhood<dim>&)>&);
+      const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(const Neighbourhood<dim>&)>&, \
+      bool);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

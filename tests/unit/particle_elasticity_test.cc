@@ -188,7 +188,7 @@ TEST(ParticleElasticity, PeriodicSpectrumIsTheLatticeSymbol)
 TEST(ParticleElasticity, NonNestedShearHasNoCheckerboardMode)
 {
   const unsigned int n = 13;
-  Domain<2> torus = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::periodic));
+  Domain<2> torus = elastic_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::periodic));
   const auto method = create_method<2>("sph-brookshaw", {{"Number of particles", std::to_string(n)},
                                                          {"Smoothing length ratio", "1.3"},
                                                          {"Elastic form", "non-nested"}});
@@ -396,7 +396,7 @@ std::vector<double> roller_square_spectrum(const unsigned int N,
 TEST(ParticleElasticity, MirroredRollerSquareIsTheLatticeSymbol)
 {
   const unsigned int N = 12;
-  const Domain<2> square = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller));
+  const Domain<2> square = elastic_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::roller));
   const auto nested_shear = [](const dealii::Tensor<1, 2>& k) {
     return lattice_symbol<2>(k, 1.3, false).norm_square();
   };
@@ -450,7 +450,7 @@ TEST(ParticleElasticity, HourglassControlOnThePeriodicLatticeIsItsSymbol)
 {
   const unsigned int n = 13, N = n - 1;
   const double alpha = 0.5, h = 1.3, E_over_mu = 2 * 1.3;
-  const Domain<2> torus = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::periodic));
+  const Domain<2> torus = elastic_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::periodic));
   for (const auto& [kind, form] : std::vector<std::pair<std::string, std::string>>{
            {"sph-classical", "nested"}, {"sph-classical", "nested-difference"}, {"cspm", "nested"}})
   {
@@ -495,7 +495,7 @@ TEST(ParticleElasticity, HourglassControlOnThePeriodicLatticeIsItsSymbol)
 TEST(ParticleElasticity, StrainOfARollerModeIsTheSymbolTimesItsDerivative)
 {
   const unsigned int N = 12;
-  const Domain<2> square = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller));
+  const Domain<2> square = elastic_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::roller));
   const auto method =
       create_method<2>("sph-classical", {{"Number of particles", std::to_string(N + 1)},
                                          {"Smoothing length ratio", "1.3"},
@@ -559,7 +559,7 @@ SpectrumCounts count(const std::vector<double>& lambda, const double lowest_exac
 // the energy and the mass of a particle on m mirror faces) on the mirrored lattice.
 TEST(ParticleElasticity, RollerBoxHasSoftShortWavesAndNoZeroMode)
 {
-  const Domain<2> box = elastic_box<2>({1.0, 0.75}, std::vector<BC>(4, BC::roller));
+  const Domain<2> box = elastic_box<2>({{1.0, 0.75}}, std::vector<BC>(4, BC::roller));
   const double lowest_exact = pi * pi * (1 + 1 / 0.5625);
   const auto method = [](const std::string& form, const std::string& treatment) {
     return create_method<2>("sph-classical", {{"Number of particles", "13"},
@@ -596,6 +596,50 @@ TEST(ParticleElasticity, RollerBoxHasSoftShortWavesAndNoZeroMode)
             0.0);
 }
 
+// The sum form is the varied strain energy sum_p V_p eps_p^T C eps_p on any set: on perturbed
+// particles its matrix is symmetric bit for bit, and with every face free the two translations
+// (whose difference-form strain is zero) cost no energy; with a fixed face none is free.
+TEST(ParticleElasticity, NestedSumFormIsTheStrainEnergyOnPerturbedParticles)
+{
+  for (const BC left : {BC::free, BC::fixed})
+  {
+    std::vector<BC> faces(4, BC::free);
+    faces[0] = left;
+    const Domain<2> box = elastic_box<2>({{1.0, 0.75}}, faces);
+    const auto method = create_method<2>("sph-classical", {{"Number of particles", "11"},
+                                                           {"Particle distribution", "perturbed"},
+                                                           {"Elastic form", "nested"}});
+    method->check(box);
+    const DiscreteProblem<2> problem = method->eigenproblem(box, method->resolution(box));
+    ASSERT_TRUE(problem.symmetric);
+    const unsigned int n = problem.size();
+    double largest = 0.0;
+    for (unsigned int i = 0; i < n; ++i)
+      for (auto entry = problem.A.begin(i); entry != problem.A.end(i); ++entry)
+      {
+        ASSERT_EQ(entry->value(), problem.A.el(entry->column(), i))
+            << "(" << i << ", " << entry->column() << ")";
+        largest = std::max(largest, std::abs(entry->value()));
+      }
+    std::vector<double> eigenvalues;
+    for (const auto& lambda : compute_all_eigenvalues(problem))
+      eigenvalues.push_back(lambda.real());
+    std::sort(eigenvalues.begin(), eigenvalues.end());
+    EXPECT_GT(eigenvalues.front(), -1e-12 * eigenvalues.back()) << "left face " << int(left);
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      dealii::Vector<double> translation(n), force(n);
+      for (unsigned int i = 0; i < n; ++i)
+        translation[i] = problem.component(i) == c ? 1.0 : 0.0;
+      problem.A.vmult(force, translation);
+      if (left == BC::free)
+        EXPECT_LT(force.linfty_norm(), 1e-13 * largest) << "component " << c;
+      else
+        EXPECT_GT(force.linfty_norm(), 1e-3 * largest) << "component " << c;
+    }
+  }
+}
+
 // What the particle kinds cannot do with a displacement is refused with the entry or the part
 // it concerns: a roller on a curved part, whose normal is no coordinate, and the static
 // problem, which they have for the scalar field only.
@@ -615,7 +659,7 @@ TEST(ParticleElasticity, RefusesWhatItCannotDo)
   {
     EXPECT_NE(std::string(error.what()).find("is a roller"), std::string::npos) << error.what();
   }
-  const Domain<2> square = elastic_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::fixed));
+  const Domain<2> square = elastic_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::fixed));
   EXPECT_THROW(method->static_system(square, StaticProblem<2>(2), 4), InputError);
   // Hourglass control on a form without zero-energy modes, or on a scalar field.
   const auto controlled_non_nested = create_method<2>(

@@ -201,13 +201,21 @@ protected:
   bool assembles_hessian() const { return settings.elastic_form == ElasticForm::direct; }
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
+  /// The gradient rows alone, which is all that the nested forms of elasticity take; the
+  /// Laplacian may be left empty. By default assemble()'s.
+  virtual ParticleOperators<dim> assemble_gradient(const ParticleSet<dim>& particles,
+                                                   const Kernel& kernel) const
+  {
+    return assemble(particles, kernel);
+  }
   /// How many supports away the particles are that a Laplacian row takes: 1, or 2 for the
   /// divergence of a gradient.
   virtual unsigned int laplacian_reach() const { return 1; }
 
 private:
   /// The operators on `particles` and, with mirror boundaries, the extension by ghosts whose
-  /// signs are `face_sign` with the operators on it.
+  /// signs are `face_sign` with the operators on it; `gradient_only`: the gradient alone
+  /// (assemble_gradient()), the Laplacian empty.
   struct Assembled
   {
     ParticleOperators<dim> operators;
@@ -216,7 +224,8 @@ private:
   };
   Assembled assembled(const ParticleSet<dim>& particles,
                       const Domain<dim>& domain,
-                      const std::array<double, 2 * dim>& face_sign) const;
+                      const std::array<double, 2 * dim>& face_sign,
+                      bool gradient_only = false) const;
 
   /// What a ghost across face f of a point p adds to its value through boundary data
   /// (MirrorExtension::ghost_offsets).

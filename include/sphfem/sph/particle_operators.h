@@ -172,11 +172,13 @@ ParticleOperators<dim> assemble_rows(const ParticleSet<dim>& particles,
 /// The gradient alone, from `gradient_rows_of`; the Laplacian is its divergence,
 /// sum_k G_k G_k, the iterated second derivative of classical SPH (seed eq. 3.3). A ghost gets
 /// gradient rows if it is a neighbour of a particle that is not one, which is what the
-/// Laplacian rows of those take.
+/// Laplacian rows of those take. Without `with_laplacian` the Laplacian stays empty and the
+/// ghosts' rows too.
 template <int dim>
 ParticleOperators<dim> assemble_iterated(
     const ParticleSet<dim>& particles,
     const Kernel& kernel,
     const std::function<Eigen::Matrix<double, dim, Eigen::Dynamic>(const Neighbourhood<dim>&)>&
-        gradient_rows_of);
+        gradient_rows_of,
+    bool with_laplacian = true);
 } // namespace sphfem

@@ -1,0 +1,59 @@
+#pragma once
+
+// The stiffness of the nested sum form, K = sum_p w_p eps_p^T C eps_p, built row by row from each
+// particle's strain rows; not a public header.
+
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <vector>
+
+namespace sphfem::elastic
+{
+/// The strain rows of every particle on the free unknowns. A displacement gradient du_c/dx_l at
+/// particle p takes only the unknowns of component c, so each of p's columns k (an unknown, in
+/// increasing order) carries dim numbers: eps_cl(p) = sum_k gradient[k][l] u_unknown[k], c the
+/// unknown's component. Particle p's columns are start[p] to start[p + 1].
+template <int dim>
+struct StrainColumns
+{
+  std::vector<unsigned int> start;
+  std::vector<unsigned int> unknown;
+  std::vector<std::array<double, dim>> gradient;
+};
+
+/// The strain columns of particles 0 to n - 1 from gradient[c][l], the gradient operator along
+/// x_l folded for component c, and unknown[i][c], the unknown of component c of particle i (-1
+/// where it is held).
+template <int dim>
+StrainColumns<dim> strain_columns(
+    const std::array<std::array<const dealii::SparseMatrix<double>*, dim>, dim>& gradient,
+    const std::vector<std::array<int, dim>>& unknown,
+    unsigned int n_unknowns);
+
+/// The rows of a symmetric matrix on and above the diagonal: row u's columns (increasing, u
+/// first) are column[start[u]] to column[start[u + 1]].
+struct UpperRows
+{
+  std::vector<unsigned int> start;
+  std::vector<unsigned int> column;
+  std::vector<double> value;
+};
+
+/// K = sum_p weight[p] eps_p^T C eps_p on and above the diagonal, eps_p the strain rows `strain`
+/// holds (C on the strain components c dim + l), component[u] the component of unknown u. An
+/// entry is summed over the particles in increasing order.
+template <int dim>
+UpperRows nested_stiffness(const StrainColumns<dim>& strain,
+                           const std::vector<unsigned int>& component,
+                           const std::vector<double>& weight,
+                           const Eigen::MatrixXd& C);
+
+/// The symmetric matrix whose upper part is `upper`, on `pattern`, which this builds.
+void symmetric_matrix(const UpperRows& upper,
+                      dealii::SparsityPattern& pattern,
+                      dealii::SparseMatrix<double>& matrix);
+} // namespace sphfem::elastic
