@@ -133,7 +133,13 @@ std::string with_columns_after(const std::string& csv,
   const std::vector<std::string> none(columns.size());
   while (std::getline(in, line))
   {
+    // A blank line (between gnuplot's blocks) stays blank.
     std::vector<std::string> fields = fields_of(line);
+    if (line.empty() || fields.size() <= k)
+    {
+      out << line << '\n';
+      continue;
+    }
     const auto values = values_of.find(fields[k]);
     const auto& inserted = values == values_of.end() ? none : values->second;
     fields.insert(fields.begin() + k + 1, inserted.begin(), inserted.end());
@@ -159,7 +165,10 @@ std::string with_leading_columns(const std::string& csv,
   out << line_of(names) << ',' << line << '\n';
   const std::string leading = line_of(values);
   while (std::getline(in, line))
-    out << leading << ',' << line << '\n';
+    if (line.empty())
+      out << '\n';
+    else
+      out << leading << ',' << line << '\n';
   return out.str();
 }
 } // namespace sphfem

@@ -29,6 +29,12 @@
 
 namespace sphfem
 {
+std::mutex& arpack_iteration_mutex()
+{
+  static std::mutex mutex;
+  return mutex;
+}
+
 double arpack_start_component(const unsigned int i, const bool scrambled)
 {
   if (!scrambled)
@@ -125,10 +131,6 @@ private:
   const std::vector<VectorType>& locked_times_mass;
 };
 
-/// ARPACK keeps its state between calls in Fortran SAVE variables: one solve at a time in a
-/// process, whichever thread asks.
-std::mutex arpack_mutex;
-
 /// deal.II's ArpackSolver with the factorisation `inverse`, optionally deflated; returns
 /// ARPACK's eigenvectors as it stores them.
 template <typename Inverse>
@@ -151,7 +153,7 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
   for (unsigned int i = 0; i < n; ++i)
     start[i] = arpack_start_component(i, scrambled_start);
   solver.set_initial_vector(start);
-  const std::lock_guard<std::mutex> one_at_a_time(arpack_mutex);
+  const std::lock_guard<std::mutex> one_at_a_time(arpack_iteration_mutex());
   // Every step of the iteration is level-2 BLAS: a solve and an orthogonalisation.
   const BlasThreads one_blas_thread(1);
   if (problem.has_identity_mass())

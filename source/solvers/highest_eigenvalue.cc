@@ -20,6 +20,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -52,6 +53,7 @@ RitzValue largest_ritz_value(const unsigned int n_local,
                              const unsigned int n_total,
                              const int restarts)
 {
+  const std::lock_guard<std::mutex> one_at_a_time(arpack_iteration_mutex());
   // Products and orthogonalisations: level-2 BLAS, for one thread.
   const BlasThreads one_blas_thread(1);
   int ido = 0, info = 1;

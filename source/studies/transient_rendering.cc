@@ -108,7 +108,7 @@ std::string xt_script(const std::vector<std::string>& titles,
         << unit_name << " against x and t\" noenhanced\n";
     for (std::size_t k = 0; k < n_panels; ++k)
       out << "set title \"" << titles[k] << "\" noenhanced\n"
-          << "splot 'transient-field.csv' index " << k << " using 5:4:($6 / " << unit
+          << "splot 'transient-field.csv' index " << k << " using 2:1:($3 / " << unit
           << ") with pm3d\n";
     out << "unset multiplot\n";
   };

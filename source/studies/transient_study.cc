@@ -17,6 +17,7 @@
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/time_integrator.h>
+#include <sphfem/studies/parallel_tasks.h>
 #include <sphfem/studies/transient_run.h>
 
 #include <deal.II/base/numbers.h>
@@ -25,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 namespace sphfem
@@ -250,9 +252,10 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
                           "period_predicted",
                           "period_measured",
                           "period_lowest_mode"});
-  // transient-field.csv: a block per run (gnuplot's index), a scan per instant.
+  // transient-field.csv: a block per run (gnuplot's index), a scan per instant; t, x and the
+  // stress first, where the columns a sweep adds after `method` do not move them.
   std::ostringstream field_table;
-  field_table << "run,method,scheme,t,x,stress\n";
+  field_table << "t,x,stress,run,method,scheme\n";
   std::vector<std::string> field_titles;
   std::vector<ResultFile> snapshot_files;
   std::vector<std::string> snapshot_plots;
@@ -281,16 +284,35 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
   TransientHistoryPlots history_plots(
       units, load.description(), end_time, nearest_to_the_fixed_end(points) + 1,
       load.has_exact_solution(), load.kind() != LoadKind::initial_value);
-  unsigned int run_number = 0;
-
-  log.begin("transient", run.methods.size() * schemes.size() * time_steps.size());
-  for (const auto& configuration : run.methods)
+  // Each configuration's runs are computed on its own (side by side where the plan says so)
+  // and rendered in the order of the configurations as soon as they and those before are done,
+  // so that one after another only one configuration's problem is held at a time.
+  struct ConfigurationRuns
   {
-    const DiscreteProblem<dim> problem = for_configuration(run, configuration, [&] {
+    DiscreteProblem<dim> problem;
+    TransientSetup<dim> setup;
+    double dt_crit = std::nan("");
+    double omega_h = std::nan("");
+    double period_lowest_mode = std::nan("");
+    bool released = true;
+    /// By variant.
+    std::vector<double> dt;
+    std::vector<TransientResult> results;
+    std::vector<std::string> lines;
+  };
+  const std::vector<std::pair<TimeScheme, double>> all_variants = variants();
+  const ParallelPlan plan =
+      announced_plan(run, log, "transient", run.methods.size() * all_variants.size());
+  std::vector<std::unique_ptr<ConfigurationRuns>> runs(run.methods.size());
+  const auto compute = [&](const unsigned int c) {
+    const auto& configuration = run.methods[c];
+    auto record = std::make_unique<ConfigurationRuns>();
+    record->problem = for_configuration(run, configuration, [&] {
       const auto timing = log.stage("transient/" + configuration.label + "/operator");
       return configuration.method->eigenproblem(domain, configuration.method->resolution(domain),
                                                 true);
     });
+    const DiscreteProblem<dim>& problem = record->problem;
     for_configuration(run, configuration, [&] {
       if (problem.distributed)
         throw InputError("the transient study runs in one process; run it without mpirun");
@@ -302,10 +324,9 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
       const auto timing = log.stage("transient/" + configuration.label + "/dt_crit");
       return highest_eigenvalue(problem);
     }();
-    const double dt_crit = 2.0 / std::sqrt(std::abs(highest.value));
+    record->dt_crit = 2.0 / std::sqrt(std::abs(highest.value));
     // The configuration's own lowest deformation mode, when asked for: its period 2 pi /
     // omega_1 beside the one measured.
-    double period_lowest_mode = std::nan("");
     if (load.kind() == LoadKind::initial_value && compare_with_lowest_mode)
     {
       const auto timing = log.stage("transient/" + configuration.label + "/lowest mode");
@@ -315,25 +336,70 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
         return arpack_eigenpairs(problem, std::min(n_rigid + 4, problem.size() - 3), -0.5 * k * k);
       });
       if (lowest.values.size() > n_rigid && lowest.values[n_rigid].real() > 0.0)
-        period_lowest_mode = 2.0 * pi / std::sqrt(lowest.values[n_rigid].real());
+        record->period_lowest_mode = 2.0 * pi / std::sqrt(lowest.values[n_rigid].real());
     }
-    double omega_h = std::nan("");
-    const TransientSetup<dim> setup = for_configuration(
-        run, configuration, [&] { return setup_of(problem, domain, points, omega_h); });
-    const bool released = load.kind() != LoadKind::mode || std::isfinite(omega_h);
+    record->setup = for_configuration(
+        run, configuration, [&] { return setup_of(problem, domain, points, record->omega_h); });
+    record->released = load.kind() != LoadKind::mode || std::isfinite(record->omega_h);
 
-    for (const auto& [scheme, time_step] : variants())
+    for (const auto& [scheme, time_step] : all_variants)
     {
       const std::string scheme_name = scheme_names().name(scheme);
-      ++run_number;
-      const double dt = absolute_time_step ? time_step : time_step * dt_crit;
-      if (scheme == TimeScheme::central_difference && dt > dt_crit && !allow_unstable)
+      const double dt = absolute_time_step ? time_step : time_step * record->dt_crit;
+      if (scheme == TimeScheme::central_difference && dt > record->dt_crit && !allow_unstable)
         for_configuration(run, configuration, [&] {
           throw InputError("'Time step' = " + printed(dt) +
-                           " L / c is above its dt_crit = " + printed(dt_crit) +
+                           " L / c is above its dt_crit = " + printed(record->dt_crit) +
                            " for central differences; set 'Allow unstable' = true to run it "
                            "anyway");
         });
+      TransientResult result;
+      if (record->released)
+      {
+        const auto timing = log.stage("transient/" + configuration.label + "/" + scheme_name);
+        result = integrate(record->setup, scheme, dt);
+      }
+      else
+      {
+        result.stable = false;
+        result.rows.resize(points.size());
+      }
+      std::ostringstream line;
+      line << configuration.label << ", " << scheme_name << ": " << result.steps << " steps of "
+           << dt / record->dt_crit << " dt_crit, "
+           << (!record->released                ? "not run"
+               : !result.stable                 ? "unstable"
+               : std::isnan(result.u_error_max) ? "no exact solution"
+                                                : "max error " + printed(result.u_error_max));
+      // One after another, each run is reported as it ends; side by side, in order.
+      if (plan.threads == 1)
+        log.step_done(line.str());
+      else
+        record->lines.push_back(line.str());
+      record->dt.push_back(dt);
+      record->results.push_back(std::move(result));
+    }
+    runs[c] = std::move(record);
+  };
+
+  unsigned int run_number = 0;
+  const auto render = [&](const unsigned int c) {
+    const auto& configuration = run.methods[c];
+    const ConfigurationRuns& record = *runs[c];
+    const DiscreteProblem<dim>& problem = record.problem;
+    const double dt_crit = record.dt_crit;
+    const double omega_h = record.omega_h;
+    const double period_lowest_mode = record.period_lowest_mode;
+    const bool released = record.released;
+    for (const std::string& line : record.lines)
+      log.step_done(line);
+    for (std::size_t variant = 0; variant < all_variants.size(); ++variant)
+    {
+      const TimeScheme scheme = all_variants[variant].first;
+      const std::string scheme_name = scheme_names().name(scheme);
+      ++run_number;
+      const double dt = record.dt[variant];
+      const TransientResult& result = record.results[variant];
       // The phase per step of a mode omega_h, and the period it makes.
       const double theta = scheme == TimeScheme::central_difference
                                ? 2.0 * std::asin(std::min(1.0, omega_h * dt / 2.0))
@@ -342,20 +408,8 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
       const bool periodic = load.kind() == LoadKind::mode && std::isfinite(omega_h) &&
                             (scheme == TimeScheme::average_acceleration || omega_h * dt <= 2.0);
       const double period_predicted = periodic ? 2.0 * pi * dt / theta : std::nan("");
-      TransientResult result;
-      if (released)
-      {
-        const auto timing = log.stage("transient/" + configuration.label + "/" + scheme_name);
-        result = integrate(setup, scheme, dt);
-      }
-      else
-      {
-        result.stable = false;
-        result.rows.resize(points.size());
-      }
       const bool stable = result.stable;
       const double none = std::nan("");
-
       for (std::size_t s = 0; s < points.size(); ++s)
         for (const auto& row : result.rows[s])
           history.new_row()
@@ -379,14 +433,14 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
       {
         // gnuplot counts a block only if it holds a line: a run not made gets one of NaN.
         if (result.field.empty())
-          field_table << run_number << ',' << configuration.label << ',' << scheme_name
-                      << ",nan,nan,nan\n";
+          field_table << "nan,nan,nan," << run_number << ',' << configuration.label << ','
+                      << scheme_name << '\n';
         for (const auto& [t, strain] : result.field)
         {
           for (unsigned int p = 0; p < strain.size(); ++p)
-            field_table << run_number << ',' << configuration.label << ',' << scheme_name << ','
-                        << csv_number(t) << ',' << csv_number(problem.strain_points[p][0]) << ','
-                        << csv_number(strain[p]) << '\n';
+            field_table << csv_number(t) << ',' << csv_number(problem.strain_points[p][0]) << ','
+                        << csv_number(strain[p]) << ',' << run_number << ',' << configuration.label
+                        << ',' << scheme_name << '\n';
           field_table << '\n';
         }
         field_table << "\n\n";
@@ -395,7 +449,7 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
                                                   : ", stopped: unstable"));
       }
       if (!result.snapshots.empty() && problem.field_output)
-        snapshot_plots.push_back(render_snapshots(problem, result.snapshots, setup.u_scale,
+        snapshot_plots.push_back(render_snapshots(problem, result.snapshots, record.setup.u_scale,
                                                   run_number, configuration.label, title, stable,
                                                   snapshot_files));
 
@@ -446,16 +500,10 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
               << " |\n";
 
       history_plots.add_run(run_number, title);
-      std::ostringstream line;
-      line << configuration.label << ", " << scheme_name << ": " << result.steps << " steps of "
-           << dt / dt_crit << " dt_crit, "
-           << (!released                        ? "not run"
-               : !stable                        ? "unstable"
-               : std::isnan(result.u_error_max) ? "no exact solution"
-                                                : "max error " + printed(result.u_error_max));
-      log.step_done(line.str());
     }
-  }
+    runs[c].reset();
+  };
+  run_tasks(run.methods.size(), plan, compute, render);
   StudyOutput output;
   output.files = {{"transient.csv", history.str()}, {"transient-summary.csv", summary_table.str()}};
   for (const GnuplotScript* plot : {&history_plots.end(), &history_plots.stress()})

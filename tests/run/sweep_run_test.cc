@@ -280,6 +280,54 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
       else
         EXPECT_EQ(map_one.rows[r].at(column), map_two.rows[r].at(column)) << column << " row " << r;
 
+  // The transient study: a configuration with all its schemes one task, the runs numbered and
+  // reported in the order of the configurations, the serial run's errors and periods.
+  write_text(work / "transient.prm",
+             "set Output directory = transient\nset Overwrite = true\n"
+             "set Study = transient\nset Methods = p, fe\n"
+             "subsection Bar\n  set Right end = free\nend\n"
+             "subsection Study transient\n"
+             "  set Time integration = central-difference, average-acceleration\n"
+             "  set End time = 2\nend\n"
+             "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 41\n"
+             "  set Sweep = Smoothing length ratio as h: 1.6, 2\nend\n"
+             "subsection Method fe\n  set Kind = fem\n  set Number of elements = 40\nend\n");
+  ASSERT_EQ(on_one_thread("transient.prm").exit_code, 0);
+  const Csv runs_one = read_csv(work / "transient" / "transient-summary.csv");
+  const Csv history_one = read_csv(work / "transient" / "transient.csv");
+  const RunResult shared_transient = sphfem("transient.prm");
+  ASSERT_EQ(shared_transient.exit_code, 0) << shared_transient.err;
+  EXPECT_NE(shared_transient.out.find("transient: 2 configurations at a time, one per thread"),
+            std::string::npos)
+      << shared_transient.out;
+  EXPECT_LT(shared_transient.out.find("] p[h=2], average-acceleration: "),
+            shared_transient.out.find("] fe, central-difference: "))
+      << shared_transient.out;
+  const Csv runs_two = read_csv(work / "transient" / "transient-summary.csv");
+  ASSERT_EQ(runs_one.rows.size(), 6u);
+  ASSERT_EQ(runs_two.rows.size(), 6u);
+  for (const std::string column : {"run", "method", "scheme", "N", "steps", "stable"})
+    for (std::size_t r = 0; r < 6; ++r)
+      EXPECT_EQ(runs_one.rows[r].at(column), runs_two.rows[r].at(column)) << column << " row " << r;
+  for (const std::string column : {"dt_crit", "u_error_max", "stress_error_l2", "front_width"})
+    same_errors(runs_one, runs_two, column);
+  const Csv history_two = read_csv(work / "transient" / "transient.csv");
+  ASSERT_EQ(history_one.rows.size(), history_two.rows.size());
+  same_errors(history_one, history_two, "u");
+  // The x-t field keeps its blocks, a sweep's column after `method`, and t, x and the stress
+  // where the plot reads them.
+  const std::string field = read_text(work / "transient" / "transient-field.csv");
+  EXPECT_EQ(field.rfind("t,x,stress,run,method,smoothing_length_ratio,scheme\n", 0), 0u)
+      << field.substr(0, 80);
+  std::size_t blocks = 0;
+  for (std::size_t at = field.find("\n\n\n"); at != std::string::npos;
+       at = field.find("\n\n\n", at + 3))
+    ++blocks;
+  EXPECT_EQ(blocks, 6u);
+  EXPECT_NE(field.find(",1,p[h=1.6],1.6,central-difference\n"), std::string::npos);
+  EXPECT_NE(read_text(work / "transient" / "transient-xt.gp").find("using 2:1:"),
+            std::string::npos);
+
   // Without a sweep the configurations keep to one after another, each with the BLAS's own
   // threads, so that their last digits are those of a run of earlier versions; unless asked.
   const std::string by_hand = "set Output directory = by-hand\nset Overwrite = true\n"

@@ -274,7 +274,7 @@ TEST_F(TransientRun, ModeWhoseEigenvalueIsNotRealIsReportedNotRun)
   // Its block of the x-t field holds a line, so that the next run's panel stays its own.
   const std::string field =
       read_text(work / ("results-" + std::to_string(runs)) / "transient-field.csv");
-  EXPECT_NE(field.find("1,sph-classical,central-difference,nan,nan,nan\n"), std::string::npos);
+  EXPECT_NE(field.find("nan,nan,nan,1,sph-classical,central-difference\n"), std::string::npos);
 }
 
 TEST_F(TransientRun, LumpedLinearElementsAtCourantOneAreExact)

@@ -20,14 +20,15 @@ bool column_holds_any(const std::string& csv,
 /// `csv` (a table as CsvTable writes it) with `columns` inserted after its column `key`, each
 /// row taking the values `values_of` holds for its key ("" for a key it does not hold). A
 /// column whose name the table has already is named "<key>_<name>". `csv` is returned as it is
-/// if it has no column `key`.
+/// if it has no column `key`; its blank lines (between the blocks of a table gnuplot reads by
+/// index) and rows too short to hold `key` stay as they are.
 std::string with_columns_after(const std::string& csv,
                                const std::string& key,
                                const std::vector<std::string>& columns,
                                const std::map<std::string, std::vector<std::string>>& values_of);
 
-/// `csv` with `columns` in front of its own, every row holding `values` in them. A column whose
-/// name the table has already is named "run_<name>".
+/// `csv` with `columns` in front of its own, every row holding `values` in them (blank lines
+/// stay blank). A column whose name the table has already is named "run_<name>".
 std::string with_leading_columns(const std::string& csv,
                                  const std::vector<std::string>& columns,
                                  const std::vector<std::string>& values);

@@ -3,6 +3,7 @@
 #include <sphfem/solvers/dense_eigensolver.h>
 
 #include <complex>
+#include <mutex>
 
 namespace sphfem
 {
@@ -55,6 +56,11 @@ constexpr ArpackProbe arpack_probe;
 /// Component i of the start vector of a run: smooth, 1 + 0.1 sin(1.3 i), for the first;
 /// pseudo-random in [-1, 1) (`scrambled`) for the probe and the deflated runs.
 double arpack_start_component(unsigned int i, bool scrambled);
+
+/// ARPACK keeps its state between calls in Fortran SAVE variables: whatever drives its reverse
+/// communication holds this mutex for the whole iteration, one iteration at a time in a
+/// process, whichever thread asks.
+std::mutex& arpack_iteration_mutex();
 
 /// The `n` eigenpairs of A x = lambda B x nearest `shift`, by ARPACK in shift-invert mode
 /// (deal.II's ArpackSolver, Lanczos for symmetric problems, Arnoldi otherwise; PArpackSolver
