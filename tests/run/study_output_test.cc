@@ -204,8 +204,8 @@ TEST_F(StudyOutputRun, InterruptedSweepOfRunsKeepsTheRunsDone)
   std::string text = "set Output directory = long\nset Methods = a, b, c, d\n"
                      "subsection Study spectrum\n  set Sweep = Eigen solver: arpack, dense\nend\n";
   for (const std::string label : {"a", "b", "c", "d"})
-    text += "subsection Method " + label +
-            "\n  set Kind = fem\n  set Number of elements = 1500\nend\n";
+    text +=
+        "subsection Method " + label + "\n  set Kind = fem\n  set Number of elements = 1500\nend\n";
   write_text(work / "long.prm", text);
   EXPECT_EQ(interrupted_run(work, {"long.prm"}, "run 2/2"), 130) << read_text(work / "stderr.txt");
   EXPECT_NE(read_text(work / "stderr.txt")
