@@ -34,47 +34,58 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
         return false;
     return true;
   };
-  dealii::DynamicSparsityPattern sorted_rows(rows.size(), n_columns);
-  std::vector<unsigned int> columns;
-  for (unsigned int r = 0; r < rows.size(); ++r)
+  SortedRows sorted;
+  sorted.n_columns = n_columns;
+  for (auto& row : rows)
   {
-    auto& row = rows[r];
     if (!strictly_increasing(row))
       std::sort(row.begin(), row.end(), by_column);
-    std::size_t kept = 0;
     for (std::size_t k = 0; k < row.size(); ++k)
-      if (kept > 0 && row[kept - 1].first == row[k].first)
-        row[kept - 1].second += row[k].second;
+      if (k > 0 && row[k - 1].first == row[k].first)
+        sorted.value.back() += row[k].second;
       else
-        row[kept++] = {row[k].first, 0.0 + row[k].second}; // as added to a zero (-0 to +0)
-    row.resize(kept);
-    columns.resize(kept);
-    for (std::size_t k = 0; k < kept; ++k)
-      columns[k] = row[k].first;
-    sorted_rows.add_entries(r, columns.begin(), columns.end(), true);
+      {
+        sorted.column.push_back(row[k].first);
+        sorted.value.push_back(0.0 + row[k].second); // as added to a zero (-0 to +0)
+      }
+    sorted.end_row();
   }
+  build_matrix(sorted, pattern, matrix);
+}
+
+void build_matrix(const SortedRows& rows,
+                  dealii::SparsityPattern& pattern,
+                  dealii::SparseMatrix<double>& matrix)
+{
+  const unsigned int n = rows.n_rows();
+  dealii::DynamicSparsityPattern sorted_rows(n, rows.n_columns);
+  for (unsigned int r = 0; r < n; ++r)
+    sorted_rows.add_entries(r, rows.column.begin() + rows.start[r],
+                            rows.column.begin() + rows.start[r + 1], true);
   // deal.II copies a pattern of sorted rows without sorting and compacting them again.
   pattern.copy_from(sorted_rows);
   matrix.reinit(pattern);
   // A square matrix keeps its diagonal first in each row, then the other columns in increasing
-  // order; a diagonal no row gave stays zero.
-  for (unsigned int r = 0; r < rows.size(); ++r)
+  // order.
+  const bool square = n == rows.n_columns;
+  for (unsigned int r = 0; r < n; ++r)
   {
-    auto value = rows[r].begin();
+    const auto first = rows.column.begin() + rows.start[r];
+    const auto last = rows.column.begin() + rows.start[r + 1];
+    std::size_t k = rows.start[r];
     for (auto entry = matrix.begin(r); entry != matrix.end(r); ++entry)
     {
       const unsigned int column = entry->column();
-      if (pattern.n_rows() == pattern.n_cols() && column == r)
+      if (square && column == r)
       {
-        const auto diagonal =
-            std::lower_bound(rows[r].begin(), rows[r].end(), std::make_pair(r, 0.0), by_column);
-        if (diagonal != rows[r].end() && diagonal->first == r)
-          entry->value() = diagonal->second;
+        const auto diagonal = std::lower_bound(first, last, r);
+        if (diagonal != last && *diagonal == r)
+          entry->value() = rows.value[diagonal - rows.column.begin()];
         continue;
       }
-      while (value->first != column)
-        ++value;
-      entry->value() = value->second;
+      while (rows.column[k] != column)
+        ++k;
+      entry->value() = rows.value[k];
     }
   }
 }

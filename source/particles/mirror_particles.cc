@@ -1,6 +1,9 @@
 #include <sphfem/particles/mirror_particles.h>
 
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <sphfem/core/sparse_row_builder.h>
+
+#include <algorithm>
+#include <limits>
 
 namespace sphfem
 {
@@ -103,19 +106,42 @@ void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
   std::vector<double> ghost_sign(source.size());
   for (unsigned int g = 0; g < source.size(); ++g)
     ghost_sign[g] = sign_of(n_real_particles + g, other_face_sign);
-  dealii::DynamicSparsityPattern dynamic(n_real_particles, n_real_particles);
+  // Each row's entries summed into their sources' columns in the order of the row, as adding
+  // them one by one to a zero matrix would: in a dense array marked by the row that last wrote
+  // each column.
+  constexpr unsigned int unmarked = std::numeric_limits<unsigned int>::max();
+  std::vector<unsigned int> row_of(n_real_particles, unmarked);
+  std::vector<double> sum(n_real_particles);
+  std::vector<unsigned int> columns;
+  SortedRows rows;
+  rows.n_columns = n_real_particles;
   for (unsigned int i = 0; i < n_real_particles; ++i)
-    for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
-      dynamic.add(i, source_of(entry->column()));
-  pattern.copy_from(dynamic);
-  folded.reinit(pattern);
-  for (unsigned int i = 0; i < n_real_particles; ++i)
+  {
+    columns.clear();
     for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
     {
       const unsigned int j = entry->column();
-      folded.add(i, source_of(j),
-                 (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value());
+      const unsigned int s = source_of(j);
+      const double value =
+          (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value();
+      if (row_of[s] != i)
+      {
+        row_of[s] = i;
+        sum[s] = 0.0 + value;
+        columns.push_back(s);
+      }
+      else
+        sum[s] += value;
     }
+    std::sort(columns.begin(), columns.end());
+    for (const unsigned int s : columns)
+    {
+      rows.column.push_back(s);
+      rows.value.push_back(sum[s]);
+    }
+    rows.end_row();
+  }
+  build_matrix(rows, pattern, folded);
 }
 
 template <int dim>

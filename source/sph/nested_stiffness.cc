@@ -1,7 +1,5 @@
 #include "nested_stiffness.h"
 
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -58,11 +56,50 @@ StrainColumns<dim> strain_columns(
   return strain;
 }
 
+namespace
+{
+/// The symmetric matrix whose rows on and above the diagonal are `upper`.
+SortedRows mirrored(const SortedRows& upper)
+{
+  const unsigned int n = upper.n_rows();
+  // Row v is the upper rows' (u, v), u < v, in increasing u, then its own upper row.
+  std::vector<std::size_t> n_lower(n, 0);
+  for (unsigned int u = 0; u < n; ++u)
+    for (unsigned int k = upper.start[u]; k < upper.start[u + 1]; ++k)
+      n_lower[upper.column[k]] += upper.column[k] != u;
+  SortedRows rows;
+  rows.n_columns = n;
+  rows.start.resize(n + 1);
+  for (unsigned int v = 0; v < n; ++v)
+    rows.start[v + 1] = rows.start[v] + n_lower[v] + (upper.start[v + 1] - upper.start[v]);
+  rows.column.resize(rows.start[n]);
+  rows.value.resize(rows.start[n]);
+  // Where the next entry left of the diagonal goes in each row.
+  std::vector<std::size_t> next(rows.start.begin(), rows.start.end() - 1);
+  for (unsigned int u = 0; u < n; ++u)
+  {
+    std::size_t own = rows.start[u] + n_lower[u];
+    for (unsigned int k = upper.start[u]; k < upper.start[u + 1]; ++k)
+    {
+      const unsigned int v = upper.column[k];
+      rows.column[own] = v;
+      rows.value[own++] = upper.value[k];
+      if (v != u)
+      {
+        rows.column[next[v]] = u;
+        rows.value[next[v]++] = upper.value[k];
+      }
+    }
+  }
+  return rows;
+}
+} // namespace
+
 template <int dim>
-UpperRows nested_stiffness(const StrainColumns<dim>& strain,
-                           const std::vector<unsigned int>& component,
-                           const std::vector<double>& weight,
-                           const Eigen::MatrixXd& C)
+SortedRows nested_stiffness(const StrainColumns<dim>& strain,
+                            const std::vector<unsigned int>& component,
+                            const std::vector<double>& weight,
+                            const Eigen::MatrixXd& C)
 {
   const unsigned int n = strain.start.size() - 1;
   const unsigned int n_unknowns = component.size();
@@ -83,16 +120,18 @@ UpperRows nested_stiffness(const StrainColumns<dim>& strain,
   for (unsigned int a = 0; a < dim * dim; ++a)
     for (unsigned int b = 0; b < dim * dim; ++b)
       stiffness[a][b] = C(a, b);
+  const bool symmetric = C == C.transpose();
 
   // Row u accumulates sum_p w_p (C^T eps_p[u]) . eps_p[v] over the particles whose strain takes
-  // u, for the columns v >= u of each, in a dense array marked by the row that last wrote it.
+  // u, for the columns v of each (v >= u where K is symmetric), in a dense array marked by the
+  // row that last wrote it.
   constexpr unsigned int unmarked = std::numeric_limits<unsigned int>::max();
   std::vector<double> sum(n_unknowns);
   std::vector<unsigned int> row_of(n_unknowns, unmarked);
   std::vector<unsigned int> columns;
-  UpperRows upper;
-  upper.start.reserve(n_unknowns + 1);
-  upper.start.push_back(0);
+  SortedRows rows;
+  rows.n_columns = n_unknowns;
+  rows.start.reserve(n_unknowns + 1);
   for (unsigned int u = 0; u < n_unknowns; ++u)
   {
     columns.clear();
@@ -111,7 +150,7 @@ UpperRows nested_stiffness(const StrainColumns<dim>& strain,
           coefficient[c][m] = weight[p] * s;
         }
       // p's columns are increasing: from k on, v >= u.
-      for (unsigned int t = k; t < strain.start[p + 1]; ++t)
+      for (unsigned int t = symmetric ? k : strain.start[p]; t < strain.start[p + 1]; ++t)
       {
         const unsigned int v = strain.unknown[t];
         const std::array<double, dim>& to = coefficient[component[v]];
@@ -131,74 +170,21 @@ UpperRows nested_stiffness(const StrainColumns<dim>& strain,
     std::sort(columns.begin(), columns.end());
     for (const unsigned int v : columns)
     {
-      upper.column.push_back(v);
-      upper.value.push_back(sum[v]);
+      rows.column.push_back(v);
+      rows.value.push_back(sum[v]);
     }
-    upper.start.push_back(upper.column.size());
+    rows.end_row();
   }
-  return upper;
-}
-
-void symmetric_matrix(const UpperRows& upper,
-                      dealii::SparsityPattern& pattern,
-                      dealii::SparseMatrix<double>& matrix)
-{
-  const unsigned int n = upper.start.size() - 1;
-  // Row v's entries left of the diagonal are the upper rows' (u, v), u < v, in increasing u.
-  std::vector<unsigned int> lower_start(n + 1, 0);
-  for (unsigned int u = 0; u < n; ++u)
-    for (unsigned int k = upper.start[u]; k < upper.start[u + 1]; ++k)
-      if (upper.column[k] != u)
-        ++lower_start[upper.column[k] + 1];
-  std::partial_sum(lower_start.begin(), lower_start.end(), lower_start.begin());
-  std::vector<unsigned int> lower_column(lower_start.back());
-  std::vector<double> lower_value(lower_start.back());
-  {
-    std::vector<unsigned int> next(lower_start.begin(), lower_start.end() - 1);
-    for (unsigned int u = 0; u < n; ++u)
-      for (unsigned int k = upper.start[u]; k < upper.start[u + 1]; ++k)
-        if (const unsigned int v = upper.column[k]; v != u)
-        {
-          lower_column[next[v]] = u;
-          lower_value[next[v]++] = upper.value[k];
-        }
-  }
-  dealii::DynamicSparsityPattern sorted_rows(n, n);
-  std::vector<unsigned int> row;
-  for (unsigned int v = 0; v < n; ++v)
-  {
-    row.assign(lower_column.begin() + lower_start[v], lower_column.begin() + lower_start[v + 1]);
-    row.insert(row.end(), upper.column.begin() + upper.start[v],
-               upper.column.begin() + upper.start[v + 1]);
-    sorted_rows.add_entries(v, row.begin(), row.end(), true);
-  }
-  // deal.II copies a pattern of sorted rows without sorting them again, and keeps the diagonal
-  // first in each row, then the other columns in increasing order.
-  pattern.copy_from(sorted_rows);
-  matrix.reinit(pattern);
-  for (unsigned int v = 0; v < n; ++v)
-  {
-    auto entry = matrix.begin(v);
-    const bool has_diagonal =
-        upper.start[v] < upper.start[v + 1] && upper.column[upper.start[v]] == v;
-    if (has_diagonal)
-      entry->value() = upper.value[upper.start[v]];
-    ++entry;
-    for (unsigned int k = lower_start[v]; k < lower_start[v + 1]; ++k, ++entry)
-      entry->value() = lower_value[k];
-    for (unsigned int k = upper.start[v] + (has_diagonal ? 1 : 0); k < upper.start[v + 1];
-         ++k, ++entry)
-      entry->value() = upper.value[k];
-  }
+  return symmetric ? mirrored(rows) : rows;
 }
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
   template StrainColumns<dim> strain_columns<dim>(                                                 \
       const std::array<std::array<const dealii::SparseMatrix<double>*, dim>, dim>&,                \
       const std::vector<std::array<int, dim>>&, unsigned int);                                     \
-  template UpperRows nested_stiffness<dim>(const StrainColumns<dim>&,                              \
-                                           const std::vector<unsigned int>&,                       \
-                                           const std::vector<double>&, const Eigen::MatrixXd&);
+  template SortedRows nested_stiffness<dim>(const StrainColumns<dim>&,                             \
+                                            const std::vector<unsigned int>&,                      \
+                                            const std::vector<double>&, const Eigen::MatrixXd&);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)

@@ -3,6 +3,8 @@
 // The stiffness of the nested sum form, K = sum_p w_p eps_p^T C eps_p, built row by row from each
 // particle's strain rows; not a public header.
 
+#include <sphfem/core/sparse_row_builder.h>
+
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 
@@ -34,26 +36,14 @@ StrainColumns<dim> strain_columns(
     const std::vector<std::array<int, dim>>& unknown,
     unsigned int n_unknowns);
 
-/// The rows of a symmetric matrix on and above the diagonal: row u's columns (increasing, u
-/// first) are column[start[u]] to column[start[u + 1]].
-struct UpperRows
-{
-  std::vector<unsigned int> start;
-  std::vector<unsigned int> column;
-  std::vector<double> value;
-};
-
-/// K = sum_p weight[p] eps_p^T C eps_p on and above the diagonal, eps_p the strain rows `strain`
-/// holds (C on the strain components c dim + l), component[u] the component of unknown u. An
-/// entry is summed over the particles in increasing order.
+/// K = sum_p weight[p] eps_p^T C eps_p, eps_p the strain rows `strain` holds (C on the strain
+/// components c dim + l), component[u] the component of unknown u: row by row, each entry
+/// summed over the particles in increasing order. With a symmetric C (every C but the
+/// pre-stressed one of the updated-Lagrangian form) each entry is computed once, on or above
+/// the diagonal, and mirrored, so that K is symmetric bit for bit.
 template <int dim>
-UpperRows nested_stiffness(const StrainColumns<dim>& strain,
-                           const std::vector<unsigned int>& component,
-                           const std::vector<double>& weight,
-                           const Eigen::MatrixXd& C);
-
-/// The symmetric matrix whose upper part is `upper`, on `pattern`, which this builds.
-void symmetric_matrix(const UpperRows& upper,
-                      dealii::SparsityPattern& pattern,
-                      dealii::SparseMatrix<double>& matrix);
+SortedRows nested_stiffness(const StrainColumns<dim>& strain,
+                            const std::vector<unsigned int>& component,
+                            const std::vector<double>& weight,
+                            const Eigen::MatrixXd& C);
 } // namespace sphfem::elastic

@@ -266,21 +266,16 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
       weight[p] = share[p] * set.volume[p];
     const elastic::StrainColumns<dim> strain_of =
         elastic::strain_columns<dim>(gradient, unknown, n_unknowns);
-    const elastic::UpperRows stiffness =
+    const SortedRows stiffness =
         elastic::nested_stiffness(strain_of, problem.components, weight, C);
     if (acceleration_rows)
       for (unsigned int u = 0; u < n_unknowns; ++u)
-        for (unsigned int k = stiffness.start[u]; k < stiffness.start[u + 1]; ++k)
-        {
-          const unsigned int v = stiffness.column[k];
-          a_rows.add(u, v, row_scale[u] * stiffness.value[k]);
-          if (v != u)
-            a_rows.add(v, u, row_scale[v] * stiffness.value[k]);
-        }
+        for (std::size_t k = stiffness.start[u]; k < stiffness.start[u + 1]; ++k)
+          a_rows.add(u, stiffness.column[k], row_scale[u] * stiffness.value[k]);
     else
     {
       problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-      elastic::symmetric_matrix(stiffness, *problem.patterns.back(), problem.A);
+      build_matrix(stiffness, *problem.patterns.back(), problem.A);
       SparseRowBuilder mass(n_unknowns, n_unknowns);
       for (unsigned int i = 0; i < n; ++i)
         for (unsigned int c = 0; c < dim; ++c)
