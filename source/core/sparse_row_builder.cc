@@ -53,6 +53,19 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
   build_matrix(sorted, pattern, matrix);
 }
 
+void RowAccumulator::end_row(SortedRows& rows)
+{
+  std::sort(columns.begin(), columns.end());
+  for (const unsigned int column : columns)
+  {
+    rows.column.push_back(column);
+    rows.value.push_back(sum[column]);
+  }
+  rows.end_row();
+  columns.clear();
+  ++row;
+}
+
 void build_matrix(const SortedRows& rows,
                   dealii::SparsityPattern& pattern,
                   dealii::SparseMatrix<double>& matrix)
@@ -65,8 +78,16 @@ void build_matrix(const SortedRows& rows,
   // deal.II copies a pattern of sorted rows without sorting and compacting them again.
   pattern.copy_from(sorted_rows);
   matrix.reinit(pattern);
+  copy_values(rows, matrix);
+}
+
+void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
+{
+  Assert(matrix.m() == rows.n_rows() && matrix.n() == rows.n_columns,
+         dealii::ExcDimensionMismatch(matrix.m(), rows.n_rows()));
   // A square matrix keeps its diagonal first in each row, then the other columns in increasing
   // order.
+  const unsigned int n = rows.n_rows();
   const bool square = n == rows.n_columns;
   for (unsigned int r = 0; r < n; ++r)
   {

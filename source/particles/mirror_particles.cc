@@ -2,9 +2,6 @@
 
 #include <sphfem/core/sparse_row_builder.h>
 
-#include <algorithm>
-#include <limits>
-
 namespace sphfem
 {
 namespace
@@ -103,45 +100,43 @@ void MirrorExtension<dim>::fold(const dealii::SparseMatrix<double>& on_extended,
                                 dealii::SparsityPattern& pattern,
                                 dealii::SparseMatrix<double>& folded) const
 {
+  build_matrix(folded_rows(on_extended, other_face_sign), pattern, folded);
+}
+
+template <int dim>
+void MirrorExtension<dim>::fold_onto(const dealii::SparseMatrix<double>& on_extended,
+                                     const std::array<double, 2 * dim>& other_face_sign,
+                                     const dealii::SparsityPattern& pattern,
+                                     dealii::SparseMatrix<double>& folded) const
+{
+  folded.reinit(pattern);
+  copy_values(folded_rows(on_extended, other_face_sign), folded);
+}
+
+template <int dim>
+SortedRows
+MirrorExtension<dim>::folded_rows(const dealii::SparseMatrix<double>& on_extended,
+                                  const std::array<double, 2 * dim>& other_face_sign) const
+{
   std::vector<double> ghost_sign(source.size());
   for (unsigned int g = 0; g < source.size(); ++g)
     ghost_sign[g] = sign_of(n_real_particles + g, other_face_sign);
   // Each row's entries summed into their sources' columns in the order of the row, as adding
-  // them one by one to a zero matrix would: in a dense array marked by the row that last wrote
-  // each column.
-  constexpr unsigned int unmarked = std::numeric_limits<unsigned int>::max();
-  std::vector<unsigned int> row_of(n_real_particles, unmarked);
-  std::vector<double> sum(n_real_particles);
-  std::vector<unsigned int> columns;
+  // them one by one to a zero matrix would.
+  RowAccumulator row(n_real_particles);
   SortedRows rows;
   rows.n_columns = n_real_particles;
   for (unsigned int i = 0; i < n_real_particles; ++i)
   {
-    columns.clear();
     for (auto entry = on_extended.begin(i); entry != on_extended.end(i); ++entry)
     {
       const unsigned int j = entry->column();
-      const unsigned int s = source_of(j);
-      const double value =
-          (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value();
-      if (row_of[s] != i)
-      {
-        row_of[s] = i;
-        sum[s] = 0.0 + value;
-        columns.push_back(s);
-      }
-      else
-        sum[s] += value;
+      row.add(source_of(j),
+              (j < n_real_particles ? 1.0 : ghost_sign[j - n_real_particles]) * entry->value());
     }
-    std::sort(columns.begin(), columns.end());
-    for (const unsigned int s : columns)
-    {
-      rows.column.push_back(s);
-      rows.value.push_back(sum[s]);
-    }
-    rows.end_row();
+    row.end_row(rows);
   }
-  build_matrix(rows, pattern, folded);
+  return rows;
 }
 
 template <int dim>

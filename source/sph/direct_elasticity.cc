@@ -12,6 +12,7 @@
 #include "mirror_signs.h"
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -54,16 +55,23 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
   // with the signs of c's ghosts where there are ghosts.
   const ParticleOperators<dim>& assembled_on =
       assembly.extension ? assembly.on_extension : assembly.operators;
-  std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
+  // The operators on one pattern of the extension fold onto one pattern.
+  std::map<const dealii::SparsityPattern*, std::shared_ptr<dealii::SparsityPattern>> folded_pattern;
   std::vector<std::unique_ptr<dealii::SparseMatrix<double>>> folded;
   const auto for_component = [&](const dealii::SparseMatrix<double>& op,
                                  const unsigned int c) -> const dealii::SparseMatrix<double>* {
     if (!assembly.extension)
       return &op;
-    patterns.push_back(std::make_shared<dealii::SparsityPattern>());
     folded.push_back(std::make_unique<dealii::SparseMatrix<double>>());
-    assembly.extension->fold(op, elastic::component_signs(domain, c), *patterns.back(),
-                             *folded.back());
+    auto& pattern = folded_pattern[&op.get_sparsity_pattern()];
+    if (pattern)
+      assembly.extension->fold_onto(op, elastic::component_signs(domain, c), *pattern,
+                                    *folded.back());
+    else
+    {
+      pattern = std::make_shared<dealii::SparsityPattern>();
+      assembly.extension->fold(op, elastic::component_signs(domain, c), *pattern, *folded.back());
+    }
     return folded.back().get();
   };
   // The faces whose particles carry traction rows: the free ones, and the rollers the mirror

@@ -123,18 +123,13 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
   const bool symmetric = C == C.transpose();
 
   // Row u accumulates sum_p w_p (C^T eps_p[u]) . eps_p[v] over the particles whose strain takes
-  // u, for the columns v of each (v >= u where K is symmetric), in a dense array marked by the
-  // row that last wrote it.
-  constexpr unsigned int unmarked = std::numeric_limits<unsigned int>::max();
-  std::vector<double> sum(n_unknowns);
-  std::vector<unsigned int> row_of(n_unknowns, unmarked);
-  std::vector<unsigned int> columns;
+  // u, for the columns v of each (v >= u where K is symmetric).
+  RowAccumulator row(n_unknowns);
   SortedRows rows;
   rows.n_columns = n_unknowns;
   rows.start.reserve(n_unknowns + 1);
   for (unsigned int u = 0; u < n_unknowns; ++u)
   {
-    columns.clear();
     const unsigned int cu = component[u];
     for (unsigned int use = first_use[u]; use < first_use[u + 1]; ++use)
     {
@@ -157,23 +152,10 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
         double term = 0.0;
         for (unsigned int m = 0; m < dim; ++m)
           term += to[m] * strain.gradient[t][m];
-        if (row_of[v] != u)
-        {
-          row_of[v] = u;
-          sum[v] = term;
-          columns.push_back(v);
-        }
-        else
-          sum[v] += term;
+        row.add(v, term);
       }
     }
-    std::sort(columns.begin(), columns.end());
-    for (const unsigned int v : columns)
-    {
-      rows.column.push_back(v);
-      rows.value.push_back(sum[v]);
-    }
-    rows.end_row();
+    row.end_row(rows);
   }
   return symmetric ? mirrored(rows) : rows;
 }

@@ -134,9 +134,19 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     for (unsigned int l = 0; l < dim; ++l)
       if (assembly.extension)
       {
-        patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-        assembly.extension->fold(assembly.on_extension.gradient[l], component_signs(domain, c),
-                                 *patterns.back(), folded[c][l]);
+        // The gradient's components share their pattern, and so do their folds.
+        const auto& on_extension = assembly.on_extension.gradient;
+        if (patterns.empty() ||
+            &on_extension[l].get_sparsity_pattern() != &on_extension[0].get_sparsity_pattern())
+        {
+          patterns.push_back(std::make_shared<dealii::SparsityPattern>());
+          assembly.extension->fold(assembly.on_extension.gradient[l], component_signs(domain, c),
+                                   *patterns.back(), folded[c][l]);
+        }
+        else
+          assembly.extension->fold_onto(assembly.on_extension.gradient[l],
+                                        component_signs(domain, c), *patterns.front(),
+                                        folded[c][l]);
         gradient[c][l] = &folded[c][l];
       }
       else

@@ -189,12 +189,12 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbol)
   const double dx = 1.0 / N, h = 1.3, nu = 0.3;
   const double mu = 1 / (2 * (1 + nu)), ratio = 2 * nu / (1 - 2 * nu);
   for (const auto& stress :
-       {std::array<std::array<double, 3>, 3>{{{0.05, 0, 0}, {0, 0, 0}}},
-        std::array<std::array<double, 3>, 3>{{{-0.02, 0.01, 0}, {0.01, -0.03, 0}}},
-        std::array<std::array<double, 3>, 3>{{{0.03, 0.01, 0}, {0.01, -0.02, 0}}}})
+       {std::array<std::array<double, 3>, 3>{{{{0.05, 0, 0}}, {{0, 0, 0}}}},
+        std::array<std::array<double, 3>, 3>{{{{-0.02, 0.01, 0}}, {{0.01, -0.03, 0}}}},
+        std::array<std::array<double, 3>, 3>{{{{0.03, 0.01, 0}}, {{0.01, -0.02, 0}}}}})
   {
     const Domain<2> torus =
-        prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::periodic), 1.0, nu, stress);
+        prestressed_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::periodic), 1.0, nu, stress);
     const Eigen::MatrixXd sigma = over_mu(stress, 2, mu);
     // Monaghan's R over mu: -epsilon times the tensile principal part of sigma_0 / mu.
     const double epsilon = 0.3;
@@ -256,9 +256,9 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbolIn3D)
   const double dx = 1.0 / N, h = 1.3, nu = 0.3;
   const double mu = 1 / (2 * (1 + nu)), ratio = 2 * nu / (1 - 2 * nu);
   const std::array<std::array<double, 3>, 3> stress{
-      {{0.02, 0.005, -0.004}, {0.005, -0.01, 0.003}, {-0.004, 0.003, 0.015}}};
+      {{{0.02, 0.005, -0.004}}, {{0.005, -0.01, 0.003}}, {{-0.004, 0.003, 0.015}}}};
   const Domain<3> torus =
-      prestressed_box<3>({1.0, 1.0, 1.0}, std::vector<BC>(6, BC::periodic), 1.0, nu, stress);
+      prestressed_box<3>({{1.0, 1.0, 1.0}}, std::vector<BC>(6, BC::periodic), 1.0, nu, stress);
   const Eigen::MatrixXd sigma = over_mu(stress, 3, mu);
   const auto method = create_method<3>("sph-classical", {{"Number of particles", std::to_string(n)},
                                                          {"Smoothing length ratio", "1.3"},
@@ -280,9 +280,9 @@ TEST(Prestress, PeriodicLatticeSpectrumIsTheSymbolIn3D)
 TEST(Prestress, BlochWavesOfTheRowsAreTheSymbol)
 {
   const double nu = 0.3, mu = 1 / (2 * (1 + nu)), ratio = 2 * nu / (1 - 2 * nu);
-  const std::array<std::array<double, 3>, 3> stress{{{0.03, 0.01, 0}, {0.01, -0.02, 0}}};
+  const std::array<std::array<double, 3>, 3> stress{{{{0.03, 0.01, 0}}, {{0.01, -0.02, 0}}}};
   const Domain<2> box =
-      prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller), 1.0, nu, stress);
+      prestressed_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::roller), 1.0, nu, stress);
   const Eigen::MatrixXd sigma = over_mu(stress, 2, mu);
   const std::vector<dealii::Tensor<1, 2>> k_dx = {dealii::Tensor<1, 2>({0.3, 0.7}),
                                                   dealii::Tensor<1, 2>({2.1, -0.4}),
@@ -321,9 +321,9 @@ TEST(Prestress, BlochWavesOfTheRowsAreTheSymbol)
 // independent check of the exact spectrum's shift as well.
 TEST(Prestress, FiniteElementsConvergeToThePrestressedRollerSquare)
 {
-  const std::array<std::array<double, 3>, 3> stress{{{0.05, 0, 0}, {0, -0.03, 0}}};
+  const std::array<std::array<double, 3>, 3> stress{{{{0.05, 0, 0}}, {{0, -0.03, 0}}}};
   const Domain<2> square =
-      prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::roller), 1.0, 0.3, stress);
+      prestressed_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::roller), 1.0, 0.3, stress);
   const ExactSpectrum<2>& exact = square.exact_spectrum();
   std::vector<std::vector<double>> errors;
   for (const unsigned int n : {4u, 8u})
@@ -361,7 +361,7 @@ TEST(Prestress, SweglesRelationInOneDimension)
       for (const double stress : {-0.01, 0.01})
       {
         const Domain<1> bar =
-            prestressed_box<1>({1.0}, {BC::periodic, BC::periodic}, E, 0.0, {{{stress, 0, 0}}});
+            prestressed_box<1>({{1.0}}, {BC::periodic, BC::periodic}, E, 0.0, {{{{stress, 0, 0}}}});
         const auto method =
             create_method<1>("sph-classical", {{"Number of particles", std::to_string(n)},
                                                {"Smoothing length ratio", std::to_string(h)},
@@ -399,9 +399,13 @@ TEST(Prestress, SweglesRelationInOneDimension)
         // -(4 sigma_0 / rho) sum_{j odd} W''(j dx) V; other waves may go unstable too.
         const bool negative = computed.front() < -1e-10 * std::abs(computed.back());
         if (stress * odd_curvature > 0)
+        {
           EXPECT_TRUE(negative) << kernel_name << " h = " << h << " sigma_0 = " << stress;
+        }
         if (kernel_name == "cubic-spline" && h == 1.3)
+        {
           EXPECT_EQ(negative, stress > 0) << "sigma_0 = " << stress;
+        }
       }
   // The criterion's named case.
   const auto cubic = create_kernel("cubic-spline", 1);
@@ -469,9 +473,9 @@ Eigen::VectorXd updated_lagrangian_accelerations(const ParticleSet<2>& set,
 TEST(Prestress, UpdatedLagrangianRowsAreTheJacobianOfTheMomentumEquation)
 {
   const double nu = 0.3, mu = 1 / (2 * (1 + nu)), lambda = 2 * mu * nu / (1 - 2 * nu);
-  const std::array<std::array<double, 3>, 3> stress{{{0.04, -0.01, 0}, {-0.01, -0.02, 0}}};
+  const std::array<std::array<double, 3>, 3> stress{{{{0.04, -0.01, 0}}, {{-0.01, -0.02, 0}}}};
   const Domain<2> box =
-      prestressed_box<2>({1.0, 0.8}, std::vector<BC>(4, BC::free), 1.0, nu, stress);
+      prestressed_box<2>({{1.0, 0.8}}, std::vector<BC>(4, BC::free), 1.0, nu, stress);
   for (const bool jaumann : {false, true})
   {
     const auto method =
@@ -522,10 +526,10 @@ TEST(Prestress, UpdatedLagrangianRowsAreTheJacobianOfTheMomentumEquation)
 TEST(Prestress, LongWavesConvergeToThePrestressedContinuum)
 {
   const double nu = 0.3, mu = 1 / (2 * (1 + nu)), ratio = 2 * nu / (1 - 2 * nu);
-  const std::array<std::array<double, 3>, 3> stress{{{0.01, 0, 0}, {0, -0.005, 0}}};
+  const std::array<std::array<double, 3>, 3> stress{{{{0.01, 0, 0}}, {{0, -0.005, 0}}}};
   const Eigen::MatrixXd sigma = over_mu(stress, 2, mu);
   const Domain<2> torus =
-      prestressed_box<2>({1.0, 1.0}, std::vector<BC>(4, BC::periodic), 1.0, nu, stress);
+      prestressed_box<2>({{1.0, 1.0}}, std::vector<BC>(4, BC::periodic), 1.0, nu, stress);
   const ExactSpectrum<2>& exact = torus.exact_spectrum();
   // The lowest exact eigenvalues, k = 2 pi e_x and 2 pi e_y: S then P along each.
   const std::vector<double> continuum = {

@@ -22,11 +22,50 @@ struct SortedRows
   void end_row() { start.push_back(column.size()); }
 };
 
+/// A matrix summed one row at a time in a dense array, each column marked by the row that
+/// last wrote it: the entries of a column add up in the order they come, the first as added to
+/// a zero; a row ends appended to SortedRows with its columns in increasing order.
+class RowAccumulator
+{
+public:
+  explicit RowAccumulator(const unsigned int n_columns)
+    : sum(n_columns)
+    , row_of(n_columns, 0)
+  {
+  }
+
+  void add(const unsigned int column, const double value)
+  {
+    if (row_of[column] != row)
+    {
+      row_of[column] = row;
+      sum[column] = 0.0 + value;
+      columns.push_back(column);
+    }
+    else
+      sum[column] += value;
+  }
+
+  /// Appends the row summed since the last one to `rows` and starts the next.
+  void end_row(SortedRows& rows);
+
+private:
+  std::vector<double> sum;
+  /// 1 + the row that last wrote each column; the row being summed is `row`.
+  std::vector<unsigned int> row_of;
+  unsigned int row = 1;
+  std::vector<unsigned int> columns;
+};
+
 /// `matrix` holding `rows`, on `pattern`, which this builds from their columns (a square
 /// matrix keeps every diagonal, zero where its row has none).
 void build_matrix(const SortedRows& rows,
                   dealii::SparsityPattern& pattern,
                   dealii::SparseMatrix<double>& matrix);
+
+/// The values of `rows` into `matrix`, whose pattern holds exactly their columns (and, square,
+/// every diagonal), as build_matrix() or an earlier call with the same columns built it.
+void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix);
 
 /// A sparse matrix written row by row as (column, value) pairs, then turned into a deal.II
 /// SparsityPattern and SparseMatrix. Repeated entries add up.

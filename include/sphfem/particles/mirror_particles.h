@@ -1,5 +1,6 @@
 #pragma once
 
+#include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/particles/particle_set.h>
 
 #include <deal.II/lac/sparse_matrix.h>
@@ -56,6 +57,13 @@ public:
             const std::array<double, 2 * dim>& other_face_sign,
             dealii::SparsityPattern& pattern,
             dealii::SparseMatrix<double>& folded) const;
+  /// The same onto `pattern`, which a fold of a matrix on the same pattern as `on_extended`
+  /// built: the folded pattern depends on the columns alone, so operators that share theirs
+  /// need it built once.
+  void fold_onto(const dealii::SparseMatrix<double>& on_extended,
+                 const std::array<double, 2 * dim>& other_face_sign,
+                 const dealii::SparsityPattern& pattern,
+                 dealii::SparseMatrix<double>& folded) const;
 
   /// The real particle that particle i of the extension is (i itself) or images.
   unsigned int source_of(const unsigned int i) const
@@ -78,6 +86,11 @@ public:
   ghost_offsets(const std::function<double(unsigned int, const dealii::Point<dim>&)>& offset) const;
 
 private:
+  /// The rows of fold(): each ghost's column added to its source's with its sign from
+  /// `other_face_sign`, in the order of the row.
+  SortedRows folded_rows(const dealii::SparseMatrix<double>& on_extended,
+                         const std::array<double, 2 * dim>& other_face_sign) const;
+
   ParticleSet<dim> extended;
   unsigned int n_real_particles;
   std::array<double, dim> edge_lengths;
