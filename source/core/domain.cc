@@ -11,6 +11,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 namespace sphfem
@@ -296,6 +297,9 @@ std::string Domain<dim>::geometry_key() const
 template <int dim>
 const ExactSpectrum<dim>& Domain<dim>::exact_spectrum() const
 {
+  // Configurations computed side by side share their run's domain and fill its cache once.
+  static std::mutex filling;
+  const std::lock_guard<std::mutex> one_at_a_time(filling);
   if (!spectrum || spectrum_key != geometry_key())
   {
     spectrum_key = geometry_key();

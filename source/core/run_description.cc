@@ -88,8 +88,8 @@ void declare_run_parameters(dealii::ParameterHandler& prm, const std::string& de
   declare_entry(
       prm, "Parallel configurations", "auto", parallel_configurations_names().pattern(),
       "Whether the spectrum, frequency-convergence, operator-consistency, convergence, static, "
-      "dispersion and stability-map studies compute independent method configurations side by "
-      "side, "
+      "dispersion, stability-map and transient studies compute independent method "
+      "configurations side by side, "
       "one per core "
       "(DEAL_II_NUM_THREADS bounds the cores) or, for the spectrum study under "
       "mpirun, each whole on one rank in turn, the BLAS single-threaded in each, when "

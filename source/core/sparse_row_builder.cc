@@ -25,8 +25,8 @@ void SparseRowBuilder::reserve(const unsigned int row, const unsigned int n)
 
 void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMatrix<double>& matrix)
 {
-  // Each row sorted by column, repeated columns summed in that order. A row whose columns
-  // already increase strictly is left as it is, which is what sorting it would give.
+  // Each row sorted by column, repeated columns summed. A row whose columns already increase
+  // strictly is left as it is, which is what sorting it would give.
   const auto by_column = [](const auto& a, const auto& b) { return a.first < b.first; };
   const auto strictly_increasing = [](const std::vector<std::pair<unsigned int, double>>& row) {
     for (std::size_t k = 1; k < row.size(); ++k)
@@ -49,6 +49,7 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
         sorted.value.push_back(0.0 + row[k].second); // as added to a zero (-0 to +0)
       }
     sorted.end_row();
+    std::vector<std::pair<unsigned int, double>>().swap(row);
   }
   build_matrix(sorted, pattern, matrix);
 }
@@ -83,8 +84,8 @@ void build_matrix(const SortedRows& rows,
 
 void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
 {
-  Assert(matrix.m() == rows.n_rows() && matrix.n() == rows.n_columns,
-         dealii::ExcDimensionMismatch(matrix.m(), rows.n_rows()));
+  Assert(matrix.m() == rows.n_rows(), dealii::ExcDimensionMismatch(matrix.m(), rows.n_rows()));
+  Assert(matrix.n() == rows.n_columns, dealii::ExcDimensionMismatch(matrix.n(), rows.n_columns));
   // A square matrix keeps its diagonal first in each row, then the other columns in increasing
   // order.
   const unsigned int n = rows.n_rows();
@@ -100,12 +101,14 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
       if (square && column == r)
       {
         const auto diagonal = std::lower_bound(first, last, r);
-        if (diagonal != last && *diagonal == r)
-          entry->value() = rows.value[diagonal - rows.column.begin()];
+        entry->value() =
+            diagonal != last && *diagonal == r ? rows.value[diagonal - rows.column.begin()] : 0.0;
         continue;
       }
-      while (rows.column[k] != column)
+      while (k < rows.start[r + 1] && rows.column[k] != column)
         ++k;
+      AssertThrow(k < rows.start[r + 1],
+                  dealii::ExcMessage("copy_values: a column of the pattern is not in its row"));
       entry->value() = rows.value[k];
     }
   }

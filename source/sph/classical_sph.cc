@@ -79,8 +79,8 @@ protected:
   ParticleOperators<dim> assemble_gradient(const ParticleSet<dim>& particles,
                                            const Kernel& kernel) const override
   {
-    // Either Laplacian's rows are the gradient's, and the iterated one costs several times
-    // what they do.
+    // Both second derivatives take the same gradient rows; the iterated Laplacian costs
+    // several times what they do.
     return assemble_iterated<dim>(particles, kernel, classical_gradient_rows<dim>, false);
   }
   unsigned int laplacian_reach() const override

@@ -105,13 +105,13 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
   const unsigned int n_unknowns = component.size();
   // Where each unknown is a column of a particle's strain: (particle, column), in increasing
   // order of the particles.
-  std::vector<unsigned int> first_use(n_unknowns + 1, 0);
+  std::vector<unsigned int> use_start(n_unknowns + 1, 0);
   for (const unsigned int u : strain.unknown)
-    ++first_use[u + 1];
-  std::partial_sum(first_use.begin(), first_use.end(), first_use.begin());
+    ++use_start[u + 1];
+  std::partial_sum(use_start.begin(), use_start.end(), use_start.begin());
   std::vector<std::pair<unsigned int, unsigned int>> uses(strain.unknown.size());
   {
-    std::vector<unsigned int> next(first_use.begin(), first_use.end() - 1);
+    std::vector<unsigned int> next(use_start.begin(), use_start.end() - 1);
     for (unsigned int p = 0; p < n; ++p)
       for (unsigned int k = strain.start[p]; k < strain.start[p + 1]; ++k)
         uses[next[strain.unknown[k]]++] = {p, k};
@@ -131,7 +131,7 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
   for (unsigned int u = 0; u < n_unknowns; ++u)
   {
     const unsigned int cu = component[u];
-    for (unsigned int use = first_use[u]; use < first_use[u + 1]; ++use)
+    for (unsigned int use = use_start[u]; use < use_start[u + 1]; ++use)
     {
       const auto [p, k] = uses[use];
       // coefficient[c][m] = w_p sum_l eps_p[u]_l C(cu dim + l, c dim + m)
@@ -157,7 +157,9 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
     }
     row.end_row(rows);
   }
-  return symmetric ? mirrored(rows) : rows;
+  if (symmetric)
+    return mirrored(rows);
+  return rows;
 }
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \

@@ -124,7 +124,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   // G_l for each component c, folded with that component's ghost signs: gradient[c][l].
   // The nested forms take the gradient alone.
   const Assembled assembly = assembled(set, domain, component_signs(domain, 0),
-                                       settings.elastic_form == ElasticForm::nested);
+                                       settings.elastic_form == ElasticForm::nested ||
+                                           settings.elastic_form == ElasticForm::nested_difference);
   if (settings.elastic_form == ElasticForm::direct)
     return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
   std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
@@ -243,16 +244,16 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   // Every particle's strain rows, where more than one pass needs them.
   const bool hourglass_control = settings.hourglass_control > 0.0;
   std::vector<Eigen::MatrixXd> strains;
-  std::vector<std::vector<unsigned int>> strain_columns;
+  std::vector<std::vector<unsigned int>> strain_unknowns;
   if (settings.elastic_form != ElasticForm::nested || hourglass_control)
   {
     strains.resize(n);
-    strain_columns.resize(n);
+    strain_unknowns.resize(n);
     for (unsigned int p = 0; p < n; ++p)
     {
       gather_strain(p);
       strains[p] = strain;
-      strain_columns[p] = columns;
+      strain_unknowns[p] = columns;
     }
   }
 
@@ -363,8 +364,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
                 {
                   const unsigned int p = entry->column();
                   const double factor = -entry->value() * stiffness;
-                  for (unsigned int t = 0; t < strain_columns[p].size(); ++t)
-                    a_rows.add(unknown[i][a], strain_columns[p][t], factor * strains[p](cl, t));
+                  for (unsigned int t = 0; t < strain_unknowns[p].size(); ++t)
+                    a_rows.add(unknown[i][a], strain_unknowns[p][t], factor * strains[p](cl, t));
                 }
     problem.symmetric = false;
   }
@@ -464,11 +465,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
             {
               const double weight = -0.5 * hourglass_stiffness * X[l];
               const unsigned int dl = d * dim + l;
-              for (unsigned int t = 0; t < strain_columns[a].size(); ++t)
-                a_rows.add(row, strain_columns[a][t], weight * strains[a](dl, t));
+              for (unsigned int t = 0; t < strain_unknowns[a].size(); ++t)
+                a_rows.add(row, strain_unknowns[a][t], weight * strains[a](dl, t));
               const double image_weight = weight * sign(b, gradient_sign[dl]);
-              for (unsigned int t = 0; t < strain_columns[source].size(); ++t)
-                a_rows.add(row, strain_columns[source][t], image_weight * strains[source](dl, t));
+              for (unsigned int t = 0; t < strain_unknowns[source].size(); ++t)
+                a_rows.add(row, strain_unknowns[source][t], image_weight * strains[source](dl, t));
             }
           }
         }

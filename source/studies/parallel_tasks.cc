@@ -183,7 +183,16 @@ void run_tasks(const unsigned int n,
       const std::lock_guard<std::mutex> lock(reporting);
       finished[i] = true;
       while (next_done < n && finished[next_done] && !errors[next_done])
-        done(next_done++);
+        try
+        {
+          done(next_done);
+          ++next_done;
+        }
+        catch (...)
+        {
+          errors[next_done] = std::current_exception();
+          stop = true;
+        }
     }
   };
   std::vector<std::thread> threads;

@@ -301,6 +301,7 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
     std::vector<std::string> lines;
   };
   const std::vector<std::pair<TimeScheme, double>> all_variants = variants();
+  const unsigned int n_rigid = domain.exact_spectrum().n_rigid_modes();
   const ParallelPlan plan =
       announced_plan(run, log, "transient", run.methods.size() * all_variants.size());
   std::vector<std::unique_ptr<ConfigurationRuns>> runs(run.methods.size());
@@ -330,7 +331,6 @@ StudyOutput TransientStudy<dim>::run(const RunDescription<dim>& run, RunLog& log
     if (load.kind() == LoadKind::initial_value && compare_with_lowest_mode)
     {
       const auto timing = log.stage("transient/" + configuration.label + "/lowest mode");
-      const unsigned int n_rigid = domain.exact_spectrum().n_rigid_modes();
       const double k = dealii::numbers::PI / domain.characteristic_length();
       const Eigenpairs lowest = for_configuration(run, configuration, [&] {
         return arpack_eigenpairs(problem, std::min(n_rigid + 4, problem.size() - 3), -0.5 * k * k);

@@ -300,9 +300,11 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   EXPECT_NE(shared_transient.out.find("transient: 2 configurations at a time, one per thread"),
             std::string::npos)
       << shared_transient.out;
-  EXPECT_LT(shared_transient.out.find("] p[h=2], average-acceleration: "),
-            shared_transient.out.find("] fe, central-difference: "))
-      << shared_transient.out;
+  const std::size_t last_particle_run =
+                        shared_transient.out.find("] p[h=2], average-acceleration: "),
+                    first_element_run = shared_transient.out.find("] fe, central-difference: ");
+  ASSERT_NE(first_element_run, std::string::npos) << shared_transient.out;
+  EXPECT_LT(last_particle_run, first_element_run) << shared_transient.out;
   const Csv runs_two = read_csv(work / "transient" / "transient-summary.csv");
   ASSERT_EQ(runs_one.rows.size(), 6u);
   ASSERT_EQ(runs_two.rows.size(), 6u);

@@ -106,5 +106,15 @@ TEST(SweptColumns, InsertedAfterTheKeyWithEachRowsValues)
   EXPECT_EQ(with_columns_after("mode,x\n1,0\n", "method", {"h"}, {}), "mode,x\n1,0\n");
   EXPECT_EQ(with_columns_after(csv, "method", {}, {}), csv);
 }
+
+// Blank lines separate the blocks gnuplot reads by index: they stay blank, and the values
+// still follow their rows' keys.
+TEST(SweptColumns, BlankLinesBetweenBlocksStayBlank)
+{
+  const std::string csv = "t,method\n0,a\n\n\n0,b\n\n";
+  EXPECT_EQ(with_columns_after(csv, "method", {"h"}, {{"a", {"1"}}, {"b", {"2"}}}),
+            "t,method,h\n0,a,1\n\n\n0,b,2\n\n");
+  EXPECT_EQ(with_leading_columns(csv, {"E"}, {"3"}), "E,t,method\n3,0,a\n\n\n3,0,b\n\n");
+}
 } // namespace
 } // namespace sphfem

@@ -133,6 +133,43 @@ TEST(MirrorExtension, FoldedOperatorIsTheOperatorOnTheExtendedField)
   check_folding<3>(8, {"sph-classical", "sph-brookshaw", "cspm", "mfpm"});
 }
 
+// A fold onto the pattern an earlier fold built is that fold, bit for bit, with other ghost
+// signs too: the folded pattern depends on the extended operator's columns alone.
+TEST(MirrorExtension, FoldOntoASharedPatternIsTheFold)
+{
+  const std::array<double, 2> edges{{1.0, 1.0}};
+  const unsigned int intervals = 12;
+  const auto method = create_method<2>("mfpm", {{"Smoothing length ratio", "1.5"}});
+  const auto& kind = dynamic_cast<const ParticleMethod<2>&>(*method);
+  const ParticleSet<2> box = kind.particles(Domain<2>(), intervals);
+  const auto kernel = create_kernel("cubic-spline", 2);
+  const std::array<double, 4> odd{{-1.0, -1.0, -1.0, -1.0}}, mixed{{-1.0, 1.0, 1.0, -1.0}};
+  const MirrorExtension<2> mirror(box, edges, odd, 2 * kernel->support_factor() * 1.5 / intervals);
+  const ParticleOperators<2> on_extension = kind.operators(mirror.particles(), Domain<2>());
+  dealii::SparsityPattern shared;
+  dealii::SparseMatrix<double> first;
+  mirror.fold(on_extension.gradient[0], odd, shared, first);
+  for (const auto& sign : {odd, mixed})
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      dealii::SparsityPattern own;
+      dealii::SparseMatrix<double> folded, onto;
+      mirror.fold(on_extension.gradient[k], sign, own, folded);
+      mirror.fold_onto(on_extension.gradient[k], sign, shared, onto);
+      ASSERT_EQ(own.n_nonzero_elements(), shared.n_nonzero_elements());
+      for (unsigned int i = 0; i < box.size(); ++i)
+      {
+        auto a = folded.begin(i), b = onto.begin(i);
+        for (; a != folded.end(i); ++a, ++b)
+        {
+          ASSERT_EQ(a->column(), b->column());
+          ASSERT_EQ(a->value(), b->value()) << "row " << i << " column " << a->column();
+        }
+        EXPECT_TRUE(b == onto.end(i));
+      }
+    }
+}
+
 // With Dirichlet data on x = 0 and x = 1 and Neumann data on y = 0 and y = 1, the offsets
 // 2 g and 2 d g_n make the extension of a linear field exact at every ghost, corners included.
 TEST(MirrorExtension, OffsetsExtendALinearFieldExactly)

@@ -17,7 +17,8 @@ namespace
 void check_rows(const unsigned int n_rows, const unsigned int n_columns)
 {
   std::mt19937 random(7);
-  std::uniform_int_distribution<unsigned int> row_of(0, n_rows - 1);
+  // The last row is written in increasing order alone, below.
+  std::uniform_int_distribution<unsigned int> row_of(0, n_rows - 2);
   std::uniform_int_distribution<unsigned int> column_of(0, n_columns - 1);
   std::uniform_int_distribution<int> value_of(-4, 4);
   SparseRowBuilder builder(n_rows, n_columns);

@@ -57,9 +57,9 @@ constexpr ArpackProbe arpack_probe;
 /// pseudo-random in [-1, 1) (`scrambled`) for the probe and the deflated runs.
 double arpack_start_component(unsigned int i, bool scrambled);
 
-/// ARPACK keeps its state between calls in Fortran SAVE variables: whatever drives its reverse
-/// communication holds this mutex for the whole iteration, one iteration at a time in a
-/// process, whichever thread asks.
+/// ARPACK keeps its state between calls in Fortran SAVE variables: whatever drives its serial
+/// reverse communication holds this mutex for the whole iteration, one iteration at a time in a
+/// process, whichever thread asks (PARPACK runs on ranks, never on threads side by side).
 std::mutex& arpack_iteration_mutex();
 
 /// The `n` eigenpairs of A x = lambda B x nearest `shift`, by ARPACK in shift-invert mode

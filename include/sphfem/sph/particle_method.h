@@ -201,8 +201,8 @@ protected:
   bool assembles_hessian() const { return settings.elastic_form == ElasticForm::direct; }
   virtual ParticleOperators<dim> assemble(const ParticleSet<dim>& particles,
                                           const Kernel& kernel) const = 0;
-  /// The gradient rows alone, which is all that the nested forms of elasticity take; the
-  /// Laplacian may be left empty. By default assemble()'s.
+  /// The gradient rows, which is all that the nested forms of elasticity take; the Laplacian
+  /// possibly empty. By default assemble()'s.
   virtual ParticleOperators<dim> assemble_gradient(const ParticleSet<dim>& particles,
                                                    const Kernel& kernel) const
   {
@@ -215,7 +215,7 @@ protected:
 private:
   /// The operators on `particles` and, with mirror boundaries, the extension by ghosts whose
   /// signs are `face_sign` with the operators on it; `gradient_only`: the gradient alone
-  /// (assemble_gradient()), the Laplacian empty.
+  /// (assemble_gradient()), the Laplacian possibly empty and not folded.
   struct Assembled
   {
     ParticleOperators<dim> operators;

@@ -35,8 +35,9 @@ ParallelPlan plan_for_configurations(const RunDescription<dim>& run, unsigned in
 /// Runs task(i) for every i < n on plan.threads threads, the BLAS single-threaded meanwhile
 /// (each task its own thread instead of all queuing for the BLAS's); done(i) is called one at
 /// a time, in increasing i, as soon as task(i) and every task before it have finished. The
-/// first exception of a task in order of i is rethrown once every thread has stopped; no task
-/// starts after it. With one thread: task(0), done(0), task(1), ... in the calling thread.
+/// first exception of a task (or of its done) in order of i is rethrown once every thread has
+/// stopped; no task starts after it. With one thread: task(0), done(0), task(1), ... in the calling
+/// thread.
 void run_tasks(unsigned int n,
                const ParallelPlan& plan,
                const std::function<void(unsigned int)>& task,
