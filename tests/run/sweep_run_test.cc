@@ -151,6 +151,22 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
     ::unsetenv("DEAL_II_NUM_THREADS");
     return result;
   };
+  // `file`, which writes `directory`, on one thread, its output kept in `directory`-serial,
+  // then on the cores, where the log must say that `study` computed its configurations two at
+  // a time: the second run.
+  const auto serial_then_shared = [&](const std::string& file, const std::string& directory,
+                                      const std::string& study) {
+    const RunResult serial = on_one_thread(file);
+    EXPECT_EQ(serial.exit_code, 0) << serial.err;
+    fs::remove_all(work / (directory + "-serial"));
+    fs::copy(work / directory, work / (directory + "-serial"), fs::copy_options::recursive);
+    const RunResult shared = sphfem(file);
+    EXPECT_EQ(shared.exit_code, 0) << shared.err;
+    EXPECT_NE(shared.out.find(study + ": 2 configurations at a time, one per thread"),
+              std::string::npos)
+        << shared.out;
+    return shared;
+  };
   write_text(work / "sweep.prm",
              "set Dimension = 2\nset Output directory = results\nset Overwrite = true\n"
              "set Methods = p, fe\n"
@@ -261,13 +277,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 9\n"
              "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
              "wendland-c2\nend\n");
-  ASSERT_EQ(on_one_thread("map.prm").exit_code, 0);
-  const Csv map_one = read_csv(work / "map" / "stability-map.csv");
-  const RunResult shared_map = sphfem("map.prm");
-  ASSERT_EQ(shared_map.exit_code, 0) << shared_map.err;
-  EXPECT_NE(shared_map.out.find("stability-map: 2 configurations at a time, one per thread"),
-            std::string::npos)
-      << shared_map.out;
+  serial_then_shared("map.prm", "map", "stability-map");
+  const Csv map_one = read_csv(work / "map-serial" / "stability-map.csv");
   const Csv map_two = read_csv(work / "map" / "stability-map.csv");
   ASSERT_EQ(map_one.rows.size(), 4u);
   ASSERT_EQ(map_two.rows.size(), 4u);
@@ -292,14 +303,9 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 41\n"
              "  set Sweep = Smoothing length ratio as h: 1.6, 2\nend\n"
              "subsection Method fe\n  set Kind = fem\n  set Number of elements = 40\nend\n");
-  ASSERT_EQ(on_one_thread("transient.prm").exit_code, 0);
-  const Csv runs_one = read_csv(work / "transient" / "transient-summary.csv");
-  const Csv history_one = read_csv(work / "transient" / "transient.csv");
-  const RunResult shared_transient = sphfem("transient.prm");
-  ASSERT_EQ(shared_transient.exit_code, 0) << shared_transient.err;
-  EXPECT_NE(shared_transient.out.find("transient: 2 configurations at a time, one per thread"),
-            std::string::npos)
-      << shared_transient.out;
+  const RunResult shared_transient = serial_then_shared("transient.prm", "transient", "transient");
+  const Csv runs_one = read_csv(work / "transient-serial" / "transient-summary.csv");
+  const Csv history_one = read_csv(work / "transient-serial" / "transient.csv");
   const std::size_t last_particle_run =
                         shared_transient.out.find("] p[h=2], average-acceleration: "),
                     first_element_run = shared_transient.out.find("] fe, central-difference: ");
