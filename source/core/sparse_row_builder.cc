@@ -3,6 +3,7 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <algorithm>
+#include <cstdint>
 
 namespace sphfem
 {
@@ -56,11 +57,35 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
 
 void RowAccumulator::end_row(SortedRows& rows)
 {
-  std::sort(columns.begin(), columns.end());
-  for (const unsigned int column : columns)
+  // The columns in increasing order: a row's columns usually lie in a narrow range (a
+  // neighbourhood in the particles' numbering), where marking them in a bit set and reading
+  // it in order costs less than sorting them.
+  if (!columns.empty())
   {
-    rows.column.push_back(column);
-    rows.value.push_back(sum[column]);
+    const auto [lowest, highest] = std::minmax_element(columns.begin(), columns.end());
+    const unsigned int first = *lowest, range = *highest - first + 1;
+    if (range / 64 < columns.size())
+    {
+      marks.assign(range / 64 + 1, 0);
+      for (const unsigned int column : columns)
+        marks[(column - first) / 64] |= std::uint64_t(1) << ((column - first) % 64);
+      for (std::size_t word = 0; word < marks.size(); ++word)
+        for (std::uint64_t bits = marks[word]; bits != 0; bits &= bits - 1)
+        {
+          const unsigned int column = first + 64 * word + __builtin_ctzll(bits);
+          rows.column.push_back(column);
+          rows.value.push_back(sum[column]);
+        }
+    }
+    else
+    {
+      std::sort(columns.begin(), columns.end());
+      for (const unsigned int column : columns)
+      {
+        rows.column.push_back(column);
+        rows.value.push_back(sum[column]);
+      }
+    }
   }
   rows.end_row();
   columns.clear();
@@ -87,14 +112,18 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
   Assert(matrix.m() == rows.n_rows(), dealii::ExcDimensionMismatch(matrix.m(), rows.n_rows()));
   Assert(matrix.n() == rows.n_columns, dealii::ExcDimensionMismatch(matrix.n(), rows.n_columns));
   // A square matrix keeps its diagonal first in each row, then the other columns in increasing
-  // order.
+  // order: the row's own, one for one.
   const unsigned int n = rows.n_rows();
   const bool square = n == rows.n_columns;
+  const auto mismatch = [] {
+    return dealii::ExcMessage("copy_values: the matrix's pattern is not that of the rows");
+  };
   for (unsigned int r = 0; r < n; ++r)
   {
     const auto first = rows.column.begin() + rows.start[r];
     const auto last = rows.column.begin() + rows.start[r + 1];
     std::size_t k = rows.start[r];
+    const std::size_t end = rows.start[r + 1];
     for (auto entry = matrix.begin(r); entry != matrix.end(r); ++entry)
     {
       const unsigned int column = entry->column();
@@ -105,12 +134,14 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
             diagonal != last && *diagonal == r ? rows.value[diagonal - rows.column.begin()] : 0.0;
         continue;
       }
-      while (k < rows.start[r + 1] && rows.column[k] != column)
+      if (square && k < end && rows.column[k] == r)
         ++k;
-      AssertThrow(k < rows.start[r + 1],
-                  dealii::ExcMessage("copy_values: a column of the pattern is not in its row"));
-      entry->value() = rows.value[k];
+      AssertThrow(k < end && rows.column[k] == column, mismatch());
+      entry->value() = rows.value[k++];
     }
+    if (square && k < end && rows.column[k] == r)
+      ++k;
+    AssertThrow(k == end, mismatch());
   }
 }
 } // namespace sphfem

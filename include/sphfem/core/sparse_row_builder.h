@@ -3,6 +3,7 @@
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -55,6 +56,7 @@ private:
   std::vector<unsigned int> row_of;
   unsigned int row = 1;
   std::vector<unsigned int> columns;
+  std::vector<std::uint64_t> marks;
 };
 
 /// `matrix` holding `rows`, on `pattern`, which this builds from their columns (a square
