@@ -78,3 +78,41 @@ TEST(SparseRowBuilder, RectangularRowsSumTheirEntries)
   check_rows(30, 17);
   check_rows(12, 41);
 }
+
+// A row accumulated out of order, with repeated columns, in a narrow range (ordered by its
+// bit set) and in a wide one (sorted): increasing columns, each holding its sum.
+TEST(RowAccumulator, GivesEachRowsColumnsInOrderWithTheirSums)
+{
+  const unsigned int n_columns = 5000;
+  RowAccumulator accumulator(n_columns);
+  SortedRows rows;
+  rows.n_columns = n_columns;
+  std::mt19937 random(11);
+  std::vector<std::map<unsigned int, double>> expected;
+  for (const unsigned int range : {40u, 4999u, 200u})
+  {
+    std::uniform_int_distribution<unsigned int> column_of(n_columns - 1 - range, n_columns - 1);
+    std::uniform_int_distribution<int> value_of(-4, 4);
+    expected.emplace_back();
+    for (unsigned int k = 0; k < 60; ++k)
+    {
+      const unsigned int column = column_of(random);
+      const double value = value_of(random);
+      accumulator.add(column, value);
+      expected.back()[column] += value;
+    }
+    accumulator.end_row(rows);
+  }
+  ASSERT_EQ(rows.n_rows(), 3u);
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    ASSERT_EQ(rows.start[r + 1] - rows.start[r], expected[r].size()) << "row " << r;
+    std::size_t k = rows.start[r];
+    for (const auto& [column, value] : expected[r])
+    {
+      EXPECT_EQ(rows.column[k], column) << "row " << r;
+      EXPECT_EQ(rows.value[k], value) << "row " << r << " column " << column;
+      ++k;
+    }
+  }
+}
