@@ -404,8 +404,11 @@ TEST(Bspline, BoxLumpedMassIsTheProductOfTheEdgesLumpedMasses)
                 1e-15)
         << "row " << i;
     for (auto entry = lumped.B.begin(i); entry != lumped.B.end(i); ++entry)
-      if (entry->column() != i)
-        EXPECT_EQ(entry->value(), 0.0) << "row " << i;
+    {
+      if (entry->column() == i)
+        continue;
+      EXPECT_EQ(entry->value(), 0.0) << "row " << i;
+    }
   }
   consistent.A.vmult(kx, x);
   lumped.A.vmult(kx_lumped, x);
