@@ -12,7 +12,6 @@
 #include "mirror_signs.h"
 
 #include <algorithm>
-#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -55,24 +54,12 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
   // with the signs of c's ghosts where there are ghosts.
   const ParticleOperators<dim>& assembled_on =
       assembly.extension ? assembly.on_extension : assembly.operators;
-  // The operators on one pattern of the extension fold onto one pattern.
-  std::map<const dealii::SparsityPattern*, std::shared_ptr<dealii::SparsityPattern>> folded_pattern;
-  std::vector<std::unique_ptr<dealii::SparseMatrix<double>>> folded;
+  std::optional<elastic::SharedFolds<dim>> folds;
+  if (assembly.extension)
+    folds.emplace(*assembly.extension);
   const auto for_component = [&](const dealii::SparseMatrix<double>& op,
                                  const unsigned int c) -> const dealii::SparseMatrix<double>* {
-    if (!assembly.extension)
-      return &op;
-    folded.push_back(std::make_unique<dealii::SparseMatrix<double>>());
-    auto& pattern = folded_pattern[&op.get_sparsity_pattern()];
-    if (pattern)
-      assembly.extension->fold_onto(op, elastic::component_signs(domain, c), *pattern,
-                                    *folded.back());
-    else
-    {
-      pattern = std::make_shared<dealii::SparsityPattern>();
-      assembly.extension->fold(op, elastic::component_signs(domain, c), *pattern, *folded.back());
-    }
-    return folded.back().get();
+    return folds ? &folds->fold(op, elastic::component_signs(domain, c)) : &op;
   };
   // The faces whose particles carry traction rows: the free ones, and the rollers the mirror
   // does not treat; periodic faces have images.

@@ -1,23 +1,61 @@
 #pragma once
 
 // What the particle forms of elasticity share: which displacement components the faces hold, the
-// signs their mirror ghosts carry, the stiffness as a matrix of strain components, and the rows
-// shared among MPI ranks; not a public header.
+// signs their mirror ghosts carry, the folds of their operators, the stiffness as a matrix of
+// strain components, and the rows shared among MPI ranks; not a public header.
 
 #include <sphfem/core/boundary_condition.h>
 #include <sphfem/core/discrete_problem.h>
 #include <sphfem/core/domain.h>
 #include <sphfem/core/equation.h>
 #include <sphfem/core/sparse_row_builder.h>
+#include <sphfem/particles/mirror_particles.h>
 
 #include <Eigen/Dense>
 
 #include <array>
+#include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
 namespace sphfem::elastic
 {
+/// Operators on the extension by mirror ghosts folded onto the real particles, each with the
+/// ghost signs of the field it acts on; a folded pattern depends on the columns alone, so it is
+/// built once per pattern of the extension. The folds live as long as this.
+template <int dim>
+class SharedFolds
+{
+public:
+  explicit SharedFolds(const MirrorExtension<dim>& extension)
+    : extension(extension)
+  {
+  }
+
+  const dealii::SparseMatrix<double>& fold(const dealii::SparseMatrix<double>& on_extended,
+                                           const std::array<double, 2 * dim>& face_sign)
+  {
+    folded.push_back(std::make_unique<dealii::SparseMatrix<double>>());
+    std::unique_ptr<dealii::SparsityPattern>& pattern =
+        pattern_of[&on_extended.get_sparsity_pattern()];
+    if (pattern)
+      extension.fold_onto(on_extended, face_sign, *pattern, *folded.back());
+    else
+    {
+      pattern = std::make_unique<dealii::SparsityPattern>();
+      extension.fold(on_extended, face_sign, *pattern, *folded.back());
+    }
+    return *folded.back();
+  }
+
+private:
+  const MirrorExtension<dim>& extension;
+  std::map<const dealii::SparsityPattern*, std::unique_ptr<dealii::SparsityPattern>> pattern_of;
+  /// After the patterns, so that the matrices go first.
+  std::vector<std::unique_ptr<dealii::SparseMatrix<double>>> folded;
+};
+
 /// Whether a face with `condition`, face number `face`, holds displacement component c: a fixed
 /// face every component, a roller the one normal to it.
 inline bool

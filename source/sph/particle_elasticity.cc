@@ -128,30 +128,15 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
                                            settings.elastic_form == ElasticForm::nested_difference);
   if (settings.elastic_form == ElasticForm::direct)
     return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
-  std::vector<std::shared_ptr<dealii::SparsityPattern>> patterns;
-  std::array<std::array<dealii::SparseMatrix<double>, dim>, dim> folded;
+  std::optional<elastic::SharedFolds<dim>> folds;
+  if (assembly.extension)
+    folds.emplace(*assembly.extension);
   std::array<std::array<const dealii::SparseMatrix<double>*, dim>, dim> gradient;
   for (unsigned int c = 0; c < dim; ++c)
     for (unsigned int l = 0; l < dim; ++l)
-      if (assembly.extension)
-      {
-        // The gradient's components share their pattern, and so do their folds.
-        const auto& on_extension = assembly.on_extension.gradient;
-        if (patterns.empty() ||
-            &on_extension[l].get_sparsity_pattern() != &on_extension[0].get_sparsity_pattern())
-        {
-          patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-          assembly.extension->fold(assembly.on_extension.gradient[l], component_signs(domain, c),
-                                   *patterns.back(), folded[c][l]);
-        }
-        else
-          assembly.extension->fold_onto(assembly.on_extension.gradient[l],
-                                        component_signs(domain, c), *patterns.front(),
-                                        folded[c][l]);
-        gradient[c][l] = &folded[c][l];
-      }
-      else
-        gradient[c][l] = &assembly.operators.gradient[l];
+      gradient[c][l] =
+          folds ? &folds->fold(assembly.on_extension.gradient[l], component_signs(domain, c))
+                : &assembly.operators.gradient[l];
 
   // The free unknowns, particle by particle, component by component.
   std::vector<std::array<int, dim>> unknown(n);
@@ -312,15 +297,9 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
           divergence_stiffness(a * dim + a, c * dim + c) = ratio + 1.0;
       for (unsigned int a = 0; a < dim; ++a)
       {
-        dealii::SparseMatrix<double> folded_laplacian;
-        const dealii::SparseMatrix<double>* laplacian = &assembly.operators.laplacian;
-        if (assembly.extension)
-        {
-          patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-          assembly.extension->fold(assembly.on_extension.laplacian, component_signs(domain, a),
-                                   *patterns.back(), folded_laplacian);
-          laplacian = &folded_laplacian;
-        }
+        const dealii::SparseMatrix<double>* laplacian =
+            folds ? &folds->fold(assembly.on_extension.laplacian, component_signs(domain, a))
+                  : &assembly.operators.laplacian;
         for (unsigned int i = 0; i < n; ++i)
           if (unknown[i][a] >= 0)
             for (auto entry = laplacian->begin(i); entry != laplacian->end(i); ++entry)
@@ -335,24 +314,13 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
     // the signs of the strain components differ (a fixed face: no reflection of an isotropic
     // solid is odd in every component). So the divergence is taken strain component by
     // strain component, G_j folded with the signs of eps_cl: divergence[j][c dim + l].
-    std::array<std::vector<dealii::SparseMatrix<double>>, dim> folded_divergence;
     std::array<std::vector<const dealii::SparseMatrix<double>*>, dim> divergence;
     for (unsigned int j = 0; j < dim; ++j)
-    {
-      folded_divergence[j].resize(dim * dim);
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int l = 0; l < dim; ++l)
-          if (assembly.extension)
-          {
-            patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-            assembly.extension->fold(assembly.on_extension.gradient[j],
-                                     gradient_component_signs(domain, c, l), *patterns.back(),
-                                     folded_divergence[j][c * dim + l]);
-            divergence[j].push_back(&folded_divergence[j][c * dim + l]);
-          }
-          else
-            divergence[j].push_back(&assembly.operators.gradient[j]);
-    }
+          divergence[j].push_back(folds ? &folds->fold(assembly.on_extension.gradient[j],
+                                                       gradient_component_signs(domain, c, l))
+                                        : &assembly.operators.gradient[j]);
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int a = 0; a < dim; ++a)
         if (unknown[i][a] >= 0)
