@@ -1,3 +1,4 @@
+#include <sphfem/core/sort_indices.h>
 #include <sphfem/core/sparse_row_builder.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -57,35 +58,11 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
 
 void RowAccumulator::end_row(SortedRows& rows)
 {
-  // The columns in increasing order: a row's columns usually lie in a narrow range (a
-  // neighbourhood in the particles' numbering), where marking them in a bit set and reading
-  // it in order costs less than sorting them.
-  if (!columns.empty())
+  sort_distinct_indices(columns.data(), columns.data() + columns.size(), marks);
+  for (const unsigned int column : columns)
   {
-    const auto [lowest, highest] = std::minmax_element(columns.begin(), columns.end());
-    const unsigned int first = *lowest, range = *highest - first + 1;
-    if (range / 64 < columns.size())
-    {
-      marks.assign(range / 64 + 1, 0);
-      for (const unsigned int column : columns)
-        marks[(column - first) / 64] |= std::uint64_t(1) << ((column - first) % 64);
-      for (std::size_t word = 0; word < marks.size(); ++word)
-        for (std::uint64_t bits = marks[word]; bits != 0; bits &= bits - 1)
-        {
-          const unsigned int column = first + 64 * word + __builtin_ctzll(bits);
-          rows.column.push_back(column);
-          rows.value.push_back(sum[column]);
-        }
-    }
-    else
-    {
-      std::sort(columns.begin(), columns.end());
-      for (const unsigned int column : columns)
-      {
-        rows.column.push_back(column);
-        rows.value.push_back(sum[column]);
-      }
-    }
+    rows.column.push_back(column);
+    rows.value.push_back(sum[column]);
   }
   rows.end_row();
   columns.clear();

@@ -1,3 +1,4 @@
+#include <sphfem/core/sort_indices.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
 
@@ -266,8 +267,10 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
     return;
   }
 
-  // Cells as wide as the largest support: every neighbour of a particle is in its cell or in
-  // one of the 3^d - 1 around it.
+  // Cells half as wide as the largest support: every neighbour of a particle is at most two
+  // cells away along each axis. Narrower cells than the support cut the particles whose distance
+  // is computed to about (5 / 6)^d of those of 3^d cells as wide as it.
+  constexpr int reach = 2;
   double width = 0.0;
   dealii::Point<dim> lower = particles.position[0], upper = particles.position[0];
   for (unsigned int i = 0; i < n; ++i)
@@ -279,10 +282,10 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
       upper[k] = std::max(upper[k], particles.position[i][k]);
     }
   }
-  // A little wider than the support, so that the rounding of a cell index never puts two
-  // particles nearer than the support two cells apart (it did, for a neighbour at the support's
-  // distance on a lattice that begins off the origin).
-  width *= 1.0 + 1e-9;
+  // A little wider than support / reach, so that the rounding of a cell index never puts two
+  // particles nearer than the support more than `reach` cells apart (it did, for a neighbour at
+  // the support's distance on a lattice that begins off the origin).
+  width *= (1.0 + 1e-9) / reach;
   std::array<int, dim> cells;
   for (unsigned int k = 0; k < dim; ++k)
     cells[k] = std::max(1, static_cast<int>((upper[k] - lower[k]) / width) + 1);
@@ -323,12 +326,14 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
     }
   }
 
-  // The rows of cells around a cell: 3^(d - 1) offsets across x, each a run of up to three
-  // cells along x.
+  // The rows of cells around a cell: (2 reach + 1)^(d - 1) offsets across x, each a run of up
+  // to 2 reach + 1 cells along x.
+  constexpr int span = 2 * reach + 1;
   int n_rows = 1;
   for (unsigned int k = 1; k < dim; ++k)
-    n_rows *= 3;
+    n_rows *= span;
   neighbours.reserve(std::size_t(n) * 8);
+  std::vector<std::uint64_t> marks;
   for (unsigned int i = 0; i < n; ++i)
   {
     const double radius = support_factor * particles.smoothing_length[i];
@@ -340,22 +345,31 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
     {
       std::array<int, dim> low = home, high = home;
       bool inside = true;
-      for (int k = 1, rest = row; k < dim; ++k, rest /= 3)
+      for (int k = 1, rest = row; k < dim; ++k, rest /= span)
       {
-        low[k] = high[k] = home[k] + rest % 3 - 1;
+        low[k] = high[k] = home[k] + rest % span - reach;
         inside = inside && low[k] >= 0 && low[k] < cells[k];
       }
       if (!inside)
         continue;
-      low[0] = std::max(0, home[0] - 1);
-      high[0] = std::min(cells[0] - 1, home[0] + 1);
+      low[0] = std::max(0, home[0] - reach);
+      high[0] = std::min(cells[0] - 1, home[0] + reach);
       const unsigned int last = cell_start[flat(high) + 1];
       for (unsigned int slot = cell_start[flat(low)]; slot < last; ++slot)
+      {
         // |x_j - x_i| as Point::distance computes it.
-        if (member[slot] != i && x.distance(member_position[slot]) < radius)
+        double distance_square = 0.0;
+        for (unsigned int k = 0; k < dim; ++k)
+        {
+          const double difference = x[k] - member_position[slot][k];
+          distance_square += difference * difference;
+        }
+        if (std::sqrt(distance_square) < radius && member[slot] != i)
           neighbours.push_back(member[slot]);
+      }
     }
-    std::sort(neighbours.begin() + first_other, neighbours.end());
+    sort_distinct_indices(neighbours.data() + first_other, neighbours.data() + neighbours.size(),
+                          marks);
     start.push_back(neighbours.size());
   }
 }

@@ -1,8 +1,11 @@
+#include <sphfem/core/sort_indices.h>
 #include <sphfem/core/sparse_row_builder.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <random>
 #include <utility>
 
@@ -115,4 +118,26 @@ TEST(RowAccumulator, GivesEachRowsColumnsInOrderWithTheirSums)
       ++k;
     }
   }
+}
+
+// Distinct indices in a narrow range (read from a bit set) and in a wide one (sorted), and the
+// trivial lengths: the order std::sort gives.
+TEST(SortDistinctIndices, GivesTheOrderOfASort)
+{
+  std::mt19937 random(5);
+  std::vector<std::uint64_t> marks;
+  for (const unsigned int range : {0u, 1u, 70u, 700u, 100000u})
+    for (const unsigned int n : {0u, 1u, 2u, 50u})
+    {
+      if (n > range + 1)
+        continue;
+      std::vector<unsigned int> all(range + 1);
+      std::iota(all.begin(), all.end(), 1000u);
+      std::shuffle(all.begin(), all.end(), random);
+      std::vector<unsigned int> indices(all.begin(), all.begin() + n);
+      std::vector<unsigned int> expected = indices;
+      std::sort(expected.begin(), expected.end());
+      sort_distinct_indices(indices.data(), indices.data() + indices.size(), marks);
+      EXPECT_EQ(indices, expected) << n << " indices in a range of " << range + 1;
+    }
 }
