@@ -15,7 +15,7 @@ fpm_operators(const ParticleSet<dim>& particles, const Kernel& kernel, const boo
       particles, kernel,
       [unknowns, with_hessian](const Neighbourhood<dim>& nb) {
         Eigen::MatrixXd psi(unknowns.size(), nb.size());
-        psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian.transpose();
+        psi << nb.value.transpose(), nb.gradient.transpose(), nb.hessian().transpose();
         return solve_moment_system<dim>(nb, psi, unknowns, false, with_hessian);
       },
       with_hessian);

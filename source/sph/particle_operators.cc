@@ -78,7 +78,7 @@ void Neighbourhood<dim>::gather(const unsigned int i,
   const unsigned int n = index.size();
   r.resize(n, dim);
   gradient.resize(n, dim);
-  hessian.resize(n, n_symmetric(dim));
+  has_hessian = false;
   distance.resize(n);
   volume.resize(n);
   value.resize(n);
@@ -101,16 +101,41 @@ void Neighbourhood<dim>::gather(const unsigned int i,
     volume[j] = particles.volume[index[j]];
   }
   kernel.radial(distance.data(), n, h, value.data(), radial_first.data(), radial_second.data());
+  // grad W = W' e, e = r / |r|; at r = 0 its limit 0.
   for (unsigned int j = 0; j < n; ++j)
   {
     if constexpr (dim == 1)
     {
       gradient(j, 0) = (r(j, 0) < 0 ? -1.0 : 1.0) * radial_first[j];
-      hessian(j, 0) = radial_second[j];
       continue;
     }
-    // grad W = W' e, hess W = W'' e e^T + (W' / |r|) (I - e e^T), e = r / |r|; at r = 0 the
-    // limits 0 and W''(0) I.
+    if (distance[j] == 0.0)
+    {
+      for (unsigned int k = 0; k < dim; ++k)
+        gradient(j, k) = radial_first[j] * 0.0;
+      continue;
+    }
+    const double inverse_distance = 1.0 / distance[j];
+    for (unsigned int k = 0; k < dim; ++k)
+      gradient(j, k) = radial_first[j] * (r(j, k) * inverse_distance);
+  }
+}
+
+template <int dim>
+const Eigen::MatrixXd& Neighbourhood<dim>::hessian() const
+{
+  if (has_hessian)
+    return hessian_values;
+  const unsigned int n = size();
+  hessian_values.resize(n, n_symmetric(dim));
+  for (unsigned int j = 0; j < n; ++j)
+  {
+    if constexpr (dim == 1)
+    {
+      hessian_values(j, 0) = radial_second[j];
+      continue;
+    }
+    // hess W = W'' e e^T + (W' / |r|) (I - e e^T), e = r / |r|; at r = 0 its limit W''(0) I.
     const bool at_centre = distance[j] == 0.0;
     const double tangential = at_centre ? radial_second[j] : radial_first[j] / distance[j];
     std::array<double, dim> e{};
@@ -121,21 +146,20 @@ void Neighbourhood<dim>::gather(const unsigned int i,
         e[k] = r(j, k) * inverse_distance;
     }
     for (unsigned int k = 0; k < dim; ++k)
-    {
-      gradient(j, k) = radial_first[j] * e[k];
-      hessian(j, k) = radial_second[j] * e[k] * e[k] + tangential * (1.0 - e[k] * e[k]);
-    }
+      hessian_values(j, k) = radial_second[j] * e[k] * e[k] + tangential * (1.0 - e[k] * e[k]);
     unsigned int column = dim;
     for (unsigned int k = 0; k < dim; ++k)
       for (unsigned int l = k + 1; l < dim; ++l)
-        hessian(j, column++) = (radial_second[j] - tangential) * e[k] * e[l];
+        hessian_values(j, column++) = (radial_second[j] - tangential) * e[k] * e[l];
   }
+  has_hessian = true;
+  return hessian_values;
 }
 
 template <int dim>
 Eigen::VectorXd Neighbourhood<dim>::kernel_laplacian() const
 {
-  return hessian.leftCols(dim).rowwise().sum();
+  return hessian().leftCols(dim).rowwise().sum();
 }
 
 namespace
@@ -198,10 +222,18 @@ public:
   template <typename Row>
   void write(dealii::SparseMatrix<double>& matrix, const Row& coefficients) const
   {
-    std::size_t j = 0;
-    for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry, ++j)
-      // As added to a zero: -0 becomes +0.
-      entry->value() = 0.0 + coefficients[in_order ? j : slot_of_column[entry->column()]];
+    // A row's values are contiguous in deal.II's matrix, in the order of its columns, and a
+    // square matrix's row begins with its diagonal.
+    const dealii::SparsityPattern& pattern = matrix.get_sparsity_pattern();
+    const unsigned int length = pattern.row_length(row);
+    double* const values = &matrix.diag_element(row);
+    // As added to a zero: -0 becomes +0.
+    if (in_order)
+      for (unsigned int j = 0; j < length; ++j)
+        values[j] = 0.0 + coefficients[j];
+    else
+      for (unsigned int j = 0; j < length; ++j)
+        values[j] = 0.0 + coefficients[slot_of_column[pattern.column_number(row, j)]];
   }
 
 private:

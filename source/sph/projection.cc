@@ -53,7 +53,7 @@ Eigen::MatrixXd ProjectionFunction::values(const Neighbourhood<dim>& neighbourho
       });
   const Eigen::MatrixXd kernel = derivative == 0   ? Eigen::MatrixXd(neighbourhood.value)
                                  : derivative == 1 ? Eigen::MatrixXd(neighbourhood.gradient)
-                                                   : neighbourhood.hessian;
+                                                   : neighbourhood.hessian();
   for (unsigned int c = 0; c < kernel.cols(); ++c)
     result.row(c) = (factor * kernel.col(c).array()).matrix().transpose();
   return result;

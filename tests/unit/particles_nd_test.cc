@@ -196,14 +196,15 @@ void expect_gradient_and_hessian_of_the_kernel()
       minus[k] -= step;
       EXPECT_NEAR(nb.gradient(j, k), (W(plus) - W(minus)) / (2 * step), 1e-6 * scale * h);
       // The diagonal of the Hessian.
-      EXPECT_NEAR(nb.hessian(j, k), (W(plus) - 2 * W(y) + W(minus)) / (step * step), 1e-5 * scale);
+      EXPECT_NEAR(nb.hessian()(j, k), (W(plus) - 2 * W(y) + W(minus)) / (step * step),
+                  1e-5 * scale);
     }
     if (dim > 1)
     {
       dealii::Point<dim> pp = y, pm = y, mp = y, mm = y;
       pp[0] += step, pp[1] += step, pm[0] += step, pm[1] -= step;
       mp[0] -= step, mp[1] += step, mm[0] -= step, mm[1] -= step;
-      EXPECT_NEAR(nb.hessian(j, dim), (W(pp) - W(pm) - W(mp) + W(mm)) / (4 * step * step),
+      EXPECT_NEAR(nb.hessian()(j, dim), (W(pp) - W(pm) - W(mp) + W(mm)) / (4 * step * step),
                   1e-5 * scale);
     }
   }

@@ -74,8 +74,6 @@ struct Neighbourhood
   Eigen::Matrix<double, Eigen::Dynamic, dim> r;
   Eigen::VectorXd distance, volume, value, radial_first, radial_second;
   Eigen::Matrix<double, Eigen::Dynamic, dim> gradient;
-  /// Columns in the order of n_symmetric().
-  Eigen::MatrixXd hessian;
 
   Neighbourhood(unsigned int i,
                 const ParticleSet<dim>& particles,
@@ -94,8 +92,16 @@ struct Neighbourhood
 
   unsigned int size() const { return index.size(); }
 
+  /// The Hessian of W(x - x_i) at every neighbour, one row each, columns in the order of
+  /// n_symmetric(). Computed when first asked for: most kinds take the gradient alone.
+  const Eigen::MatrixXd& hessian() const;
+
   /// lap W(x - x_i) at every neighbour: the trace of the Hessian.
   Eigen::VectorXd kernel_laplacian() const;
+
+private:
+  mutable Eigen::MatrixXd hessian_values;
+  mutable bool has_hessian = false;
 };
 
 /// The moment matrix of a particle is singular or too ill-conditioned to be solved.
