@@ -14,11 +14,10 @@ namespace
 template <int dim>
 OperatorRows<dim> mfpm_rows(const Neighbourhood<dim>& nb, const bool with_hessian)
 {
+  // W, grad W, then the harmonics.
   Eigen::MatrixXd psi(dim + n_symmetric(dim), nb.size());
-  const Eigen::MatrixXd even = mfpm_even_functions<dim>(nb);
-  psi.row(0) = even.row(0);
+  write_mfpm_even_functions<dim>(nb, psi, 0, dim + 1);
   psi.middleRows(1, dim) = nb.gradient.transpose();
-  psi.bottomRows(n_symmetric(dim) - 1) = even.bottomRows(n_symmetric(dim) - 1);
   static const auto unknowns = taylor_unknowns<dim>(1, 2);
   return projection_rows<dim>(nb, psi, unknowns, with_hessian);
 }

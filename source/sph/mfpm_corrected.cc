@@ -73,7 +73,8 @@ ParticleOperators<dim> third_order_mfpm_operators(const ParticleSet<dim>& partic
       particles, kernel,
       [with_hessian](const Neighbourhood<dim>& nb) {
         Eigen::MatrixXd psi(unknowns.size(), nb.size());
-        psi << mfpm_even_functions<dim>(nb), mfpm_third_order_odd_functions<dim>(nb);
+        write_mfpm_even_functions<dim>(nb, psi, 0, 1);
+        write_mfpm_third_order_odd_functions<dim>(nb, psi, n_symmetric(dim));
         return projection_rows<dim>(nb, psi, unknowns, with_hessian);
       },
       with_hessian);

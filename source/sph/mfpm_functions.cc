@@ -7,26 +7,31 @@
 namespace sphfem
 {
 template <int dim>
-Eigen::MatrixXd mfpm_even_functions(const Neighbourhood<dim>& nb)
+void write_mfpm_even_functions(const Neighbourhood<dim>& nb,
+                               Eigen::MatrixXd& psi,
+                               const unsigned int kernel_row,
+                               const unsigned int first_harmonic_row)
 {
-  Eigen::MatrixXd psi(n_symmetric(dim), nb.size());
-  psi.row(0) = nb.value.transpose();
-  const Eigen::Matrix<double, Eigen::Dynamic, dim> q = nb.r / nb.h;
-  unsigned int row = 1;
-  for (unsigned int k = 0; k + 1 < dim; ++k)
-    psi.row(row++) =
-        ((q.col(k).array().square() - q.col(k + 1).array().square()) * nb.value.array())
-            .matrix()
-            .transpose();
-  for (unsigned int k = 0; k < dim; ++k)
-    for (unsigned int l = k + 1; l < dim; ++l)
-      psi.row(row++) =
-          (q.col(k).array() * q.col(l).array() * nb.value.array()).matrix().transpose();
-  return psi;
+  for (unsigned int j = 0; j < nb.size(); ++j)
+  {
+    const double w = nb.value[j];
+    psi(kernel_row, j) = w;
+    std::array<double, dim> q;
+    for (unsigned int k = 0; k < dim; ++k)
+      q[k] = nb.r(j, k) / nb.h;
+    unsigned int row = first_harmonic_row;
+    for (unsigned int k = 0; k + 1 < dim; ++k)
+      psi(row++, j) = (q[k] * q[k] - q[k + 1] * q[k + 1]) * w;
+    for (unsigned int k = 0; k < dim; ++k)
+      for (unsigned int l = k + 1; l < dim; ++l)
+        psi(row++, j) = q[k] * q[l] * w;
+  }
 }
 
 template <int dim>
-Eigen::MatrixXd mfpm_third_order_odd_functions(const Neighbourhood<dim>& nb)
+void write_mfpm_third_order_odd_functions(const Neighbourhood<dim>& nb,
+                                          Eigen::MatrixXd& psi,
+                                          const unsigned int first_row)
 {
   // The multi-indices of order 1, then those of order 3.
   static const std::vector<MultiIndex<dim>> alphas = [] {
@@ -35,34 +40,38 @@ Eigen::MatrixXd mfpm_third_order_odd_functions(const Neighbourhood<dim>& nb)
     all.insert(all.end(), third.begin(), third.end());
     return all;
   }();
-  Eigen::MatrixXd psi(alphas.size(), nb.size());
   for (unsigned int j = 0; j < nb.size(); ++j)
   {
     const double q_norm = nb.distance[j] / nb.h;
     // Every function vanishes at the particle itself, where W'(0) = 0.
     if (!(q_norm > 0.0))
     {
-      psi.col(j).setZero();
+      for (unsigned int row = 0; row < alphas.size(); ++row)
+        psi(first_row + row, j) = 0.0;
       continue;
     }
     std::array<std::array<double, 4>, dim> power;
     for (unsigned int k = 0; k < dim; ++k)
+    {
+      const double q = nb.r(j, k) / nb.h;
       for (unsigned int a = 0; a < 4; ++a)
-        power[k][a] = integer_power(nb.r(j, k) / nb.h, a);
+        power[k][a] = integer_power(q, a);
+    }
     for (unsigned int row = 0; row < alphas.size(); ++row)
     {
       double monomial = power[0][alphas[row][0]];
       for (unsigned int k = 1; k < dim; ++k)
         monomial *= power[k][alphas[row][k]];
-      psi(row, j) = nb.radial_first[j] * monomial / q_norm;
+      psi(first_row + row, j) = nb.radial_first[j] * monomial / q_norm;
     }
   }
-  return psi;
 }
 
 #define SPHFEM_INSTANTIATE(dim)                                                                    \
-  template Eigen::MatrixXd mfpm_even_functions(const Neighbourhood<dim>&);                         \
-  template Eigen::MatrixXd mfpm_third_order_odd_functions(const Neighbourhood<dim>&);
+  template void write_mfpm_even_functions(const Neighbourhood<dim>&, Eigen::MatrixXd&,             \
+                                          unsigned int, unsigned int);                             \
+  template void write_mfpm_third_order_odd_functions(const Neighbourhood<dim>&, Eigen::MatrixXd&,  \
+                                                     unsigned int);
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)
 SPHFEM_INSTANTIATE(3)
