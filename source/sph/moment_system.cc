@@ -62,15 +62,28 @@ namespace
 using SmallMatrix = Eigen::
     Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_moment_unknowns, max_moment_unknowns>;
 
+/// x with M^T x = b, from the factors of M = P^-1 L U: the steps of Eigen's
+/// PartialPivLU::transpose().solve(), on the factors held as a matrix of dynamic size. Eigen
+/// factorises a matrix of fixed size in fewer instructions, with the same factors bit for bit,
+/// but solves with it through other kernels, whose sums round differently.
+template <typename Square>
+SmallMatrix solve_transposed(const Eigen::PartialPivLU<Square>& lu, const SmallMatrix& b)
+{
+  const SmallMatrix factors = lu.matrixLU();
+  SmallMatrix x = factors.template triangularView<Eigen::Upper>().transpose().solve(b);
+  factors.template triangularView<Eigen::UnitLower>().transpose().solveInPlace(x);
+  return lu.permutationP().transpose() * x;
+}
+
 /// The rows of the inverse of the moment matrix that select D_k A (columns k < dim) and
 /// sum D_kk A (column dim), divided by each row's scale: with the weights psi_k(r_j) V_j they
 /// give the gradient and the Laplacian. Each row of `moments` is first scaled to unit maximum,
 /// the scale the weights are divided by. With `hessian_selected`, also those that select each
 /// second derivative, in the order of n_symmetric(), into it. Throws SingularMomentMatrix below
 /// minimum_reciprocal_condition.
-template <int dim>
+template <int dim, typename Square>
 SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
-                                     SmallMatrix moments,
+                                     Square moments,
                                      const std::vector<MultiIndex<dim>>& unknowns,
                                      bool& has_laplacian,
                                      SmallMatrix* hessian_selected = nullptr)
@@ -87,7 +100,7 @@ SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
       row_scale[k] = 1.0;
   }
 
-  const Eigen::PartialPivLU<SmallMatrix> lu(moments);
+  const Eigen::PartialPivLU<Square> lu(moments);
   const double rcond = lu.rcond();
   if (!(rcond >= minimum_reciprocal_condition))
     throw SingularMomentMatrix(neighbourhood.particle, coordinates(neighbourhood.position),
@@ -111,7 +124,7 @@ SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
         has_laplacian = true;
       }
     }
-  SmallMatrix selected = lu.transpose().solve(selection);
+  SmallMatrix selected = solve_transposed(lu, selection);
   for (unsigned int k = 0; k < m; ++k)
     selected.row(k) /= row_scale[k];
 
@@ -127,7 +140,7 @@ SmallMatrix selected_rows_of_inverse(const Neighbourhood<dim>& neighbourhood,
                                "derivative among its unknowns");
       hessian_selection(p - unknowns.begin(), s) = 1.0 / (h * h);
     }
-    *hessian_selected = lu.transpose().solve(hessian_selection);
+    *hessian_selected = solve_transposed(lu, hessian_selection);
     for (unsigned int k = 0; k < m; ++k)
       hessian_selected->row(k) /= row_scale[k];
   }
@@ -194,9 +207,8 @@ OperatorRows<dim> solve_moment_system_of_size(const Neighbourhood<dim>& neighbou
   }
   bool has_laplacian = false;
   SmallMatrix hessian_selected;
-  const Selection selected_inverse =
-      selected_rows_of_inverse<dim>(neighbourhood, SmallMatrix(moments), unknowns, has_laplacian,
-                                    with_hessian ? &hessian_selected : nullptr);
+  const Selection selected_inverse = selected_rows_of_inverse<dim>(
+      neighbourhood, moments, unknowns, has_laplacian, with_hessian ? &hessian_selected : nullptr);
   // Row c, neighbour j: V_j sum_k selected_inverse(k, c) psi_k(r_j), the sum over k unrolled
   // for the fixed sizes.
   OperatorRows<dim> result;
