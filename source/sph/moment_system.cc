@@ -1,3 +1,8 @@
+// GCC 12 takes Eigen's condition estimate at a fixed size (ConditionEstimator.h compares each
+// step's sign vector with the previous step's, from the second step on) for a read before
+// assignment.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <sphfem/sph/particle_operators.h>
 
 #include <Eigen/LU>
