@@ -95,30 +95,42 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
   const auto mismatch = [] {
     return dealii::ExcMessage("copy_values: the matrix's pattern is not that of the rows");
   };
+  if (!square)
+  {
+    for (unsigned int r = 0; r < n; ++r)
+    {
+      std::size_t k = rows.start[r];
+      for (auto entry = matrix.begin(r); entry != matrix.end(r); ++entry, ++k)
+      {
+        AssertThrow(k < rows.start[r + 1] && rows.column[k] == entry->column(), mismatch());
+        entry->value() = rows.value[k];
+      }
+      AssertThrow(k == rows.start[r + 1], mismatch());
+    }
+    return;
+  }
+  // A square row's values are contiguous from its diagonal on.
+  const dealii::SparsityPattern& pattern = matrix.get_sparsity_pattern();
   for (unsigned int r = 0; r < n; ++r)
   {
     const auto first = rows.column.begin() + rows.start[r];
     const auto last = rows.column.begin() + rows.start[r + 1];
+    const auto diagonal = std::lower_bound(first, last, r);
+    const bool has_diagonal = diagonal != last && *diagonal == r;
+    const unsigned int length = pattern.row_length(r);
+    AssertThrow(length == (last - first) + (has_diagonal ? 0 : 1), mismatch());
+    // The row's entries in order, but for the diagonal, which comes first.
+    const std::size_t diagonal_entry = diagonal - rows.column.begin();
+    double* const values = &matrix.diag_element(r);
+    values[0] = has_diagonal ? rows.value[diagonal_entry] : 0.0;
     std::size_t k = rows.start[r];
-    const std::size_t end = rows.start[r + 1];
-    for (auto entry = matrix.begin(r); entry != matrix.end(r); ++entry)
+    for (unsigned int j = 1; j < length; ++j, ++k)
     {
-      const unsigned int column = entry->column();
-      if (square && column == r)
-      {
-        const auto diagonal = std::lower_bound(first, last, r);
-        entry->value() =
-            diagonal != last && *diagonal == r ? rows.value[diagonal - rows.column.begin()] : 0.0;
-        continue;
-      }
-      if (square && k < end && rows.column[k] == r)
+      if (has_diagonal && k == diagonal_entry)
         ++k;
-      AssertThrow(k < end && rows.column[k] == column, mismatch());
-      entry->value() = rows.value[k++];
+      AssertThrow(rows.column[k] == pattern.column_number(r, j), mismatch());
+      values[j] = rows.value[k];
     }
-    if (square && k < end && rows.column[k] == r)
-      ++k;
-    AssertThrow(k == end, mismatch());
   }
 }
 } // namespace sphfem

@@ -68,6 +68,40 @@ void check_rows(const unsigned int n_rows, const unsigned int n_columns)
       EXPECT_EQ(entry->value(), 0.0);
     }
   EXPECT_TRUE(!square || expected.count({3u, 3u}) == 0);
+
+  // New values on the same columns go in place (a diagonal no row gives stays zero); rows with
+  // an entry fewer are refused.
+  SortedRows doubled;
+  doubled.n_columns = n_columns;
+  for (unsigned int i = 0; i < n_rows; ++i)
+  {
+    for (auto entry = expected.lower_bound({i, 0});
+         entry != expected.end() && entry->first.first == i; ++entry)
+    {
+      doubled.column.push_back(entry->first.second);
+      doubled.value.push_back(2.0 * entry->second);
+    }
+    doubled.end_row();
+  }
+  copy_values(doubled, matrix);
+  for (const auto& [entry, value] : expected)
+    EXPECT_EQ(matrix.el(entry.first, entry.second), 2.0 * value)
+        << "(" << entry.first << ", " << entry.second << ")";
+  if (square)
+  {
+    EXPECT_EQ(matrix.el(3, 3), 0.0);
+  }
+  // Not the diagonal, which a square pattern keeps whether a row gives it or not.
+  SortedRows shorter = doubled;
+  std::size_t dropped = shorter.start[1];
+  if (shorter.column[dropped] == 1)
+    ++dropped;
+  ASSERT_LT(dropped, shorter.start[2]);
+  shorter.column.erase(shorter.column.begin() + dropped);
+  shorter.value.erase(shorter.value.begin() + dropped);
+  for (std::size_t r = 2; r < shorter.start.size(); ++r)
+    --shorter.start[r];
+  EXPECT_THROW(copy_values(shorter, matrix), dealii::ExceptionBase);
 }
 } // namespace
 
