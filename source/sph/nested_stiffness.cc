@@ -1,5 +1,7 @@
 #include "nested_stiffness.h"
 
+#include <sphfem/core/sort_indices.h>
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -17,7 +19,7 @@ StrainColumns<dim> strain_columns(
   strain.start.reserve(n + 1);
   strain.start.push_back(0);
   std::vector<int> slot_of(n_unknowns, -1);
-  std::vector<unsigned int> order;
+  std::vector<std::uint64_t> marks;
   std::vector<unsigned int> unknowns;
   std::vector<std::array<double, dim>> values;
   for (unsigned int p = 0; p < n; ++p)
@@ -40,16 +42,12 @@ StrainColumns<dim> strain_columns(
           }
           values[slot_of[u]][l] += entry->value();
         }
-    order.resize(unknowns.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
-      return unknowns[a] < unknowns[b];
-    });
-    for (const unsigned int k : order)
+    sort_distinct_indices(unknowns.data(), unknowns.data() + unknowns.size(), marks);
+    for (const unsigned int u : unknowns)
     {
-      strain.unknown.push_back(unknowns[k]);
-      strain.gradient.push_back(values[k]);
-      slot_of[unknowns[k]] = -1;
+      strain.unknown.push_back(u);
+      strain.gradient.push_back(values[slot_of[u]]);
+      slot_of[u] = -1;
     }
     strain.start.push_back(strain.unknown.size());
   }
