@@ -15,7 +15,7 @@ ParticleOperators<dim> brookshaw_operators(const ParticleSet<dim>& particles, co
     laplacian[0] = 0.0;
     for (unsigned int j = 1; j < nb.size(); ++j)
       laplacian[j] = -2.0 * nb.radial_first[j] / nb.distance[j] * nb.volume[j];
-    return OperatorRows<dim>{classical_gradient_rows(nb), to_difference_form(laplacian)};
+    return OperatorRows<dim>{classical_gradient_rows(nb), to_difference_form(std::move(laplacian))};
   });
 }
 
