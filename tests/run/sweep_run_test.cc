@@ -336,6 +336,25 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
   EXPECT_NE(read_text(work / "transient" / "transient-xt.gp").find("using 2:1:"),
             std::string::npos);
 
+  // Initial values with each configuration's own lowest mode beside them: the shift-invert runs
+  // of two configurations side by side give the serial run's periods.
+  write_text(work / "lowest.prm",
+             "set Output directory = lowest\nset Overwrite = true\n"
+             "set Study = transient\nset Methods = p\n"
+             "subsection Study transient\n"
+             "  set Load = initial-value\n  set Initial displacement = sin(pi * x)\n"
+             "  set Compare with the lowest mode = true\n  set End time = 4\nend\n"
+             "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 41\n"
+             "  set Sweep = Smoothing length ratio as h: 1.6, 2\nend\n");
+  serial_then_shared("lowest.prm", "lowest", "transient");
+  const Csv lowest_one = read_csv(work / "lowest-serial" / "transient-summary.csv");
+  const Csv lowest_two = read_csv(work / "lowest" / "transient-summary.csv");
+  ASSERT_EQ(lowest_one.rows.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r)
+    EXPECT_NEAR(lowest_one.number(r, "period_lowest_mode"), 2.0, 0.01) << "row " << r;
+  same_errors(lowest_one, lowest_two, "period_lowest_mode");
+  same_errors(lowest_one, lowest_two, "period_measured");
+
   // Without a sweep the configurations keep to one after another, each with the BLAS's own
   // threads, so that their last digits are those of a run of earlier versions; unless asked.
   const std::string by_hand = "set Output directory = by-hand\nset Overwrite = true\n"
