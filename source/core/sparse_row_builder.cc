@@ -58,14 +58,14 @@ void SparseRowBuilder::build(dealii::SparsityPattern& pattern, dealii::SparseMat
 
 void RowAccumulator::end_row(SortedRows& rows)
 {
-  sort_distinct_indices(columns.data(), columns.data() + columns.size(), marks);
-  for (const unsigned int column : columns)
-  {
-    rows.column.push_back(column);
-    rows.value.push_back(sum[column]);
-  }
+  sort_distinct_indices(columns.data(), columns.data() + n_in_row, marks);
+  rows.column.insert(rows.column.end(), columns.begin(), columns.begin() + n_in_row);
+  const std::size_t first = rows.value.size();
+  rows.value.resize(first + n_in_row);
+  for (unsigned int k = 0; k < n_in_row; ++k)
+    rows.value[first + k] = sum[columns[k]];
   rows.end_row();
-  columns.clear();
+  n_in_row = 0;
   ++row;
 }
 

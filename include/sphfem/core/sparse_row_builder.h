@@ -32,6 +32,7 @@ public:
   explicit RowAccumulator(const unsigned int n_columns)
     : sum(n_columns)
     , row_of(n_columns, 0)
+    , columns(n_columns)
   {
   }
 
@@ -41,7 +42,7 @@ public:
     {
       row_of[column] = row;
       sum[column] = 0.0 + value;
-      columns.push_back(column);
+      columns[n_in_row++] = column;
     }
     else
       sum[column] += value;
@@ -55,7 +56,9 @@ private:
   /// 1 + the row that last wrote each column; the row being summed is `row`.
   std::vector<unsigned int> row_of;
   unsigned int row = 1;
+  /// The row's columns, the first n_in_row of them, in the order they came.
   std::vector<unsigned int> columns;
+  unsigned int n_in_row = 0;
   std::vector<std::uint64_t> marks;
 };
 
