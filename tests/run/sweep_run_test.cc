@@ -167,6 +167,13 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
         << shared.out;
     return shared;
   };
+  // `csv` of the serial run of `file` and of the shared one.
+  const auto serial_and_shared_csv = [&](const std::string& file, const std::string& directory,
+                                         const std::string& study, const std::string& csv) {
+    serial_then_shared(file, directory, study);
+    return std::make_pair(read_csv(work / (directory + "-serial") / csv),
+                          read_csv(work / directory / csv));
+  };
   write_text(work / "sweep.prm",
              "set Dimension = 2\nset Output directory = results\nset Overwrite = true\n"
              "set Methods = p, fe\n"
@@ -277,9 +284,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 9\n"
              "  set Sweep = Smoothing length ratio as h: 1.6, 2; Kernel: cubic-spline, "
              "wendland-c2\nend\n");
-  serial_then_shared("map.prm", "map", "stability-map");
-  const Csv map_one = read_csv(work / "map-serial" / "stability-map.csv");
-  const Csv map_two = read_csv(work / "map" / "stability-map.csv");
+  const auto [map_one, map_two] =
+      serial_and_shared_csv("map.prm", "map", "stability-map", "stability-map.csv");
   ASSERT_EQ(map_one.rows.size(), 4u);
   ASSERT_EQ(map_two.rows.size(), 4u);
   for (std::size_t r = 0; r < 4; ++r)
@@ -346,9 +352,8 @@ TEST_F(SweepRun, ConfigurationsSideBySideGiveTheSerialSpectra)
              "  set Compare with the lowest mode = true\n  set End time = 4\nend\n"
              "subsection Method p\n  set Kind = mfpm\n  set Number of particles = 41\n"
              "  set Sweep = Smoothing length ratio as h: 1.6, 2\nend\n");
-  serial_then_shared("lowest.prm", "lowest", "transient");
-  const Csv lowest_one = read_csv(work / "lowest-serial" / "transient-summary.csv");
-  const Csv lowest_two = read_csv(work / "lowest" / "transient-summary.csv");
+  const auto [lowest_one, lowest_two] =
+      serial_and_shared_csv("lowest.prm", "lowest", "transient", "transient-summary.csv");
   ASSERT_EQ(lowest_one.rows.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r)
     EXPECT_NEAR(lowest_one.number(r, "period_lowest_mode"), 2.0, 0.01) << "row " << r;
