@@ -218,11 +218,18 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
 
   // Row `row` of `builder`: row_of() at particle i on the kept unknowns, the eliminated ones
   // through P.
+  Entries on_kept, on_eliminated;
   const auto add_row = [&](SparseRowBuilder& builder, const unsigned int row, const unsigned int i,
                            const ComponentOperators& operators,
                            const std::array<std::vector<double>, dim>& coefficient) {
-    Entries on_kept, on_eliminated;
+    on_kept.clear();
+    on_eliminated.clear();
     row_of(i, operators, coefficient, on_kept, on_eliminated);
+    // The row's room at once, instead of growing it entry by entry.
+    std::size_t n_entries = on_kept.size();
+    for (const auto& [e, value] : on_eliminated)
+      n_entries += elimination[e].size();
+    builder.reserve(row, n_entries);
     for (const auto& [column, value] : on_kept)
       builder.add(row, column, value);
     for (const auto& [e, value] : on_eliminated)
