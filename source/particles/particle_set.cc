@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace sphfem
@@ -356,17 +357,8 @@ NeighbourList<dim>::NeighbourList(const ParticleSet<dim>& particles, const doubl
       high[0] = std::min(cells[0] - 1, home[0] + reach);
       const unsigned int last = cell_start[flat(high) + 1];
       for (unsigned int slot = cell_start[flat(low)]; slot < last; ++slot)
-      {
-        // |x_j - x_i| as Point::distance computes it.
-        double distance_square = 0.0;
-        for (unsigned int k = 0; k < dim; ++k)
-        {
-          const double difference = x[k] - member_position[slot][k];
-          distance_square += difference * difference;
-        }
-        if (std::sqrt(distance_square) < radius && member[slot] != i)
+        if (member[slot] != i && x.distance(member_position[slot]) < radius)
           neighbours.push_back(member[slot]);
-      }
     }
     sort_distinct_indices(neighbours.data() + first_other, neighbours.data() + neighbours.size(),
                           marks);
