@@ -2,8 +2,7 @@
 
 #include <sphfem/core/sort_indices.h>
 
-#include <algorithm>
-#include <limits>
+#include <cstdint>
 #include <numeric>
 
 namespace sphfem::elastic
