@@ -1,7 +1,10 @@
 // GCC 12 takes Eigen's condition estimate at a fixed size (ConditionEstimator.h compares each
 // step's sign vector with the previous step's, from the second step on) for a read before
-// assignment.
+// assignment: silenced in Eigen's text alone.
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <Eigen/Dense>
+#pragma GCC diagnostic pop
 
 #include <sphfem/sph/particle_operators.h>
 
