@@ -140,7 +140,8 @@ typename ParticleMethod<dim>::Assembled
 ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
                                const Domain<dim>& domain,
                                const std::array<double, 2 * dim>& face_sign,
-                               const bool gradient_only) const
+                               const bool gradient_only,
+                               const bool fold_onto_particles) const
 {
   const auto kernel = create_kernel(settings.kernel, dim);
   const auto assemble_on = [&](const ParticleSet<dim>& set) {
@@ -163,6 +164,8 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
     result.extension = std::make_unique<MirrorExtension<dim>>(set, domain.edge_lengths, face_sign,
                                                               layer, periodic, mirrored);
     result.on_extension = assemble_on(result.extension->particles());
+    if (!fold_onto_particles)
+      return result;
     for (unsigned int k = 0; k <= dim; ++k)
       result.operators.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
     for (unsigned int k = 0; k < dim; ++k)
@@ -212,7 +215,7 @@ ParticleMethod<dim>::assembled(const ParticleSet<dim>& particles,
       const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&,             \
       const ParticlePartition<dim>&, const std::vector<GhostOffset>&) const;                       \
   template ParticleMethod<dim>::Assembled ParticleMethod<dim>::assembled(                          \
-      const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&, bool)       \
+      const ParticleSet<dim>&, const Domain<dim>&, const std::array<double, 2 * dim>&, bool, bool) \
       const;
 SPHFEM_INSTANTIATE(1)
 SPHFEM_INSTANTIATE(2)

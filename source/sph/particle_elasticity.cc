@@ -125,7 +125,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
   // The nested forms take the gradient alone.
   const Assembled assembly = assembled(set, domain, component_signs(domain, 0),
                                        settings.elastic_form == ElasticForm::nested ||
-                                           settings.elastic_form == ElasticForm::nested_difference);
+                                           settings.elastic_form == ElasticForm::nested_difference,
+                                       false);
   if (settings.elastic_form == ElasticForm::direct)
     return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
   std::optional<elastic::SharedFolds<dim>> folds;

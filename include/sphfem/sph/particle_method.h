@@ -215,7 +215,9 @@ protected:
 private:
   /// The operators on `particles` and, with mirror boundaries, the extension by ghosts whose
   /// signs are `face_sign` with the operators on it; `gradient_only`: the gradient alone
-  /// (assemble_gradient()), the Laplacian possibly empty and not folded.
+  /// (assemble_gradient()), the Laplacian possibly empty and not folded. Without
+  /// `fold_onto_particles` an extension's operators are not folded and `operators` stays
+  /// empty: the elastic forms fold them per displacement component themselves.
   struct Assembled
   {
     ParticleOperators<dim> operators;
@@ -225,7 +227,8 @@ private:
   Assembled assembled(const ParticleSet<dim>& particles,
                       const Domain<dim>& domain,
                       const std::array<double, 2 * dim>& face_sign,
-                      bool gradient_only = false) const;
+                      bool gradient_only = false,
+                      bool fold_onto_particles = true) const;
 
   /// What a ghost across face f of a point p adds to its value through boundary data
   /// (MirrorExtension::ghost_offsets).
