@@ -2,7 +2,8 @@
 
 #include <deal.II/base/data_out_base.h>
 
-#include <map>
+#include <algorithm>
+#include <numeric>
 #include <sstream>
 #include <tuple>
 
@@ -27,15 +28,29 @@ public:
         point_of.push_back(i);
       return;
     }
-    // The components at one point make one vertex.
-    std::map<std::vector<double>, unsigned int> index;
-    for (const auto& position : positions)
+    // The components at one point make one vertex, numbered in the order the points first
+    // come. Equal points are neighbours once the unknowns are sorted by their coordinates; the
+    // sort is stable, so each run of them starts with the point's first unknown.
+    const unsigned int n = positions.size();
+    const auto before = [&](const unsigned int a, const unsigned int b) {
+      return std::lexicographical_compare(positions[a].begin_raw(), positions[a].end_raw(),
+                                          positions[b].begin_raw(), positions[b].end_raw());
+    };
+    std::vector<unsigned int> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), before);
+    std::vector<unsigned int> first(n);
+    for (unsigned int s = 0; s < n; ++s)
+      first[order[s]] = s > 0 && !before(order[s - 1], order[s]) ? first[order[s - 1]] : order[s];
+    std::vector<unsigned int> vertex(n);
+    for (unsigned int i = 0; i < n; ++i)
     {
-      const std::vector<double> key(position.begin_raw(), position.end_raw());
-      const auto [found, inserted] = index.emplace(key, points.size());
-      if (inserted)
-        points.push_back(position);
-      point_of.push_back(found->second);
+      if (first[i] == i)
+      {
+        vertex[i] = points.size();
+        points.push_back(positions[i]);
+      }
+      point_of.push_back(vertex[first[i]]);
     }
   }
 
