@@ -3,15 +3,19 @@
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/output/point_cloud_output.h>
+#include <sphfem/particles/mirror_particles.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "elastic_components.h"
 #include "mirror_signs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -37,6 +41,35 @@ unsigned int symmetric_index(const unsigned int j, const unsigned int l)
 
 /// The reciprocal condition number below which the traction rows are refused.
 constexpr double minimum_traction_condition = 1e-12;
+
+/// Sparse LU factors as Eigen's condition estimate (Hager and Higham's 1-norm estimate of the
+/// inverse, which its dense LU uses) takes a decomposition: solves with the matrix and with its
+/// transpose. Eigen 3.4's SparseLU gives its transpose only when not const.
+class SparseLUSolves
+{
+public:
+  using MatrixType = Eigen::MatrixXd;
+  using Scalar = double;
+  using RealScalar = double;
+
+  explicit SparseLUSolves(Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu)
+    : lu(lu)
+  {
+  }
+  Eigen::Index rows() const { return lu.rows(); }
+  Eigen::Index cols() const { return lu.cols(); }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu.solve(b); }
+
+  struct Transposed
+  {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu;
+    Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu.transpose().solve(b); }
+  };
+  Transposed adjoint() const { return {lu}; }
+
+private:
+  Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu;
+};
 } // namespace
 
 template <int dim>
@@ -47,20 +80,7 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
 {
   const unsigned int n = set.size();
   const Eigen::MatrixXd C = elastic::stiffness_matrix(*domain.equation);
-  // Per displacement component c, the operators applied to u_c.
-  using ComponentOperators = std::array<std::vector<const dealii::SparseMatrix<double>*>, dim>;
-
-  // An operator as assembled, on the set or on its extension by ghosts, for component c: folded
-  // with the signs of c's ghosts where there are ghosts.
-  const ParticleOperators<dim>& assembled_on =
-      assembly.extension ? assembly.on_extension : assembly.operators;
-  std::optional<elastic::SharedFolds<dim>> folds;
-  if (assembly.extension)
-    folds.emplace(*assembly.extension);
-  const auto for_component = [&](const dealii::SparseMatrix<double>& op,
-                                 const unsigned int c) -> const dealii::SparseMatrix<double>* {
-    return folds ? &folds->fold(op, elastic::component_signs(domain, c)) : &op;
-  };
+  using Operators = std::vector<const dealii::SparseMatrix<double>*>;
   // The faces whose particles carry traction rows: the free ones, and the rollers the mirror
   // does not treat; periodic faces have images.
   const unsigned int mirrored = settings.boundary_treatment == BoundaryTreatment::mirror
@@ -111,42 +131,71 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
     }
   const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
 
-  // hessian[c][s] for the rows of div sigma; gradient[c][l] for the traction and strain rows,
-  // where there are any.
-  ComponentOperators gradient, hessian;
+  // The operators as assembled, on the set or on its extension by ghosts. Column j of theirs
+  // is, for component c, target[c][j] times its unknown: a ghost's component c is its source's
+  // with the sign of c's mirror across the faces the ghost lies beyond.
+  const ParticleOperators<dim>& assembled_on =
+      assembly.extension ? assembly.on_extension : assembly.operators;
+  struct Target
+  {
+    Role role;
+    unsigned int index;
+    double sign;
+  };
+  const unsigned int n_columns = assembled_on.hessian[0].n();
+  std::array<std::vector<Target>, dim> target;
   for (unsigned int c = 0; c < dim; ++c)
   {
-    for (unsigned int s = 0; s < n_symmetric(dim); ++s)
-      hessian[c].push_back(for_component(assembled_on.hessian[s], c));
-    if (n_eliminated > 0 || with_strain)
-      for (unsigned int l = 0; l < dim; ++l)
-        gradient[c].push_back(for_component(assembled_on.gradient[l], c));
+    const std::array<double, 2 * dim> face_sign = elastic::component_signs(domain, c);
+    target[c].resize(n_columns);
+    for (unsigned int j = 0; j < n_columns; ++j)
+    {
+      const unsigned int p = assembly.extension ? assembly.extension->source_of(j) : j;
+      target[c][j] = {role[p][c], static_cast<unsigned int>(std::max(index[p][c], 0)),
+                      assembly.extension ? assembly.extension->sign_of(j, face_sign) : 1.0};
+    }
   }
 
-  // sum_c sum_m coefficient[c][m] (operators[c][m] u_c) at particle i, as (unknown, value)
-  // pairs: kept ones into `on_kept`, eliminated ones into `on_eliminated`, held ones dropped.
-  using Entries = std::vector<std::pair<unsigned int, double>>;
-  const auto row_of = [&](const unsigned int i, const ComponentOperators& operators,
-                          const std::array<std::vector<double>, dim>& coefficient, Entries& on_kept,
-                          Entries& on_eliminated) {
+  // The second derivatives for the rows of div sigma; the gradient for the traction and strain
+  // rows.
+  Operators hessian, gradient;
+  for (unsigned int s = 0; s < n_symmetric(dim); ++s)
+    hessian.push_back(&assembled_on.hessian[s]);
+  for (unsigned int l = 0; l < dim; ++l)
+    gradient.push_back(&assembled_on.gradient[l]);
+
+  // sum_c sum_m coefficient[c][m] (operators[m] u_c) at particle i, summed per unknown: kept
+  // ones into `on_kept`, eliminated ones into `on_eliminated`, held ones dropped.
+  RowAccumulator on_kept(n_kept), on_eliminated(n_eliminated);
+  const auto row_of = [&](const unsigned int i, const Operators& operators,
+                          const std::array<std::vector<double>, dim>& coefficient) {
     for (unsigned int c = 0; c < dim; ++c)
-      for (unsigned int m = 0; m < operators[c].size(); ++m)
+      for (unsigned int m = 0; m < operators.size(); ++m)
         if (coefficient[c][m] != 0.0)
-          for (auto entry = operators[c][m]->begin(i); entry != operators[c][m]->end(i); ++entry)
+        {
+          // A square matrix's row: its values contiguous from the diagonal on, whose address
+          // deal.II gives only through the non-const accessor (nothing is written).
+          const dealii::SparsityPattern& pattern = operators[m]->get_sparsity_pattern();
+          const double* const values =
+              &const_cast<dealii::SparseMatrix<double>*>(operators[m])->diag_element(i);
+          const unsigned int length = pattern.row_length(i);
+          for (unsigned int t = 0; t < length; ++t)
           {
-            const unsigned int p = entry->column();
-            const double value = coefficient[c][m] * entry->value();
-            if (role[p][c] == Role::kept)
-              on_kept.emplace_back(index[p][c], value);
-            else if (role[p][c] == Role::eliminated)
-              on_eliminated.emplace_back(index[p][c], value);
+            const Target& to = target[c][pattern.column_number(i, t)];
+            const double value = coefficient[c][m] * (to.sign * values[t]);
+            if (to.role == Role::kept)
+              on_kept.add(to.index, value);
+            else if (to.role == Role::eliminated)
+              on_eliminated.add(to.index, value);
           }
+        }
   };
   // The traction rows t_a = n_j C_ajcl G_l u_c = 0 of the eliminated components, n the outward
   // normal of the particle's traction faces: T_EE u_E + T_EK u_K = 0, so u_E = P u_K with
   // P = -T_EE^-1 T_EK on the kept unknowns the rows reach.
-  Eigen::MatrixXd t_ee = Eigen::MatrixXd::Zero(n_eliminated, n_eliminated);
-  std::vector<Entries> t_ek(n_eliminated);
+  SortedRows t_ee, t_ek;
+  t_ek.n_columns = n_kept;
+  t_ee.n_columns = n_eliminated;
   for (unsigned int e = 0; e < n_eliminated; ++e)
   {
     const auto [i, a] = eliminated[e];
@@ -169,21 +218,20 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
           sum += normal[j] * C(a * dim + j, c * dim + l);
         coefficient[c].push_back(sum);
       }
-    Entries on_eliminated;
-    row_of(i, gradient, coefficient, t_ek[e], on_eliminated);
-    for (const auto& [f, value] : on_eliminated)
-      t_ee(e, f) += value;
+    row_of(i, gradient, coefficient);
+    on_kept.end_row(t_ek);
+    on_eliminated.end_row(t_ee);
   }
   std::vector<unsigned int> reached;
   {
     std::vector<bool> is_reached(n_kept, false);
-    for (const Entries& row : t_ek)
-      for (const auto& entry : row)
-        is_reached[entry.first] = true;
+    for (const unsigned int k : t_ek.column)
+      is_reached[k] = true;
     for (unsigned int k = 0; k < n_kept; ++k)
       if (is_reached[k])
         reached.push_back(k);
   }
+  using Entries = std::vector<std::pair<unsigned int, double>>;
   std::vector<Entries> elimination(n_eliminated);
   if (n_eliminated > 0)
   {
@@ -192,10 +240,26 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
       reached_index[reached[t]] = t;
     Eigen::MatrixXd right = Eigen::MatrixXd::Zero(n_eliminated, reached.size());
     for (unsigned int e = 0; e < n_eliminated; ++e)
-      for (const auto& [k, value] : t_ek[e])
-        right(e, reached_index[k]) -= value;
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(t_ee);
-    const double rcond = lu.rcond();
+      for (std::size_t t = t_ek.start[e]; t < t_ek.start[e + 1]; ++t)
+        right(e, reached_index[t_ek.column[t]]) = -t_ek.value[t];
+    // T_EE is sparse, a face's rows reaching its particles within one support, and so are its
+    // factors; P is dense, each eliminated component taking every kept one its face reaches.
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(t_ee.column.size());
+    Eigen::VectorXd column_sum = Eigen::VectorXd::Zero(n_eliminated);
+    for (unsigned int e = 0; e < n_eliminated; ++e)
+      for (std::size_t t = t_ee.start[e]; t < t_ee.start[e + 1]; ++t)
+      {
+        entries.emplace_back(e, t_ee.column[t], t_ee.value[t]);
+        column_sum[t_ee.column[t]] += std::abs(t_ee.value[t]);
+      }
+    Eigen::SparseMatrix<double> t_ee_matrix(n_eliminated, n_eliminated);
+    t_ee_matrix.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(t_ee_matrix);
+    const double rcond =
+        lu.info() == Eigen::Success
+            ? Eigen::internal::rcond_estimate_helper(column_sum.maxCoeff(), SparseLUSolves(lu))
+            : 0.0;
     if (!(rcond >= minimum_traction_condition))
     {
       std::ostringstream message;
@@ -216,29 +280,29 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
           elimination[e].emplace_back(reached[t], product(e, t));
   }
 
-  // Row `row` of `builder`: row_of() at particle i on the kept unknowns, the eliminated ones
+  // The next row of `rows`: row_of() at particle i on the kept unknowns, the eliminated ones
   // through P.
-  Entries on_kept, on_eliminated;
-  const auto add_row = [&](SparseRowBuilder& builder, const unsigned int row, const unsigned int i,
-                           const ComponentOperators& operators,
+  SortedRows eliminated_part;
+  const auto add_row = [&](SortedRows& rows, const unsigned int i, const Operators& operators,
                            const std::array<std::vector<double>, dim>& coefficient) {
-    on_kept.clear();
-    on_eliminated.clear();
-    row_of(i, operators, coefficient, on_kept, on_eliminated);
-    // The row's room at once, instead of growing it entry by entry.
-    std::size_t n_entries = on_kept.size();
-    for (const auto& [e, value] : on_eliminated)
-      n_entries += elimination[e].size();
-    builder.reserve(row, n_entries);
-    for (const auto& [column, value] : on_kept)
-      builder.add(row, column, value);
-    for (const auto& [e, value] : on_eliminated)
-      for (const auto& [column, factor] : elimination[e])
-        builder.add(row, column, value * factor);
+    row_of(i, operators, coefficient);
+    if (n_eliminated > 0)
+    {
+      eliminated_part.start.assign(1, 0);
+      eliminated_part.column.clear();
+      eliminated_part.value.clear();
+      on_eliminated.end_row(eliminated_part);
+      for (std::size_t t = 0; t < eliminated_part.column.size(); ++t)
+        for (const auto& [column, factor] : elimination[eliminated_part.column[t]])
+          on_kept.add(column, eliminated_part.value[t] * factor);
+    }
+    on_kept.end_row(rows);
   };
 
   // -div sigma_a = -C_ajcl d_j d_l u_c at the kept components.
-  SparseRowBuilder a_rows(n_kept, n_kept);
+  SortedRows a_rows;
+  a_rows.n_columns = n_kept;
+  a_rows.start.reserve(n_kept + 1);
   for (unsigned int k = 0; k < n_kept; ++k)
   {
     const auto [i, a] = kept[k];
@@ -250,23 +314,31 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
         for (unsigned int l = 0; l < dim; ++l)
           coefficient[c][symmetric_index<dim>(j, l)] -= C(a * dim + j, c * dim + l);
     }
-    add_row(a_rows, k, i, hessian, coefficient);
+    add_row(a_rows, i, hessian, coefficient);
   }
   problem.patterns.push_back(std::make_shared<dealii::SparsityPattern>());
-  a_rows.build(*problem.patterns.back(), problem.A);
+  build_matrix(a_rows, *problem.patterns.back(), problem.A);
   problem.symmetric = false;
 
   // The strain du_x/dx at every particle, fixed ones included, from its gradient row.
   std::optional<SparseRowBuilder> strain_rows;
   if (with_strain)
   {
-    ComponentOperators x_derivative;
+    const Operators x_derivative{gradient[0]};
     std::array<std::vector<double>, dim> coefficient;
-    x_derivative[0] = {gradient[0][0]};
-    coefficient[0] = {1.0};
+    for (unsigned int c = 0; c < dim; ++c)
+      coefficient[c] = {c == 0 ? 1.0 : 0.0};
+    SortedRows strain;
+    strain.n_columns = n_kept;
+    for (unsigned int p = 0; p < n; ++p)
+      add_row(strain, p, x_derivative, coefficient);
     strain_rows.emplace(n, n_kept);
     for (unsigned int p = 0; p < n; ++p)
-      add_row(*strain_rows, p, p, x_derivative, coefficient);
+    {
+      strain_rows->reserve(p, strain.start[p + 1] - strain.start[p]);
+      for (std::size_t t = strain.start[p]; t < strain.start[p + 1]; ++t)
+        strain_rows->add(p, strain.column[t], strain.value[t]);
+    }
   }
   elastic::finish(problem, strain_rows, set.position, domain.n_boundary_parts());
   return problem;
