@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -273,11 +274,19 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
               << settings.smoothing_length_ratio << "; another ratio or kind may";
       throw InputError(message.str());
     }
+    // Column t of P is a solution of T_EE x = -T_EK e_t. Its entries below the unit roundoff
+    // times its largest carry no digit (the solve's forward error is of that size times the
+    // condition number) and are dropped: along a face they decay geometrically away from the
+    // particle of u_t, and most of P lies below.
     const Eigen::MatrixXd product = lu.solve(right);
-    for (unsigned int e = 0; e < n_eliminated; ++e)
-      for (unsigned int t = 0; t < reached.size(); ++t)
-        if (product(e, t) != 0.0)
+    const double roundoff = std::numeric_limits<double>::epsilon() / 2;
+    for (unsigned int t = 0; t < reached.size(); ++t)
+    {
+      const double negligible = roundoff * product.col(t).cwiseAbs().maxCoeff();
+      for (unsigned int e = 0; e < n_eliminated; ++e)
+        if (std::abs(product(e, t)) > negligible)
           elimination[e].emplace_back(reached[t], product(e, t));
+    }
   }
 
   // The next row of `rows`: row_of() at particle i on the kept unknowns, the eliminated ones
