@@ -118,6 +118,16 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
     for (unsigned int b = 0; b < dim * dim; ++b)
       stiffness[a][b] = C(a, b);
   const bool symmetric = C == C.transpose();
+  // The strain columns with their unknowns' components, side by side for the innermost loop.
+  struct Column
+  {
+    unsigned int unknown;
+    unsigned int component;
+    std::array<double, dim> gradient;
+  };
+  std::vector<Column> columns(strain.unknown.size());
+  for (std::size_t t = 0; t < columns.size(); ++t)
+    columns[t] = {strain.unknown[t], component[strain.unknown[t]], strain.gradient[t]};
 
   // Row u accumulates sum_p w_p (C^T eps_p[u]) . eps_p[v] over the particles whose strain takes
   // u, for the columns v of each (v >= u where K is symmetric).
@@ -142,14 +152,15 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
           coefficient[c][m] = weight[p] * s;
         }
       // p's columns are increasing: from k on, v >= u.
-      for (unsigned int t = symmetric ? k : strain.start[p]; t < strain.start[p + 1]; ++t)
+      const Column* const end = columns.data() + strain.start[p + 1];
+      for (const Column* column = columns.data() + (symmetric ? k : strain.start[p]); column != end;
+           ++column)
       {
-        const unsigned int v = strain.unknown[t];
-        const std::array<double, dim>& to = coefficient[component[v]];
+        const std::array<double, dim>& to = coefficient[column->component];
         double term = 0.0;
         for (unsigned int m = 0; m < dim; ++m)
-          term += to[m] * strain.gradient[t][m];
-        row.add(v, term);
+          term += to[m] * column->gradient[m];
+        row.add(column->unknown, term);
       }
     }
     row.end_row(rows);
