@@ -25,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace sphfem
@@ -141,7 +142,8 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
                                                   const unsigned int arnoldi_vectors,
                                                   dealii::SolverControl& control,
                                                   std::vector<std::complex<double>>& values,
-                                                  const bool scrambled_start)
+                                                  const bool scrambled_start,
+                                                  const bool one_blas_thread)
 {
   const unsigned int n = problem.size();
   dealii::ArpackSolver::AdditionalData data(
@@ -154,8 +156,11 @@ std::vector<dealii::Vector<double>> serial_arpack(const MatrixPair& problem,
     start[i] = arpack_start_component(i, scrambled_start);
   solver.set_initial_vector(start);
   const std::lock_guard<std::mutex> one_at_a_time(arpack_iteration_mutex());
-  // Every step of the iteration is level-2 BLAS: a solve and an orthogonalisation.
-  const BlasThreads one_blas_thread(1);
+  // Every step of the iteration is level-2 BLAS: a solve and an orthogonalisation, which a
+  // second thread speeds up only with a wide factor (ShiftedInverse::solves_on_one_blas_thread).
+  std::optional<BlasThreads> one_blas_thread_only;
+  if (one_blas_thread)
+    one_blas_thread_only.emplace(1);
   if (problem.has_identity_mass())
     solver.solve(problem.A, dealii::IdentityMatrix(n), inverse, values, vectors, n_wanted);
   else
@@ -375,11 +380,11 @@ Eigenpairs arpack_eigenpairs(const MatrixPair& problem,
                 const Basis& basis, const Basis& basis_times_mass) {
       if (basis.empty())
         return serial_arpack(problem, *serial_inverse, shift, wanted, vectors_used, solver_control,
-                             values, false);
+                             values, false, serial_inverse->solves_on_one_blas_thread());
       const DeflatedInverse<ShiftedInverse, dealii::Vector<double>> deflated(*serial_inverse, basis,
                                                                              basis_times_mass);
       return serial_arpack(problem, deflated, shift, wanted, vectors_used, solver_control, values,
-                           true);
+                           true, serial_inverse->solves_on_one_blas_thread());
     };
   }
   else

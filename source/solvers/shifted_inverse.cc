@@ -81,6 +81,7 @@ struct ShiftedInverse::Implementation
   dealii::SparsityPattern pattern;
   dealii::SparseMatrix<double> matrix;
   dealii::SparseDirectUMFPACK lu;
+  bool one_blas_thread = true;
 };
 
 ShiftedInverse::ShiftedInverse(const MatrixPair& problem, const double shift)
@@ -91,7 +92,12 @@ ShiftedInverse::ShiftedInverse(const MatrixPair& problem, const double shift)
     auto& cholesky = implementation->cholesky.emplace();
     cholesky.compute(shifted_eigen_matrix(problem, shift, true));
     if (cholesky.info() == Eigen::Success)
+    {
+      const double entries = cholesky.cholmod().lnz;
+      implementation->one_blas_thread = entries < wide_factor_entries_per_column * problem.size() ||
+                                        entries < large_factor_entries;
       return;
+    }
     implementation->cholesky.reset();
   }
   if (bandwidth(problem.A) > widest_band_for_lu)
@@ -118,9 +124,9 @@ ShiftedInverse::~ShiftedInverse() = default;
 
 void ShiftedInverse::vmult(dealii::Vector<double>& dst, const dealii::Vector<double>& src) const
 {
-  // A solve with the factors is level-2 BLAS (one right-hand side), which a second BLAS thread
-  // does not speed up: it would spin in sched_yield between the supernodes' calls.
-  const BlasThreads one_blas_thread(1);
+  std::optional<BlasThreads> one_blas_thread;
+  if (implementation->one_blas_thread)
+    one_blas_thread.emplace(1);
   if (!implementation->cholesky && !implementation->wide_lu)
   {
     implementation->lu.vmult(dst, src);
@@ -137,5 +143,10 @@ void ShiftedInverse::vmult(dealii::Vector<double>& dst, const dealii::Vector<dou
 std::string ShiftedInverse::factorisation() const
 {
   return implementation->cholesky ? "CHOLMOD" : "UMFPACK";
+}
+
+bool ShiftedInverse::solves_on_one_blas_thread() const
+{
+  return implementation->one_blas_thread;
 }
 } // namespace sphfem

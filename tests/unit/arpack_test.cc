@@ -1,9 +1,12 @@
 #include "spectrum_helpers.h"
 
+#include <sphfem/core/boundary_condition.h>
 #include <sphfem/core/method.h>
+#include <sphfem/equations/elasticity_equation.h>
 #include <sphfem/solvers/arpack_eigensolver.h>
 #include <sphfem/solvers/highest_eigenvalue.h>
 #include <sphfem/solvers/matrix_tools.h>
+#include <sphfem/solvers/shifted_inverse.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -89,6 +92,33 @@ TEST(Arpack, LowestModesOfEveryKindBesideFeQAgreeWithTheDenseSolver)
       continue;
     expect_agreement(create_method<1>(name)->eigenproblem(bar, 400), lowest_shift(bar), 20, name);
   }
+}
+
+TEST(Arpack, SolvesTakeASecondBlasThreadOnlyOnWideLargeFactors)
+{
+  // A 2D mesh's factor is narrow (about 50 entries a column), a small 3D one small; 3D FE_Q(2)
+  // elasticity on 10^3 cells has about 500 entries a column, 1.3e7 in all.
+  const Domain<2> square;
+  const Domain<3> cube;
+  Domain<3> roller_cube;
+  roller_cube.conditions.assign(6, BoundaryCondition::roller);
+  roller_cube.equation = make_elasticity<3>(1.0, 0.3);
+  const auto narrow =
+      FiniteElementModel<2>(square, testing::fe_settings(1, MassMatrix::consistent, 200))
+          .eigenproblem();
+  const auto small =
+      FiniteElementModel<3>(cube, testing::fe_settings(2, MassMatrix::consistent, 10))
+          .eigenproblem();
+  const auto wide =
+      FiniteElementModel<3>(roller_cube, testing::fe_settings(2, MassMatrix::consistent, 10))
+          .eigenproblem();
+  const ShiftedInverse narrow_inverse(narrow, -1.0), small_inverse(small, -1.0),
+      wide_inverse(wide, -1.0);
+  EXPECT_EQ(narrow_inverse.factorisation(), "CHOLMOD");
+  EXPECT_TRUE(narrow_inverse.solves_on_one_blas_thread());
+  EXPECT_TRUE(small_inverse.solves_on_one_blas_thread());
+  EXPECT_EQ(wide_inverse.factorisation(), "CHOLMOD");
+  EXPECT_FALSE(wide_inverse.solves_on_one_blas_thread());
 }
 
 TEST(Arpack, HighestEigenvalueIsTheDenseSolversLargest)

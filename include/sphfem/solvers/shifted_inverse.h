@@ -32,6 +32,17 @@ public:
   /// "CHOLMOD" or "UMFPACK".
   std::string factorisation() const;
 
+  /// Whether a solve with the factors, level-2 BLAS on their supernodes, is to run on one BLAS
+  /// thread: a second thread only spins between the calls on narrow supernodes (a 2D mesh's)
+  /// or small factors, and shortens the solve by 10 to 18% on wide ones (3D FE_Q(2), the nested
+  /// elastic forms, whose rows reach two supports). True unless CHOLMOD's factor holds at least
+  /// `wide_factor_entries_per_column` entries a column on average and `large_factor_entries`
+  /// in all.
+  bool solves_on_one_blas_thread() const;
+
+  static constexpr double wide_factor_entries_per_column = 256;
+  static constexpr double large_factor_entries = 4e6;
+
 private:
   struct Implementation;
   std::unique_ptr<Implementation> implementation;
