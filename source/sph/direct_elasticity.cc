@@ -2,7 +2,6 @@
 #include <sphfem/core/equation.h>
 #include <sphfem/core/input_error.h>
 #include <sphfem/core/sparse_row_builder.h>
-#include <sphfem/output/point_cloud_output.h>
 #include <sphfem/particles/mirror_particles.h>
 #include <sphfem/particles/particle_set.h>
 #include <sphfem/sph/particle_method.h>
@@ -132,9 +131,9 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
     }
   const unsigned int n_kept = kept.size(), n_eliminated = eliminated.size();
 
-  // The operators as assembled, on the set or on its extension by ghosts. Column j of theirs
-  // is, for component c, target[c][j] times its unknown: a ghost's component c is its source's
-  // with the sign of c's mirror across the faces the ghost lies beyond.
+  // The operators as assembled, on the set or on its extension by ghosts. For component c, their
+  // column j is target[c][j].sign times the unknown target[c][j].index of its role: a ghost's
+  // component c is its source's with the sign of c's mirror across the faces it lies beyond.
   const ParticleOperators<dim>& assembled_on =
       assembly.extension ? assembly.on_extension : assembly.operators;
   struct Target
@@ -244,7 +243,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
       for (std::size_t t = t_ek.start[e]; t < t_ek.start[e + 1]; ++t)
         right(e, reached_index[t_ek.column[t]]) = -t_ek.value[t];
     // T_EE is sparse, a face's rows reaching its particles within one support, and so are its
-    // factors; P is dense, each eliminated component taking every kept one its face reaches.
+    // factors; its inverse is not, and P couples each eliminated component to every kept one
+    // its face reaches.
     std::vector<Eigen::Triplet<double>> entries;
     entries.reserve(t_ee.column.size());
     Eigen::VectorXd column_sum = Eigen::VectorXd::Zero(n_eliminated);
@@ -275,8 +275,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
       throw InputError(message.str());
     }
     // Column t of P is a solution of T_EE x = -T_EK e_t. Its entries below the unit roundoff
-    // times its largest carry no digit (the solve's forward error is of that size times the
-    // condition number) and are dropped: along a face they decay geometrically away from the
+    // times its largest are dropped, which moves it by less than the solve's own error bound
+    // (that times the condition number): along a face they decay geometrically away from the
     // particle of u_t, and most of P lies below.
     const Eigen::MatrixXd product = lu.solve(right);
     const double roundoff = std::numeric_limits<double>::epsilon() / 2;

@@ -123,10 +123,11 @@ DiscreteProblem<dim> ParticleMethod<dim>::elastic_eigenproblem(const Domain<dim>
 
   // G_l for each component c, folded with that component's ghost signs: gradient[c][l].
   // The nested forms take the gradient alone.
-  const Assembled assembly = assembled(set, domain, component_signs(domain, 0),
-                                       settings.elastic_form == ElasticForm::nested ||
-                                           settings.elastic_form == ElasticForm::nested_difference,
-                                       false);
+  const bool gradient_only = settings.elastic_form == ElasticForm::nested ||
+                             settings.elastic_form == ElasticForm::nested_difference;
+  const bool fold_onto_particles = false;
+  const Assembled assembly =
+      assembled(set, domain, component_signs(domain, 0), gradient_only, fold_onto_particles);
   if (settings.elastic_form == ElasticForm::direct)
     return direct_elastic_eigenproblem(domain, set, assembly, with_strain);
   std::optional<elastic::SharedFolds<dim>> folds;

@@ -34,7 +34,7 @@ public:
 
   /// Whether a solve with the factors, level-2 BLAS on their supernodes, is to run on one BLAS
   /// thread: a second thread only spins between the calls on narrow supernodes (a 2D mesh's)
-  /// or small factors, and shortens the solve by 10 to 18% on wide ones (3D FE_Q(2), the nested
+  /// or small factors, and shortens the solve by 7 to 18% on wide ones (3D FE_Q(2), the nested
   /// elastic forms, whose rows reach two supports). True unless CHOLMOD's factor holds at least
   /// `wide_factor_entries_per_column` entries a column on average and `large_factor_entries`
   /// in all.

@@ -217,7 +217,7 @@ private:
   /// signs are `face_sign` with the operators on it; `gradient_only`: the gradient alone
   /// (assemble_gradient()), the Laplacian possibly empty and not folded. Without
   /// `fold_onto_particles` an extension's operators are not folded and `operators` stays
-  /// empty: the elastic forms fold them per displacement component themselves.
+  /// empty: the elastic forms apply each displacement component's ghost signs themselves.
   struct Assembled
   {
     ParticleOperators<dim> operators;
