@@ -109,7 +109,6 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
     }
     return;
   }
-  // A square row's values are contiguous from its diagonal on.
   const dealii::SparsityPattern& pattern = matrix.get_sparsity_pattern();
   for (unsigned int r = 0; r < n; ++r)
   {
@@ -121,7 +120,7 @@ void copy_values(const SortedRows& rows, dealii::SparseMatrix<double>& matrix)
     AssertThrow(length == (last - first) + (has_diagonal ? 0 : 1), mismatch());
     // The row's entries in order, but for the diagonal, which comes first.
     const std::size_t diagonal_entry = diagonal - rows.column.begin();
-    double* const values = &matrix.diag_element(r);
+    double* const values = square_row_values(matrix, r);
     values[0] = has_diagonal ? rows.value[diagonal_entry] : 0.0;
     std::size_t k = rows.start[r];
     for (unsigned int j = 1; j < length; ++j, ++k)

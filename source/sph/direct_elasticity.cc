@@ -173,11 +173,8 @@ DiscreteProblem<dim> ParticleMethod<dim>::direct_elastic_eigenproblem(const Doma
       for (unsigned int m = 0; m < operators.size(); ++m)
         if (coefficient[c][m] != 0.0)
         {
-          // A square matrix's row: its values contiguous from the diagonal on, whose address
-          // deal.II gives only through the non-const accessor (nothing is written).
           const dealii::SparsityPattern& pattern = operators[m]->get_sparsity_pattern();
-          const double* const values =
-              &const_cast<dealii::SparseMatrix<double>*>(operators[m])->diag_element(i);
+          const double* const values = square_row_values(*operators[m], i);
           const unsigned int length = pattern.row_length(i);
           for (unsigned int t = 0; t < length; ++t)
           {

@@ -1,3 +1,4 @@
+#include <sphfem/core/sparse_row_builder.h>
 #include <sphfem/kernels/kernel.h>
 #include <sphfem/particles/neighbour_list.h>
 #include <sphfem/particles/particle_set.h>
@@ -222,11 +223,9 @@ public:
   template <typename Row>
   void write(dealii::SparseMatrix<double>& matrix, const Row& coefficients) const
   {
-    // A row's values are contiguous in deal.II's matrix, in the order of its columns, and a
-    // square matrix's row begins with its diagonal.
     const dealii::SparsityPattern& pattern = matrix.get_sparsity_pattern();
     const unsigned int length = pattern.row_length(row);
-    double* const values = &matrix.diag_element(row);
+    double* const values = square_row_values(matrix, row);
     // As added to a zero: -0 becomes +0.
     if (in_order)
       for (unsigned int j = 0; j < length; ++j)

@@ -62,6 +62,21 @@ private:
   std::vector<std::uint64_t> marks;
 };
 
+/// The values of row `row` of a square deal.II matrix, contiguous: the diagonal first, then the
+/// other columns in the order of the pattern's row.
+inline double* square_row_values(dealii::SparseMatrix<double>& matrix, const unsigned int row)
+{
+  return &matrix.diag_element(row);
+}
+
+/// The same, to read: deal.II gives the address only through its non-const accessor, which
+/// writes nothing.
+inline const double* square_row_values(const dealii::SparseMatrix<double>& matrix,
+                                       const unsigned int row)
+{
+  return &const_cast<dealii::SparseMatrix<double>&>(matrix).diag_element(row);
+}
+
 /// `matrix` holding `rows`, on `pattern`, which this builds from their columns (a square
 /// matrix keeps every diagonal, zero where its row has none).
 void build_matrix(const SortedRows& rows,
