@@ -20,7 +20,7 @@ StrainColumns<dim> strain_columns(
   std::vector<int> slot_of(n_unknowns, -1);
   std::vector<std::uint64_t> marks;
   std::vector<unsigned int> unknowns;
-  std::vector<std::array<double, dim>> values;
+  std::vector<typename StrainColumns<dim>::Column> values;
   for (unsigned int p = 0; p < n; ++p)
   {
     unknowns.clear();
@@ -36,19 +36,17 @@ StrainColumns<dim> strain_columns(
           {
             slot_of[u] = unknowns.size();
             unknowns.push_back(u);
-            values.emplace_back();
-            values.back().fill(0.0);
+            values.push_back({static_cast<unsigned int>(u), c, {}});
           }
-          values[slot_of[u]][l] += entry->value();
+          values[slot_of[u]].gradient[l] += entry->value();
         }
     sort_distinct_indices(unknowns.data(), unknowns.data() + unknowns.size(), marks);
     for (const unsigned int u : unknowns)
     {
-      strain.unknown.push_back(u);
-      strain.gradient.push_back(values[slot_of[u]]);
+      strain.columns.push_back(values[slot_of[u]]);
       slot_of[u] = -1;
     }
-    strain.start.push_back(strain.unknown.size());
+    strain.start.push_back(strain.columns.size());
   }
   return strain;
 }
@@ -102,32 +100,23 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
   const unsigned int n_unknowns = component.size();
   // Where each unknown is a column of a particle's strain: (particle, column), in increasing
   // order of the particles.
+  const auto& columns = strain.columns;
   std::vector<unsigned int> use_start(n_unknowns + 1, 0);
-  for (const unsigned int u : strain.unknown)
-    ++use_start[u + 1];
+  for (const auto& column : columns)
+    ++use_start[column.unknown + 1];
   std::partial_sum(use_start.begin(), use_start.end(), use_start.begin());
-  std::vector<std::pair<unsigned int, unsigned int>> uses(strain.unknown.size());
+  std::vector<std::pair<unsigned int, unsigned int>> uses(columns.size());
   {
     std::vector<unsigned int> next(use_start.begin(), use_start.end() - 1);
     for (unsigned int p = 0; p < n; ++p)
       for (unsigned int k = strain.start[p]; k < strain.start[p + 1]; ++k)
-        uses[next[strain.unknown[k]]++] = {p, k};
+        uses[next[columns[k].unknown]++] = {p, k};
   }
   std::array<std::array<double, dim * dim>, dim * dim> stiffness;
   for (unsigned int a = 0; a < dim * dim; ++a)
     for (unsigned int b = 0; b < dim * dim; ++b)
       stiffness[a][b] = C(a, b);
   const bool symmetric = C == C.transpose();
-  // The strain columns with their unknowns' components, side by side for the innermost loop.
-  struct Column
-  {
-    unsigned int unknown;
-    unsigned int component;
-    std::array<double, dim> gradient;
-  };
-  std::vector<Column> columns(strain.unknown.size());
-  for (std::size_t t = 0; t < columns.size(); ++t)
-    columns[t] = {strain.unknown[t], component[strain.unknown[t]], strain.gradient[t]};
 
   // Row u accumulates sum_p w_p (C^T eps_p[u]) . eps_p[v] over the particles whose strain takes
   // u, for the columns v of each (v >= u where K is symmetric).
@@ -148,12 +137,12 @@ SortedRows nested_stiffness(const StrainColumns<dim>& strain,
         {
           double s = 0.0;
           for (unsigned int l = 0; l < dim; ++l)
-            s += strain.gradient[k][l] * stiffness[cu * dim + l][c * dim + m];
+            s += columns[k].gradient[l] * stiffness[cu * dim + l][c * dim + m];
           coefficient[c][m] = weight[p] * s;
         }
       // p's columns are increasing: from k on, v >= u.
-      const Column* const end = columns.data() + strain.start[p + 1];
-      for (const Column* column = columns.data() + (symmetric ? k : strain.start[p]); column != end;
+      const auto* const end = columns.data() + strain.start[p + 1];
+      for (const auto* column = columns.data() + (symmetric ? k : strain.start[p]); column != end;
            ++column)
       {
         const std::array<double, dim>& to = coefficient[column->component];

@@ -17,14 +17,20 @@ namespace sphfem::elastic
 {
 /// The strain rows of every particle on the free unknowns. A displacement gradient du_c/dx_l at
 /// particle p takes only the unknowns of component c, so each of p's columns k (an unknown, in
-/// increasing order) carries dim numbers: eps_cl(p) = sum_k gradient[k][l] u_unknown[k], c the
-/// unknown's component. Particle p's columns are start[p] to start[p + 1].
+/// increasing order) carries dim numbers: eps_cl(p) = sum_k columns[k].gradient[l]
+/// u_columns[k].unknown, c = columns[k].component. Particle p's columns are start[p] to
+/// start[p + 1].
 template <int dim>
 struct StrainColumns
 {
+  struct Column
+  {
+    unsigned int unknown;
+    unsigned int component;
+    std::array<double, dim> gradient;
+  };
   std::vector<unsigned int> start;
-  std::vector<unsigned int> unknown;
-  std::vector<std::array<double, dim>> gradient;
+  std::vector<Column> columns;
 };
 
 /// The strain columns of particles 0 to n - 1 from gradient[c][l], the gradient operator along
